@@ -1,0 +1,37 @@
+# cmaplib: the two commands that set everything up on a fresh machine.
+#   make test       create .venv if needed, install, run the test suite
+#   make reproduce  create .venv if needed, install, run every notebook into results/
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: all venv test test-fast bench reproduce clean
+
+all: test
+
+$(STAMP): requirements.txt pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r requirements.txt
+	$(BIN)/python -m pip install --quiet --no-deps -e .
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -m "not slow"
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/identify_bench.py
+
+reproduce: $(STAMP)
+	@echo "make reproduce: the notebooks of the reproduction (issue 4) are not built yet;"
+	@echo "the environment is installed in $(VENV) and 'make test' runs the tests."
+
+clean:
+	rm -rf $(VENV) build *.egg-info .pytest_cache

@@ -1,0 +1,326 @@
+"""The constraint identifier: Eq. (6)-(7) applied point by point (Section 3.2).
+
+:class:`ConstraintIdentifier` is the fast path: it evaluates each candidate by
+the change in f_err of the primitives the operation touches, and finds the
+closest primitives with a bounding-box search. :class:`ReferenceIdentifier`
+is the literal reference used as the test oracle: it scans every primitive
+for the closest ones and recomputes Eq. (4) over the whole candidate model
+for every operation. Both make the same choice at every step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from math import fsum
+
+import numpy as np
+import shapely
+
+from .model import ConstraintModel, f_err
+from .operations import Change, apply_change, expand, propose, split_at_parameter
+from .primitives import PRIMITIVE_TYPES, primitive_set
+
+__all__ = ["ConstraintIdentifier", "ReferenceIdentifier", "StepRecord"]
+
+#: Neighbours any operation of Tables 1-2 needs (up to the third closest).
+N_NEIGHBOURS = 3
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """What one ``partial_fit`` did (the per-step log notebooks plot from).
+
+    Attributes
+    ----------
+    step : int
+        Number of points integrated so far, n.
+    point : tuple of float
+        The constrained point x_n [m].
+    operation : str
+        Name of the chosen operation.
+    f_err : float
+        Eq. (4) of the chosen model G(n).
+    m : int
+        Number of primitives after the step.
+    forced_splits : int
+        Forced splits applied before integrating this point.
+    candidates : dict or None
+        f_err of every applicable operation (when ``record="candidates"``).
+    """
+
+    step: int
+    point: tuple[float, float]
+    operation: str
+    f_err: float
+    m: int
+    forced_splits: int = 0
+    candidates: dict | None = field(default=None, compare=False)
+
+
+class ConstraintIdentifier:
+    """Identify geometric constraint models from constrained points (Sections 3-4).
+
+    Parameters
+    ----------
+    alpha : float
+        Model complexity penalty of Eq. (4).
+    beta : float
+        Length penalty of Eq. (3).
+    eps : float
+        Positioning uncertainty [m]; a path that passes through a primitive
+        with both ends farther than ``eps`` from it forces a split (4.2.4).
+    primitives : str or sequence of str
+        Primitive set (``"lines"``, ``"lines+arcs"``, ``"lines+arcs+cubics"``)
+        or primitive kinds.
+    operations : str or sequence of str
+        Operation set of Table 1 (``"A"``-``"E"``), ``"table2"``, or names.
+    record : bool or "candidates"
+        Keep a :class:`StepRecord` per point in ``history_``; ``"candidates"``
+        also keeps every candidate's f_err.
+    tie_tolerance : float
+        Candidates whose f_err is within this of the least are tied; a tie
+        goes to the operation listed first (docs/decisions.md).
+
+    Attributes
+    ----------
+    primitives_ : list of Primitive
+        The model G(n).
+    n_points_ : int
+    n_forced_splits_ : int
+    history_ : list of StepRecord
+    """
+
+    def __init__(self, alpha=0.002, beta=0.1, eps=0.01, primitives="lines+arcs+cubics",
+                 operations="E", record=False, tie_tolerance=1e-9):
+        self.alpha = alpha
+        self.beta = beta
+        self.eps = eps
+        self.primitives = primitives
+        self.operations = operations
+        self.record = record
+        self.tie_tolerance = tie_tolerance
+
+    # -- the estimator API --------------------------------------------------
+
+    def fit(self, points, directions=None, paths=None):
+        """Integrate a whole stream of constrained points from an empty model.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 2)
+            Constrained points in the order observed [m].
+        directions : array_like, shape (n, 2), optional
+            Robot motion direction at each point.
+        paths : sequence of array_like, optional
+            For each point, the path travelled since the previous one (a
+            polyline ending at the point), used for forced splits.
+        """
+        self._reset()
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        for i, point in enumerate(points):
+            self.partial_fit(
+                point,
+                None if directions is None else directions[i],
+                None if paths is None else paths[i],
+            )
+        return self
+
+    def partial_fit(self, point, direction=None, path=None):
+        """Integrate one constrained point with the operation that minimises Eq. (7).
+
+        Parameters
+        ----------
+        point : array_like, shape (2,)
+            The constrained point x_n [m].
+        direction : array_like, shape (2,), optional
+            Unit motion direction of the robot when it became constrained.
+        path : array_like, shape (k, 2), optional
+            Path travelled since the previous constrained point; every
+            primitive it passes through is split first (forced split, 4.2.4).
+        """
+        if not hasattr(self, "primitives_"):
+            self._reset()
+        point = np.asarray(point, dtype=float).reshape(2)
+        if not np.all(np.isfinite(point)):
+            raise ValueError(f"point: every coordinate must be finite, got {point.tolist()}")
+        direction = np.zeros(2) if direction is None else np.asarray(direction, dtype=float).reshape(2)
+        direction = np.where(np.isfinite(direction), direction, 0.0)
+        forced = self._forced_splits(path) if path is not None else 0
+        neighbours = self._closest(point)
+        candidates = []
+        for operation in self._operations:
+            change = propose(operation, self.primitives_, neighbours, point, direction)
+            if change is not None:
+                candidates.append((operation, change))
+        scores = self._scores([c for _, c in candidates])
+        best = _first_least(scores, self.tie_tolerance)
+        offset = self._score_offset() if self.record == "candidates" else 0.0
+        self._apply(candidates[best][1])
+        self.n_points_ += 1
+        if self.record:
+            self.history_.append(StepRecord(
+                step=self.n_points_,
+                point=(float(point[0]), float(point[1])),
+                operation=candidates[best][0].name,
+                f_err=self.f_err_,
+                m=len(self.primitives_),
+                forced_splits=forced,
+                candidates=(
+                    {op.name: float(s) + offset for (op, _), s in zip(candidates, scores)}
+                    if self.record == "candidates" else None
+                ),
+            ))
+        return self
+
+    # -- what the model is ----------------------------------------------------
+
+    @property
+    def f_err_(self) -> float:
+        """Eq. (4) of the current model, from the cached err_j."""
+        return fsum(self._errors) + self.alpha * len(self._errors)
+
+    @property
+    def model_(self) -> ConstraintModel:
+        """The current G(n) as an immutable :class:`ConstraintModel`."""
+        return ConstraintModel(tuple(self.primitives_), self.alpha, self.beta)
+
+    # -- internals --------------------------------------------------------------
+
+    def _reset(self) -> None:
+        _check_parameters(self.alpha, self.beta, self.eps)
+        self._kinds = primitive_set(self.primitives)
+        self._operations = expand(self.operations, self._kinds)
+        self.primitives_ = []
+        self._errors = []
+        self._bounds = np.empty((0, 4))
+        self.n_points_ = 0
+        self.n_forced_splits_ = 0
+        self.history_ = []
+
+    def _error(self, primitive) -> float:
+        return primitive.error(self.beta)
+
+    def _scores(self, changes) -> list[float]:
+        """Change of f_err each candidate makes (Eq. 4 restricted to what it touches)."""
+        scores = []
+        for change in changes:
+            added = fsum(self._error(p) for p in change.added)
+            removed = fsum(self._errors[i] for i in change.removed)
+            scores.append(added - removed + self.alpha * (len(change.added) - len(change.removed)))
+        return scores
+
+    def _score_offset(self) -> float:
+        """What to add to a score to get the candidate's f_err (Eq. 4) for the record."""
+        return self.f_err_
+
+    def _apply(self, change: Change) -> None:
+        self.primitives_ = apply_change(self.primitives_, change)
+        errors = [self._error(p) for p in change.added]
+        self._errors = apply_change(self._errors, Change(change.removed, tuple(errors)))
+        rows = [p.bounds for p in change.added]
+        bounds = apply_change(list(self._bounds), Change(change.removed, tuple(np.array(r) for r in rows)))
+        self._bounds = np.array(bounds).reshape(-1, 4)
+
+    def _closest(self, point: np.ndarray) -> list[int]:
+        """Indices of the N_NEIGHBOURS closest primitives, by (distance, index).
+
+        Exact: a primitive's distance is at least its bounding box's, so boxes
+        are visited by increasing lower bound until no box can beat the
+        third-best exact distance.
+        """
+        if not self.primitives_:
+            return []
+        lo, hi = self._bounds[:, :2], self._bounds[:, 2:]
+        gap = np.maximum(np.maximum(lo - point, point - hi), 0.0)
+        lower = np.hypot(gap[:, 0], gap[:, 1])
+        found: list[tuple[float, int]] = []
+        for index in np.argsort(lower, kind="stable"):
+            if len(found) >= N_NEIGHBOURS and lower[index] > found[N_NEIGHBOURS - 1][0]:
+                break
+            d = float(self.primitives_[index].distance(point)[0])
+            found.append((d, int(index)))
+            found.sort()
+        return [i for _, i in found[:N_NEIGHBOURS]]
+
+    def _crossing_candidates(self, path_bounds) -> np.ndarray:
+        lo, hi = path_bounds[:2], path_bounds[2:]
+        overlap = np.all(self._bounds[:, :2] <= hi, axis=1) & np.all(self._bounds[:, 2:] >= lo, axis=1)
+        return np.flatnonzero(overlap)
+
+    def _forced_splits(self, path) -> int:
+        """Split every primitive the robot has passed through (4.1.1, 4.2.4).
+
+        The robot passed through a primitive when its path since the previous
+        constrained point intersects the primitive while both of the path's
+        ends lie farther than ``eps`` from it. The primitive's points are
+        divided at the crossing and each split variant (one per enabled kind)
+        is scored by Eq. (4); the best is kept.
+        """
+        path = np.asarray(path, dtype=float).reshape(-1, 2)
+        if len(path) < 2 or not self.primitives_ or not np.all(np.isfinite(path)):
+            return 0
+        travelled = shapely.LineString(path)
+        if travelled.length == 0.0:
+            return 0
+        ends = path[[0, -1]]
+        count = 0
+        for index in self._crossing_candidates(np.array(travelled.bounds)):
+            primitive = self.primitives_[index]
+            if primitive.n_points < 2 or np.any(primitive.distance(ends) <= self.eps):
+                continue
+            crossing = travelled.intersection(primitive.geometry)
+            if crossing.is_empty:
+                continue
+            coords = shapely.get_coordinates(crossing)
+            first = coords[np.argmin(shapely.line_locate_point(travelled, shapely.points(coords)))]
+            parts = split_at_parameter(primitive, float(primitive.parameter(first)[0]))
+            if parts is None:
+                continue
+            changes = [
+                Change((int(index),), tuple(
+                    PRIMITIVE_TYPES[kind].from_points(primitive.points[p], primitive.directions[p])
+                    for p in parts))
+                for kind in self._kinds
+            ]
+            self._apply(changes[_first_least(self._scores(changes), self.tie_tolerance)])
+            count += 1
+        self.n_forced_splits_ += count
+        return count
+
+
+class ReferenceIdentifier(ConstraintIdentifier):
+    """The literal reference implementation of Eq. (6)-(7), the test oracle.
+
+    It finds the closest primitives by computing the distance to every one,
+    checks every primitive for forced splits, and scores every candidate by
+    building the whole model G_k(n) and evaluating Eq. (4) on it from
+    scratch (:func:`cmaplib.model.f_err`). It is slow by design.
+    """
+
+    def _scores(self, changes) -> list[float]:
+        return [f_err(apply_change(self.primitives_, c), self.alpha, self.beta) for c in changes]
+
+    def _score_offset(self) -> float:
+        return 0.0
+
+    def _closest(self, point: np.ndarray) -> list[int]:
+        distances = np.array([float(p.distance(point)[0]) for p in self.primitives_])
+        return [int(i) for i in np.argsort(distances, kind="stable")[:N_NEIGHBOURS]]
+
+    def _crossing_candidates(self, path_bounds) -> np.ndarray:
+        return np.arange(len(self.primitives_))
+
+
+def _first_least(scores, tolerance: float) -> int:
+    """Index of the first score within ``tolerance`` of the least (Eq. 7 with ties)."""
+    scores = np.asarray(scores, dtype=float)
+    return int(np.flatnonzero(scores <= scores.min() + tolerance)[0])
+
+
+def _check_parameters(alpha, beta, eps) -> None:
+    for name, value, strict in (("alpha", alpha, True), ("beta", beta, False), ("eps", eps, True)):
+        ok = isinstance(value, (int, float, np.floating)) and np.isfinite(value) and (
+            value > 0 if strict else value >= 0)
+        if not ok:
+            bound = "> 0" if strict else ">= 0"
+            raise ValueError(f"{name}: must be a finite number {bound}, got {value!r}")

@@ -1,0 +1,101 @@
+"""The model G(n) of the constraints and its error function (Section 3)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import fsum
+
+import numpy as np
+
+from .primitives import Primitive
+
+__all__ = ["ConstraintModel", "f_err", "n_combinations", "map_bytes"]
+
+
+def f_err(primitives, alpha: float, beta: float) -> float:
+    """Eq. (4): ``sum_j err_j + alpha * m``, each err_j recomputed from its points.
+
+    This is the literal evaluation (every distance of every primitive), used
+    by the reference identifier and by tests; ``fsum`` keeps it exactly rounded.
+    """
+    errors = [
+        float(np.sum(p.distance(p.points))) + beta * p.length / p.n_points for p in primitives
+    ]
+    return fsum(errors) + alpha * len(errors)
+
+
+def n_combinations(n: int) -> int:
+    """Eq. (5): the number of assignments of n points to 1..n primitives, ``sum_i i^(n-i)``."""
+    return sum(i ** (n - i) for i in range(1, n + 1))
+
+
+def map_bytes(primitives) -> dict[str, int]:
+    """Map size (Section 4.2): the paper's accounting and ours [bytes].
+
+    Returns
+    -------
+    dict
+        ``paper``: 48 per line, 56 per arc, 72 per cubic (Section 4.2);
+        ``ours``: the float64 parameters we store per primitive (``params``).
+    """
+    return {
+        "paper": int(sum(p.paper_nbytes for p in primitives)),
+        "ours": int(sum(p.nbytes for p in primitives)),
+    }
+
+
+@dataclass(frozen=True)
+class ConstraintModel:
+    """G(n) of Eq. (1): the primitives, each holding its assigned points.
+
+    Parameters
+    ----------
+    primitives : tuple of Primitive
+    alpha, beta : float
+        Penalties of Eq. (4) and Eq. (3).
+    """
+
+    primitives: tuple[Primitive, ...]
+    alpha: float
+    beta: float
+
+    @property
+    def m(self) -> int:
+        """Number of primitives, qual_num of Eq. (11)."""
+        return len(self.primitives)
+
+    @property
+    def n(self) -> int:
+        """Number of constrained points assigned."""
+        return int(sum(p.n_points for p in self.primitives))
+
+    @property
+    def f_err(self) -> float:
+        """Eq. (4), evaluated literally."""
+        return f_err(self.primitives, self.alpha, self.beta)
+
+    @property
+    def points(self) -> np.ndarray:
+        """All assigned points, shape (n, 2) [m]."""
+        if not self.primitives:
+            return np.empty((0, 2))
+        return np.vstack([p.points for p in self.primitives])
+
+    def counts_by_kind(self) -> dict[str, int]:
+        """Number of primitives of each kind."""
+        counts: dict[str, int] = {}
+        for p in self.primitives:
+            counts[p.kind] = counts.get(p.kind, 0) + 1
+        return counts
+
+    def distance(self, points) -> np.ndarray:
+        """``min_j dist(prim_j, x)`` for each point (inf for an empty model) [m]."""
+        points = np.reshape(points, (-1, 2)).astype(float)
+        best = np.full(len(points), np.inf)
+        for p in self.primitives:
+            np.minimum(best, p.distance(points), out=best)
+        return best
+
+    def map_bytes(self) -> dict[str, int]:
+        """See :func:`map_bytes`."""
+        return map_bytes(self.primitives)

@@ -1,0 +1,229 @@
+"""Operations that integrate a new constrained point into the model (Section 4.2).
+
+An operation is data: a name, the action it performs, which of the closest
+primitives it uses (rank 0 is the closest) and, for the actions that build a
+primitive, the kind it builds. Each operation proposes a :class:`Change` to
+the model; the identifier keeps the change that minimises Eq. (7).
+
+``OPERATIONS`` lists the operations of Table 1 and Table 2 by name and
+``OPERATION_SETS`` names the sets A-E of Table 1 and the eight operations of
+Table 2. :func:`expand` turns a set into its variants for a primitive set
+("merge closest two" becomes one operation per enabled primitive kind).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .primitives import PRIMITIVE_TYPES, Primitive, primitive_set
+
+__all__ = [
+    "Operation",
+    "Change",
+    "OPERATIONS",
+    "OPERATION_SETS",
+    "expand",
+    "propose",
+    "apply_change",
+    "split_at_deviation",
+    "split_at_parameter",
+]
+
+
+@dataclass(frozen=True)
+class Operation:
+    """One operation oper_k of Eq. (6).
+
+    Attributes
+    ----------
+    name : str
+        Unique name, e.g. ``"merge_closest_two:arc"``.
+    action : {"add", "join", "merge", "join_split"}
+    ranks : tuple of int
+        Ranks of the closest primitives it uses (0 = closest).
+    kind : str or None
+        Kind of primitive it builds; ``None`` for a join, which refits the
+        primitive it joins with its own kind (docs/decisions.md).
+    """
+
+    name: str
+    action: str
+    ranks: tuple[int, ...]
+    kind: str | None = None
+
+
+@dataclass(frozen=True)
+class Change:
+    """What an operation does to the model: remove some primitives, add others.
+
+    The first added primitive takes the place of the lowest removed index and
+    the others are appended, so the order of the model is deterministic.
+    """
+
+    removed: tuple[int, ...]
+    added: tuple[Primitive, ...]
+
+
+#: The operations of Tables 1 and 2: name -> (action, ranks of the closest primitives used).
+OPERATIONS = {
+    "add": ("add", ()),
+    "join_closest": ("join", (0,)),
+    "join_second_closest": ("join", (1,)),
+    "join_third_closest": ("join", (2,)),
+    "merge_closest_two": ("merge", (0, 1)),
+    "merge_second_third": ("merge", (1, 2)),
+    "merge_closest_three": ("merge", (0, 1, 2)),
+    "join_and_split": ("join_split", (0,)),
+}
+
+_TABLE1_D = ("add", "join_closest", "join_second_closest", "join_third_closest",
+             "merge_closest_two", "merge_closest_three")
+
+#: Table 1 (sets A-E, Section 4.2.6) and Table 2 (the 3-DOF experiments, Section 5.2).
+OPERATION_SETS = {
+    "A": ("add", "join_closest"),
+    "B": ("add", "join_closest", "join_second_closest"),
+    "C": ("add", "join_closest", "join_second_closest", "merge_closest_two"),
+    "D": _TABLE1_D,
+    "E": _TABLE1_D + ("join_and_split",),
+    "table2": ("add", "join_closest", "join_second_closest", "join_third_closest",
+               "merge_closest_two", "merge_second_third", "merge_closest_three", "join_and_split"),
+}
+
+_BUILDS_A_PRIMITIVE = {"add", "merge", "join_split"}
+
+
+def expand(operation_set, primitives) -> tuple[Operation, ...]:
+    """The operations of a set, one variant per primitive kind where they build one.
+
+    Parameters
+    ----------
+    operation_set : str or sequence of str
+        A key of ``OPERATION_SETS`` or a sequence of keys of ``OPERATIONS``.
+    primitives : str or sequence of str
+        A primitive set name or primitive kinds (see ``primitive_set``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown operation set or operation name.
+    """
+    kinds = primitive_set(primitives)
+    if isinstance(operation_set, str):
+        if operation_set not in OPERATION_SETS:
+            raise ValueError(
+                f"operations: unknown operation set {operation_set!r}; "
+                f"choose one of {sorted(OPERATION_SETS)}"
+            )
+        names = OPERATION_SETS[operation_set]
+    else:
+        names = tuple(operation_set)
+    unknown = [n for n in names if n not in OPERATIONS]
+    if unknown or not names:
+        raise ValueError(
+            f"operations: unknown operation {unknown or names!r}; choose from {sorted(OPERATIONS)}"
+        )
+    expanded = []
+    for name in names:
+        action, ranks = OPERATIONS[name]
+        if action in _BUILDS_A_PRIMITIVE:
+            expanded.extend(Operation(f"{name}:{kind}", action, ranks, kind) for kind in kinds)
+        else:
+            expanded.append(Operation(name, action, ranks, None))
+    return tuple(expanded)
+
+
+def propose(operation: Operation, primitives, neighbours, point, direction) -> Change | None:
+    """The change ``operation`` makes to integrate ``point``, or None if it cannot apply.
+
+    Parameters
+    ----------
+    operation : Operation
+    primitives : sequence of Primitive
+        The model G(n-1).
+    neighbours : sequence of int
+        Indices of the closest primitives to ``point``, closest first.
+    point, direction : ndarray, shape (2,)
+        The new constrained point x_n [m] and the robot's motion direction.
+    """
+    if len(neighbours) < len(operation.ranks) or (
+        operation.ranks and max(operation.ranks) >= len(neighbours)
+    ):
+        return None
+    used = tuple(int(neighbours[r]) for r in operation.ranks)
+    if operation.action == "add":
+        cls = PRIMITIVE_TYPES[operation.kind]
+        return Change((), (cls.from_points(np.reshape(point, (1, 2)), np.reshape(direction, (1, 2))),))
+    if operation.action == "join":
+        return Change(used, (primitives[used[0]].with_point(point, direction),))
+    if operation.action == "merge":
+        # the merged primitive depends only on the combined points (4.2.3)
+        cls = PRIMITIVE_TYPES[operation.kind]
+        points = np.vstack([primitives[i].points for i in used] + [np.reshape(point, (1, 2))])
+        directions = np.vstack(
+            [primitives[i].directions for i in used] + [np.reshape(direction, (1, 2))]
+        )
+        return Change(tuple(sorted(used)), (cls.from_points(points, directions),))
+    if operation.action == "join_split":
+        joined = primitives[used[0]].with_point(point, direction)
+        parts = split_at_deviation(joined)
+        if parts is None:
+            return None
+        cls = PRIMITIVE_TYPES[operation.kind]
+        return Change(used, tuple(cls.from_points(joined.points[p], joined.directions[p]) for p in parts))
+    raise ValueError(f"operations: unknown action {operation.action!r} in {operation.name!r}")
+
+
+def split_at_deviation(primitive) -> tuple[np.ndarray, np.ndarray] | None:
+    """Split a primitive's points at the point toward the middle with the largest deviation (4.2.4).
+
+    The points are ordered along the primitive (its ``parameter``); "toward the
+    middle" is the central half of that order, and the split point is the one
+    there with the largest distance to the primitive. It ends the first part.
+
+    Returns
+    -------
+    (first, second) : two index arrays into ``primitive.points``, both non-empty,
+        or None when the primitive has fewer than two points.
+    """
+    n = primitive.n_points
+    if n < 2:
+        return None
+    order = np.argsort(primitive.parameter(primitive.points), kind="stable")
+    lo = n // 4
+    hi = max(min(-(-3 * n // 4) - 1, n - 2), lo)
+    central = order[lo: hi + 1]
+    deviation = primitive.distance(primitive.points[central])
+    cut = lo + int(np.argmax(deviation))
+    return order[: cut + 1], order[cut + 1:]
+
+
+def split_at_parameter(primitive, t: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """Split a primitive's points at position ``t`` along it (a forced split, 4.2.4).
+
+    Returns the index arrays of the points before and from ``t``, or None if
+    either side would be empty.
+    """
+    before = primitive.parameter(primitive.points) < t
+    if before.all() or not before.any():
+        return None
+    return np.flatnonzero(before), np.flatnonzero(~before)
+
+
+def apply_change(primitives, change: Change) -> list:
+    """The primitive list after ``change`` (see :class:`Change` for the order)."""
+    result = list(primitives)
+    if not change.removed:
+        return result + list(change.added)
+    first = min(change.removed)
+    for index in sorted(change.removed, reverse=True):
+        if index != first:
+            del result[index]
+    if change.added:
+        result[first] = change.added[0]
+        result.extend(change.added[1:])
+    else:
+        del result[first]
+    return result

@@ -1,0 +1,213 @@
+"""The contract every primitive satisfies, and the geometry helpers they share.
+
+A primitive (Section 3.1) is a small immutable value fitted to the constrained
+points assigned to it. It knows its shape, its distance function
+``dist(prim_j, x)`` and its error function ``err_j`` (Eq. 3).
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, Protocol, runtime_checkable
+
+import numpy as np
+import shapely
+
+__all__ = [
+    "Primitive",
+    "FittedPrimitive",
+    "as_points",
+    "farthest_pair",
+    "segment_distance",
+]
+
+
+@runtime_checkable
+class Primitive(Protocol):
+    """What the identifier needs of a primitive (Sections 3.1 and 4.1).
+
+    Attributes
+    ----------
+    kind : str
+        Name of the primitive type (``"line"``, ``"arc"``, ``"cubic"``).
+    paper_nbytes : int
+        Storage of one primitive as the paper accounts it (Section 4.2) [bytes].
+    points : ndarray, shape (n_j, 2)
+        The constrained points assigned to the primitive [m].
+    directions : ndarray, shape (n_j, 2)
+        Unit motion direction of the robot when each point was observed
+        (zeros when unknown); it tells which side is constrained.
+    """
+
+    kind: ClassVar[str]
+    paper_nbytes: ClassVar[int]
+    points: np.ndarray
+    directions: np.ndarray
+
+    @classmethod
+    def from_points(cls, points, directions=None) -> "Primitive": ...
+
+    @property
+    def n_points(self) -> int: ...
+
+    @property
+    def length(self) -> float: ...
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]: ...
+
+    @property
+    def residual(self) -> float: ...
+
+    @property
+    def params(self) -> np.ndarray: ...
+
+    @property
+    def geometry(self) -> shapely.Geometry: ...
+
+    def distance(self, points) -> np.ndarray: ...
+
+    def parameter(self, points) -> np.ndarray: ...
+
+    def error(self, beta: float) -> float: ...
+
+
+def as_points(points, name: str = "points") -> np.ndarray:
+    """Return ``points`` as a read-only float64 array of shape (n, 2).
+
+    Raises
+    ------
+    ValueError
+        If the array is not (n, 2), is empty, or holds a non-finite value.
+    """
+    array = np.array(points, dtype=np.float64, copy=True)
+    if array.size == 0 or array.size % 2 or (array.ndim == 2 and array.shape[1] != 2):
+        raise ValueError(f"{name}: need an array of shape (n, 2), n >= 1, got shape {array.shape}")
+    array = array.reshape(-1, 2)
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name}: every coordinate must be finite")
+    array.setflags(write=False)
+    return array
+
+
+def _as_directions(directions, n: int) -> np.ndarray:
+    if directions is None:
+        array = np.zeros((n, 2))
+    else:
+        array = np.array(directions, dtype=np.float64, copy=True).reshape(-1, 2)
+        if array.shape[0] != n:
+            raise ValueError(f"directions: expected {n} rows, got {array.shape[0]}")
+        array[~np.isfinite(array)] = 0.0
+    array.setflags(write=False)
+    return array
+
+
+def farthest_pair(points: np.ndarray) -> tuple[int, int]:
+    """Indices (i, j), i <= j, of the two points farthest apart.
+
+    Brute force over the convex hull's vertices; ties go to the pair that
+    comes first in row-major order, so the result is deterministic.
+    """
+    n = points.shape[0]
+    if n == 1:
+        return 0, 0
+    candidates = np.arange(n)
+    if n > 64:
+        candidates = _hull_vertices(points)
+    sub = points[candidates]
+    d2 = np.sum((sub[:, None, :] - sub[None, :, :]) ** 2, axis=-1)
+    flat = int(np.argmax(d2))
+    a, b = divmod(flat, len(candidates))
+    i, j = sorted((int(candidates[a]), int(candidates[b])))
+    return i, j
+
+
+def _hull_vertices(points: np.ndarray) -> np.ndarray:
+    """Sorted indices of the convex hull vertices (all extremes for collinear sets)."""
+    hull = shapely.convex_hull(shapely.multipoints(points))
+    if hull.geom_type == "Polygon":
+        corners = np.asarray(hull.exterior.coords)[:-1]
+    else:  # collinear or coincident points: a LineString or a Point
+        corners = np.asarray(hull.coords)
+    # map hull corners back to point indices (first occurrence)
+    match = np.all(points[None, :, :] == corners[:, None, :], axis=-1)
+    return np.unique(np.argmax(match, axis=1))
+
+
+def segment_distance(points: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """Euclidean distance from each point to the segment ``start``-``end`` [m].
+
+    A zero-length segment is a point.
+    """
+    delta = end - start
+    length_sq = float(delta @ delta)
+    rel = points - start
+    if length_sq == 0.0:
+        return np.hypot(rel[:, 0], rel[:, 1])
+    t = np.clip((rel @ delta) / length_sq, 0.0, 1.0)
+    foot = rel - t[:, None] * delta
+    return np.hypot(foot[:, 0], foot[:, 1])
+
+
+class FittedPrimitive:
+    """Shared behaviour of the 2-D primitives: point storage and Eq. (3).
+
+    Subclasses implement ``_fit`` (set their shape from ``self.points``),
+    ``distance``, ``parameter``, ``length``, ``bounds``, ``params`` and
+    ``geometry``.
+    """
+
+    kind: ClassVar[str] = ""
+    paper_nbytes: ClassVar[int] = 0
+
+    __slots__ = ("points", "directions", "_residual")
+
+    def __init__(self, points, directions=None):
+        object.__setattr__(self, "points", as_points(points))
+        object.__setattr__(self, "directions", _as_directions(directions, self.points.shape[0]))
+        self._fit()
+        object.__setattr__(self, "_residual", float(np.sum(self.distance(self.points))))
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"{type(self).__name__} is immutable")
+
+    def _set(self, **fields):
+        for name, value in fields.items():
+            object.__setattr__(self, name, value)
+
+    def _fit(self) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    @classmethod
+    def from_points(cls, points, directions=None):
+        """Fit the primitive to ``points`` (and the robot's motion ``directions``)."""
+        return cls(points, directions)
+
+    def with_point(self, point, direction=None):
+        """The same kind of primitive refitted with one more point (a join, 4.2.2)."""
+        direction = np.zeros(2) if direction is None else np.asarray(direction, dtype=float)
+        return type(self)(
+            np.vstack([self.points, np.reshape(point, (1, 2))]),
+            np.vstack([self.directions, np.reshape(direction, (1, 2))]),
+        )
+
+    @property
+    def n_points(self) -> int:
+        """Number of constrained points assigned, n_j."""
+        return self.points.shape[0]
+
+    @property
+    def residual(self) -> float:
+        """Sum of the distances of the assigned points, first term of Eq. (3) [m]."""
+        return self._residual
+
+    def error(self, beta: float) -> float:
+        """Eq. (3): sum of point distances plus ``beta * length / n_j``."""
+        return self._residual + beta * self.length / self.n_points
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes of our map representation of this primitive (``params``)."""
+        return int(self.params.nbytes)
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(n_points={self.n_points}, length={self.length:.4g})"

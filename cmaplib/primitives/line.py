@@ -1,0 +1,95 @@
+"""Line segment primitive (Section 4.1.1)."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from .base import FittedPrimitive, segment_distance
+
+__all__ = ["LineSegment"]
+
+
+class LineSegment(FittedPrimitive):
+    """A line fitted through the points, clipped to their extreme projections.
+
+    The line is the total-least-squares fit (it minimises the sum of squared
+    perpendicular distances, the natural reading of "fitting a line through
+    the points"); its end-points are the two projections farthest apart
+    (4.1.1). The normal points to the constrained side: the side the robot was
+    moving towards when it became constrained (4.2.1).
+
+    One point, or coincident points, give a zero-length segment whose
+    direction is perpendicular to the robot's motion (or +x when unknown).
+
+    Attributes
+    ----------
+    start, end : ndarray, shape (2,)
+        End-points [m].
+    direction : ndarray, shape (2,)
+        Unit vector from ``start`` to ``end``.
+    normal : ndarray, shape (2,)
+        Unit normal pointing to the constrained side.
+    """
+
+    kind = "line"
+    paper_nbytes = 48
+
+    __slots__ = ("start", "end", "direction", "normal", "_centroid")
+
+    def _fit(self) -> None:
+        points = self.points
+        centroid = points.mean(axis=0)
+        rel = points - centroid
+        sxx, syy, sxy = rel[:, 0] @ rel[:, 0], rel[:, 1] @ rel[:, 1], rel[:, 0] @ rel[:, 1]
+        approach = self.directions.sum(axis=0)
+        if sxx + syy == 0.0:
+            # coincident points: the wall runs across the motion direction
+            theta = np.arctan2(approach[1], approach[0]) + np.pi / 2 if approach.any() else 0.0
+        else:
+            # principal axis of the scatter matrix (total least squares)
+            theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+        direction = np.array([np.cos(theta), np.sin(theta)])
+        normal = np.array([-direction[1], direction[0]])
+        if normal @ approach < 0.0:
+            normal = -normal
+        t = rel @ direction
+        self._set(
+            _centroid=centroid,
+            direction=direction,
+            normal=normal,
+            start=centroid + t.min() * direction,
+            end=centroid + t.max() * direction,
+        )
+
+    def distance(self, points) -> np.ndarray:
+        """Euclidean distance from each point to the segment [m]."""
+        return segment_distance(np.reshape(points, (-1, 2)).astype(float), self.start, self.end)
+
+    def parameter(self, points) -> np.ndarray:
+        """Position of each point's projection along the segment from ``start`` [m]."""
+        return (np.reshape(points, (-1, 2)) - self.start) @ self.direction
+
+    @property
+    def length(self) -> float:
+        """Segment length [m]."""
+        return float(np.hypot(*(self.end - self.start)))
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(min x, min y, max x, max y) [m]."""
+        lo = np.minimum(self.start, self.end)
+        hi = np.maximum(self.start, self.end)
+        return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+    @property
+    def params(self) -> np.ndarray:
+        """Map representation: end-points and normal, 6 float64 (48 bytes)."""
+        return np.concatenate([self.start, self.end, self.normal])
+
+    @property
+    def geometry(self) -> shapely.Geometry:
+        """The segment as a shapely LineString (a Point when zero-length)."""
+        if self.length == 0.0:
+            return shapely.Point(self.start)
+        return shapely.LineString([self.start, self.end])
