@@ -263,14 +263,15 @@ class ConstraintIdentifier:
         if travelled.length == 0.0:
             return 0
         ends = path[[0, -1]]
+        candidates = self._crossing_candidates(np.array(travelled.bounds))
+        geometries = [self.primitives_[i].geometry for i in candidates]
+        crossed = candidates[shapely.intersects(geometries, travelled)] if len(candidates) else candidates
         count = 0
-        for index in self._crossing_candidates(np.array(travelled.bounds)):
+        for index in crossed:
             primitive = self.primitives_[index]
             if primitive.n_points < 2 or np.any(primitive.distance(ends) <= self.eps):
                 continue
             crossing = travelled.intersection(primitive.geometry)
-            if crossing.is_empty:
-                continue
             coords = shapely.get_coordinates(crossing)
             first = coords[np.argmin(shapely.line_locate_point(travelled, shapely.points(coords)))]
             parts = split_at_parameter(primitive, float(primitive.parameter(first)[0]))

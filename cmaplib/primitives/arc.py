@@ -149,8 +149,7 @@ class ArcSegment(FittedPrimitive):
         """Map representation: centre, radius, start angle, sweep, inside flag (6 float64)."""
         return np.array([*self.center, self.radius, self.start_angle, self.sweep, float(self.inside)])
 
-    @property
-    def geometry(self) -> shapely.Geometry:
+    def _make_geometry(self) -> shapely.Geometry:
         """A polyline within ``GEOMETRY_TOLERANCE`` of the arc (a Point when zero-length)."""
         if self.length == 0.0:
             return shapely.Point(self._ends[0])

@@ -159,7 +159,7 @@ class FittedPrimitive:
     kind: ClassVar[str] = ""
     paper_nbytes: ClassVar[int] = 0
 
-    __slots__ = ("points", "directions", "_residual")
+    __slots__ = ("points", "directions", "_residual", "_geometry")
 
     def __init__(self, points, directions=None):
         object.__setattr__(self, "points", as_points(points))
@@ -203,6 +203,18 @@ class FittedPrimitive:
     def error(self, beta: float) -> float:
         """Eq. (3): sum of point distances plus ``beta * length / n_j``."""
         return self._residual + beta * self.length / self.n_points
+
+    @property
+    def geometry(self) -> shapely.Geometry:
+        """The primitive as a shapely geometry (computed once), for crossings and plots."""
+        try:
+            return self._geometry
+        except AttributeError:
+            object.__setattr__(self, "_geometry", self._make_geometry())
+            return self._geometry
+
+    def _make_geometry(self) -> shapely.Geometry:  # pragma: no cover - abstract
+        raise NotImplementedError
 
     @property
     def nbytes(self) -> int:

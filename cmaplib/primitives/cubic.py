@@ -134,8 +134,7 @@ class CubicSegment(FittedPrimitive):
         """Map representation: a, b, c, d (in u), x0, scale, x_min, x_max (8 float64)."""
         return np.array([*self.coefficients_u, self.x0, self.scale, self.x_min, self.x_max])
 
-    @property
-    def geometry(self) -> shapely.Geometry:
+    def _make_geometry(self) -> shapely.Geometry:
         """The distance samples as a LineString (a Point when zero-width)."""
         if self.x_max == self.x_min:
             return shapely.Point(self._samples[0])

@@ -87,8 +87,7 @@ class LineSegment(FittedPrimitive):
         """Map representation: end-points and normal, 6 float64 (48 bytes)."""
         return np.concatenate([self.start, self.end, self.normal])
 
-    @property
-    def geometry(self) -> shapely.Geometry:
+    def _make_geometry(self) -> shapely.Geometry:
         """The segment as a shapely LineString (a Point when zero-length)."""
         if self.length == 0.0:
             return shapely.Point(self.start)
