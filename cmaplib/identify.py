@@ -16,6 +16,7 @@ from math import fsum
 import numpy as np
 import shapely
 
+from .errors import InputError
 from .model import ConstraintModel, f_err
 from .operations import Change, apply_change, expand, propose, split_at_parameter
 from .primitives import PRIMITIVE_TYPES, primitive_set
@@ -142,7 +143,7 @@ class ConstraintIdentifier:
             self._reset()
         point = np.asarray(point, dtype=float).reshape(2)
         if not np.all(np.isfinite(point)):
-            raise ValueError(f"point: every coordinate must be finite, got {point.tolist()}")
+            raise InputError("stream", "point", point.tolist(), "every coordinate must be finite")
         direction = np.zeros(2) if direction is None else np.asarray(direction, dtype=float).reshape(2)
         direction = np.where(np.isfinite(direction), direction, 0.0)
         forced = self._forced_splits(path) if path is not None else 0
@@ -323,5 +324,4 @@ def _check_parameters(alpha, beta, eps) -> None:
         ok = isinstance(value, (int, float, np.floating)) and np.isfinite(value) and (
             value > 0 if strict else value >= 0)
         if not ok:
-            bound = "> 0" if strict else ">= 0"
-            raise ValueError(f"{name}: must be a finite number {bound}, got {value!r}")
+            raise InputError("parameters", name, value, f"must be a finite number {'> 0' if strict else '>= 0'}")

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import InputError
 from .primitives import PRIMITIVE_TYPES, Primitive, primitive_set
 
 __all__ = [
@@ -113,18 +114,15 @@ def expand(operation_set, primitives) -> tuple[Operation, ...]:
     kinds = primitive_set(primitives)
     if isinstance(operation_set, str):
         if operation_set not in OPERATION_SETS:
-            raise ValueError(
-                f"operations: unknown operation set {operation_set!r}; "
-                f"choose one of {sorted(OPERATION_SETS)}"
-            )
+            raise InputError("parameters", "operations", operation_set,
+                             f"unknown operation set; choose one of {sorted(OPERATION_SETS)}")
         names = OPERATION_SETS[operation_set]
     else:
         names = tuple(operation_set)
     unknown = [n for n in names if n not in OPERATIONS]
     if unknown or not names:
-        raise ValueError(
-            f"operations: unknown operation {unknown or names!r}; choose from {sorted(OPERATIONS)}"
-        )
+        raise InputError("parameters", "operations", unknown or names,
+                         f"unknown operation; choose from {sorted(OPERATIONS)}")
     expanded = []
     for name in names:
         action, ranks = OPERATIONS[name]

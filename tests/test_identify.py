@@ -122,11 +122,11 @@ def test_fit_restarts_from_an_empty_model(pillar_stream):
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"alpha": 0.0}, "alpha: must be a finite number > 0, got 0.0"),
-        ({"beta": -1.0}, "beta: must be a finite number >= 0, got -1.0"),
-        ({"eps": float("nan")}, "eps: must be a finite number > 0"),
-        ({"operations": "Z"}, "unknown operation set 'Z'"),
-        ({"primitives": "splines"}, "unknown primitive set 'splines'"),
+        ({"alpha": 0.0}, "parameters: alpha = 0.0: must be a finite number > 0"),
+        ({"beta": -1.0}, "parameters: beta = -1.0: must be a finite number >= 0"),
+        ({"eps": float("nan")}, "parameters: eps = nan: must be a finite number > 0"),
+        ({"operations": "Z"}, "parameters: operations = 'Z': unknown operation set"),
+        ({"primitives": "splines"}, "parameters: primitives = 'splines': unknown primitive set"),
     ],
 )
 def test_bad_parameters_are_named(kwargs, message):
@@ -135,5 +135,5 @@ def test_bad_parameters_are_named(kwargs, message):
 
 
 def test_bad_point_is_named():
-    with pytest.raises(ValueError, match="point: every coordinate must be finite"):
+    with pytest.raises(ValueError, match=r"stream: point = \[inf, 0.0\]: every coordinate must be finite"):
         ConstraintIdentifier().partial_fit([np.inf, 0.0])

@@ -48,9 +48,9 @@ def test_expand_makes_one_variant_per_primitive_kind():
 
 
 def test_unknown_operation_set_is_named():
-    with pytest.raises(ValueError, match="unknown operation set 'F'"):
+    with pytest.raises(ValueError, match="parameters: operations = 'F': unknown operation set"):
         expand("F", "lines")
-    with pytest.raises(ValueError, match="unknown operation"):
+    with pytest.raises(ValueError, match=r"operations = \['teleport'\]: unknown operation"):
         expand(["add", "teleport"], "lines")
 
 

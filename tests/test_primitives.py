@@ -258,7 +258,7 @@ def test_farthest_pair_against_brute_force(rng):
 
 def test_primitive_sets():
     assert primitive_set("lines+arcs") == ("line", "arc")
-    with pytest.raises(ValueError, match="unknown primitive set 'splines'"):
+    with pytest.raises(ValueError, match="parameters: primitives = 'splines': unknown primitive set"):
         primitive_set("splines")
-    with pytest.raises(ValueError, match="unknown primitive name"):
+    with pytest.raises(ValueError, match=r"primitives = \['spline'\]: unknown primitive name"):
         primitive_set(["line", "spline"])

@@ -4,6 +4,7 @@
 ``PRIMITIVE_SETS`` names the combinations compared in Section 4.2.5.
 """
 
+from ..errors import InputError
 from .arc import ArcSegment
 from .base import FittedPrimitive, Primitive, farthest_pair, segment_distance
 from .cubic import CubicSegment, cubic_normal_equations
@@ -44,14 +45,12 @@ def primitive_set(name) -> tuple[str, ...]:
     """
     if isinstance(name, str):
         if name not in PRIMITIVE_SETS:
-            raise ValueError(
-                f"primitives: unknown primitive set {name!r}; choose one of {sorted(PRIMITIVE_SETS)}"
-            )
+            raise InputError("parameters", "primitives", name,
+                             f"unknown primitive set; choose one of {sorted(PRIMITIVE_SETS)}")
         return PRIMITIVE_SETS[name]
     kinds = tuple(name)
     unknown = [k for k in kinds if k not in PRIMITIVE_TYPES]
     if unknown or not kinds:
-        raise ValueError(
-            f"primitives: unknown primitive name {unknown or kinds!r}; choose from {sorted(PRIMITIVE_TYPES)}"
-        )
+        raise InputError("parameters", "primitives", unknown or kinds,
+                         f"unknown primitive name; choose from {sorted(PRIMITIVE_TYPES)}")
     return kinds

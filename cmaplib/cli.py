@@ -1,0 +1,124 @@
+"""The ``cmap`` command line: simulate streams and identify maps.
+
+    cmap simulate ENV --points N --seed S [--controller random|wall] [--robot-radius R]
+                      [--contact-model M] --out FILE.csv
+    cmap identify ENV [--points N] [--seed S] [--controller random|wall] [--replay FILE.csv]
+                      [--primitives SET] [--operations A-E] [--alpha A] [--beta B] [--eps E]
+                      [--robot-radius R] [--contact-model M] [--json]
+
+Bad input exits with status 2 and one line naming the file, field and value.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from .errors import InputError
+from .experiment import PAPER_DEFAULTS, RunSettings, run_identification, simulate
+from .operations import OPERATION_SETS
+from .primitives import PRIMITIVE_SETS
+from .sim.controllers import CONTACT_MODELS, CONTROLLERS
+from .stream import write_stream
+
+__all__ = ["main", "build_parser"]
+
+#: Keys of ``cmap identify --json`` whose values are timings, not results.
+TIMING_KEYS = ("seconds_simulate", "seconds_identify", "points_per_second")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2, no usage dump
+        self.exit(2, f"cmap: error: arguments: {message}\n")
+
+
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--points = {text!r}: must be a whole number > 0") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"--points = {value}: must be a whole number > 0")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="cmap", description="Geometric constraint identification and mapping.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def world_options(sub, points_default):
+        sub.add_argument("environment", metavar="ENV",
+                         help="a name in environments/, or a .geojson or map_server .yaml path")
+        sub.add_argument("--points", type=_positive_int, default=points_default)
+        sub.add_argument("--seed", type=int, default=0)
+        sub.add_argument("--controller", choices=sorted(CONTROLLERS), default="random")
+        sub.add_argument("--robot-radius", type=float, default=PAPER_DEFAULTS["robot_radius"])
+        sub.add_argument("--contact-model", choices=CONTACT_MODELS, default="stepping")
+        sub.add_argument("--step", type=float, default=PAPER_DEFAULTS["step"])
+        sub.add_argument("--start", type=float, nargs=2, metavar=("X", "Y"), default=None)
+
+    sim = commands.add_parser("simulate", help="record a stream of constrained points")
+    world_options(sim, None)
+    sim.add_argument("--out", required=True, help="CSV file to write")
+
+    ident = commands.add_parser("identify", help="identify a map and report its quality")
+    world_options(ident, 1000)
+    ident.add_argument("--replay", default=None, help="a recorded stream CSV instead of simulating")
+    ident.add_argument("--primitives", choices=sorted(PRIMITIVE_SETS), default="lines+arcs+cubics")
+    ident.add_argument("--operations", choices=[k for k in OPERATION_SETS if len(k) == 1], default="E")
+    ident.add_argument("--alpha", type=float, default=PAPER_DEFAULTS["alpha"])
+    ident.add_argument("--beta", type=float, default=PAPER_DEFAULTS["beta"])
+    ident.add_argument("--eps", type=float, default=PAPER_DEFAULTS["eps"])
+    ident.add_argument("--json", action="store_true", help="print one JSON object")
+    return parser
+
+
+def _settings(args) -> RunSettings:
+    fields = dict(environment=args.environment, seed=args.seed, controller=args.controller,
+                  contact_model=args.contact_model, robot_radius=args.robot_radius, step=args.step,
+                  start=tuple(args.start) if args.start else None)
+    if args.points is not None:
+        fields["points"] = args.points
+    if args.command == "identify":
+        fields.update(primitives=args.primitives, operations=args.operations, alpha=args.alpha,
+                      beta=args.beta, eps=args.eps, replay=args.replay)
+    return RunSettings(**fields)
+
+
+def _summary(result: dict) -> str:
+    kinds = ", ".join(f"{n} {k}s" for k, n in sorted(result["primitives_by_type"].items())) or "none"
+    return "\n".join([
+        f"{result['environment']}: {result['points']} constrained points "
+        f"({result['controller']}, seed {result['seed']}, contact {result['contact_model']})",
+        f"  model      {result['primitives']} primitives ({kinds}); {result['forced_splits']} forced splits",
+        f"  coverage   {result['coverage_percent']:.1f}% of {result['samples']} samples "
+        f"(every {result['sample_spacing']} m of {result['constraint_length']:.1f} m of constraints)",
+        f"  precision  {result['precision_percent']:.1f}% of the model's length within eps",
+        f"  map        {result['map_bytes']} bytes (paper's accounting), {result['map_bytes_ours']} ours; "
+        f"occupancy grid {result['grid_bytes_10cm']} bytes at 0.1 m",
+        f"  time       simulate {result['seconds_simulate']:.2f} s, identify {result['seconds_identify']:.2f} s "
+        f"({result['points_per_second']:.0f} points/s)",
+    ])
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        settings = _settings(args)
+        if args.command == "simulate":
+            if settings.points is None or args.points is None:
+                raise InputError("arguments", "--points", None, "simulate needs --points N")
+            write_stream(args.out, simulate(settings))
+            print(f"wrote {settings.points} constrained points to {args.out}")
+            return 0
+        result, _, _ = run_identification(settings)
+    except InputError as error:
+        print(f"cmap: error: {error}", file=sys.stderr)
+        return 2
+    print(json.dumps(result) if args.json else _summary(result))
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,92 @@
+"""One identification run from a world to its quality numbers: what the CLI, notebooks and sweeps call."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from .identify import ConstraintIdentifier
+from .quality import SAMPLE_SPACING, quality_report
+from .sim import configuration_space, load_world, make_controller
+from .stream import Stream, read_stream
+
+__all__ = ["RunSettings", "simulate", "run_identification", "PAPER_DEFAULTS"]
+
+#: The paper's settings (Section 4.2): alpha, beta, eps, robot radius, step.
+PAPER_DEFAULTS = {"alpha": 0.002, "beta": 0.1, "eps": 0.01, "robot_radius": 0.5, "step": 0.01}
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Everything one run depends on; the paper's values by default."""
+
+    environment: str
+    points: int = 1000
+    seed: int = 0
+    controller: str = "random"
+    contact_model: str = "stepping"
+    robot_radius: float = PAPER_DEFAULTS["robot_radius"]
+    step: float = PAPER_DEFAULTS["step"]
+    primitives: str = "lines+arcs+cubics"
+    operations: str = "E"
+    alpha: float = PAPER_DEFAULTS["alpha"]
+    beta: float = PAPER_DEFAULTS["beta"]
+    eps: float = PAPER_DEFAULTS["eps"]
+    start: tuple | None = None
+    replay: str | None = None
+    sample_spacing: float = SAMPLE_SPACING
+
+
+def simulate(settings: RunSettings, space=None) -> Stream:
+    """The stream of constrained points a controller observes in the settings' world."""
+    if space is None:
+        space = configuration_space(load_world(settings.environment), settings.robot_radius)
+    controller = make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
+                                 contact_model=settings.contact_model, start=settings.start)
+    return controller.run(settings.points)
+
+
+def run_identification(settings: RunSettings, stream: Stream | None = None):
+    """Simulate (or replay), identify and measure.
+
+    Returns
+    -------
+    result : dict
+        The settings, the quality report (``cmaplib.quality.quality_report``),
+        forced splits and timings.
+    identifier : ConstraintIdentifier
+    stream : Stream
+    """
+    world = load_world(settings.environment, start=settings.start)
+    space = configuration_space(world, settings.robot_radius)
+    started = time.perf_counter()
+    if stream is None:
+        stream = read_stream(settings.replay).head(settings.points) if settings.replay else simulate(settings, space)
+    seconds_simulate = time.perf_counter() - started
+    identifier = ConstraintIdentifier(alpha=settings.alpha, beta=settings.beta, eps=settings.eps,
+                                      primitives=settings.primitives, operations=settings.operations)
+    started = time.perf_counter()
+    identifier.fit(stream.points, stream.directions, stream.paths)
+    seconds_identify = time.perf_counter() - started
+    report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing)
+    result = {
+        "environment": world.name,
+        "points": len(stream),
+        "seed": settings.seed,
+        "controller": settings.controller if not settings.replay else f"replay:{settings.replay}",
+        "contact_model": settings.contact_model,
+        "robot_radius": settings.robot_radius,
+        "primitive_set": settings.primitives,
+        "operation_set": settings.operations,
+        "alpha": settings.alpha,
+        "beta": settings.beta,
+        "eps": settings.eps,
+        **report,
+        "sample_spacing": settings.sample_spacing,
+        "forced_splits": identifier.n_forced_splits_,
+        "travelled": float(stream.travelled[-1]) if len(stream) else 0.0,
+        "seconds_simulate": seconds_simulate,
+        "seconds_identify": seconds_identify,
+        "points_per_second": len(stream) / seconds_identify if seconds_identify > 0 else float("inf"),
+    }
+    return result, identifier, stream

@@ -1,0 +1,93 @@
+"""Figures: worlds, constraints, models and the curves of the paper's figures.
+
+The simulator never draws; notebooks call these. Every function takes an
+``ax`` (a new one is made when omitted) and returns it.
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import shapely
+
+__all__ = ["plot_world", "plot_constraints", "plot_model", "plot_points", "plot_path", "KIND_COLOURS"]
+
+#: Colour of each primitive kind.
+KIND_COLOURS = {"line": "tab:blue", "arc": "tab:red", "cubic": "tab:green", "polygon": "tab:purple"}
+
+
+def _axes(ax):
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 6))
+    ax.set_aspect("equal")
+    return ax
+
+
+def _draw(ax, geometry, **style):
+    for part in shapely.get_parts(geometry):
+        if part.geom_type == "Polygon":
+            for ring in (part.exterior, *part.interiors):
+                ax.plot(*np.asarray(ring.coords).T, **style)
+        elif part.geom_type in ("LineString", "LinearRing"):
+            ax.plot(*np.asarray(part.coords).T, **style)
+        elif part.geom_type == "Point":
+            ax.plot(*part.coords[0], marker=".", **style)
+        else:
+            _draw(ax, part, **style)
+
+
+def plot_world(world, ax=None, **style):
+    """The obstacles: the boundary's walls and the obstacles (black, as in Figs. 3(a), 4(a))."""
+    ax = _axes(ax)
+    style = {"color": "black", "linewidth": 1.2, **style}
+    _draw(ax, world.boundary, **style)
+    if not world.obstacles.is_empty:
+        for part in shapely.get_parts(world.obstacles):
+            if part.geom_type.endswith("Polygon"):
+                for poly in shapely.get_parts(part):
+                    ax.fill(*np.asarray(poly.exterior.coords).T, color="0.75", zorder=0)
+            _draw(ax, part, **style)
+    if world.start is not None:
+        ax.plot(*world.start.coords[0], marker="*", color="gold", markeredgecolor="black", markersize=12)
+    return ax
+
+
+def plot_constraints(space, ax=None, **style):
+    """The actual constraints on the robot's centre (dashed grey, as in Fig. 1)."""
+    ax = _axes(ax)
+    _draw(ax, space.constraints, **{"color": "0.45", "linestyle": "--", "linewidth": 0.9, **style})
+    return ax
+
+
+def plot_model(model, ax=None, linewidth=2.0, label_kinds=True):
+    """The identified primitives, coloured by kind."""
+    ax = _axes(ax)
+    seen = set()
+    for primitive in model.primitives:
+        label = primitive.kind if label_kinds and primitive.kind not in seen else None
+        seen.add(primitive.kind)
+        geometry = primitive.geometry
+        colour = KIND_COLOURS.get(primitive.kind, "black")
+        if geometry.geom_type == "Point":
+            ax.plot(*geometry.coords[0], marker=".", color=colour, markersize=3, label=label)
+        else:
+            ax.plot(*np.asarray(geometry.coords).T, color=colour, linewidth=linewidth, label=label)
+    if seen and label_kinds:
+        ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def plot_points(points, ax=None, **style):
+    """Constrained points."""
+    ax = _axes(ax)
+    points = np.reshape(points, (-1, 2))
+    ax.plot(points[:, 0], points[:, 1], linestyle="none", **{"marker": ".", "markersize": 2, "color": "k", **style})
+    return ax
+
+
+def plot_path(paths, ax=None, **style):
+    """The path the robot travelled (the grey line of Fig. 10)."""
+    ax = _axes(ax)
+    path = np.vstack([np.reshape(p, (-1, 2)) for p in paths])
+    ax.plot(path[:, 0], path[:, 1], **{"color": "0.6", "linewidth": 0.6, **style})
+    return ax

@@ -1,0 +1,93 @@
+"""Quality of an identified model (Section 3.4) and map size against grids (Section 1).
+
+- coverage, Eq. (9)-(10): the percentage of samples along the actual
+  constraints within eps of some primitive;
+- qual_num, Eq. (11): the number of primitives;
+- precision (beyond the paper): the percentage of the model's length within
+  eps of an actual constraint, which falls when primitives are falsely
+  joined across passages (Fig. 2) while coverage does not.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from .model import ConstraintModel, map_bytes
+
+__all__ = ["constraint_samples", "coverage_percent", "precision_percent", "occupancy_grid_bytes",
+           "quality_report", "SAMPLE_SPACING", "PRECISION_SPACING"]
+
+#: Spacing of the coverage samples along the actual constraints [m] (docs/decisions.md).
+SAMPLE_SPACING = 0.5
+#: Spacing of the samples along the model used for precision [m].
+PRECISION_SPACING = 0.01
+
+
+def constraint_samples(constraints, spacing: float = SAMPLE_SPACING) -> np.ndarray:
+    """Points at a uniform spacing along each actual constraint (Section 3.4).
+
+    Each ring of length L gets ``max(1, round(L / spacing))`` samples evenly
+    spaced along it, starting half a spacing in.
+    """
+    samples = []
+    for ring in shapely.get_parts(constraints):
+        count = max(1, int(round(ring.length / spacing)))
+        along = (np.arange(count) + 0.5) * (ring.length / count)
+        samples.append(shapely.get_coordinates(shapely.line_interpolate_point(ring, along)))
+    return np.vstack(samples)
+
+
+def coverage_percent(model: ConstraintModel, samples: np.ndarray, eps: float) -> float:
+    """Eq. (9)-(10): ``100 * n_cov / n_sample`` with covered meaning ``min_j dist < eps``."""
+    if len(samples) == 0:
+        raise ValueError("samples: need at least one sample")
+    return 100.0 * float(np.mean(model.distance(samples) < eps))
+
+
+def precision_percent(model: ConstraintModel, constraints, eps: float,
+                      spacing: float = PRECISION_SPACING) -> float:
+    """Percentage of the model's length that lies within eps of an actual constraint.
+
+    Each primitive's geometry is sampled every ``spacing``; samples are
+    weighted by the length they stand for. An empty model (or one of
+    zero-length primitives only) has no length and a precision of 100.
+    """
+    within, total = 0.0, 0.0
+    for primitive in model.primitives:
+        length = primitive.length
+        if length == 0.0:
+            continue
+        geometry = primitive.geometry
+        count = max(2, int(np.ceil(geometry.length / spacing)))
+        points = shapely.line_interpolate_point(geometry, (np.arange(count) + 0.5) / count, normalized=True)
+        close = shapely.distance(constraints, points) <= eps
+        within += length * float(np.mean(close))
+        total += length
+    return 100.0 if total == 0.0 else 100.0 * within / total
+
+
+def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> int:
+    """Bytes of an occupancy grid covering ``bounds`` at ``resolution`` (Section 1)."""
+    minx, miny, maxx, maxy = bounds
+    cells = int(np.ceil((maxx - minx) / resolution)) * int(np.ceil((maxy - miny) / resolution))
+    return cells * bytes_per_cell
+
+
+def quality_report(model: ConstraintModel, space, eps: float, spacing: float = SAMPLE_SPACING) -> dict:
+    """Every quality number of a model in one dictionary."""
+    samples = constraint_samples(space.constraints, spacing)
+    sizes = map_bytes(model.primitives)
+    bounds = space.world.bounds
+    return {
+        "primitives": model.m,
+        "primitives_by_type": model.counts_by_kind(),
+        "coverage_percent": coverage_percent(model, samples, eps),
+        "precision_percent": precision_percent(model, space.constraints, eps),
+        "samples": int(len(samples)),
+        "constraint_length": space.constraint_length,
+        "map_bytes": sizes["paper"],
+        "map_bytes_ours": sizes["ours"],
+        "grid_bytes_10cm": occupancy_grid_bytes(bounds, 0.1),
+        "grid_bytes_1cm": occupancy_grid_bytes(bounds, 0.01),
+    }

@@ -1,0 +1,251 @@
+"""Controllers that move the robot and report constrained points (4.2, 4.2.8).
+
+Every controller shares one base class and registers itself by name; each
+owns its random generator, seeded at construction. A controller moves the
+robot in steps of ``step`` metres; when the next step would leave the free
+configuration space the robot is constrained and a point is reported
+according to the contact model:
+
+- ``stepping``: the last free step, 0 to ``step`` off the constraint (the
+  paper's "motion simulated in steps of 0.01 m");
+- ``exact``: the point on the constraint where the motion was stopped;
+- ``half_step``: half a step beyond the last free step, i.e. the middle of
+  the interval in which stepping knows the constraint lies (error within
+  +-step/2).
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from ..errors import InputError
+from ..stream import Stream
+from .space import ConfigurationSpace
+
+__all__ = ["Controller", "RandomController", "WallFollowingController", "CONTROLLERS", "CONTACT_MODELS",
+           "make_controller"]
+
+CONTACT_MODELS = ("stepping", "exact", "half_step")
+#: Registry of controllers by name.
+CONTROLLERS: dict[str, type] = {}
+_MAX_DIRECTION_TRIES = 10_000
+
+
+class Controller:
+    """Base class: stepping, contact and reporting shared by every controller.
+
+    Parameters
+    ----------
+    space : ConfigurationSpace
+    seed : int
+        Seed of the controller's own ``np.random.Generator``.
+    step : float
+        Motion step [m].
+    contact_model : {"stepping", "exact", "half_step"}
+    start : (float, float), optional
+        Start position; the space's start by default.
+    stepping : {"raycast", "literal"}
+        How the free steps of a straight move are found: by ray casting
+        (fast) or by testing every step (the reference; same result).
+    """
+
+    name: ClassVar[str] = ""
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if not cls.name:
+            raise TypeError(f"{cls.__name__} must set a controller name")
+        if cls.name in CONTROLLERS:
+            raise ValueError(f"controller name {cls.name!r} is already registered by "
+                             f"{CONTROLLERS[cls.name].__name__}")
+        CONTROLLERS[cls.name] = cls
+
+    def __init__(self, space: ConfigurationSpace, seed: int = 0, step: float = 0.01,
+                 contact_model: str = "stepping", start=None, stepping: str = "raycast"):
+        if contact_model not in CONTACT_MODELS:
+            raise InputError("parameters", "contact_model", contact_model, f"must be one of {list(CONTACT_MODELS)}")
+        if not (np.isfinite(step) and step > 0):
+            raise InputError("parameters", "step", step, "must be a finite number > 0")
+        self.space = space
+        self.seed = seed
+        self.step = float(step)
+        self.contact_model = contact_model
+        self.rng = np.random.default_rng(seed)
+        self.position = np.array(space.start if start is None else start, dtype=float)
+        if not space.is_free(self.position)[0]:
+            raise InputError("parameters", "start", self.position.tolist(), "not in the free configuration space")
+        self._free_steps = self._free_steps_literal if stepping == "literal" else self._free_steps_raycast
+        self.travelled = 0.0
+
+    # -- to override ----------------------------------------------------------------
+
+    def next_contact(self):
+        """Move until constrained; return (point, direction, path)."""
+        raise NotImplementedError
+
+    # -- shared ------------------------------------------------------------------------
+
+    def run(self, n_points: int) -> Stream:
+        """Collect ``n_points`` constrained points."""
+        if not (isinstance(n_points, (int, np.integer)) and n_points > 0):
+            raise InputError("parameters", "points", n_points, "must be a whole number > 0")
+        points, directions, paths, travelled = [], [], [], []
+        for _ in range(n_points):
+            point, direction, path = self.next_contact()
+            points.append(point)
+            directions.append(direction)
+            paths.append(path)
+            travelled.append(self.travelled)
+        info = {"controller": self.name, "seed": self.seed, "step": self.step,
+                "contact_model": self.contact_model, "robot_radius": self.space.robot_radius,
+                "environment": self.space.world.name}
+        return Stream(np.array(points), np.array(directions), tuple(paths), np.array(travelled), info)
+
+    def _at(self, origin, direction, k):
+        return origin + (k * self.step) * direction
+
+    def _free_steps_literal(self, origin, direction) -> int:
+        """Number of free steps, testing each step in turn (the definition)."""
+        k = 0
+        while self.space.is_free(self._at(origin, direction, k + 1))[0]:
+            k += 1
+        return k
+
+    def _free_steps_raycast(self, origin, direction) -> int:
+        """Number of free steps, by ray casting; equal to ``_free_steps_literal``.
+
+        The ray gives the exit distance; the step count is then checked (and
+        corrected) with the same membership test the literal stepping uses,
+        and stepping resumes if the next step is still free (a sliver of
+        obstacle jumped between two steps, or rounding).
+        """
+        is_free = self.space.is_free
+        k = 0
+        while True:
+            exit_distance = self.space.ray_exit(self._at(origin, direction, k), direction)
+            k_new = k + int(np.floor(exit_distance / self.step))
+            while k_new > k and not is_free(self._at(origin, direction, k_new))[0]:
+                k_new -= 1
+            k = k_new
+            if not is_free(self._at(origin, direction, k + 1))[0]:
+                return k
+            k += 1
+
+    def _move(self, direction, max_steps=None):
+        """Move straight; return (steps taken, constrained?)."""
+        k = self._free_steps(self.position, direction)
+        constrained = max_steps is None or k < max_steps
+        k = k if max_steps is None else min(k, max_steps)
+        self.position = self._at(self.position, direction, k)
+        self.travelled += k * self.step
+        return k, constrained
+
+    def _contact_point(self, direction) -> np.ndarray:
+        """Where the constrained point is reported, per the contact model."""
+        if self.contact_model == "stepping":
+            return self.position.copy()
+        if self.contact_model == "half_step":
+            return self._at(self.position, direction, 0.5)
+        return self.position + self.space.ray_exit(self.position, direction) * direction
+
+    def _random_free_direction(self) -> np.ndarray:
+        for _ in range(_MAX_DIRECTION_TRIES):
+            angle = self.rng.uniform(0.0, 2.0 * np.pi)
+            direction = np.array([np.cos(angle), np.sin(angle)])
+            if self.space.is_free(self._at(self.position, direction, 1))[0]:
+                return direction
+        raise RuntimeError(f"no free direction from {self.position.tolist()}: the robot is stuck")
+
+
+class RandomController(Controller):
+    """Straight moves in random directions (Figs. 3, 4): uncorrelated constrained points.
+
+    On contact the robot reports the point and leaves in a new uniformly random
+    direction whose first step is free.
+    """
+
+    name = "random"
+
+    def next_contact(self):
+        direction = self._random_free_direction()
+        start = self.position.copy()
+        self._move(direction)
+        return self._contact_point(direction), direction, np.array([start, self.position])
+
+
+class WallFollowingController(Controller):
+    """Follows the constraint it touches, wall on the right (Fig. 10).
+
+    From the start it moves in a random direction until it is constrained.
+    Then, repeatedly: it backs off at 45 degrees from the constraint for
+    ``spacing / 2`` along it, turns back at 45 degrees into it, and reports
+    the next contact; so points are about ``spacing`` apart along the
+    constraint. A contact while backing off is reported too.
+
+    Parameters
+    ----------
+    spacing : float
+        Distance along the constraint between successive contacts [m].
+    """
+
+    name = "wall"
+
+    def __init__(self, space, seed=0, step=0.01, contact_model="stepping", start=None,
+                 stepping="raycast", spacing=0.25):
+        super().__init__(space, seed, step, contact_model, start, stepping)
+        self.spacing = float(spacing)
+        self._touching = False
+
+    def next_contact(self):
+        path = [self.position.copy()]
+        if not self._touching:
+            direction = self._random_free_direction()
+            self._move(direction)
+            self._touching = True
+            path.append(self.position.copy())
+            return self._contact_point(direction), direction, np.array(path)
+        normal = self._wall_normal()
+        tangent = np.array([-normal[1], normal[0]])
+        away = (tangent - normal) / np.sqrt(2.0)
+        back_steps = max(1, int(round(0.5 * self.spacing * np.sqrt(2.0) / self.step)))
+        if not self.space.is_free(self._at(self.position, away, 1))[0]:
+            away = -normal  # boxed in: step straight off the constraint
+        _, constrained = self._move(away, back_steps)
+        path.append(self.position.copy())
+        if constrained:
+            return self._contact_point(away), away, np.array(path)
+        toward = (tangent + normal) / np.sqrt(2.0)
+        self._move(toward)
+        path.append(self.position.copy())
+        return self._contact_point(toward), toward, np.array(path)
+
+    def _wall_normal(self) -> np.ndarray:
+        """Unit vector from the robot to the nearest point of the constraints."""
+        constraints = self.space.constraints
+        nearest = np.asarray(constraints.interpolate(constraints.project(_point(self.position))).coords[0])
+        offset = nearest - self.position
+        norm = np.hypot(*offset)
+        if norm == 0.0:  # exactly on the constraint: back off along the last approach
+            return np.array([1.0, 0.0])
+        return offset / norm
+
+
+def _point(xy):
+    import shapely
+
+    return shapely.Point(float(xy[0]), float(xy[1]))
+
+
+def make_controller(name: str, space: ConfigurationSpace, **kwargs) -> Controller:
+    """Build a registered controller by name.
+
+    Raises
+    ------
+    InputError
+        For an unknown controller name.
+    """
+    if name not in CONTROLLERS:
+        raise InputError("parameters", "controller", name, f"must be one of {sorted(CONTROLLERS)}")
+    return CONTROLLERS[name](space, **kwargs)

@@ -1,0 +1,249 @@
+"""Worlds as data files: GeoJSON floor plans and ROS map_server occupancy grids.
+
+GeoJSON schema (environments/README.md): a FeatureCollection in metres whose
+features carry ``properties.role``:
+
+- ``"boundary"``: one Polygon (holes allowed); its inside is where the robot may be;
+- ``"obstacle"``: Polygon / MultiPolygon, or LineString / MultiLineString (thin walls);
+- ``"start"``: one Point, the robot's start.
+
+A top-level ``"name"`` is optional. A map_server YAML names an image (PGM or
+PNG) whose occupied and unknown cells are obstacles.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import shapely
+import yaml
+from PIL import Image
+from scipy import ndimage
+
+from ..errors import InputError
+
+__all__ = ["World", "load_world", "world_from_grid", "environment_path", "ENVIRONMENTS_DIR",
+           "MAX_COORDINATE"]
+
+#: Where the named environments live (the repository's environments/ folder).
+ENVIRONMENTS_DIR = Path(__file__).resolve().parents[2] / "environments"
+#: Coordinates beyond this are taken as a unit mistake, not a building [m].
+MAX_COORDINATE = 1.0e5
+
+_ROLES = ("boundary", "obstacle", "start")
+_OBSTACLE_TYPES = ("Polygon", "MultiPolygon", "LineString", "MultiLineString")
+
+
+@dataclass(frozen=True)
+class World:
+    """A floor plan: where the robot may be, what is in the way, where it starts.
+
+    Attributes
+    ----------
+    name : str
+    boundary : shapely Polygon or MultiPolygon
+        The robot may be inside it; its rings are walls [m].
+    obstacles : shapely geometry
+        Union of obstacles (areas and thin walls); empty when there are none [m].
+    start : shapely Point or None
+        The robot's start [m]; None lets the configuration space choose one.
+    source : str
+        The file it came from (for error messages).
+    """
+
+    name: str
+    boundary: shapely.Geometry
+    obstacles: shapely.Geometry
+    start: shapely.Point | None
+    source: str = "<memory>"
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(min x, min y, max x, max y) of the boundary [m]."""
+        return tuple(float(v) for v in self.boundary.bounds)
+
+
+def environment_path(name_or_path) -> Path:
+    """Resolve an environment name (``"aaai1994"``) or a path to a file."""
+    path = Path(name_or_path)
+    if path.suffix in (".geojson", ".json", ".yaml", ".yml"):
+        return path
+    for suffix in (".geojson", ".yaml"):
+        candidate = ENVIRONMENTS_DIR / f"{name_or_path}{suffix}"
+        if candidate.exists():
+            return candidate
+    known = sorted(p.stem for p in ENVIRONMENTS_DIR.glob("*.geojson"))
+    raise InputError("arguments", "ENV", str(name_or_path),
+                     f"not an environment name ({', '.join(known)}) nor a .geojson/.yaml path")
+
+
+def load_world(name_or_path, start=None) -> World:
+    """Load a world from an environment name, a GeoJSON file or a map_server YAML.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+    start : (float, float), optional
+        Override the start [m].
+
+    Raises
+    ------
+    InputError
+        Naming the file, field and value of anything malformed.
+    """
+    path = environment_path(name_or_path)
+    if not path.exists():
+        raise InputError(str(path), "file", str(path), "does not exist")
+    if path.suffix in (".yaml", ".yml"):
+        world = _load_map_server(path)
+    else:
+        world = _load_geojson(path)
+    if start is not None:
+        world = World(world.name, world.boundary, world.obstacles, shapely.Point(*map(float, start)),
+                      world.source)
+    return world
+
+
+# -- GeoJSON ----------------------------------------------------------------------------
+
+
+def _load_geojson(path: Path) -> World:
+    source = str(path)
+    try:
+        data = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(source, "file", path.name, f"not valid JSON ({exc})") from None
+    if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
+        kind = data.get("type") if isinstance(data, dict) else type(data).__name__
+        raise InputError(source, "type", kind, "expected a GeoJSON FeatureCollection")
+    features = data.get("features")
+    if not isinstance(features, list):
+        raise InputError(source, "features", features, "expected a list of features")
+    found = {role: [] for role in _ROLES}
+    for index, feature in enumerate(features):
+        field = f"features[{index}]"
+        props = feature.get("properties") if isinstance(feature, dict) else None
+        role = props.get("role") if isinstance(props, dict) else None
+        if role not in _ROLES:
+            raise InputError(source, f"{field}.properties.role", role, f"must be one of {list(_ROLES)}")
+        geometry = _geometry(source, f"{field}.geometry", feature.get("geometry"))
+        allowed = {"boundary": ("Polygon",), "obstacle": _OBSTACLE_TYPES, "start": ("Point",)}[role]
+        if geometry.geom_type not in allowed:
+            raise InputError(source, f"{field}.geometry.type", geometry.geom_type,
+                             f"a {role} must be a {' or '.join(allowed)}")
+        found[role].append((field, geometry))
+    for role in ("boundary", "start"):
+        if len(found[role]) != 1:
+            raise InputError(source, f"features (role {role!r})", len(found[role]),
+                             f"need exactly one {role} feature")
+    (_, boundary), = found["boundary"]
+    obstacles = shapely.union_all([g for _, g in found["obstacle"]]) if found["obstacle"] else (
+        shapely.GeometryCollection())
+    (start_field, start), = found["start"]
+    if not boundary.covers(start):
+        raise InputError(source, f"{start_field}.geometry.coordinates", list(start.coords[0]),
+                         "the start lies outside the boundary")
+    if not obstacles.is_empty and obstacles.intersects(start) and not obstacles.boundary.intersects(start):
+        raise InputError(source, f"{start_field}.geometry.coordinates", list(start.coords[0]),
+                         "the start lies inside an obstacle")
+    return World(str(data.get("name") or path.stem), boundary, obstacles, start, source)
+
+
+def _geometry(source: str, field: str, raw) -> shapely.Geometry:
+    try:
+        geometry = shapely.from_geojson(json.dumps(raw))
+    except Exception as exc:  # shapely raises GEOSException with a terse message
+        raise InputError(source, field, raw, f"not a GeoJSON geometry ({exc})") from None
+    if geometry is None or geometry.is_empty:
+        raise InputError(source, field, raw, "empty geometry")
+    coords = shapely.get_coordinates(geometry)
+    if not np.all(np.isfinite(coords)):
+        raise InputError(source, f"{field}.coordinates", raw, "coordinates must be finite numbers")
+    if np.abs(coords).max() > MAX_COORDINATE:
+        raise InputError(source, f"{field}.coordinates", float(np.abs(coords).max()),
+                         f"coordinates beyond {MAX_COORDINATE:g} m: are the units metres?")
+    if not geometry.is_valid:
+        raise InputError(source, field, geometry.geom_type,
+                         f"invalid geometry: {shapely.is_valid_reason(geometry)}")
+    if geometry.geom_type.endswith("Polygon") and geometry.area == 0.0:
+        raise InputError(source, field, geometry.geom_type, "polygon with zero area")
+    return geometry
+
+
+# -- map_server occupancy grids --------------------------------------------------------------
+
+
+def _load_map_server(path: Path) -> World:
+    source = str(path)
+    try:
+        meta = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise InputError(source, "file", path.name, f"not valid YAML ({exc})") from None
+    if not isinstance(meta, dict):
+        raise InputError(source, "file", type(meta).__name__, "expected a map_server mapping")
+    for key in ("image", "resolution", "origin", "occupied_thresh", "free_thresh"):
+        if key not in meta:
+            raise InputError(source, key, None, "missing map_server field")
+    resolution = _number(source, "resolution", meta["resolution"], low=0.0, low_open=True)
+    occupied = _number(source, "occupied_thresh", meta["occupied_thresh"], low=0.0, high=1.0)
+    free = _number(source, "free_thresh", meta["free_thresh"], low=0.0, high=1.0)
+    if free >= occupied:
+        raise InputError(source, "free_thresh", free, f"must be below occupied_thresh ({occupied})")
+    origin = meta["origin"]
+    if not isinstance(origin, list) or len(origin) < 2:
+        raise InputError(source, "origin", origin, "expected [x, y, yaw]")
+    ox, oy = (_number(source, f"origin[{i}]", origin[i]) for i in range(2))
+    negate = meta.get("negate", 0)
+    if negate not in (0, 1, True, False):
+        raise InputError(source, "negate", negate, "must be 0 or 1")
+    image_path = (path.parent / str(meta["image"])).resolve()
+    try:
+        with Image.open(image_path) as image:
+            pixels = np.asarray(image.convert("L"), dtype=float)
+    except (FileNotFoundError, OSError) as exc:
+        raise InputError(source, "image", str(meta["image"]), f"cannot read the image ({exc})") from None
+    # map_server: p = (255 - value) / 255 is the occupancy probability (inverted when negate)
+    occupancy = pixels / 255.0 if negate else (255.0 - pixels) / 255.0
+    free_mask = occupancy < free
+    if not free_mask.any():
+        raise InputError(source, "image", str(meta["image"]), "no free cell: the map is all occupied or unknown")
+    return world_from_grid(free_mask, resolution, (ox, oy), name=path.stem, source=source)
+
+
+def world_from_grid(free_mask: np.ndarray, resolution: float, origin=(0.0, 0.0), name="grid",
+                    source="<memory>") -> World:
+    """A world whose free region is the union of the free cells of a grid.
+
+    Row 0 of ``free_mask`` is the top of the map (image order). Occupied and
+    unknown cells are obstacles: the boundary is the free region itself. The
+    start is the free cell farthest from any non-free cell (first in image
+    order on ties), so that the largest robot fits there.
+    """
+    free_mask = np.asarray(free_mask, dtype=bool)
+    height = free_mask.shape[0]
+    ox, oy = origin
+    boxes = []
+    for row in range(height):
+        line = np.concatenate([[False], free_mask[row], [False]])
+        edges = np.flatnonzero(line[1:] != line[:-1])
+        y0 = oy + (height - 1 - row) * resolution
+        for c0, c1 in zip(edges[::2], edges[1::2]):
+            boxes.append(shapely.box(ox + c0 * resolution, y0, ox + c1 * resolution, y0 + resolution))
+    region = shapely.coverage_union_all(boxes) if boxes else shapely.Polygon()
+    clearance = ndimage.distance_transform_edt(np.pad(free_mask, 1))[1:-1, 1:-1]
+    row, col = np.unravel_index(int(np.argmax(clearance)), clearance.shape)
+    start = shapely.Point(ox + (col + 0.5) * resolution, oy + (height - 1 - row + 0.5) * resolution)
+    return World(name, region, shapely.GeometryCollection(), start, source)
+
+
+def _number(source, field, value, low=None, high=None, low_open=False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+        raise InputError(source, field, value, "must be a finite number")
+    if low is not None and (value < low or (low_open and value == low)):
+        raise InputError(source, field, value, f"must be {'>' if low_open else '>='} {low}")
+    if high is not None and value > high:
+        raise InputError(source, field, value, f"must be <= {high}")
+    return float(value)

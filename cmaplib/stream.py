@@ -1,0 +1,136 @@
+"""Streams of constrained points: what a controller observed, recorded and replayed (4.2.5).
+
+CSV format: a header whose first two columns are ``x`` and ``y`` [m], then
+``dx, dy`` (the robot's unit motion direction at contact), ``travelled``
+(distance travelled since the start [m]) and ``path`` (the path since the
+previous constrained point, ``"x y;x y;..."``). Only ``x`` and ``y`` are
+required to replay a stream.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+
+__all__ = ["Stream", "write_stream", "read_stream", "atomic_write_text"]
+
+
+@dataclass(frozen=True)
+class Stream:
+    """Constrained points in the order observed, with what a replay needs.
+
+    Attributes
+    ----------
+    points : ndarray, shape (n, 2)
+        Constrained points [m].
+    directions : ndarray, shape (n, 2)
+        Unit motion direction at each contact (zeros when unknown).
+    paths : tuple of ndarray
+        For each point, the polyline travelled since the previous one [m].
+    travelled : ndarray, shape (n,)
+        Distance travelled from the start to each point [m].
+    info : dict
+        Where it came from (environment, controller, seed, ...).
+    """
+
+    points: np.ndarray
+    directions: np.ndarray
+    paths: tuple
+    travelled: np.ndarray
+    info: dict = field(default_factory=dict, compare=False)
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def head(self, n: int) -> "Stream":
+        """The first ``n`` points."""
+        return Stream(self.points[:n], self.directions[:n], self.paths[:n], self.travelled[:n], self.info)
+
+
+def atomic_write_text(path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename: all or nothing."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", newline="") as out:
+            out.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+def write_stream(path, stream: Stream) -> None:
+    """Record a stream as CSV (atomically); floats are written with ``repr`` so a replay is exact."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["x", "y", "dx", "dy", "travelled", "path"])
+    for p, d, t, path in zip(stream.points, stream.directions, stream.travelled, stream.paths):
+        encoded = ";".join(f"{float(a)!r} {float(b)!r}" for a, b in np.reshape(path, (-1, 2)))
+        writer.writerow([repr(float(p[0])), repr(float(p[1])), repr(float(d[0])), repr(float(d[1])),
+                         repr(float(t)), encoded])
+    atomic_write_text(path, buffer.getvalue())
+
+
+def read_stream(path) -> Stream:
+    """Replay a recorded stream.
+
+    Raises
+    ------
+    InputError
+        For a missing header or column, or a value that is not a finite number.
+    """
+    source = str(path)
+    try:
+        text = Path(path).read_text()
+    except OSError as exc:
+        raise InputError(source, "file", source, f"cannot read ({exc.strerror})") from None
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows or rows[0][:2] != ["x", "y"]:
+        raise InputError(source, "header", rows[0] if rows else None,
+                         "the first two columns must be named x and y")
+    header = rows[0]
+    column = {name: i for i, name in enumerate(header)}
+    n = len(rows) - 1
+    if n == 0:
+        raise InputError(source, "rows", 0, "no constrained points")
+
+    def numbers(name):
+        values = np.empty(n)
+        for r, row in enumerate(rows[1:]):
+            try:
+                values[r] = float(row[column[name]])
+            except (ValueError, IndexError):
+                raise InputError(source, f"line {r + 2}, column {name}",
+                                 row[column[name]] if column[name] < len(row) else None,
+                                 "not a number") from None
+            if not np.isfinite(values[r]):
+                raise InputError(source, f"line {r + 2}, column {name}", row[column[name]],
+                                 "must be finite")
+        return values
+
+    points = np.c_[numbers("x"), numbers("y")]
+    directions = np.c_[numbers("dx"), numbers("dy")] if {"dx", "dy"} <= set(column) else np.zeros((n, 2))
+    travelled = numbers("travelled") if "travelled" in column else np.full(n, np.nan)
+    if "path" in column:
+        paths = []
+        for r, row in enumerate(rows[1:]):
+            try:
+                paths.append(np.array([[float(v) for v in pair.split()] for pair in row[column["path"]].split(";")
+                                       if pair.strip()]).reshape(-1, 2))
+            except ValueError:
+                raise InputError(source, f"line {r + 2}, column path", row[column["path"]],
+                                 "expected 'x y;x y;...'") from None
+        paths = tuple(paths)
+    else:
+        paths = tuple(points[i:i + 1] for i in range(n))
+    return Stream(points, directions, paths, travelled, {"source": source})
