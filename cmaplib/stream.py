@@ -74,8 +74,8 @@ def write_stream(path, stream: Stream) -> None:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["x", "y", "dx", "dy", "travelled", "path"])
-    for p, d, t, path in zip(stream.points, stream.directions, stream.travelled, stream.paths):
-        encoded = ";".join(f"{float(a)!r} {float(b)!r}" for a, b in np.reshape(path, (-1, 2)))
+    for p, d, t, travelled in zip(stream.points, stream.directions, stream.travelled, stream.paths):
+        encoded = ";".join(f"{float(a)!r} {float(b)!r}" for a, b in np.reshape(travelled, (-1, 2)))
         writer.writerow([repr(float(p[0])), repr(float(p[1])), repr(float(d[0])), repr(float(d[1])),
                          repr(float(t)), encoded])
     atomic_write_text(path, buffer.getvalue())

@@ -31,6 +31,7 @@ CONTACT_MODELS = ("stepping", "exact", "half_step")
 #: Registry of controllers by name.
 CONTROLLERS: dict[str, type] = {}
 _MAX_DIRECTION_TRIES = 10_000
+_MAX_APPROACH_LEGS = 100
 
 
 class Controller:
@@ -180,9 +181,11 @@ class WallFollowingController(Controller):
 
     From the start it moves in a random direction until it is constrained.
     Then, repeatedly: it backs off at 45 degrees from the constraint for
-    ``spacing / 2`` along it, turns back at 45 degrees into it, and reports
-    the next contact; so points are about ``spacing`` apart along the
-    constraint. A contact while backing off is reported too.
+    ``spacing / 2`` along it, turns back at 45 degrees toward the nearest
+    constraint (sensed again, so that it stays on a constraint that curves
+    away), and reports the next contact; points are about ``spacing`` apart
+    along the constraint. The approach goes in legs of at most ``spacing``,
+    each aimed anew. A contact while backing off is reported too.
 
     Parameters
     ----------
@@ -207,8 +210,7 @@ class WallFollowingController(Controller):
             path.append(self.position.copy())
             return self._contact_point(direction), direction, np.array(path)
         normal = self._wall_normal()
-        tangent = np.array([-normal[1], normal[0]])
-        away = (tangent - normal) / np.sqrt(2.0)
+        away = (np.array([-normal[1], normal[0]]) - normal) / np.sqrt(2.0)
         back_steps = max(1, int(round(0.5 * self.spacing * np.sqrt(2.0) / self.step)))
         if not self.space.is_free(self._at(self.position, away, 1))[0]:
             away = -normal  # boxed in: step straight off the constraint
@@ -216,9 +218,18 @@ class WallFollowingController(Controller):
         path.append(self.position.copy())
         if constrained:
             return self._contact_point(away), away, np.array(path)
-        toward = (tangent + normal) / np.sqrt(2.0)
-        self._move(toward)
-        path.append(self.position.copy())
+        # approach in short legs, sensing the constraint again before each: around a
+        # convex corner it turns away from a straight approach
+        for _ in range(_MAX_APPROACH_LEGS):
+            normal = self._wall_normal()
+            toward = (np.array([-normal[1], normal[0]]) + normal) / np.sqrt(2.0)
+            _, constrained = self._move(toward, 2 * back_steps)
+            path.append(self.position.copy())
+            if constrained:
+                break
+        else:
+            self._move(toward)
+            path.append(self.position.copy())
         return self._contact_point(toward), toward, np.array(path)
 
     def _wall_normal(self) -> np.ndarray:

@@ -14,11 +14,13 @@ PNG) whose occupied and unknown cells are obstacles.
 from __future__ import annotations
 
 import json
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import shapely
+import shapely.geometry
 import yaml
 from PIL import Image
 from scipy import ndimage
@@ -154,10 +156,12 @@ def _load_geojson(path: Path) -> World:
 
 def _geometry(source: str, field: str, raw) -> shapely.Geometry:
     try:
-        geometry = shapely.from_geojson(json.dumps(raw))
-    except Exception as exc:  # shapely raises GEOSException with a terse message
-        raise InputError(source, field, raw, f"not a GeoJSON geometry ({exc})") from None
-    if geometry is None or geometry.is_empty:
+        with warnings.catch_warnings():  # NaN coordinates warn here; they are reported below
+            warnings.simplefilter("ignore", RuntimeWarning)
+            geometry = shapely.geometry.shape(raw)
+    except Exception as exc:  # shapely raises several types for malformed GeoJSON
+        raise InputError(source, field, raw, f"not a GeoJSON geometry ({type(exc).__name__}: {exc})") from None
+    if geometry.is_empty:
         raise InputError(source, field, raw, "empty geometry")
     coords = shapely.get_coordinates(geometry)
     if not np.all(np.isfinite(coords)):
@@ -226,13 +230,13 @@ def world_from_grid(free_mask: np.ndarray, resolution: float, origin=(0.0, 0.0),
     height = free_mask.shape[0]
     ox, oy = origin
     boxes = []
-    for row in range(height):
+    for row in range(height):  # runs of free cells, in whole cells (exact), y up
         line = np.concatenate([[False], free_mask[row], [False]])
         edges = np.flatnonzero(line[1:] != line[:-1])
-        y0 = oy + (height - 1 - row) * resolution
-        for c0, c1 in zip(edges[::2], edges[1::2]):
-            boxes.append(shapely.box(ox + c0 * resolution, y0, ox + c1 * resolution, y0 + resolution))
-    region = shapely.coverage_union_all(boxes) if boxes else shapely.Polygon()
+        y0 = height - 1 - row
+        boxes.extend(shapely.box(c0, y0, c1, y0 + 1) for c0, c1 in zip(edges[::2], edges[1::2]))
+    cells = shapely.union_all(boxes) if boxes else shapely.Polygon()
+    region = shapely.transform(cells, lambda xy: xy * resolution + np.array([ox, oy]))
     clearance = ndimage.distance_transform_edt(np.pad(free_mask, 1))[1:-1, 1:-1]
     row, col = np.unravel_index(int(np.argmax(clearance)), clearance.shape)
     start = shapely.Point(ox + (col + 0.5) * resolution, oy + (height - 1 - row + 0.5) * resolution)

@@ -1,0 +1,76 @@
+"""The cmap command line: JSON keys, determinism, replay, and one-line errors."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from cmaplib.cli import TIMING_KEYS, main
+
+REQUIRED_KEYS = {
+    "environment", "points", "seed", "controller", "primitive_set", "operation_set", "alpha", "beta", "eps",
+    "primitives", "primitives_by_type", "coverage_percent", "precision_percent", "samples", "map_bytes",
+    "map_bytes_ours", "grid_bytes_10cm", "forced_splits", "seconds_simulate", "seconds_identify",
+    "points_per_second",
+}
+
+
+def _identify(capsys, *args):
+    assert main(["identify", "fig1_office", "--points", "150", "--json", *args]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_identify_json_has_every_key(capsys):
+    result = _identify(capsys)
+    assert REQUIRED_KEYS <= set(result)
+    assert result["points"] == 150 and result["environment"] == "fig1_office"
+    assert result["primitives"] == sum(result["primitives_by_type"].values())
+    assert 0.0 <= result["coverage_percent"] <= 100.0 and 0.0 <= result["precision_percent"] <= 100.0
+    assert (result["alpha"], result["beta"], result["eps"]) == (0.002, 0.1, 0.01)
+    assert result["primitive_set"] == "lines+arcs+cubics" and result["operation_set"] == "E"
+
+
+def test_same_seed_same_json_but_timings(capsys):
+    a, b = _identify(capsys, "--seed", "3"), _identify(capsys, "--seed", "3")
+    for key in TIMING_KEYS:
+        a.pop(key), b.pop(key)
+    assert a == b
+
+
+def test_replay_gives_the_same_model_as_simulating(capsys, tmp_path):
+    out = tmp_path / "stream.csv"
+    assert main(["simulate", "fig1_office", "--points", "150", "--seed", "3", "--out", str(out)]) == 0
+    capsys.readouterr()
+    replayed = _identify(capsys, "--replay", str(out), "--seed", "3")
+    simulated = _identify(capsys, "--seed", "3")
+    for key in ("primitives", "primitives_by_type", "coverage_percent", "precision_percent", "forced_splits"):
+        assert replayed[key] == simulated[key], key
+
+
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        (["identify", "atlantis"], "cmap: error: arguments: ENV = 'atlantis': not an environment name"),
+        (["identify", "fig1_office", "--alpha", "-1"], "cmap: error: parameters: alpha = -1.0: must be a finite number > 0"),
+        (["identify", "fig1_office", "--points", "0"], "cmap: error: arguments: argument --points: --points = 0"),
+        (["identify", "fig1_office", "--operations", "Q"], "cmap: error: arguments: argument --operations: invalid choice"),
+        (["identify", "fig1_office", "--replay", "nowhere.csv"], "cmap: error: nowhere.csv: file = 'nowhere.csv': cannot read"),
+        (["identify", "fig1_office", "--robot-radius", "5"], "robot_radius = 5.0: the robot fits nowhere"),
+    ],
+)
+def test_bad_input_is_one_line_and_status_2(capsys, args, expected):
+    try:
+        code = main(args)
+    except SystemExit as stop:  # argparse's own errors exit from inside
+        code = stop.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert expected in err
+
+
+def test_python_dash_m(tmp_path):
+    run = subprocess.run([sys.executable, "-m", "cmaplib", "identify", "fig2_false_join", "--points", "50"],
+                         capture_output=True, text=True, check=True)
+    assert run.stdout.startswith("fig2_false_join: 50 constrained points")

@@ -1,0 +1,66 @@
+"""Coverage (Eq. 9-10), precision and map size against hand-made models."""
+
+import numpy as np
+import pytest
+import shapely
+
+from cmaplib.model import ConstraintModel
+from cmaplib.primitives import LineSegment
+from cmaplib.quality import constraint_samples, coverage_percent, occupancy_grid_bytes, precision_percent
+from cmaplib.sim import World, configuration_space
+
+
+@pytest.fixture
+def room_space():
+    world = World("room", shapely.box(0, 0, 4, 3), shapely.GeometryCollection(), shapely.Point(1, 1))
+    return configuration_space(world, 0.5)  # constraints: the rectangle 0.5..3.5 x 0.5..2.5
+
+
+def _lines_on(ring_coords):
+    return tuple(LineSegment.from_points([a, b]) for a, b in zip(ring_coords[:-1], ring_coords[1:]))
+
+
+def test_samples_are_uniform_along_each_ring(room_space):
+    samples = constraint_samples(room_space.constraints, spacing=0.5)
+    assert len(samples) == 20  # perimeter 10 m
+    ring = room_space.free.exterior
+    along = np.sort(shapely.line_locate_point(ring, shapely.points(samples)))
+    np.testing.assert_allclose(np.diff(along), 0.5, atol=1e-12)
+
+
+def test_perfect_model_covers_everything_and_empty_model_nothing(room_space):
+    samples = constraint_samples(room_space.constraints, spacing=0.1)
+    perfect = ConstraintModel(_lines_on(np.asarray(room_space.free.exterior.coords)), 0.002, 0.1)
+    assert coverage_percent(perfect, samples, 0.01) == 100.0
+    assert precision_percent(perfect, room_space.constraints, 0.01) == 100.0
+    assert coverage_percent(ConstraintModel((), 0.002, 0.1), samples, 0.01) == 0.0
+
+
+def test_perfect_model_of_curved_constraints():
+    world = World("pillar", shapely.box(0, 0, 10, 10), shapely.Point(5, 5).buffer(1.0, quad_segs=32),
+                  shapely.Point(1, 1))
+    space = configuration_space(world, 0.5)
+    lines = sum((_lines_on(np.asarray(r.coords)) for r in (space.free.exterior, *space.free.interiors)), ())
+    samples = constraint_samples(space.constraints, spacing=0.05)
+    assert coverage_percent(ConstraintModel(lines, 0.002, 0.1), samples, 0.01) == 100.0
+
+
+def test_half_model_covers_its_share(room_space):
+    # the two long sides (3 m each) of the 3 m x 2 m constraint rectangle: 6 of 10 m, plus the
+    # eps = 1 cm of each short side next to the four corners: (6 + 4 * 0.01) / 10
+    model = ConstraintModel((LineSegment.from_points([[0.5, 0.5], [3.5, 0.5]]),
+                             LineSegment.from_points([[0.5, 2.5], [3.5, 2.5]])), 0.002, 0.1)
+    samples = constraint_samples(room_space.constraints, spacing=0.01)
+    assert coverage_percent(model, samples, 0.01) == pytest.approx(60.4, abs=0.15)
+
+
+def test_precision_falls_for_a_false_join_across_a_passage():
+    # two walls on y = 0 with a passage between x = 1 and x = 2; the model joins them across it
+    constraints = shapely.MultiLineString([[(0, 0), (1, 0)], [(2, 0), (3, 0)]])
+    joined = ConstraintModel((LineSegment.from_points([[0, 0], [3, 0]]),), 0.002, 0.1)
+    assert precision_percent(joined, constraints, 0.01) == pytest.approx(100 * 2.02 / 3, abs=0.5)
+
+
+def test_occupancy_grid_bytes():
+    assert occupancy_grid_bytes((0, 0, 32, 23), 0.1) == 320 * 230
+    assert occupancy_grid_bytes((0, 0, 32, 23), 0.01) == 3200 * 2300

@@ -1,0 +1,81 @@
+"""The configuration space: constraints against closed forms (Fig. 1)."""
+
+import numpy as np
+import pytest
+import shapely
+
+from cmaplib.errors import InputError
+from cmaplib.sim import World, configuration_space
+from cmaplib.sim.space import ARC_TOLERANCE, quad_segments
+
+
+def _world(boundary, obstacles=None, start=(1.0, 1.0)):
+    return World("t", boundary, obstacles if obstacles is not None else shapely.GeometryCollection(),
+                 shapely.Point(start))
+
+
+def test_square_room_constraints_are_the_inward_offset():
+    space = configuration_space(_world(shapely.box(0, 0, 4, 3)), 0.5)
+    # a convex room eroded by r is the room shrunk by r on every side: 3 m x 2 m, sharp corners
+    assert space.constraint_length == pytest.approx(2 * (3 + 2))
+    assert space.free.area == pytest.approx(6.0)
+    assert space.free.equals(shapely.box(0.5, 0.5, 3.5, 2.5))
+
+
+def test_box_obstacle_constraint_has_quarter_circle_corners():
+    r = 0.5
+    space = configuration_space(_world(shapely.box(0, 0, 10, 10), shapely.box(4, 4, 5, 5)), r)
+    hole = shapely.LineString(space.free.interiors[0].coords)
+    # closed form: the four sides plus a full circle of radius r, drawn as 4q chords
+    q = quad_segments(r)
+    assert hole.length == pytest.approx(4 * 1.0 + 4 * q * 2 * r * np.sin(np.pi / (4 * q)), rel=1e-12)
+    assert hole.length == pytest.approx(4 * 1.0 + 2 * np.pi * r, rel=1e-3)
+    # every vertex of a corner arc is at distance r from its box corner; chords deviate < ARC_TOLERANCE
+    coords = np.asarray(hole.coords)
+    mids = 0.5 * (coords[1:] + coords[:-1])
+    box = shapely.box(4, 4, 5, 5)
+    assert np.all(shapely.distance(box, shapely.points(coords)) == pytest.approx(r, abs=1e-9))
+    assert np.all(shapely.distance(box, shapely.points(mids)) >= r - ARC_TOLERANCE)
+
+
+def test_quad_segments_meets_its_tolerance():
+    for radius in (0.25, 0.5, 2.0):
+        q = quad_segments(radius)
+        half = (np.pi / 2) / q / 2
+        assert radius * (1 - np.cos(half)) <= ARC_TOLERANCE
+        half_fewer = (np.pi / 2) / (q - 1) / 2
+        assert radius * (1 - np.cos(half_fewer)) > ARC_TOLERANCE
+
+
+def test_thin_wall_is_a_stadium():
+    r = 0.5
+    space = configuration_space(_world(shapely.box(0, 0, 10, 10), shapely.LineString([(3, 5), (7, 5)])), r)
+    hole = shapely.LineString(space.free.interiors[0].coords)
+    q = quad_segments(r)
+    assert hole.length == pytest.approx(2 * 4 + 4 * q * 2 * r * np.sin(np.pi / (4 * q)), rel=1e-12)
+
+
+def test_component_with_the_start_is_kept():
+    # a wall with a 0.8 m gap: a robot of 1 m diameter cannot pass, so only the start's half is free
+    wall = shapely.MultiLineString([[(5, 0), (5, 4.6)], [(5, 5.4), (5, 10)]])
+    space = configuration_space(_world(shapely.box(0, 0, 10, 10), wall, start=(1, 1)), 0.5)
+    assert space.free.bounds[2] < 5
+
+
+def test_ray_exit_by_hand():
+    space = configuration_space(_world(shapely.box(0, 0, 4, 3)), 0.5)
+    assert space.ray_exit(np.array([1.0, 1.0]), np.array([1.0, 0.0])) == pytest.approx(2.5)
+    d = np.array([1.0, 1.0]) / np.sqrt(2)
+    assert space.ray_exit(np.array([1.0, 1.0]), d) == pytest.approx(1.5 * np.sqrt(2))
+
+
+def test_start_not_free_is_named():
+    with pytest.raises(InputError, match=r"start = \[0.2, 1.0\]: not free for a robot of radius 0.5 m"):
+        configuration_space(_world(shapely.box(0, 0, 4, 3), start=(0.2, 1.0)), 0.5)
+
+
+def test_robot_that_fits_nowhere_is_named():
+    with pytest.raises(InputError, match="robot_radius = 2.0: the robot fits nowhere"):
+        configuration_space(_world(shapely.box(0, 0, 4, 3)), 2.0)
+    with pytest.raises(InputError, match="robot_radius = -1"):
+        configuration_space(_world(shapely.box(0, 0, 4, 3)), -1)
