@@ -28,6 +28,7 @@ test-fast: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/identify_bench.py
+	$(BIN)/python benchmarks/simulate_bench.py
 
 reproduce: $(STAMP)
 	@echo "make reproduce: the notebooks of the reproduction (issue 4) are not built yet;"

@@ -107,10 +107,15 @@ class Controller:
     def _at(self, origin, direction, k):
         return origin + (k * self.step) * direction
 
+    def _free_at(self, origin, direction, k) -> bool:
+        """Whether step ``k`` from ``origin`` along ``direction`` is free (same floats as ``_at``)."""
+        distance = k * self.step
+        return self.space.is_free_xy(origin[0] + distance * direction[0], origin[1] + distance * direction[1])
+
     def _free_steps_literal(self, origin, direction) -> int:
         """Number of free steps, testing each step in turn (the definition)."""
         k = 0
-        while self.space.is_free(self._at(origin, direction, k + 1))[0]:
+        while self._free_at(origin, direction, k + 1):
             k += 1
         return k
 
@@ -122,15 +127,14 @@ class Controller:
         and stepping resumes if the next step is still free (a sliver of
         obstacle jumped between two steps, or rounding).
         """
-        is_free = self.space.is_free
         k = 0
         while True:
             exit_distance = self.space.ray_exit(self._at(origin, direction, k), direction)
-            k_new = k + int(np.floor(exit_distance / self.step))
-            while k_new > k and not is_free(self._at(origin, direction, k_new))[0]:
+            k_new = k + int(exit_distance // self.step)
+            while k_new > k and not self._free_at(origin, direction, k_new):
                 k_new -= 1
             k = k_new
-            if not is_free(self._at(origin, direction, k + 1))[0]:
+            if not self._free_at(origin, direction, k + 1):
                 return k
             k += 1
 
@@ -155,7 +159,7 @@ class Controller:
         for _ in range(_MAX_DIRECTION_TRIES):
             angle = self.rng.uniform(0.0, 2.0 * np.pi)
             direction = np.array([np.cos(angle), np.sin(angle)])
-            if self.space.is_free(self._at(self.position, direction, 1))[0]:
+            if self._free_at(self.position, direction, 1):
                 return direction
         raise RuntimeError(f"no free direction from {self.position.tolist()}: the robot is stuck")
 
@@ -212,7 +216,7 @@ class WallFollowingController(Controller):
         normal = self._wall_normal()
         away = (np.array([-normal[1], normal[0]]) - normal) / np.sqrt(2.0)
         back_steps = max(1, int(round(0.5 * self.spacing * np.sqrt(2.0) / self.step)))
-        if not self.space.is_free(self._at(self.position, away, 1))[0]:
+        if not self._free_at(self.position, away, 1):
             away = -normal  # boxed in: step straight off the constraint
         _, constrained = self._move(away, back_steps)
         path.append(self.position.copy())

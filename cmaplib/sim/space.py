@@ -55,20 +55,27 @@ class ConfigurationSpace:
         points = np.reshape(points, (-1, 2))
         return shapely.intersects_xy(self.free, points[:, 0], points[:, 1])
 
+    def is_free_xy(self, x: float, y: float) -> bool:
+        """``is_free`` for one point given by its coordinates (the simulator's hot path)."""
+        return bool(shapely.intersects_xy(self.free, x, y))
+
     def ray_exit(self, origin: np.ndarray, direction: np.ndarray) -> float:
         """Distance along the ray from ``origin`` to the first constraint it meets [m].
 
-        Vectorised ray-segment intersection against every constraint segment;
-        ``inf`` if none (cannot happen for a bounded free region).
+        Vectorised ray-segment intersection against every constraint segment
+        (a + s e, 0 <= s <= 1, meets origin + t d at t >= 0); ``inf`` if none
+        (cannot happen for a bounded free region).
         """
-        a, edge = self._segments
-        rel = a - origin
-        denom = direction[0] * edge[:, 1] - direction[1] * edge[:, 0]
+        ax, ay, ex, ey, cross_ae = self._segments
+        px, py = float(origin[0]), float(origin[1])
+        dx, dy = float(direction[0]), float(direction[1])
         with np.errstate(divide="ignore", invalid="ignore"):
-            t = (rel[:, 0] * edge[:, 1] - rel[:, 1] * edge[:, 0]) / denom
-            s = (rel[:, 0] * direction[1] - rel[:, 1] * direction[0]) / denom
-        hit = (denom != 0.0) & (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
-        return float(t[hit].min()) if hit.any() else np.inf
+            inverse = 1.0 / (dx * ey - dy * ex)
+            # t = cross(a - p, e) / cross(d, e),  s = cross(a - p, d) / cross(d, e)
+            t = (cross_ae - px * ey + py * ex) * inverse
+            s = (ax * dy - ay * dx - (px * dy - py * dx)) * inverse
+        hit = (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
+        return float(np.min(t, where=hit, initial=np.inf))
 
     @property
     def constraint_length(self) -> float:
@@ -112,5 +119,8 @@ def configuration_space(world: World, robot_radius: float = 0.5) -> Configuratio
     a = np.vstack([r[:-1] for r in rings])
     b = np.vstack([r[1:] for r in rings])
     shapely.prepare(component)
+    edge = b - a
+    segments = (a[:, 0].copy(), a[:, 1].copy(), edge[:, 0].copy(), edge[:, 1].copy(),
+                a[:, 0] * edge[:, 1] - a[:, 1] * edge[:, 0])
     return ConfigurationSpace(world, float(robot_radius), component, np.array(start.coords[0]),
-                              constraints, (a, b - a))
+                              constraints, segments)
