@@ -112,7 +112,8 @@ def main(argv=None) -> int:
             write_stream(args.out, simulate(settings))
             print(f"wrote {settings.points} constrained points to {args.out}")
             return 0
-        result, _, _ = run_identification(settings)
+        rows, _, _ = run_identification(settings)
+        result = rows[-1]
     except InputError as error:
         print(f"cmap: error: {error}", file=sys.stderr)
         return 2

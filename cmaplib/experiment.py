@@ -35,6 +35,13 @@ class RunSettings:
     start: tuple | None = None
     replay: str | None = None
     sample_spacing: float = SAMPLE_SPACING
+    forced_split: bool = True
+    checkpoints: tuple = ()
+
+    def stream_key(self) -> tuple:
+        """What the stream depends on: runs with equal keys see identical points."""
+        return (self.environment, self.points, self.seed, self.controller, self.contact_model,
+                self.robot_radius, self.step, self.start, self.replay)
 
 
 def simulate(settings: RunSettings, space=None) -> Stream:
@@ -46,47 +53,65 @@ def simulate(settings: RunSettings, space=None) -> Stream:
     return controller.run(settings.points)
 
 
-def run_identification(settings: RunSettings, stream: Stream | None = None):
+def run_identification(settings: RunSettings, stream: Stream | None = None, space=None):
     """Simulate (or replay), identify and measure.
+
+    Parameters
+    ----------
+    settings : RunSettings
+    stream : Stream, optional
+        A stream to identify instead of simulating one.
+    space : ConfigurationSpace, optional
+        The settings' configuration space, when the caller has built it.
 
     Returns
     -------
-    result : dict
-        The settings, the quality report (``cmaplib.quality.quality_report``),
-        forced splits and timings.
+    rows : list of dict
+        One per checkpoint (``settings.checkpoints``, or only the whole
+        stream): the settings, the quality report
+        (``cmaplib.quality.quality_report``) of the model after that many
+        points, forced splits, distance travelled and timings.
     identifier : ConstraintIdentifier
     stream : Stream
     """
-    world = load_world(settings.environment, start=settings.start)
-    space = configuration_space(world, settings.robot_radius)
+    if space is None:
+        world = load_world(settings.environment, start=settings.start)
+        space = configuration_space(world, settings.robot_radius)
     started = time.perf_counter()
     if stream is None:
         stream = read_stream(settings.replay).head(settings.points) if settings.replay else simulate(settings, space)
     seconds_simulate = time.perf_counter() - started
     identifier = ConstraintIdentifier(alpha=settings.alpha, beta=settings.beta, eps=settings.eps,
-                                      primitives=settings.primitives, operations=settings.operations)
-    started = time.perf_counter()
-    identifier.fit(stream.points, stream.directions, stream.paths)
-    seconds_identify = time.perf_counter() - started
-    report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing)
-    result = {
-        "environment": world.name,
-        "points": len(stream),
-        "seed": settings.seed,
-        "controller": settings.controller if not settings.replay else f"replay:{settings.replay}",
-        "contact_model": settings.contact_model,
-        "robot_radius": settings.robot_radius,
-        "primitive_set": settings.primitives,
-        "operation_set": settings.operations,
-        "alpha": settings.alpha,
-        "beta": settings.beta,
-        "eps": settings.eps,
-        **report,
-        "sample_spacing": settings.sample_spacing,
-        "forced_splits": identifier.n_forced_splits_,
-        "travelled": float(stream.travelled[-1]) if len(stream) else 0.0,
-        "seconds_simulate": seconds_simulate,
-        "seconds_identify": seconds_identify,
-        "points_per_second": len(stream) / seconds_identify if seconds_identify > 0 else float("inf"),
-    }
-    return result, identifier, stream
+                                      primitives=settings.primitives, operations=settings.operations,
+                                      forced_split=settings.forced_split)
+    checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints} | {len(stream)})
+    rows, done, seconds_identify = [], 0, 0.0
+    for checkpoint in checkpoints:
+        started = time.perf_counter()
+        for i in range(done, checkpoint):
+            identifier.partial_fit(stream.points[i], stream.directions[i], stream.paths[i])
+        seconds_identify += time.perf_counter() - started
+        done = checkpoint
+        report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing)
+        rows.append({
+            "environment": space.world.name,
+            "points": checkpoint,
+            "seed": settings.seed,
+            "controller": settings.controller if not settings.replay else f"replay:{settings.replay}",
+            "contact_model": settings.contact_model,
+            "robot_radius": settings.robot_radius,
+            "primitive_set": settings.primitives,
+            "operation_set": settings.operations,
+            "alpha": settings.alpha,
+            "beta": settings.beta,
+            "eps": settings.eps,
+            "forced_split": settings.forced_split,
+            **report,
+            "sample_spacing": settings.sample_spacing,
+            "forced_splits": identifier.n_forced_splits_,
+            "travelled": float(stream.travelled[checkpoint - 1]) if checkpoint else 0.0,
+            "seconds_simulate": seconds_simulate,
+            "seconds_identify": seconds_identify,
+            "points_per_second": checkpoint / seconds_identify if seconds_identify > 0 else float("inf"),
+        })
+    return rows, identifier, stream

@@ -81,6 +81,9 @@ class ConstraintIdentifier:
     tie_tolerance : float
         Candidates whose f_err is within this of the least are tied; a tie
         goes to the operation listed first (docs/decisions.md).
+    forced_split : bool
+        Split primitives the robot's path passes through (4.2.4); False
+        ignores the paths (to show what the forced split corrects, Fig. 2).
 
     Attributes
     ----------
@@ -92,7 +95,7 @@ class ConstraintIdentifier:
     """
 
     def __init__(self, alpha=0.002, beta=0.1, eps=0.01, primitives="lines+arcs+cubics",
-                 operations="E", record=False, tie_tolerance=1e-9):
+                 operations="E", record=False, tie_tolerance=1e-9, forced_split=True):
         self.alpha = alpha
         self.beta = beta
         self.eps = eps
@@ -100,6 +103,7 @@ class ConstraintIdentifier:
         self.operations = operations
         self.record = record
         self.tie_tolerance = tie_tolerance
+        self.forced_split = forced_split
 
     # -- the estimator API --------------------------------------------------
 
@@ -146,17 +150,24 @@ class ConstraintIdentifier:
             raise InputError("stream", "point", point.tolist(), "every coordinate must be finite")
         direction = np.zeros(2) if direction is None else np.asarray(direction, dtype=float).reshape(2)
         direction = np.where(np.isfinite(direction), direction, 0.0)
-        forced = self._forced_splits(path) if path is not None else 0
+        forced = self._forced_splits(path) if path is not None and self.forced_split else 0
         neighbours = self._closest(point)
+        memo: dict = {}
         candidates = []
         for operation in self._operations:
-            change = propose(operation, self.primitives_, neighbours, point, direction)
+            if operation.action == "add" and self._closed_form_add:
+                candidates.append((operation, None))  # scored without building it, see _scores
+                continue
+            change = propose(operation, self.primitives_, neighbours, point, direction, memo)
             if change is not None:
                 candidates.append((operation, change))
         scores = self._scores([c for _, c in candidates])
         best = _first_least(scores, self.tie_tolerance)
         offset = self._score_offset() if self.record == "candidates" else 0.0
-        self._apply(candidates[best][1])
+        operation, change = candidates[best]
+        if change is None:
+            change = propose(operation, self.primitives_, neighbours, point, direction)
+        self._apply(change)
         self.n_points_ += 1
         if self.record:
             self.history_.append(StepRecord(
@@ -201,10 +212,18 @@ class ConstraintIdentifier:
     def _error(self, primitive) -> float:
         return primitive.error(self.beta)
 
+    #: "add" is scored in closed form: a one-point primitive of any kind has
+    #: err = 0 (no distance, zero length in Eq. 3), so adding one changes
+    #: Eq. (4) by exactly alpha; it is built only when chosen.
+    _closed_form_add = True
+
     def _scores(self, changes) -> list[float]:
         """Change of f_err each candidate makes (Eq. 4 restricted to what it touches)."""
         scores = []
         for change in changes:
+            if change is None:
+                scores.append(self.alpha)
+                continue
             added = fsum(self._error(p) for p in change.added)
             removed = fsum(self._errors[i] for i in change.removed)
             scores.append(added - removed + self.alpha * (len(change.added) - len(change.removed)))
@@ -298,6 +317,8 @@ class ReferenceIdentifier(ConstraintIdentifier):
     building the whole model G_k(n) and evaluating Eq. (4) on it from
     scratch (:func:`cmaplib.model.f_err`). It is slow by design.
     """
+
+    _closed_form_add = False
 
     def _scores(self, changes) -> list[float]:
         return [f_err(apply_change(self.primitives_, c), self.alpha, self.beta) for c in changes]

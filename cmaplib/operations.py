@@ -133,7 +133,7 @@ def expand(operation_set, primitives) -> tuple[Operation, ...]:
     return tuple(expanded)
 
 
-def propose(operation: Operation, primitives, neighbours, point, direction) -> Change | None:
+def propose(operation: Operation, primitives, neighbours, point, direction, memo=None) -> Change | None:
     """The change ``operation`` makes to integrate ``point``, or None if it cannot apply.
 
     Parameters
@@ -145,6 +145,9 @@ def propose(operation: Operation, primitives, neighbours, point, direction) -> C
         Indices of the closest primitives to ``point``, closest first.
     point, direction : ndarray, shape (2,)
         The new constrained point x_n [m] and the robot's motion direction.
+    memo : dict, optional
+        Shared by the operations of one step, so that "join closest" and the
+        join-and-split variants fit the joined primitive once.
     """
     if len(neighbours) < len(operation.ranks) or (
         operation.ranks and max(operation.ranks) >= len(neighbours)
@@ -155,7 +158,7 @@ def propose(operation: Operation, primitives, neighbours, point, direction) -> C
         cls = PRIMITIVE_TYPES[operation.kind]
         return Change((), (cls.from_points(np.reshape(point, (1, 2)), np.reshape(direction, (1, 2))),))
     if operation.action == "join":
-        return Change(used, (primitives[used[0]].with_point(point, direction),))
+        return Change(used, (_joined(primitives, used[0], point, direction, memo),))
     if operation.action == "merge":
         # the merged primitive depends only on the combined points (4.2.3)
         cls = PRIMITIVE_TYPES[operation.kind]
@@ -165,13 +168,22 @@ def propose(operation: Operation, primitives, neighbours, point, direction) -> C
         )
         return Change(tuple(sorted(used)), (cls.from_points(points, directions),))
     if operation.action == "join_split":
-        joined = primitives[used[0]].with_point(point, direction)
+        joined = _joined(primitives, used[0], point, direction, memo)
         parts = split_at_deviation(joined)
         if parts is None:
             return None
         cls = PRIMITIVE_TYPES[operation.kind]
         return Change(used, tuple(cls.from_points(joined.points[p], joined.directions[p]) for p in parts))
     raise ValueError(f"operations: unknown action {operation.action!r} in {operation.name!r}")
+
+
+def _joined(primitives, index, point, direction, memo):
+    """``primitives[index]`` refitted with the new point, computed once per step."""
+    if memo is None:
+        return primitives[index].with_point(point, direction)
+    if index not in memo:
+        memo[index] = primitives[index].with_point(point, direction)
+    return memo[index]
 
 
 def split_at_deviation(primitive) -> tuple[np.ndarray, np.ndarray] | None:

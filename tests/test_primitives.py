@@ -237,6 +237,12 @@ def test_cubic_cannot_model_a_vertical_wall():
     assert cubic.error(0.1) > 10 * line.error(0.1)
 
 
+def test_cubic_with_x_distinct_only_by_rounding_is_finite():
+    x = 3.0 + np.array([0.0, 4e-16, 8e-16, 1.2e-15, 1.6e-15])
+    cubic = CubicSegment.from_points(np.c_[x, np.linspace(0, 1, 5)])
+    assert np.all(np.isfinite(cubic.params)) and np.isfinite(cubic.error(0.1))
+
+
 def test_cubic_with_two_distinct_x_is_a_line():
     cubic = CubicSegment.from_points([[0, 1], [0, 1], [2, 5]])
     np.testing.assert_allclose(cubic.coefficients_u[:2], [0, 0], atol=1e-12)

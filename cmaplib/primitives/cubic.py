@@ -31,9 +31,10 @@ def cubic_normal_equations(x: np.ndarray, y: np.ndarray, degree: int = 3):
     """
     powers = np.arange(degree, -1, -1)
     rows = np.arange(degree + 1)
-    moments = np.array([np.sum(x ** k) for k in range(2 * degree + 1)])
+    vander = x[:, None] ** np.arange(2 * degree + 1)  # x^0 .. x^(2 degree)
+    moments = vander.sum(axis=0)
     matrix = moments[rows[:, None] + powers[None, :]]
-    rhs = np.array([np.sum(x ** r * y) for r in rows])
+    rhs = y @ vander[:, : degree + 1]
     return matrix, rhs
 
 
@@ -79,7 +80,10 @@ class CubicSegment(FittedPrimitive):
             coefficients = np.array([0.0, 0.0, 0.0, float(y.mean())])
         else:
             matrix, rhs = cubic_normal_equations(u, y, degree)
-            solution = np.linalg.lstsq(matrix, rhs, rcond=None)[0]
+            try:
+                solution = np.linalg.solve(matrix, rhs)
+            except np.linalg.LinAlgError:  # distinct x closer than rounding: least squares
+                solution = np.linalg.lstsq(matrix, rhs, rcond=None)[0]
             coefficients = np.concatenate([np.zeros(3 - degree), solution])
         i, j = farthest_pair(self.points)
         x_min, x_max = sorted((float(x[i]), float(x[j])))
@@ -111,8 +115,9 @@ class CubicSegment(FittedPrimitive):
     def distance(self, points) -> np.ndarray:
         """Minimum distance from each point to the ``DISTANCE_SAMPLES`` samples [m]."""
         points = np.reshape(points, (-1, 2)).astype(float)
-        diff = points[:, None, :] - self._samples[None, :, :]
-        return np.sqrt(np.min(np.sum(diff * diff, axis=-1), axis=1))
+        dx = points[:, 0, None] - self._samples[None, :, 0]
+        dy = points[:, 1, None] - self._samples[None, :, 1]
+        return np.sqrt(np.min(dx * dx + dy * dy, axis=1))
 
     def parameter(self, points) -> np.ndarray:
         """The x coordinate of each point, the cubic's natural parameter [m]."""

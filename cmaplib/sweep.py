@@ -1,0 +1,172 @@
+"""Sweeps: many identification runs over a grid of settings, resumable and parallel.
+
+Every distinct stream in the grid is simulated once and recorded as CSV, and
+every run replays its recorded stream, so settings compared in one grid see
+identical points (4.2.5). Each finished run is written at once, atomically,
+as one JSON file named by the hash of its settings; a rerun of the same grid
+loads what is there and computes only what is missing, so an interrupted
+sweep resumes without recomputing and the same grid always gives the same
+table (timing columns aside).
+
+Runs go to joblib's process pool (``backend="loky"``, both cores by default)
+or to a Dask cluster (``backend="dask"``, scheduler address from
+``scheduler`` or the ``CMAPLIB_DASK_SCHEDULER`` environment variable).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from .experiment import RunSettings, run_identification, simulate
+from .stream import atomic_write_text, read_stream, write_stream
+
+__all__ = ["run_sweep", "grid", "TIMING_COLUMNS", "settings_key"]
+
+#: Columns that measure time and may differ between identical runs.
+TIMING_COLUMNS = ("seconds_simulate", "seconds_identify", "points_per_second")
+
+
+def grid(base: RunSettings | None = None, **axes) -> list[RunSettings]:
+    """The Cartesian product of ``axes`` (field name -> values) over ``base``, in a fixed order."""
+    base = base or RunSettings(environment="aaai1994")
+    runs = [base]
+    for name, values in axes.items():
+        runs = [dataclasses.replace(run, **{name: value}) for run in runs for value in values]
+    return runs
+
+
+def settings_key(settings) -> str:
+    """A stable name for a settings object (or a stream key)."""
+    fields = dataclasses.asdict(settings) if dataclasses.is_dataclass(settings) else settings
+    text = json.dumps(fields, sort_keys=True, default=str)
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _stream_path(cache: Path, settings: RunSettings) -> Path:
+    return cache / "streams" / f"{settings_key(list(settings.stream_key()))}.csv"
+
+
+def _record_stream(settings: RunSettings, path: str) -> str:
+    write_stream(path, simulate(settings))
+    return path
+
+
+def _run(settings: RunSettings, stream_path: str) -> list[dict]:
+    stream = read_stream(stream_path)
+    rows, _, _ = run_identification(settings, stream=stream)
+    return rows
+
+
+def _progress(total: int, description: str, mode: str):
+    """A callable advancing a progress display: a tqdm bar, a few log lines, or nothing."""
+    if mode == "bar":
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=total, desc=description)
+        return bar.update, bar.close
+    if mode == "lines":
+        state = {"done": 0, "shown": -1}
+
+        def update(n=1):
+            state["done"] += n
+            tenth = (10 * state["done"]) // max(total, 1)
+            if tenth != state["shown"]:
+                state["shown"] = tenth
+                print(f"{description}: {state['done']}/{total}", flush=True)
+
+        return update, lambda: None
+    return (lambda n=1: None), (lambda: None)
+
+
+def _map_unordered(function, tasks, n_jobs, backend, scheduler):
+    """Yield (task, result) as each task finishes."""
+    if not tasks:
+        return
+    if backend == "dask":
+        from distributed import Client, as_completed
+
+        address = scheduler or os.environ.get("CMAPLIB_DASK_SCHEDULER")
+        if not address:
+            raise ValueError("backend='dask' needs a scheduler address (scheduler= or CMAPLIB_DASK_SCHEDULER)")
+        with Client(address) as client:
+            futures = {client.submit(function, *task, pure=False): task for task in tasks}
+            for future in as_completed(futures):
+                yield futures[future], future.result()
+        return
+    if backend != "loky":
+        raise ValueError(f"backend: unknown backend {backend!r}; choose 'loky' or 'dask'")
+    if n_jobs == 1:
+        for task in tasks:
+            yield task, function(*task)
+        return
+    from joblib import Parallel, delayed
+
+    parallel = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
+    results = parallel(delayed(_tagged)(i, function, task) for i, task in enumerate(tasks))
+    for index, result in results:
+        yield tasks[index], result
+
+
+def _tagged(index, function, task):
+    return index, function(*task)
+
+
+def run_sweep(runs, cache_dir, n_jobs: int = 2, backend: str = "loky", scheduler: str | None = None,
+              progress: str | None = None) -> pd.DataFrame:
+    """Run every settings object of ``runs``; return one row per run and checkpoint.
+
+    Parameters
+    ----------
+    runs : sequence of RunSettings
+    cache_dir : path
+        Where recorded streams (``streams/``) and finished runs (``runs/``) are kept.
+    n_jobs : int
+        Worker processes for the loky backend.
+    backend : {"loky", "dask"}
+    scheduler : str, optional
+        Dask scheduler address (or set ``CMAPLIB_DASK_SCHEDULER``).
+    progress : {"bar", "lines", "none"}, optional
+        Progress display; by default a bar, or log lines when ``CMAPLIB_BATCH`` is set.
+
+    Returns
+    -------
+    DataFrame
+        Rows in the order of ``runs`` (and checkpoints within a run);
+        ``attrs["computed"]`` counts the runs computed by this call.
+    """
+    runs = list(runs)
+    cache = Path(cache_dir)
+    (cache / "runs").mkdir(parents=True, exist_ok=True)
+    progress = progress or ("lines" if os.environ.get("CMAPLIB_BATCH") else "bar")
+    streams = {}
+    for run in runs:
+        if not run.replay:
+            streams.setdefault(_stream_path(cache, run), run)
+    missing_streams = [(s, str(p)) for p, s in streams.items() if not p.exists()]
+    update, close = _progress(len(missing_streams), "streams", progress)
+    for _ in _map_unordered(_record_stream, missing_streams, n_jobs, backend, scheduler):
+        update()
+    close()
+
+    def run_path(run):
+        return cache / "runs" / f"{settings_key(run)}.json"
+
+    pending = [(run, run.replay or str(_stream_path(cache, run))) for run in runs if not run_path(run).exists()]
+    unique = list({settings_key(run): (run, path) for run, path in pending}.values())
+    update, close = _progress(len(unique), "runs", progress)
+    for (run, _), rows in _map_unordered(_run, unique, n_jobs, backend, scheduler):
+        atomic_write_text(run_path(run), json.dumps({"settings": dataclasses.asdict(run), "rows": rows}))
+        update()
+    close()
+    rows = []
+    for run in runs:
+        rows.extend(json.loads(run_path(run).read_text())["rows"])
+    table = pd.DataFrame(rows)
+    table.attrs["computed"] = len(unique)
+    return table
