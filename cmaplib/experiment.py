@@ -37,17 +37,27 @@ class RunSettings:
     sample_spacing: float = SAMPLE_SPACING
     forced_split: bool = True
     checkpoints: tuple = ()
+    scale: float = 1.0
+
+    def world(self):
+        """The settings' world (scaled when ``scale`` is not 1)."""
+        world = load_world(self.environment, start=self.start)
+        return world if self.scale == 1 else world.scaled(self.scale)
+
+    def space(self):
+        """The settings' configuration space."""
+        return configuration_space(self.world(), self.robot_radius)
 
     def stream_key(self) -> tuple:
         """What the stream depends on: runs with equal keys see identical points."""
         return (self.environment, self.points, self.seed, self.controller, self.contact_model,
-                self.robot_radius, self.step, self.start, self.replay)
+                self.robot_radius, self.step, self.start, self.replay, self.scale)
 
 
 def simulate(settings: RunSettings, space=None) -> Stream:
     """The stream of constrained points a controller observes in the settings' world."""
     if space is None:
-        space = configuration_space(load_world(settings.environment), settings.robot_radius)
+        space = settings.space()
     controller = make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
                                  contact_model=settings.contact_model, start=settings.start)
     return controller.run(settings.points)
@@ -75,8 +85,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     stream : Stream
     """
     if space is None:
-        world = load_world(settings.environment, start=settings.start)
-        space = configuration_space(world, settings.robot_radius)
+        space = settings.space()
     started = time.perf_counter()
     if stream is None:
         stream = read_stream(settings.replay).head(settings.points) if settings.replay else simulate(settings, space)

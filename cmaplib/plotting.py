@@ -10,7 +10,18 @@ import matplotlib.pyplot as plt
 import numpy as np
 import shapely
 
-__all__ = ["plot_world", "plot_constraints", "plot_model", "plot_points", "plot_path", "KIND_COLOURS"]
+__all__ = ["plot_world", "plot_constraints", "plot_model", "plot_points", "plot_path", "plot_map",
+           "plot_summary", "KIND_COLOURS", "METRIC_LABELS"]
+
+#: Axis labels of the quality numbers.
+METRIC_LABELS = {
+    "primitives": "number of primitives (qual_num)",
+    "coverage_percent": "coverage [%] (qual_cov)",
+    "precision_percent": "precision [%]",
+    "map_bytes": "map size [bytes]",
+    "false_joins": "false joins",
+    "forced_splits": "forced splits",
+}
 
 #: Colour of each primitive kind.
 KIND_COLOURS = {"line": "tab:blue", "arc": "tab:red", "cubic": "tab:green", "polygon": "tab:purple"}
@@ -90,4 +101,36 @@ def plot_path(paths, ax=None, **style):
     ax = _axes(ax)
     path = np.vstack([np.reshape(p, (-1, 2)) for p in paths])
     ax.plot(path[:, 0], path[:, 1], **{"color": "0.6", "linewidth": 0.6, **style})
+    return ax
+
+
+def plot_map(space, model=None, ax=None, title=None, points=None):
+    """A world in grey, its constraints dashed and, if given, a model and points on top (Figs. 3(b), 4(b))."""
+    ax = plot_world(space.world, ax, color="0.55", linewidth=0.8)
+    plot_constraints(space, ax, color="0.7")
+    if points is not None:
+        plot_points(points, ax, color="orange", markersize=1)
+    if model is not None:
+        plot_model(model, ax, linewidth=1.6)
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_summary(summary, x, metric, hue=None, ax=None, logx=False, marker="o"):
+    """Mean and standard deviation (error bars) of ``metric`` against ``x``, one line per ``hue``."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 4))
+    groups = summary.groupby(hue, sort=False) if hue else [(None, summary)]
+    for key, group in groups:
+        group = group.sort_values(x)
+        ax.errorbar(group[x], group[f"{metric}_mean"], yerr=group[f"{metric}_std"], marker=marker,
+                    markersize=4, capsize=3, label=None if key is None else str(key))
+    if logx:
+        ax.set_xscale("log")
+    ax.set_xlabel(x)
+    ax.set_ylabel(METRIC_LABELS.get(metric, metric))
+    if hue:
+        ax.legend(title=hue, fontsize="small")
+    ax.grid(alpha=0.3)
     return ax

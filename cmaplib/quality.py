@@ -15,13 +15,16 @@ import shapely
 
 from .model import ConstraintModel, map_bytes
 
-__all__ = ["constraint_samples", "coverage_percent", "precision_percent", "occupancy_grid_bytes",
-           "quality_report", "SAMPLE_SPACING", "PRECISION_SPACING"]
+__all__ = ["constraint_samples", "coverage_percent", "precision_percent", "false_joins",
+           "occupancy_grid_bytes", "quality_report", "SAMPLE_SPACING", "PRECISION_SPACING",
+           "FALSE_JOIN_DISTANCE"]
 
 #: Spacing of the coverage samples along the actual constraints [m] (docs/decisions.md).
 SAMPLE_SPACING = 0.5
 #: Spacing of the samples along the model used for precision [m].
 PRECISION_SPACING = 0.01
+#: A primitive that strays farther than this many eps from every actual constraint is a false join.
+FALSE_JOIN_DISTANCE = 3.0
 
 
 def constraint_samples(constraints, spacing: float = SAMPLE_SPACING) -> np.ndarray:
@@ -58,13 +61,31 @@ def precision_percent(model: ConstraintModel, constraints, eps: float,
         length = primitive.length
         if length == 0.0:
             continue
-        geometry = primitive.geometry
-        count = max(2, int(np.ceil(geometry.length / spacing)))
-        points = shapely.line_interpolate_point(geometry, (np.arange(count) + 0.5) / count, normalized=True)
-        close = shapely.distance(constraints, points) <= eps
+        close = shapely.distance(constraints, _samples_along(primitive, spacing)) <= eps
         within += length * float(np.mean(close))
         total += length
     return 100.0 if total == 0.0 else 100.0 * within / total
+
+
+def _samples_along(primitive, spacing: float) -> np.ndarray:
+    geometry = primitive.geometry
+    count = max(2, int(np.ceil(geometry.length / spacing)))
+    return shapely.line_interpolate_point(geometry, (np.arange(count) + 0.5) / count, normalized=True)
+
+
+def false_joins(model: ConstraintModel, constraints, eps: float, spacing: float = PRECISION_SPACING) -> int:
+    """Primitives that stray farther than ``FALSE_JOIN_DISTANCE * eps`` from the actual constraints.
+
+    A primitive joined across a passageway or around a corner (Fig. 2) passes
+    through free space somewhere along it; one that only fits noisy points
+    stays within a few eps.
+    """
+    count = 0
+    for primitive in model.primitives:
+        if primitive.length > 0.0:
+            far = shapely.distance(constraints, _samples_along(primitive, spacing)).max()
+            count += int(far > FALSE_JOIN_DISTANCE * eps)
+    return count
 
 
 def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> int:
@@ -84,6 +105,7 @@ def quality_report(model: ConstraintModel, space, eps: float, spacing: float = S
         "primitives_by_type": model.counts_by_kind(),
         "coverage_percent": coverage_percent(model, samples, eps),
         "precision_percent": precision_percent(model, space.constraints, eps),
+        "false_joins": false_joins(model, space.constraints, eps),
         "samples": int(len(samples)),
         "constraint_length": space.constraint_length,
         "map_bytes": sizes["paper"],

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import shapely
+import shapely.affinity
 import shapely.geometry
 import yaml
 from PIL import Image
@@ -66,6 +67,15 @@ class World:
     def bounds(self) -> tuple[float, float, float, float]:
         """(min x, min y, max x, max y) of the boundary [m]."""
         return tuple(float(v) for v in self.boundary.bounds)
+
+    def scaled(self, factor: float) -> "World":
+        """The same floor plan ``factor`` times larger about the origin (the robot keeps its size)."""
+        if not (np.isfinite(factor) and factor > 0):
+            raise InputError(self.source, "scale", factor, "must be a finite number > 0")
+        grow = lambda g: shapely.affinity.scale(g, factor, factor, origin=(0, 0))  # noqa: E731
+        start = None if self.start is None else grow(self.start)
+        name = self.name if factor == 1 else f"{self.name}x{factor:g}"
+        return World(name, grow(self.boundary), grow(self.obstacles), start, self.source)
 
 
 def environment_path(name_or_path) -> Path:

@@ -1,0 +1,42 @@
+"""Every number the paper states, in one place, for the notebooks and the summary."""
+
+from __future__ import annotations
+
+__all__ = ["PAPER"]
+
+#: The paper's numbers by key. Values are as printed; "max" means "less than".
+PAPER = {
+    "n_combinations_20": {"where": "Eq. (5)", "value": 3.23e11, "text": "3.23e11 combinations for 20 points"},
+    "bytes_line": {"where": "Section 4.2", "value": 48, "text": "48 bytes per line segment"},
+    "bytes_arc": {"where": "Section 4.2", "value": 56, "text": "56 bytes per arc segment"},
+    "bytes_cubic": {"where": "Section 4.2", "value": 72, "text": "72 bytes per cubic segment"},
+    "aaai_points": {"where": "Fig. 3", "value": 4000, "text": "4000 random constrained points"},
+    "aaai_primitives": {"where": "Fig. 3", "value": 197, "text": "197 primitives"},
+    "aaai_coverage": {"where": "Fig. 3", "value": 99.3, "text": "99.3% coverage"},
+    "aaai_bytes": {"where": "Fig. 3", "max": 14000, "text": "less than 14 kB"},
+    "aaai_samples": {"where": "Section 4.2", "value": 595, "text": "595 coverage samples"},
+    "nmah_points": {"where": "Fig. 4", "value": 3500, "text": "3500 random constrained points"},
+    "nmah_primitives": {"where": "Fig. 4", "value": 125, "text": "125 primitives"},
+    "nmah_coverage": {"where": "Fig. 4", "value": 98.6, "text": "98.6% coverage"},
+    "nmah_bytes": {"where": "Fig. 4", "max": 9000, "text": "less than 9 kB"},
+    "nmah_samples": {"where": "Section 4.2", "value": 509, "text": "509 coverage samples"},
+    "alpha": {"where": "Section 4.2", "value": 0.002, "text": "alpha = 0.002"},
+    "beta": {"where": "Section 4.2", "value": 0.1, "text": "beta = 0.1"},
+    "eps": {"where": "Section 4.2", "value": 0.01, "text": "eps = 0.01 m (0.01 m steps)"},
+    "robot_diameter": {"where": "Section 4.2", "value": 1.0, "text": "robot diameter 1 m"},
+    "alpha_range": {"where": "Eq. (8)", "value": (0.1, 1.0), "text": "0.1 eps <= alpha <= eps"},
+    "beta_rule": {"where": "Eq. (14)", "value": 50, "text": "beta ~ 50 alpha"},
+    "fig5": {"where": "Fig. 5", "text": "aaai1994: primitive sets make little difference; arcs slightly fewer primitives"},
+    "fig6": {"where": "Fig. 6", "text": "nmah: arcs dramatically fewer primitives; cubics make little difference"},
+    "fig7_points": {"where": "Fig. 7", "value": 1500, "text": "operation sets A-E, lines only, 1500 points"},
+    "fig7_coverage_DE": {"where": "Fig. 7", "value": 93.8, "text": "sets D and E reach 93.8% coverage"},
+    "fig7_false_joins": {"where": "Fig. 7", "value": 7, "text": "7 false joins corrected by set E's splits"},
+    "fig8": {"where": "Fig. 8", "value": 0.002, "text": "alpha ~ 0.002 is a good trade-off (eps = 0.01)"},
+    "fig9": {"where": "Fig. 9", "value": (0.05, 0.15), "text": "good beta: 0.05 < beta < 0.15 (alpha = 0.002)"},
+    "fig10_points": {"where": "Fig. 10", "value": 969, "text": "wall following, 969 points"},
+    "fig10_coverage": {"where": "Fig. 10", "value": 62.0, "text": "62% coverage"},
+    "fig10_primitives": {"where": "Fig. 10", "value": 42, "text": "42 primitives"},
+    "grid_3dof_factor": {"where": "Section 1", "value": 36, "text": "10 degree steps: 36 x the memory of 2-D"},
+    "room3dof_points_3d": {"where": "Section 5.3", "value": 500, "text": "3-D model after 500 points"},
+    "room3dof_points_2d": {"where": "Section 5.3", "value": 350, "text": "complete 2-D model after 350 points"},
+}

@@ -1,0 +1,81 @@
+"""The rendered report: every executed notebook as HTML, and an index linking them."""
+
+from __future__ import annotations
+
+import html
+import json
+import subprocess
+from pathlib import Path
+
+from .stream import atomic_write_text
+
+__all__ = ["build_report", "source_commit"]
+
+
+def source_commit(root=None) -> str:
+    """The commit the results come from (``+ local changes`` when the tree is dirty)."""
+    root = Path(root or Path(__file__).resolve().parents[1])
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True,
+                                check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "cmaplib", "notebooks", "environments"],
+                               cwd=root, capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown (not a git checkout)"
+    return commit + (" + local changes" if dirty else "")
+
+
+def _title(notebook: dict, fallback: str) -> str:
+    for cell in notebook.get("cells", []):
+        if cell.get("cell_type") == "markdown":
+            for line in "".join(cell.get("source", "")).splitlines():
+                if line.startswith("#"):
+                    return line.lstrip("# ").strip()
+    return fallback
+
+
+def build_report(out_dir, names) -> Path:
+    """Render ``out_dir/notebooks/<name>.ipynb`` to ``out_dir/report/`` with an ``index.html``."""
+    import nbformat
+    from nbconvert import HTMLExporter
+
+    out_dir = Path(out_dir)
+    report = out_dir / "report"
+    report.mkdir(parents=True, exist_ok=True)
+    exporter = HTMLExporter(template_name="lab", embed_images=True)
+    entries = []
+    for name in names:
+        path = out_dir / "notebooks" / f"{name}.ipynb"
+        if not path.exists():
+            continue
+        notebook = nbformat.read(path, as_version=4)
+        body, _ = exporter.from_notebook_node(notebook)
+        atomic_write_text(report / f"{name}.html", body)
+        entries.append((name, _title(json.loads(path.read_text()), name)))
+    summary = out_dir / "tables" / "summary.csv"
+    summary_html = ""
+    if summary.exists():
+        import pandas as pd
+
+        summary_html = pd.read_csv(summary).to_html(index=False, na_rep="", classes="summary", border=0)
+    links = "\n".join(f'<li><a href="{html.escape(n)}.html">{html.escape(t)}</a> '
+                      f'<code>{html.escape(n)}.ipynb</code></li>' for n, t in entries)
+    index = f"""<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>cmaplib reproduction report</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.4}}
+table.summary{{border-collapse:collapse;font-size:90%}}table.summary td,table.summary th{{border:1px solid #ccc;padding:.2em .5em;vertical-align:top}}</style>
+</head><body>
+<h1>cmaplib: reproduction of "Geometric Constraint Identification and Mapping for Mobile Robots"</h1>
+<p>Generated from commit <code>{html.escape(source_commit())}</code> by <code>make reproduce</code>.
+Every notebook below was executed headless with papermill; figures are embedded, so these pages
+read offline.</p>
+<h2>Notebooks</h2>
+<ul>
+{links}
+</ul>
+<h2>Paper vs reproduction</h2>
+{summary_html or "<p>(the summary notebook has not run)</p>"}
+</body></html>
+"""
+    atomic_write_text(report / "index.html", index)
+    return report / "index.html"

@@ -1,0 +1,125 @@
+"""Run every notebook headless with papermill, then render the report.
+
+    python -m cmaplib.reproduce [--quick] [--out DIR] [--only NAME ...] [--timeout SECONDS]
+
+Writes ``DIR/tables/*.csv``, ``DIR/figures/*.png``, executed notebooks in
+``DIR/notebooks/`` and the HTML report in ``DIR/report/``. ``--quick`` runs
+the same notebooks with small parameters (``QUICK_PARAMETERS``) into
+``results/quick`` unless ``--out`` says otherwise. A failing notebook stops
+the run with exit status 1 and a line naming the notebook and cell; what was
+already written stays.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+from .report import build_report
+
+__all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "main", "run_notebooks", "KERNEL_NAME"]
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOK_DIR = ROOT / "notebooks"
+KERNEL_NAME = "cmaplib"
+
+#: The notebooks, in the order they run (the summary reads the others' tables).
+NOTEBOOKS = (
+    "environments",
+    "fig02_false_joining",
+    "fig03_aaai_map",
+    "fig04_museum_map",
+    "fig05_06_primitive_sets",
+    "fig07_operation_sets",
+    "fig08_alpha",
+    "fig09_beta",
+    "fig10_wall_following",
+    "memory",
+    "interactive",
+    "summary",
+)
+
+#: Small parameters for ``--quick`` (CI and a first try); every other parameter keeps its default.
+QUICK_PARAMETERS = {
+    "environments": {},
+    "fig02_false_joining": {"points": 300, "seeds": [0]},
+    "fig03_aaai_map": {"points": 400, "seeds": [0], "contact_models": ["stepping", "exact"]},
+    "fig04_museum_map": {"points": 400, "seeds": [0], "contact_models": ["stepping", "exact"]},
+    "fig05_06_primitive_sets": {"points": {"aaai1994": 400, "nmah": 400}, "checkpoint_every": 200, "seeds": [0]},
+    "fig07_operation_sets": {"points": 300, "seeds": [0]},
+    "fig08_alpha": {"points": 300, "seeds": [0], "alphas": [0.001, 0.002, 0.01, 0.05],
+                    "contact_models": ["stepping", "exact"]},
+    "fig09_beta": {"points": 300, "seeds": [0], "betas": [0.02, 0.1, 0.5]},
+    "fig10_wall_following": {"points": 300, "checkpoint_every": 100, "seeds": [0]},
+    "memory": {"scales": [0.5, 1.0], "points_per_metre": 2.0},
+    "interactive": {"points": 60},
+    "summary": {},
+}
+
+
+def ensure_kernel() -> None:
+    """Register this environment's Python as the ``cmaplib`` Jupyter kernel, if it is not yet."""
+    from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
+
+    try:
+        spec = KernelSpecManager().get_kernel_spec(KERNEL_NAME)
+        if Path(spec.argv[0]).resolve() == Path(sys.executable).resolve():
+            return
+    except NoSuchKernel:
+        pass
+    from ipykernel.kernelspec import install
+
+    install(kernel_name=KERNEL_NAME, display_name="Python (cmaplib)", prefix=sys.prefix)
+
+
+def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 1800, log=print) -> int:
+    """Execute the notebooks into ``out_dir``; return 0, or 1 after the first failure."""
+    import papermill
+    from papermill.exceptions import PapermillExecutionError
+
+    ensure_kernel()
+    out_dir = Path(out_dir).resolve()
+    (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
+    os.environ.setdefault("CMAPLIB_BATCH", "1")
+    for name in NOTEBOOKS:
+        if only and name not in only:
+            continue
+        parameters = {"out_dir": str(out_dir), **(QUICK_PARAMETERS[name] if quick else {})}
+        started = time.perf_counter()
+        log(f"reproduce: {name}.ipynb ...")
+        try:
+            papermill.execute_notebook(
+                str(NOTEBOOK_DIR / f"{name}.ipynb"), str(out_dir / "notebooks" / f"{name}.ipynb"),
+                parameters=parameters, kernel_name=KERNEL_NAME, cwd=str(NOTEBOOK_DIR),
+                progress_bar=False, execution_timeout=timeout,
+            )
+        except PapermillExecutionError as error:
+            log(f"reproduce: notebooks/{name}.ipynb failed in cell {error.exec_count}: "
+                f"{error.ename}: {error.evalue}")
+            return 1
+        log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
+    build_report(out_dir, [n for n in NOTEBOOKS if not only or n in only])
+    log(f"reproduce: report at {out_dir / 'report' / 'index.html'}")
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m cmaplib.reproduce", description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="small parameters, into results/quick")
+    parser.add_argument("--out", default=None)
+    parser.add_argument("--only", nargs="*", default=None, help="run only these notebooks")
+    parser.add_argument("--timeout", type=int, default=1800, help="per-cell timeout [s]")
+    args = parser.parse_args(argv)
+    unknown = [n for n in (args.only or []) if n not in NOTEBOOKS]
+    if unknown:
+        print(f"reproduce: error: --only = {unknown}: not notebooks ({', '.join(NOTEBOOKS)})", file=sys.stderr)
+        return 2
+    out = args.out or str(ROOT / ("results/quick" if args.quick else "results"))
+    return run_notebooks(out, quick=args.quick, only=args.only, timeout=args.timeout)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
