@@ -31,8 +31,8 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/simulate_bench.py
 
 reproduce: $(STAMP)
-	@echo "make reproduce: the notebooks of the reproduction (issue 4) are not built yet;"
-	@echo "the environment is installed in $(VENV) and 'make test' runs the tests."
+	$(BIN)/python -m ipykernel install --sys-prefix --name cmaplib --display-name "Python (cmaplib)" > /dev/null
+	CMAPLIB_BATCH=1 $(BIN)/python -m cmaplib.reproduce $(if $(QUICK),--quick)
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache

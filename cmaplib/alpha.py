@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-__all__ = ["local_residuals", "estimate_alpha"]
+__all__ = ["local_residuals", "neighbour_spacing", "estimate_alpha"]
 
 
 def local_residuals(points, neighbours: int = 6) -> np.ndarray:
@@ -30,15 +30,32 @@ def local_residuals(points, neighbours: int = 6) -> np.ndarray:
     return np.abs(np.einsum("ni,ni->n", centred[:, 0, :], normal))
 
 
-def estimate_alpha(points, eps: float, neighbours: int = 6, factor: float = 2.0) -> float:
-    """alpha = clip(factor * median local residual, 0.1 eps, eps).
+def neighbour_spacing(points) -> np.ndarray:
+    """Each point's distance to its nearest other point [m]."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(points) < 2:
+        return np.zeros(len(points))
+    distance, _ = cKDTree(points).query(points, k=2)
+    return distance[:, 1]
 
-    The median residual is what a typical join costs in Eq. (3); twice it
-    lets a join win for most points on a constraint (for residuals spread
-    uniformly, as with the stepping contact model, twice the median is the
-    95th percentile), while the clip keeps alpha inside the paper's range
-    0.1 eps <= alpha <= eps (Eq. 8). The median resists the large residuals
-    at corners and on curved constraints.
+
+def estimate_alpha(points, eps: float, beta: float = 0.1, neighbours: int = 6, factor: float = 2.0) -> float:
+    """alpha = clip(max(factor * median residual, beta * median spacing / 2), 0.1 eps, eps).
+
+    Two costs of Eq. (3)-(4) that alpha must exceed for points on one
+    constraint to end up in one primitive:
+
+    - joining a point adds at least its distance to the primitive: the
+      median local residual is what a typical join costs, and twice it lets
+      a join win for most points (for residuals spread uniformly, as with the
+      stepping contact model, twice the median is the 95th percentile);
+    - two one-point primitives d apart cost 2 alpha, one line through them
+      beta d / 2 + alpha, so they pair only if d < 2 alpha / beta: alpha must
+      exceed beta times half the typical spacing of neighbouring points.
+
+    The clip keeps alpha inside the paper's range 0.1 eps <= alpha <= eps
+    (Eq. 8). Medians resist the large residuals at corners and on curves.
     """
     residual = float(np.median(local_residuals(points, neighbours)))
-    return float(np.clip(factor * residual, 0.1 * eps, eps))
+    spacing = float(np.median(neighbour_spacing(points)))
+    return float(np.clip(max(factor * residual, beta * spacing / 2.0), 0.1 * eps, eps))

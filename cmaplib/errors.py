@@ -21,8 +21,9 @@ class InputError(ValueError):
     """
 
     def __init__(self, source: str, field: str, value, reason: str):
+        reason = " ".join(str(reason).split())  # one line, whatever a library's message held
         self.source, self.field, self.value, self.reason = source, field, value, reason
-        shown = repr(value)
+        shown = " ".join(repr(value).split())
         if len(shown) > 80:
             shown = shown[:77] + "..."
         super().__init__(f"{source}: {field} = {shown}: {reason}")

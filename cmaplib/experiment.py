@@ -5,6 +5,10 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import numpy as np
+import shapely
+
+from .errors import InputError
 from .identify import ConstraintIdentifier
 from .quality import SAMPLE_SPACING, quality_report
 from .sim import configuration_space, load_world, make_controller
@@ -38,6 +42,8 @@ class RunSettings:
     forced_split: bool = True
     checkpoints: tuple = ()
     scale: float = 1.0
+    heading: float | None = None
+    wall_spacing: float = 0.25
 
     def world(self):
         """The settings' world (scaled when ``scale`` is not 1)."""
@@ -51,16 +57,30 @@ class RunSettings:
     def stream_key(self) -> tuple:
         """What the stream depends on: runs with equal keys see identical points."""
         return (self.environment, self.points, self.seed, self.controller, self.contact_model,
-                self.robot_radius, self.step, self.start, self.replay, self.scale)
+                self.robot_radius, self.step, self.start, self.replay, self.scale, self.heading,
+                self.wall_spacing)
 
 
 def simulate(settings: RunSettings, space=None) -> Stream:
     """The stream of constrained points a controller observes in the settings' world."""
     if space is None:
         space = settings.space()
+    options = {} if settings.heading is None else {"heading": settings.heading}
+    if settings.controller == "wall":
+        options["spacing"] = settings.wall_spacing
     controller = make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
-                                 contact_model=settings.contact_model, start=settings.start)
+                                 contact_model=settings.contact_model, start=settings.start, **options)
     return controller.run(settings.points)
+
+
+def _check_inside(stream: Stream, space, source: str, eps: float) -> None:
+    """A replayed stream must lie in the world it is replayed in (within eps of its boundary)."""
+    region = shapely.buffer(space.world.boundary, eps)
+    inside = shapely.contains_xy(region, stream.points[:, 0], stream.points[:, 1])
+    if not inside.all():
+        first = int(np.flatnonzero(~inside)[0])
+        raise InputError(source, f"line {first + 2}, columns x, y", stream.points[first].tolist(),
+                         f"outside the boundary of {space.world.name} ({int((~inside).sum())} such points)")
 
 
 def run_identification(settings: RunSettings, stream: Stream | None = None, space=None):
@@ -87,8 +107,11 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     if space is None:
         space = settings.space()
     started = time.perf_counter()
-    if stream is None:
-        stream = read_stream(settings.replay).head(settings.points) if settings.replay else simulate(settings, space)
+    if stream is None and settings.replay:
+        stream = read_stream(settings.replay).head(settings.points)
+        _check_inside(stream, space, settings.replay, settings.eps)
+    elif stream is None:
+        stream = simulate(settings, space)
     seconds_simulate = time.perf_counter() - started
     identifier = ConstraintIdentifier(alpha=settings.alpha, beta=settings.beta, eps=settings.eps,
                                       primitives=settings.primitives, operations=settings.operations,

@@ -48,6 +48,33 @@ def coverage_percent(model: ConstraintModel, samples: np.ndarray, eps: float) ->
     return 100.0 * float(np.mean(model.distance(samples) < eps))
 
 
+def _distance_to(constraints, points) -> np.ndarray:
+    """Exact distance from each point to the constraints, through an STRtree of their segments."""
+    if len(points) == 0:
+        return np.empty(0)
+    coords = [shapely.get_coordinates(ring) for ring in shapely.get_parts(constraints)]
+    segments = shapely.linestrings(np.concatenate([np.stack([c[:-1], c[1:]], axis=1) for c in coords]))
+    index, distance = shapely.STRtree(segments).query_nearest(points, return_distance=True, all_matches=False)
+    result = np.empty(len(points))
+    result[index[0]] = distance
+    return result
+
+
+def _model_samples(model: ConstraintModel, spacing: float):
+    """Samples along every primitive of non-zero length, and which primitive each belongs to."""
+    samples, owner = [], []
+    for j, primitive in enumerate(model.primitives):
+        if primitive.length > 0.0:
+            geometry = primitive.geometry
+            count = max(2, int(np.ceil(geometry.length / spacing)))
+            samples.append(shapely.line_interpolate_point(geometry, (np.arange(count) + 0.5) / count,
+                                                          normalized=True))
+            owner.append(np.full(count, j))
+    if not samples:
+        return np.empty(0, dtype=object), np.empty(0, dtype=int)
+    return np.concatenate(samples), np.concatenate(owner)
+
+
 def precision_percent(model: ConstraintModel, constraints, eps: float,
                       spacing: float = PRECISION_SPACING) -> float:
     """Percentage of the model's length that lies within eps of an actual constraint.
@@ -56,21 +83,14 @@ def precision_percent(model: ConstraintModel, constraints, eps: float,
     weighted by the length they stand for. An empty model (or one of
     zero-length primitives only) has no length and a precision of 100.
     """
-    within, total = 0.0, 0.0
-    for primitive in model.primitives:
-        length = primitive.length
-        if length == 0.0:
-            continue
-        close = shapely.distance(constraints, _samples_along(primitive, spacing)) <= eps
-        within += length * float(np.mean(close))
-        total += length
-    return 100.0 if total == 0.0 else 100.0 * within / total
-
-
-def _samples_along(primitive, spacing: float) -> np.ndarray:
-    geometry = primitive.geometry
-    count = max(2, int(np.ceil(geometry.length / spacing)))
-    return shapely.line_interpolate_point(geometry, (np.arange(count) + 0.5) / count, normalized=True)
+    samples, owner = _model_samples(model, spacing)
+    if len(samples) == 0:
+        return 100.0
+    close = _distance_to(constraints, samples) <= eps
+    lengths = np.array([p.length for p in model.primitives])
+    share = np.bincount(owner, weights=close, minlength=len(lengths)) / np.maximum(
+        np.bincount(owner, minlength=len(lengths)), 1)
+    return 100.0 * float(np.sum(lengths * share) / np.sum(lengths))
 
 
 def false_joins(model: ConstraintModel, constraints, eps: float, spacing: float = PRECISION_SPACING) -> int:
@@ -80,12 +100,11 @@ def false_joins(model: ConstraintModel, constraints, eps: float, spacing: float 
     through free space somewhere along it; one that only fits noisy points
     stays within a few eps.
     """
-    count = 0
-    for primitive in model.primitives:
-        if primitive.length > 0.0:
-            far = shapely.distance(constraints, _samples_along(primitive, spacing)).max()
-            count += int(far > FALSE_JOIN_DISTANCE * eps)
-    return count
+    samples, owner = _model_samples(model, spacing)
+    if len(samples) == 0:
+        return 0
+    far = _distance_to(constraints, samples) > FALSE_JOIN_DISTANCE * eps
+    return int(len(np.unique(owner[far])))
 
 
 def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> int:

@@ -53,7 +53,8 @@ QUICK_PARAMETERS = {
     "fig08_alpha": {"points": 300, "seeds": [0], "alphas": [0.001, 0.002, 0.01, 0.05],
                     "contact_models": ["stepping", "exact"]},
     "fig09_beta": {"points": 300, "seeds": [0], "betas": [0.02, 0.1, 0.5]},
-    "fig10_wall_following": {"points": 300, "checkpoint_every": 100, "seeds": [0]},
+    "fig10_wall_following": {"points": 300, "checkpoint_every": 100, "headings_deg": [-90],
+                             "spacings_m": [0.03, 0.25]},
     "memory": {"scales": [0.5, 1.0], "points_per_metre": 2.0},
     "interactive": {"points": 60},
     "summary": {},
@@ -75,7 +76,8 @@ def ensure_kernel() -> None:
     install(kernel_name=KERNEL_NAME, display_name="Python (cmaplib)", prefix=sys.prefix)
 
 
-def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 1800, log=print) -> int:
+def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 1800, log=print,
+                  notebook_dir=NOTEBOOK_DIR, names=NOTEBOOKS) -> int:
     """Execute the notebooks into ``out_dir``; return 0, or 1 after the first failure."""
     import papermill
     from papermill.exceptions import PapermillExecutionError
@@ -84,24 +86,24 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 1800, 
     out_dir = Path(out_dir).resolve()
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("CMAPLIB_BATCH", "1")
-    for name in NOTEBOOKS:
+    for name in names:
         if only and name not in only:
             continue
-        parameters = {"out_dir": str(out_dir), **(QUICK_PARAMETERS[name] if quick else {})}
+        parameters = {"out_dir": str(out_dir), **(QUICK_PARAMETERS.get(name, {}) if quick else {})}
         started = time.perf_counter()
         log(f"reproduce: {name}.ipynb ...")
         try:
             papermill.execute_notebook(
-                str(NOTEBOOK_DIR / f"{name}.ipynb"), str(out_dir / "notebooks" / f"{name}.ipynb"),
-                parameters=parameters, kernel_name=KERNEL_NAME, cwd=str(NOTEBOOK_DIR),
-                progress_bar=False, execution_timeout=timeout,
+                str(Path(notebook_dir) / f"{name}.ipynb"), str(out_dir / "notebooks" / f"{name}.ipynb"),
+                parameters=parameters, kernel_name=KERNEL_NAME, cwd=str(notebook_dir),
+                progress_bar=False, execution_timeout=timeout, stdout_file=sys.stdout,
             )
         except PapermillExecutionError as error:
             log(f"reproduce: notebooks/{name}.ipynb failed in cell {error.exec_count}: "
                 f"{error.ename}: {error.evalue}")
             return 1
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
-    build_report(out_dir, [n for n in NOTEBOOKS if not only or n in only])
+    build_report(out_dir, [n for n in names if not only or n in only])
     log(f"reproduce: report at {out_dir / 'report' / 'index.html'}")
     return 0
 

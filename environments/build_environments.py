@@ -64,7 +64,7 @@ def fig1_office():
 
 def fig2_false_join():
     boundary = shapely.box(0, 0, 12, 8)
-    obstacles = [("wall with a 1.4 m passage", doorwayed_wall((0, 4), (12, 4), [(5.0, 6.4)]))]
+    obstacles = [("wall with a 1.8 m passage", doorwayed_wall((0, 4), (12, 4), [(5.0, 6.8)]))]
     write("fig2_false_join", "Passageway and corners where false joining happens (Fig. 2)",
           boundary, obstacles, (2.0, 2.0))
 
@@ -101,11 +101,14 @@ def nmah():
         ("upper small circle", disc(7.45, 11, 0.4)),  # 1.15 m to the case: the robot just fits
         ("lower small circle", disc(7.75, 5, 0.4)),  # 0.85 m to the case: it does not
         ("annular room wall", ring_wall.difference(junctions)),
+        # the annular room joins the north and south walls: the west and east halls meet only in it
+        ("annular room links", shapely.MultiLineString([[(40, 13.15), (40, 16)], [(40, 0), (40, 2.85)]])),
         ("annular room island", disc(40, 8, 2)),
         ("right hall case", shapely.box(55, 6, 60, 10)),
     ]
     write("nmah", "Reconstruction of the National Museum of American History hall (about 85 m long): "
-          "circular walls, an annular room with two junctions, islands in the middle of rooms, and two "
+          "circular walls, an annular room joining the west and east halls through two junctions, islands in "
+          "the middle of rooms, and two "
           "small circular objects in the left room", hall, obstacles, (3.0, 3.0))
 
 

@@ -74,3 +74,19 @@ def test_python_dash_m(tmp_path):
     run = subprocess.run([sys.executable, "-m", "cmaplib", "identify", "fig2_false_join", "--points", "50"],
                          capture_output=True, text=True, check=True)
     assert run.stdout.startswith("fig2_false_join: 50 constrained points")
+
+
+def test_replayed_points_outside_the_world_are_named(capsys, tmp_path):
+    path = tmp_path / "far.csv"
+    path.write_text("x,y\n1.0,1.0\n250.0,3.0\n")
+    assert main(["identify", "fig1_office", "--replay", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}: line 3, columns x, y = [250.0, 3.0]: outside the boundary of fig1_office" in err
+
+
+def test_duplicate_points_are_allowed(capsys, tmp_path):
+    path = tmp_path / "twice.csv"
+    path.write_text("x,y\n1.0,0.5\n1.0,0.5\n2.0,0.5\n2.0,0.5\n")
+    assert main(["identify", "fig1_office", "--replay", str(path), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["points"] == 4 and result["primitives"] <= 2

@@ -64,3 +64,21 @@ def test_precision_falls_for_a_false_join_across_a_passage():
 def test_occupancy_grid_bytes():
     assert occupancy_grid_bytes((0, 0, 32, 23), 0.1) == 320 * 230
     assert occupancy_grid_bytes((0, 0, 32, 23), 0.01) == 3200 * 2300
+
+
+def test_strtree_distances_equal_shapely(room_space):
+    from cmaplib.quality import _distance_to
+
+    points = shapely.points(np.random.default_rng(3).uniform(-1, 5, (300, 2)))
+    np.testing.assert_allclose(_distance_to(room_space.constraints, points),
+                               shapely.distance(room_space.constraints, points), atol=1e-12)
+
+
+def test_false_joins_count_primitives_through_free_space():
+    from cmaplib.quality import false_joins
+
+    constraints = shapely.MultiLineString([[(0, 0), (1, 0)], [(2, 0), (3, 0)]])
+    joined = ConstraintModel((LineSegment.from_points([[0, 0], [3, 0]]),
+                              LineSegment.from_points([[0, 0], [1, 0]])), 0.002, 0.1)
+    assert false_joins(joined, constraints, 0.01) == 1
+    assert false_joins(ConstraintModel((), 0.002, 0.1), constraints, 0.01) == 0

@@ -195,20 +195,26 @@ class WallFollowingController(Controller):
     ----------
     spacing : float
         Distance along the constraint between successive contacts [m].
+    heading : float, optional
+        Direction of the first move [rad]; random (from the seed) by default.
     """
 
     name = "wall"
 
     def __init__(self, space, seed=0, step=0.01, contact_model="stepping", start=None,
-                 stepping="raycast", spacing=0.25):
+                 stepping="raycast", spacing=0.25, heading=None):
         super().__init__(space, seed, step, contact_model, start, stepping)
         self.spacing = float(spacing)
+        self.heading = heading
         self._touching = False
 
     def next_contact(self):
         path = [self.position.copy()]
         if not self._touching:
-            direction = self._random_free_direction()
+            if self.heading is None:
+                direction = self._random_free_direction()
+            else:
+                direction = np.array([np.cos(self.heading), np.sin(self.heading)])
             self._move(direction)
             self._touching = True
             path.append(self.position.copy())

@@ -1,0 +1,127 @@
+"""Every notebook runs headless in QUICK mode through papermill and writes sane tables."""
+
+import ast
+import json
+from pathlib import Path
+
+import nbformat
+import pandas as pd
+import pytest
+
+from cmaplib.reproduce import NOTEBOOK_DIR, NOTEBOOKS, QUICK_PARAMETERS, run_notebooks
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="session")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("quick")
+    lines = []
+    assert run_notebooks(out, quick=True, log=lines.append) == 0, "\n".join(lines)
+    return out
+
+
+def table(out, name):
+    return pd.read_csv(out / "tables" / f"{name}.csv")
+
+
+def test_sources_have_no_outputs_and_literal_parameters():
+    assert sorted(p.stem for p in NOTEBOOK_DIR.glob("*.ipynb")) == sorted(NOTEBOOKS)
+    for name in NOTEBOOKS:
+        book = json.loads((NOTEBOOK_DIR / f"{name}.ipynb").read_text())
+        code = [c for c in book["cells"] if c["cell_type"] == "code"]
+        assert all(not c.get("outputs") and c.get("execution_count") is None for c in code), name
+        assert book["cells"][0]["cell_type"] == "markdown", name
+        tagged = [c for c in code if "parameters" in c.get("metadata", {}).get("tags", [])]
+        assert len(tagged) == 1, name
+        for statement in ast.parse("".join(tagged[0]["source"])).body:
+            assert isinstance(statement, ast.Assign), name
+            ast.literal_eval(statement.value)  # literals only: derived values go in the next cell
+        names = {t.id for s in ast.parse("".join(tagged[0]["source"])).body for t in s.targets}
+        assert "out_dir" in names and set(QUICK_PARAMETERS[name]) <= names, name
+
+
+def test_every_notebook_executed_and_reported(quick):
+    for name in NOTEBOOKS:
+        book = nbformat.read(quick / "notebooks" / f"{name}.ipynb", as_version=4)
+        errors = [o for c in book.cells if c.cell_type == "code" for o in c.get("outputs", [])
+                  if o.get("output_type") == "error"]
+        assert not errors, name
+    index = (quick / "report" / "index.html").read_text()
+    for name in NOTEBOOKS:
+        assert f'href="{name}.html"' in index
+        assert (quick / "report" / f"{name}.html").stat().st_size > 10_000
+    assert "Generated from commit" in index
+
+
+def test_environment_table(quick):
+    t = table(quick, "environments")
+    assert list(t["environment"]) == ["fig1_office", "fig2_false_join", "aaai1994", "nmah"]
+    assert (t["constraint_length_m"] > 0).all()
+    assert (t["coverage_samples"] == (t["constraint_length_m"] / 0.5).round().astype(int)).all() or (
+        (t["coverage_samples"] - t["constraint_length_m"] / 0.5).abs() <= t["constraint_rings"]).all()
+    row = t[t["environment"] == "aaai1994"].iloc[0]
+    assert row["grid_bytes_10cm"] == 320 * 230
+
+
+def test_map_tables(quick):
+    for name, paper in [("fig03_aaai_map", 197), ("fig04_museum_map", 125)]:
+        t = table(quick, name)
+        assert list(t["contact_model"]) == QUICK_PARAMETERS[name]["contact_models"]
+        assert t["coverage_percent_mean"].between(0, 100).all()
+        assert t["precision_percent_mean"].between(0, 100).all()
+        assert (t["paper_primitives"] == paper).all()
+        runs = table(quick, f"{name}_runs")
+        assert len(runs) == len(QUICK_PARAMETERS[name]["contact_models"])
+        assert (runs["points"] == QUICK_PARAMETERS[name]["points"]).all()
+
+
+def test_sweep_tables(quick):
+    t = table(quick, "fig05_06_primitive_sets")
+    assert len(t) == 2 * 3 * 2 and set(t["points"]) == {200, 400}
+    t = table(quick, "fig07_operation_sets")
+    assert list(t["operation_set"]) == list("ABCDE")
+    assert (t["primitives_mean"] >= 1).all()
+    t = table(quick, "fig08_alpha")
+    assert len(t) == 2 * 4
+    study = table(quick, "fig08_alpha_study")
+    assert set(study["knee_alpha"]) <= {0.001, 0.002, 0.01, 0.05}
+    assert study["alpha_rule_mean"].between(0.001, 0.01).all()
+    assert list(table(quick, "fig09_beta")["beta"]) == [0.02, 0.1, 0.5]
+    assert list(table(quick, "fig10_wall_following")["points"]) == [100, 200, 300]
+
+
+def test_memory_table(quick):
+    t = table(quick, "memory")
+    assert len(t) == 4 + 2
+    assert (t["grid_bytes_3dof_10deg"] == 36 * t["grid_bytes_10cm"]).all()
+    assert (t["map_bytes"] < t["grid_bytes_1cm"]).all()
+    scaled = t.iloc[4:]
+    assert scaled["area_m2"].tolist() == pytest.approx([0.25 * 32 * 23, 32 * 23])
+
+
+def test_summary_table(quick):
+    t = table(quick, "summary")
+    assert set(t["verdict"]) <= {"reproduced", "differs", "not reproduced"}
+    assert len(t) >= 25
+    assert t.loc[t["paper says"].str.contains("3.23e11"), "verdict"].item() == "reproduced"
+
+
+def test_a_failing_notebook_stops_the_run_and_names_its_cell(tmp_path):
+    books = tmp_path / "books"
+    books.mkdir()
+    for name, source in [("good", "import pathlib\npathlib.Path(out_dir, 'good.txt').write_text('kept')"),
+                         ("bad", "raise RuntimeError('boom')"), ("never", "pass")]:
+        book = nbformat.v4.new_notebook()
+        parameters = nbformat.v4.new_code_cell("out_dir = '.'")
+        parameters.metadata["tags"] = ["parameters"]
+        book.cells = [nbformat.v4.new_markdown_cell(f"# {name}"), parameters, nbformat.v4.new_code_cell(source)]
+        nbformat.write(book, books / f"{name}.ipynb")
+    lines = []
+    out = tmp_path / "out"
+    out.mkdir()
+    code = run_notebooks(out, log=lines.append, notebook_dir=books, names=("good", "bad", "never"))
+    assert code == 1
+    assert any("notebooks/bad.ipynb failed in cell" in line and "RuntimeError: boom" in line for line in lines)
+    assert (out / "good.txt").read_text() == "kept"
+    assert not (out / "notebooks" / "never.ipynb").exists()

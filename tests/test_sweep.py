@@ -1,0 +1,85 @@
+"""Sweeps: grid order, determinism, resume after SIGKILL, and the Dask path."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from cmaplib.experiment import RunSettings
+from cmaplib.sweep import TIMING_COLUMNS, grid, run_sweep, settings_key
+
+BASE = RunSettings("fig1_office", points=120, checkpoints=(60,))
+
+
+def _without_timing(table):
+    return table.drop(columns=list(TIMING_COLUMNS))
+
+
+def test_grid_is_the_product_in_a_fixed_order():
+    runs = grid(BASE, seed=[0, 1], alpha=[0.002, 0.01])
+    assert [(r.seed, r.alpha) for r in runs] == [(0, 0.002), (0, 0.01), (1, 0.002), (1, 0.01)]
+    assert len({settings_key(r) for r in runs}) == 4
+
+
+def test_same_grid_same_table_and_streams_shared(tmp_path):
+    runs = grid(BASE, primitives=["lines", "lines+arcs"], seed=[0, 1])
+    first = run_sweep(runs, tmp_path / "a", n_jobs=2, progress="none")
+    second = run_sweep(runs, tmp_path / "b", n_jobs=1, progress="none")
+    pd.testing.assert_frame_equal(_without_timing(first), _without_timing(second))
+    assert first.attrs["computed"] == 4
+    assert len(list((tmp_path / "a" / "streams").iterdir())) == 2  # one recorded stream per seed
+    assert list(first["points"]) == [60, 120] * 4
+    again = run_sweep(runs, tmp_path / "a", progress="none")
+    assert again.attrs["computed"] == 0
+
+
+SCRIPT = """
+import sys
+from cmaplib.experiment import RunSettings
+from cmaplib.sweep import grid, run_sweep
+runs = grid(RunSettings("fig1_office", points=300), seed=list(range(8)))
+run_sweep(runs, sys.argv[1], n_jobs=1, progress="none")
+"""
+
+
+def test_killed_sweep_resumes_without_recomputing(tmp_path):
+    cache = tmp_path / "cache"
+    process = subprocess.Popen([sys.executable, "-c", SCRIPT, str(cache)])
+    runs_dir = cache / "runs"
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(runs_dir.glob("*.json")) if runs_dir.exists() else []) < 2:
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    finished = {p.name: p.stat().st_mtime_ns for p in runs_dir.glob("*.json")}
+    assert 2 <= len(finished) < 8
+    assert not [p for p in cache.rglob("*") if p.name.endswith(".tmp")]  # nothing half-written
+    for path in runs_dir.glob("*.json"):
+        json.loads(path.read_text())  # every file that exists is whole
+    runs = grid(RunSettings("fig1_office", points=300), seed=list(range(8)))
+    resumed = run_sweep(runs, cache, n_jobs=1, progress="none")
+    assert resumed.attrs["computed"] == 8 - len(finished)
+    assert {p.name: p.stat().st_mtime_ns for p in runs_dir.glob("*.json") if p.name in finished} == finished
+    fresh = run_sweep(runs, tmp_path / "fresh", n_jobs=2, progress="none")
+    pd.testing.assert_frame_equal(_without_timing(resumed), _without_timing(fresh))
+
+
+def test_dask_backend_on_a_local_cluster(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    runs = grid(BASE, seed=[0, 1, 2])
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        table = run_sweep(runs, tmp_path / "dask", backend="dask", scheduler=cluster.scheduler_address,
+                          progress="none")
+    local = run_sweep(runs, tmp_path / "local", n_jobs=1, progress="none")
+    pd.testing.assert_frame_equal(_without_timing(table), _without_timing(local))
+
+
+def test_dask_backend_needs_an_address(tmp_path, monkeypatch):
+    monkeypatch.delenv("CMAPLIB_DASK_SCHEDULER", raising=False)
+    with pytest.raises(ValueError, match="needs a scheduler address"):
+        run_sweep(grid(BASE, seed=[0]), tmp_path, backend="dask", progress="none")
