@@ -112,6 +112,12 @@ def nmah():
           "small circular objects in the left room", hall, obstacles, (3.0, 3.0))
 
 
+def room3dof():
+    boundary = shapely.box(0, 0, 2, 2).union(shapely.box(2, 0.5, 3, 1.5))
+    write("room3dof", "The three-degree-of-freedom experiment (Fig. 11): a 2 m square room with a 1 m square "
+          "added on one side", shapely.normalize(boundary), [], (1.0, 1.0))
+
+
 if __name__ == "__main__":
-    for build in (fig1_office, fig2_false_join, aaai1994, nmah):
+    for build in (fig1_office, fig2_false_join, aaai1994, nmah, room3dof):
         build()

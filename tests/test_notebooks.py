@@ -88,7 +88,8 @@ def test_sweep_tables(quick):
     assert set(study["knee_alpha"]) <= {0.001, 0.002, 0.01, 0.05}
     assert study["alpha_rule_mean"].between(0.001, 0.01).all()
     assert list(table(quick, "fig09_beta")["beta"]) == [0.02, 0.1, 0.5]
-    assert list(table(quick, "fig10_wall_following")["points"]) == [100, 200, 300]
+    fig10 = table(quick, "fig10_wall_following")
+    assert list(fig10["points"]) == [100, 200, 300] * 2 and sorted(set(fig10["wall_spacing"])) == [0.03, 0.25]
 
 
 def test_memory_table(quick):
@@ -113,6 +114,7 @@ def test_a_failing_notebook_stops_the_run_and_names_its_cell(tmp_path):
     for name, source in [("good", "import pathlib\npathlib.Path(out_dir, 'good.txt').write_text('kept')"),
                          ("bad", "raise RuntimeError('boom')"), ("never", "pass")]:
         book = nbformat.v4.new_notebook()
+        book.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
         parameters = nbformat.v4.new_code_cell("out_dir = '.'")
         parameters.metadata["tags"] = ["parameters"]
         book.cells = [nbformat.v4.new_markdown_cell(f"# {name}"), parameters, nbformat.v4.new_code_cell(source)]

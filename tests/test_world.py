@@ -180,3 +180,23 @@ def test_bad_map_server_yaml_is_named(tmp_path, yaml_text, field, fragment):
 def test_unknown_environment_name():
     with pytest.raises(InputError, match="arguments: ENV = 'atlantis': not an environment name"):
         load_world("atlantis")
+
+
+def test_unreadable_image_is_named(tmp_path):
+    (tmp_path / "broken.pgm").write_bytes(b"P5\n this is not an image")
+    path = tmp_path / "map.yaml"
+    path.write_text("image: broken.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n")
+    with pytest.raises(InputError, match=r"map.yaml: image = 'broken.pgm': cannot read the image"):
+        load_world(path)
+
+
+def test_cli_reports_a_bad_world_file_in_one_line(tmp_path, capsys):
+    from cmaplib.cli import main
+
+    path = tmp_path / "bad.geojson"
+    path.write_text('{"type": "FeatureCollection", "features": [{"type": "Feature", '
+                    '"properties": {"role": "wall"}, "geometry": null}]}')
+    assert main(["identify", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"cmap: error: {path}: features[0].properties.role = 'wall': must be one of " \
+                  f"['boundary', 'obstacle', 'start']\n"

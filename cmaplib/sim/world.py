@@ -217,7 +217,7 @@ def _load_map_server(path: Path) -> World:
     try:
         with Image.open(image_path) as image:
             pixels = np.asarray(image.convert("L"), dtype=float)
-    except (FileNotFoundError, OSError) as exc:
+    except (OSError, ValueError, SyntaxError) as exc:  # PIL reports a bad header as any of these
         raise InputError(source, "image", str(meta["image"]), f"cannot read the image ({exc})") from None
     # map_server: p = (255 - value) / 255 is the occupancy probability (inverted when negate)
     occupancy = pixels / 255.0 if negate else (255.0 - pixels) / 255.0

@@ -1,0 +1,143 @@
+"""The rectangular car-like robot of Section 5: footprint, kinematics and a random controller.
+
+The robot is a 0.4 m x 0.2 m rectangle (Section 5.3) whose reference point is
+its centre, driven as a bicycle: wheelbase ``WHEELBASE``, steering limited to
+``MAX_STEERING`` (our choices; docs/decisions.md). Its configuration is
+(x, y, theta) with theta in [0, 2 pi); the identifier works on
+(x, y, theta / 2), the paper's scaling (``to_identification``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from ..errors import InputError
+from ..stream import Stream
+from .world import World
+
+__all__ = ["ROBOT_LENGTH", "ROBOT_WIDTH", "WHEELBASE", "MAX_STEERING", "footprint", "CarSpace",
+           "RandomCarController", "to_identification", "THETA_SCALE"]
+
+ROBOT_LENGTH = 0.4  # [m] (Section 5.3)
+ROBOT_WIDTH = 0.2  # [m] (Section 5.3)
+WHEELBASE = 0.3  # [m], our choice: three quarters of the length
+MAX_STEERING = np.deg2rad(30.0)  # [rad], our choice: minimum turning radius WHEELBASE / tan 30 deg = 0.52 m
+#: theta is scaled by this for identification (Section 5.3: "theta / 2 was used for the third axis").
+THETA_SCALE = 0.5
+
+
+def footprint(x: float, y: float, theta: float, length: float = ROBOT_LENGTH, width: float = ROBOT_WIDTH):
+    """The robot's rectangle at (x, y, theta): centred, long side along theta."""
+    c, s = np.cos(theta), np.sin(theta)
+    half = np.array([[length, width], [-length, width], [-length, -width], [length, -width]]) / 2.0
+    corners = half @ np.array([[c, s], [-s, c]]) + [x, y]
+    return shapely.Polygon(corners)
+
+
+def to_identification(configurations) -> np.ndarray:
+    """(x, y, theta) -> (x, y, theta / 2), the coordinates the identifier sees."""
+    configurations = np.asarray(configurations, dtype=float).reshape(-1, 3)
+    return configurations * [1.0, 1.0, THETA_SCALE]
+
+
+class CarSpace:
+    """Where the rectangle may be: inside the boundary and clear of the obstacles (closed sets).
+
+    Parameters
+    ----------
+    world : World
+    start : (x, y, theta), optional
+        Start configuration; the world's start point with theta = 0 by default.
+    """
+
+    def __init__(self, world: World, start=None, length=ROBOT_LENGTH, width=ROBOT_WIDTH):
+        self.world = world
+        self.length, self.width = length, width
+        region = world.boundary if world.obstacles.is_empty else shapely.difference(world.boundary, world.obstacles)
+        self.region = region
+        shapely.prepare(self.region)
+        if start is None:
+            start = (*world.start.coords[0], 0.0)
+        self.start = np.array(start, dtype=float)
+        if not self.is_free(*self.start):
+            raise InputError(world.source, "start", self.start.tolist(),
+                             f"a {length} m x {width} m robot does not fit there")
+
+    def is_free(self, x, y, theta) -> bool:
+        """True when the rectangle at (x, y, theta) lies in the closed free region."""
+        return bool(self.region.covers(footprint(x, y, theta, self.length, self.width)))
+
+
+class RandomCarController:
+    """Random driving (Section 5.3): random speed sign and steering, changed at random and on contact.
+
+    The robot moves in steps of ``step`` metres along its heading; the
+    steering turns it by ``step * tan(steering) / WHEELBASE`` per step. It
+    keeps a speed sign (forward or reverse) and a steering angle for a
+    geometric number of steps (mean ``mean_run`` metres), then draws new ones.
+    When the next step would make the rectangle touch a wall, the current
+    configuration is a constrained point (theta wrapped to [0, 2 pi)) and
+    new controls are drawn until the next step is free.
+
+    Parameters
+    ----------
+    space : CarSpace
+    seed : int
+    step : float [m]
+    mean_run : float [m]
+    """
+
+    name = "car_random"
+
+    def __init__(self, space: CarSpace, seed: int = 0, step: float = 0.01, mean_run: float = 1.0):
+        self.space, self.seed, self.step, self.mean_run = space, seed, float(step), float(mean_run)
+        self.rng = np.random.default_rng(seed)
+        self.state = space.start.copy()
+        self.travelled = 0.0
+        self._draw_controls()
+
+    def _draw_controls(self):
+        self.sign = 1.0 if self.rng.random() < 0.5 else -1.0
+        self.steering = self.rng.uniform(-MAX_STEERING, MAX_STEERING)
+        self.steps_left = int(self.rng.geometric(self.step / self.mean_run))
+
+    def _next(self, state):
+        x, y, theta = state
+        ds = self.sign * self.step
+        return np.array([x + ds * np.cos(theta), y + ds * np.sin(theta),
+                         theta + ds * np.tan(self.steering) / WHEELBASE])
+
+    def next_contact(self):
+        """Drive until the next step would collide; return (configuration, direction)."""
+        while True:
+            candidate = self._next(self.state)
+            if not self.space.is_free(*candidate):
+                point = np.array([*self.state[:2], np.mod(self.state[2], 2 * np.pi)])
+                motion = to_identification(candidate - self.state)[0]
+                direction = motion / np.linalg.norm(motion)
+                for _ in range(1000):
+                    self._draw_controls()
+                    if self.space.is_free(*self._next(self.state)):
+                        break
+                else:
+                    raise RuntimeError(f"the car is stuck at {self.state.tolist()}")
+                return point, direction
+            self.state = candidate
+            self.travelled += self.step
+            self.steps_left -= 1
+            if self.steps_left <= 0:
+                self._draw_controls()
+
+    def run(self, n_points: int) -> Stream:
+        """Collect ``n_points`` constrained configurations (x, y, theta)."""
+        if not (isinstance(n_points, (int, np.integer)) and n_points > 0):
+            raise InputError("parameters", "points", n_points, "must be a whole number > 0")
+        points, directions, travelled = [], [], []
+        for _ in range(n_points):
+            point, direction = self.next_contact()
+            points.append(point)
+            directions.append(direction)
+            travelled.append(self.travelled)
+        info = {"controller": self.name, "seed": self.seed, "step": self.step, "environment": self.space.world.name}
+        return Stream(np.array(points), np.array(directions), tuple(None for _ in points), np.array(travelled), info)
