@@ -1,10 +1,14 @@
 """The ``cmap`` command line: simulate streams and identify maps.
 
     cmap simulate ENV --points N --seed S [--controller random|wall] [--robot-radius R]
-                      [--contact-model M] --out FILE.csv
+                      [--contact-model M] [--dof 2|3] --out FILE.csv
     cmap identify ENV [--points N] [--seed S] [--controller random|wall] [--replay FILE.csv]
-                      [--primitives SET] [--operations A-E] [--alpha A] [--beta B] [--eps E]
-                      [--robot-radius R] [--contact-model M] [--json]
+                      [--primitives SET] [--operations A-E|table2] [--alpha A] [--beta B] [--eps E]
+                      [--robot-radius R] [--contact-model M] [--dof 2|3] [--periodic] [--json]
+
+``--dof 3`` drives the 0.4 m x 0.2 m car-like robot of Section 5 and
+identifies planar polygons in (x, y, theta / 2) (defaults: ``polygons``,
+operation set ``table2``).
 
 Bad input exits with status 2 and one line naming the file, field and value.
 """
@@ -57,6 +61,8 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--contact-model", choices=CONTACT_MODELS, default="stepping")
         sub.add_argument("--step", type=float, default=PAPER_DEFAULTS["step"])
         sub.add_argument("--start", type=float, nargs=2, metavar=("X", "Y"), default=None)
+        sub.add_argument("--dof", type=int, choices=(2, 3), default=2,
+                         help="2: circular robot (x, y); 3: rectangular car-like robot (x, y, theta)")
 
     sim = commands.add_parser("simulate", help="record a stream of constrained points")
     world_options(sim, None)
@@ -65,8 +71,11 @@ def build_parser() -> argparse.ArgumentParser:
     ident = commands.add_parser("identify", help="identify a map and report its quality")
     world_options(ident, 1000)
     ident.add_argument("--replay", default=None, help="a recorded stream CSV instead of simulating")
-    ident.add_argument("--primitives", choices=sorted(PRIMITIVE_SETS), default="lines+arcs+cubics")
-    ident.add_argument("--operations", choices=[k for k in OPERATION_SETS if len(k) == 1], default="E")
+    ident.add_argument("--primitives", choices=sorted(PRIMITIVE_SETS), default=None,
+                       help="default: lines+arcs+cubics in 2-D, polygons in 3-D")
+    ident.add_argument("--operations", choices=sorted(OPERATION_SETS), default=None,
+                       help="default: E in 2-D, table2 in 3-D")
+    ident.add_argument("--periodic", action="store_true", help="3-D: treat theta as periodic (no seam)")
     ident.add_argument("--alpha", type=float, default=PAPER_DEFAULTS["alpha"])
     ident.add_argument("--beta", type=float, default=PAPER_DEFAULTS["beta"])
     ident.add_argument("--eps", type=float, default=PAPER_DEFAULTS["eps"])
@@ -77,26 +86,37 @@ def build_parser() -> argparse.ArgumentParser:
 def _settings(args) -> RunSettings:
     fields = dict(environment=args.environment, seed=args.seed, controller=args.controller,
                   contact_model=args.contact_model, robot_radius=args.robot_radius, step=args.step,
-                  start=tuple(args.start) if args.start else None)
+                  start=tuple(args.start) if args.start else None, dof=args.dof)
     if args.points is not None:
         fields["points"] = args.points
+    three = args.dof == 3
+    fields.update(primitives=getattr(args, "primitives", None) or ("polygons" if three else "lines+arcs+cubics"),
+                  operations=getattr(args, "operations", None) or ("table2" if three else "E"))
     if args.command == "identify":
-        fields.update(primitives=args.primitives, operations=args.operations, alpha=args.alpha,
-                      beta=args.beta, eps=args.eps, replay=args.replay)
+        fields.update(alpha=args.alpha, beta=args.beta, eps=args.eps, replay=args.replay, periodic=args.periodic)
     return RunSettings(**fields)
 
 
 def _summary(result: dict) -> str:
     kinds = ", ".join(f"{n} {k}s" for k, n in sorted(result["primitives_by_type"].items())) or "none"
+    if result.get("dof") == 3:
+        seam = "periodic theta" if result["periodic"] else "theta in [0, 2 pi)"
+        robot, where = f"rectangular robot, {seam}", "on the constraint surface"
+        extent, grid = "area", " and 10 degrees"
+    else:
+        robot = f"contact {result['contact_model']}"
+        where = f"(every {result['sample_spacing']} m of {result['constraint_length']:.1f} m of constraints)"
+        extent, grid = "length", ""
+    paper = ("no size in the paper;" if result["map_bytes"] is None
+             else f"{result['map_bytes']} bytes (paper's accounting),")
     return "\n".join([
         f"{result['environment']}: {result['points']} constrained points "
-        f"({result['controller']}, seed {result['seed']}, contact {result['contact_model']})",
+        f"({result['controller']}, seed {result['seed']}, {robot})",
         f"  model      {result['primitives']} primitives ({kinds}); {result['forced_splits']} forced splits",
-        f"  coverage   {result['coverage_percent']:.1f}% of {result['samples']} samples "
-        f"(every {result['sample_spacing']} m of {result['constraint_length']:.1f} m of constraints)",
-        f"  precision  {result['precision_percent']:.1f}% of the model's length within eps",
-        f"  map        {result['map_bytes']} bytes (paper's accounting), {result['map_bytes_ours']} ours; "
-        f"occupancy grid {result['grid_bytes_10cm']} bytes at 0.1 m",
+        f"  coverage   {result['coverage_percent']:.1f}% of {result['samples']} samples {where}",
+        f"  precision  {result['precision_percent']:.1f}% of the model's {extent} within eps",
+        f"  map        {paper} {result['map_bytes_ours']} bytes ours; "
+        f"occupancy grid {result['grid_bytes_10cm']} bytes at 0.1 m{grid}",
         f"  time       simulate {result['seconds_simulate']:.2f} s, identify {result['seconds_identify']:.2f} s "
         f"({result['points_per_second']:.0f} points/s)",
     ])

@@ -10,8 +10,12 @@ import shapely
 
 from .errors import InputError
 from .identify import ConstraintIdentifier
+from .primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
+from .quality3d import quality_report_3d
 from .quality import SAMPLE_SPACING, quality_report
 from .sim import configuration_space, load_world, make_controller
+from .sim.car import THETA_PERIOD, CarSpace, RandomCarController, to_identification
+from .sim.cspace3d import constraint_surface_samples
 from .stream import Stream, read_stream
 
 __all__ = ["RunSettings", "simulate", "run_identification", "PAPER_DEFAULTS"]
@@ -22,7 +26,12 @@ PAPER_DEFAULTS = {"alpha": 0.002, "beta": 0.1, "eps": 0.01, "robot_radius": 0.5,
 
 @dataclass(frozen=True)
 class RunSettings:
-    """Everything one run depends on; the paper's values by default."""
+    """Everything one run depends on; the paper's values by default.
+
+    ``dof=3`` runs the rectangular car-like robot of Section 5 (random
+    controller only, polygon primitives, points in (x, y, theta / 2));
+    ``periodic`` then treats theta as periodic (:mod:`cmaplib.periodic`).
+    """
 
     environment: str
     points: int = 1000
@@ -44,6 +53,23 @@ class RunSettings:
     scale: float = 1.0
     heading: float | None = None
     wall_spacing: float = 0.25
+    dof: int = 2
+    periodic: bool = False
+
+    def __post_init__(self):
+        if self.dof not in (2, 3):
+            raise InputError("parameters", "dof", self.dof, "must be 2 (circular robot) or 3 (rectangular robot)")
+        if self.dof == 3:
+            kinds = primitive_set(self.primitives)
+            if any(PRIMITIVE_TYPES[k].dimension != 3 for k in kinds):
+                raise InputError("parameters", "primitives", self.primitives,
+                                 f"three degrees of freedom need {primitive_sets_of_dimension(3)}")
+            if self.controller != "random":
+                raise InputError("parameters", "controller", self.controller,
+                                 "three degrees of freedom support only the random controller")
+            if self.contact_model not in ("stepping", "exact"):
+                raise InputError("parameters", "contact_model", self.contact_model,
+                                 "the rectangular robot supports 'stepping' or 'exact'")
 
     def world(self):
         """The settings' world (scaled when ``scale`` is not 1)."""
@@ -51,20 +77,30 @@ class RunSettings:
         return world if self.scale == 1 else world.scaled(self.scale)
 
     def space(self):
-        """The settings' configuration space."""
+        """The settings' configuration space (the car's free space for ``dof=3``)."""
+        if self.dof == 3:
+            return CarSpace(self.world(), None if self.start is None else (*self.start[:2], 0.0))
         return configuration_space(self.world(), self.robot_radius)
+
+    @property
+    def period(self):
+        """The identifier's period vector: theta / 2 periodic when ``periodic``, else None."""
+        return THETA_PERIOD if self.dof == 3 and self.periodic else None
 
     def stream_key(self) -> tuple:
         """What the stream depends on: runs with equal keys see identical points."""
         return (self.environment, self.points, self.seed, self.controller, self.contact_model,
                 self.robot_radius, self.step, self.start, self.replay, self.scale, self.heading,
-                self.wall_spacing)
+                self.wall_spacing, self.dof)
 
 
 def simulate(settings: RunSettings, space=None) -> Stream:
     """The stream of constrained points a controller observes in the settings' world."""
     if space is None:
         space = settings.space()
+    if settings.dof == 3:
+        return RandomCarController(space, seed=settings.seed, step=settings.step,
+                                   contact_model=settings.contact_model).run(settings.points)
     options = {} if settings.heading is None else {"heading": settings.heading}
     if settings.controller == "wall":
         options["spacing"] = settings.wall_spacing
@@ -109,35 +145,45 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     started = time.perf_counter()
     if stream is None and settings.replay:
         stream = read_stream(settings.replay).head(settings.points)
+        if stream.points.shape[1] != settings.dof:
+            raise InputError(settings.replay, "columns", ["x", "y", "theta"][:stream.points.shape[1]],
+                             f"a {settings.dof}-degree-of-freedom run needs "
+                             f"{'x, y, theta' if settings.dof == 3 else 'x, y without theta'}")
         _check_inside(stream, space, settings.replay, settings.eps)
     elif stream is None:
         stream = simulate(settings, space)
     seconds_simulate = time.perf_counter() - started
     identifier = ConstraintIdentifier(alpha=settings.alpha, beta=settings.beta, eps=settings.eps,
                                       primitives=settings.primitives, operations=settings.operations,
-                                      forced_split=settings.forced_split)
+                                      forced_split=settings.forced_split, period=settings.period)
+    points = to_identification(stream.points) if settings.dof == 3 else stream.points
+    surface = constraint_surface_samples(space.world) if settings.dof == 3 else None
     checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints} | {len(stream)})
     rows, done, seconds_identify = [], 0, 0.0
     for checkpoint in checkpoints:
         started = time.perf_counter()
         for i in range(done, checkpoint):
-            identifier.partial_fit(stream.points[i], stream.directions[i], stream.paths[i])
+            identifier.partial_fit(points[i], stream.directions[i], stream.paths[i])
         seconds_identify += time.perf_counter() - started
         done = checkpoint
-        report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing)
+        if settings.dof == 3:
+            report = quality_report_3d(identifier.model_, space.world, settings.eps, surface)
+        else:
+            report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing)
         rows.append({
             "environment": space.world.name,
             "points": checkpoint,
             "seed": settings.seed,
             "controller": settings.controller if not settings.replay else f"replay:{settings.replay}",
             "contact_model": settings.contact_model,
-            "robot_radius": settings.robot_radius,
+            "robot_radius": settings.robot_radius if settings.dof == 2 else None,
             "primitive_set": settings.primitives,
             "operation_set": settings.operations,
             "alpha": settings.alpha,
             "beta": settings.beta,
             "eps": settings.eps,
             "forced_split": settings.forced_split,
+            **({"dof": 3, "periodic": settings.periodic} if settings.dof == 3 else {}),
             **report,
             "sample_spacing": settings.sample_spacing,
             "forced_splits": identifier.n_forced_splits_,

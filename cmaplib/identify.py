@@ -19,6 +19,7 @@ import shapely
 from .errors import InputError
 from .model import ConstraintModel, f_err
 from .operations import Change, apply_change, expand, propose, split_at_parameter
+from .periodic import as_period, image_distance, image_offsets
 from .primitives import PRIMITIVE_TYPES, primitive_set
 
 __all__ = ["ConstraintIdentifier", "ReferenceIdentifier", "StepRecord"]
@@ -36,7 +37,7 @@ class StepRecord:
     step : int
         Number of points integrated so far, n.
     point : tuple of float
-        The constrained point x_n [m].
+        The constrained point x_n.
     operation : str
         Name of the chosen operation.
     f_err : float
@@ -50,7 +51,7 @@ class StepRecord:
     """
 
     step: int
-    point: tuple[float, float]
+    point: tuple[float, ...]
     operation: str
     f_err: float
     m: int
@@ -84,6 +85,12 @@ class ConstraintIdentifier:
     forced_split : bool
         Split primitives the robot's path passes through (4.2.4); False
         ignores the paths (to show what the forced split corrects, Fig. 2).
+        Paths are used in 2-D only (docs/decisions.md).
+    period : array_like, optional
+        One entry per coordinate: the period of a periodic axis, 0 for the
+        others (:mod:`cmaplib.periodic`). ``(0, 0, pi)`` treats theta / 2 as
+        periodic, so that primitives are not split at the seam (Fig. 12);
+        None (the paper) keeps every axis ordinary.
 
     Attributes
     ----------
@@ -95,7 +102,7 @@ class ConstraintIdentifier:
     """
 
     def __init__(self, alpha=0.002, beta=0.1, eps=0.01, primitives="lines+arcs+cubics",
-                 operations="E", record=False, tie_tolerance=1e-9, forced_split=True):
+                 operations="E", record=False, tie_tolerance=1e-9, forced_split=True, period=None):
         self.alpha = alpha
         self.beta = beta
         self.eps = eps
@@ -104,6 +111,7 @@ class ConstraintIdentifier:
         self.record = record
         self.tie_tolerance = tie_tolerance
         self.forced_split = forced_split
+        self.period = period
 
     # -- the estimator API --------------------------------------------------
 
@@ -112,16 +120,17 @@ class ConstraintIdentifier:
 
         Parameters
         ----------
-        points : array_like, shape (n, 2)
-            Constrained points in the order observed [m].
-        directions : array_like, shape (n, 2), optional
+        points : array_like, shape (n, d)
+            Constrained points in the order observed: (x, y) [m] for the 2-D
+            primitives, (x, y, theta / 2) for the polygons.
+        directions : array_like, shape (n, d), optional
             Robot motion direction at each point.
         paths : sequence of array_like, optional
             For each point, the path travelled since the previous one (a
             polyline ending at the point), used for forced splits.
         """
         self._reset()
-        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        points = np.asarray(points, dtype=float).reshape(-1, self._dimension)
         for i, point in enumerate(points):
             self.partial_fit(
                 point,
@@ -135,9 +144,9 @@ class ConstraintIdentifier:
 
         Parameters
         ----------
-        point : array_like, shape (2,)
-            The constrained point x_n [m].
-        direction : array_like, shape (2,), optional
+        point : array_like, shape (d,)
+            The constrained point x_n.
+        direction : array_like, shape (d,), optional
             Unit motion direction of the robot when it became constrained.
         path : array_like, shape (k, 2), optional
             Path travelled since the previous constrained point; every
@@ -145,12 +154,15 @@ class ConstraintIdentifier:
         """
         if not hasattr(self, "primitives_"):
             self._reset()
-        point = np.asarray(point, dtype=float).reshape(2)
-        if not np.all(np.isfinite(point)):
-            raise InputError("stream", "point", point.tolist(), "every coordinate must be finite")
-        direction = np.zeros(2) if direction is None else np.asarray(direction, dtype=float).reshape(2)
+        d = self._dimension
+        point = np.asarray(point, dtype=float)
+        if point.size != d or not np.all(np.isfinite(point)):
+            raise InputError("stream", "point", point.tolist(), f"need {d} finite coordinates")
+        point = point.reshape(d)
+        direction = np.zeros(d) if direction is None else np.asarray(direction, dtype=float).reshape(d)
         direction = np.where(np.isfinite(direction), direction, 0.0)
-        forced = self._forced_splits(path) if path is not None and self.forced_split else 0
+        use_path = path is not None and self.forced_split and d == 2
+        forced = self._forced_splits(path) if use_path else 0
         neighbours = self._closest(point)
         memo: dict = {}
         candidates = []
@@ -158,7 +170,7 @@ class ConstraintIdentifier:
             if operation.action == "add" and self._closed_form_add:
                 candidates.append((operation, None))  # scored without building it, see _scores
                 continue
-            change = propose(operation, self.primitives_, neighbours, point, direction, memo)
+            change = propose(operation, self.primitives_, neighbours, point, direction, memo, self._period)
             if change is not None:
                 candidates.append((operation, change))
         scores = self._scores([c for _, c in candidates])
@@ -166,13 +178,13 @@ class ConstraintIdentifier:
         offset = self._score_offset() if self.record == "candidates" else 0.0
         operation, change = candidates[best]
         if change is None:
-            change = propose(operation, self.primitives_, neighbours, point, direction)
+            change = propose(operation, self.primitives_, neighbours, point, direction, period=self._period)
         self._apply(change)
         self.n_points_ += 1
         if self.record:
             self.history_.append(StepRecord(
                 step=self.n_points_,
-                point=(float(point[0]), float(point[1])),
+                point=tuple(float(c) for c in point),
                 operation=candidates[best][0].name,
                 f_err=self.f_err_,
                 m=len(self.primitives_),
@@ -201,10 +213,16 @@ class ConstraintIdentifier:
     def _reset(self) -> None:
         _check_parameters(self.alpha, self.beta, self.eps)
         self._kinds = primitive_set(self.primitives)
+        dimensions = sorted({PRIMITIVE_TYPES[kind].dimension for kind in self._kinds})
+        if len(dimensions) > 1:
+            raise InputError("parameters", "primitives", list(self._kinds),
+                             "mixes primitives of different dimensions")
+        self._dimension = dimensions[0]
+        self._period = as_period(self.period, self._dimension)
         self._operations = expand(self.operations, self._kinds)
         self.primitives_ = []
         self._errors = []
-        self._bounds = np.empty((0, 4))
+        self._bounds = np.empty((0, 2 * self._dimension))
         self.n_points_ = 0
         self.n_forced_splits_ = 0
         self.history_ = []
@@ -239,26 +257,29 @@ class ConstraintIdentifier:
         self._errors = apply_change(self._errors, Change(change.removed, tuple(errors)))
         rows = [p.bounds for p in change.added]
         bounds = apply_change(list(self._bounds), Change(change.removed, tuple(np.array(r) for r in rows)))
-        self._bounds = np.array(bounds).reshape(-1, 4)
+        self._bounds = np.array(bounds).reshape(-1, 2 * self._dimension)
 
     def _closest(self, point: np.ndarray) -> list[int]:
         """Indices of the N_NEIGHBOURS closest primitives, by (distance, index).
 
         Exact: a primitive's distance is at least its bounding box's, so boxes
         are visited by increasing lower bound until no box can beat the
-        third-best exact distance.
+        third-best exact distance. On a periodic axis both use the nearest
+        image of the point.
         """
         if not self.primitives_:
             return []
-        lo, hi = self._bounds[:, :2], self._bounds[:, 2:]
-        gap = np.maximum(np.maximum(lo - point, point - hi), 0.0)
-        lower = np.hypot(gap[:, 0], gap[:, 1])
+        d = self._dimension
+        lo, hi = self._bounds[:, :d], self._bounds[:, d:]
+        images = point[None, :] if self._period is None else point + image_offsets(self._period)
+        gap = np.maximum(np.maximum(lo[None] - images[:, None], images[:, None] - hi[None]), 0.0)
+        lower = np.sqrt(np.sum(gap * gap, axis=-1)).min(axis=0)
         found: list[tuple[float, int]] = []
         for index in np.argsort(lower, kind="stable"):
             if len(found) >= N_NEIGHBOURS and lower[index] > found[N_NEIGHBOURS - 1][0]:
                 break
-            d = float(self.primitives_[index].distance(point)[0])
-            found.append((d, int(index)))
+            distance = float(image_distance(self.primitives_[index].distance, point, self._period)[0])
+            found.append((distance, int(index)))
             found.sort()
         return [i for _, i in found[:N_NEIGHBOURS]]
 
@@ -327,7 +348,7 @@ class ReferenceIdentifier(ConstraintIdentifier):
         return 0.0
 
     def _closest(self, point: np.ndarray) -> list[int]:
-        distances = np.array([float(p.distance(point)[0]) for p in self.primitives_])
+        distances = np.array([float(image_distance(p.distance, point, self._period)[0]) for p in self.primitives_])
         return [int(i) for i in np.argsort(distances, kind="stable")[:N_NEIGHBOURS]]
 
     def _crossing_candidates(self, path_bounds) -> np.ndarray:

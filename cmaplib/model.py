@@ -7,6 +7,7 @@ from math import fsum
 
 import numpy as np
 
+from .periodic import image_distance
 from .primitives import Primitive
 
 __all__ = ["ConstraintModel", "f_err", "n_combinations", "map_bytes"]
@@ -76,7 +77,7 @@ class ConstraintModel:
 
     @property
     def points(self) -> np.ndarray:
-        """All assigned points, shape (n, 2) [m]."""
+        """All assigned points, shape (n, d) (an empty model has d = 2)."""
         if not self.primitives:
             return np.empty((0, 2))
         return np.vstack([p.points for p in self.primitives])
@@ -88,12 +89,19 @@ class ConstraintModel:
             counts[p.kind] = counts.get(p.kind, 0) + 1
         return counts
 
-    def distance(self, points) -> np.ndarray:
-        """``min_j dist(prim_j, x)`` for each point (inf for an empty model) [m]."""
-        points = np.reshape(points, (-1, 2)).astype(float)
+    def distance(self, points, period=None, metric: str = "distance") -> np.ndarray:
+        """``min_j dist(prim_j, x)`` for each point (inf for an empty model) [m].
+
+        ``period`` (see :mod:`cmaplib.periodic`) measures through each
+        point's nearest image on the periodic axes; ``metric`` names the
+        primitives' distance method (``"polygon_distance"`` for the bounded
+        distance of a planar polygon).
+        """
+        d = self.primitives[0].dimension if self.primitives else np.shape(points)[-1]
+        points = np.reshape(points, (-1, d)).astype(float)
         best = np.full(len(points), np.inf)
         for p in self.primitives:
-            np.minimum(best, p.distance(points), out=best)
+            np.minimum(best, image_distance(getattr(p, metric), points, period), out=best)
         return best
 
     def map_bytes(self) -> dict[str, int]:

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import periodic
 from .errors import InputError
 from .primitives import PRIMITIVE_TYPES, Primitive, primitive_set
 
@@ -133,7 +134,8 @@ def expand(operation_set, primitives) -> tuple[Operation, ...]:
     return tuple(expanded)
 
 
-def propose(operation: Operation, primitives, neighbours, point, direction, memo=None) -> Change | None:
+def propose(operation: Operation, primitives, neighbours, point, direction, memo=None,
+            period=None) -> Change | None:
     """The change ``operation`` makes to integrate ``point``, or None if it cannot apply.
 
     Parameters
@@ -143,47 +145,63 @@ def propose(operation: Operation, primitives, neighbours, point, direction, memo
         The model G(n-1).
     neighbours : sequence of int
         Indices of the closest primitives to ``point``, closest first.
-    point, direction : ndarray, shape (2,)
+    point, direction : ndarray, shape (d,)
         The new constrained point x_n [m] and the robot's motion direction.
     memo : dict, optional
         Shared by the operations of one step, so that "join closest" and the
         join-and-split variants fit the joined primitive once.
+    period : ndarray, shape (d,), optional
+        Periods of the periodic axes (:mod:`cmaplib.periodic`): the new point
+        joins through its image nearest the primitive, merged primitives are
+        brought next to the closest one, and results are made canonical.
     """
     if len(neighbours) < len(operation.ranks) or (
         operation.ranks and max(operation.ranks) >= len(neighbours)
     ):
         return None
     used = tuple(int(neighbours[r]) for r in operation.ranks)
+    point, direction = np.reshape(point, (1, -1)), np.reshape(direction, (1, -1))
     if operation.action == "add":
-        cls = PRIMITIVE_TYPES[operation.kind]
-        return Change((), (cls.from_points(np.reshape(point, (1, 2)), np.reshape(direction, (1, 2))),))
+        return Change((), (_fitted(operation.kind, point, direction, period),))
     if operation.action == "join":
-        return Change(used, (_joined(primitives, used[0], point, direction, memo),))
+        return Change(used, (_joined(primitives, used[0], point, direction, memo, period),))
     if operation.action == "merge":
         # the merged primitive depends only on the combined points (4.2.3)
-        cls = PRIMITIVE_TYPES[operation.kind]
-        points = np.vstack([primitives[i].points for i in used] + [np.reshape(point, (1, 2))])
-        directions = np.vstack(
-            [primitives[i].directions for i in used] + [np.reshape(direction, (1, 2))]
-        )
-        return Change(tuple(sorted(used)), (cls.from_points(points, directions),))
+        first = primitives[used[0]]
+        points = np.vstack([first.points] + [periodic.align(primitives[i].points, first.points, period)
+                                              for i in used[1:]]
+                           + [periodic.nearest_image(first, point[0], period)[None, :]])
+        directions = np.vstack([primitives[i].directions for i in used] + [direction])
+        return Change(tuple(sorted(used)), (_fitted(operation.kind, points, directions, period),))
     if operation.action == "join_split":
-        joined = _joined(primitives, used[0], point, direction, memo)
+        joined = _joined(primitives, used[0], point, direction, memo, period)
         parts = split_at_deviation(joined)
         if parts is None:
             return None
-        cls = PRIMITIVE_TYPES[operation.kind]
-        return Change(used, tuple(cls.from_points(joined.points[p], joined.directions[p]) for p in parts))
+        return Change(used, tuple(_fitted(operation.kind, joined.points[p], joined.directions[p], period)
+                                  for p in parts))
     raise ValueError(f"operations: unknown action {operation.action!r} in {operation.name!r}")
 
 
-def _joined(primitives, index, point, direction, memo):
+def _fitted(kind, points, directions, period):
+    """A primitive of ``kind`` fitted to the points (moved to canonical position on a periodic axis)."""
+    return PRIMITIVE_TYPES[kind].from_points(periodic.canonical(points, period), directions)
+
+
+def _joined(primitives, index, point, direction, memo, period):
     """``primitives[index]`` refitted with the new point, computed once per step."""
-    if memo is None:
-        return primitives[index].with_point(point, direction)
-    if index not in memo:
-        memo[index] = primitives[index].with_point(point, direction)
-    return memo[index]
+    if memo is not None and index in memo:
+        return memo[index]
+    primitive = primitives[index]
+    if period is None:
+        joined = primitive.with_point(point, direction)
+    else:
+        image = periodic.nearest_image(primitive, point[0], period)[None, :]
+        joined = _fitted(primitive.kind, np.vstack([primitive.points, image]),
+                         np.vstack([primitive.directions, direction]), period)
+    if memo is not None:
+        memo[index] = joined
+    return joined
 
 
 def split_at_deviation(primitive) -> tuple[np.ndarray, np.ndarray] | None:

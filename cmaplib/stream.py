@@ -4,7 +4,10 @@ CSV format: a header whose first two columns are ``x`` and ``y`` [m], then
 ``dx, dy`` (the robot's unit motion direction at contact), ``travelled``
 (distance travelled since the start [m]) and ``path`` (the path since the
 previous constrained point, ``"x y;x y;..."``). Only ``x`` and ``y`` are
-required to replay a stream.
+required to replay a stream. A stream of the rectangular robot (Section 5)
+has ``x, y, theta, dx, dy, dtheta``: theta in [0, 2 pi) [rad] and the motion
+direction in identification coordinates (x, y, theta / 2); its paths are
+empty.
 """
 
 from __future__ import annotations
@@ -29,12 +32,13 @@ class Stream:
 
     Attributes
     ----------
-    points : ndarray, shape (n, 2)
-        Constrained points [m].
-    directions : ndarray, shape (n, 2)
+    points : ndarray, shape (n, 2) or (n, 3)
+        Constrained points (x, y) [m], or configurations (x, y, theta).
+    directions : ndarray, shape (n, 2) or (n, 3)
         Unit motion direction at each contact (zeros when unknown).
-    paths : tuple of ndarray
-        For each point, the polyline travelled since the previous one [m].
+    paths : tuple of ndarray or None
+        For each point, the polyline travelled since the previous one [m]
+        (None when not recorded).
     travelled : ndarray, shape (n,)
         Distance travelled from the start to each point [m].
     info : dict
@@ -73,11 +77,12 @@ def write_stream(path, stream: Stream) -> None:
     """Record a stream as CSV (atomically); floats are written with ``repr`` so a replay is exact."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["x", "y", "dx", "dy", "travelled", "path"])
-    for p, d, t, travelled in zip(stream.points, stream.directions, stream.travelled, stream.paths):
-        encoded = ";".join(f"{float(a)!r} {float(b)!r}" for a, b in np.reshape(travelled, (-1, 2)))
-        writer.writerow([repr(float(p[0])), repr(float(p[1])), repr(float(d[0])), repr(float(d[1])),
-                         repr(float(t)), encoded])
+    three = stream.points.shape[1] == 3
+    axes = ["x", "y", "theta"] if three else ["x", "y"]
+    writer.writerow(axes + ["d" + a for a in axes] + ["travelled", "path"])
+    for p, d, t, route in zip(stream.points, stream.directions, stream.travelled, stream.paths):
+        encoded = "" if route is None else ";".join(f"{float(a)!r} {float(b)!r}" for a, b in np.reshape(route, (-1, 2)))
+        writer.writerow([repr(float(v)) for v in (*p, *d, t)] + [encoded])
     atomic_write_text(path, buffer.getvalue())
 
 
@@ -118,10 +123,16 @@ def read_stream(path) -> Stream:
                                  "must be finite")
         return values
 
-    points = np.c_[numbers("x"), numbers("y")]
-    directions = np.c_[numbers("dx"), numbers("dy")] if {"dx", "dy"} <= set(column) else np.zeros((n, 2))
+    axes = ["x", "y", "theta"] if "theta" in column else ["x", "y"]
+    points = np.column_stack([numbers(a) for a in axes])
+    if {"d" + a for a in axes} <= set(column):
+        directions = np.column_stack([numbers("d" + a) for a in axes])
+    else:
+        directions = np.zeros((n, len(axes)))
     travelled = numbers("travelled") if "travelled" in column else np.full(n, np.nan)
-    if "path" in column:
+    if len(axes) == 3:
+        paths = tuple(None for _ in range(n))
+    elif "path" in column:
         paths = []
         for r, row in enumerate(rows[1:]):
             try:

@@ -135,5 +135,7 @@ def test_bad_parameters_are_named(kwargs, message):
 
 
 def test_bad_point_is_named():
-    with pytest.raises(ValueError, match=r"stream: point = \[inf, 0.0\]: every coordinate must be finite"):
+    with pytest.raises(ValueError, match=r"stream: point = \[inf, 0.0\]: need 2 finite coordinates"):
         ConstraintIdentifier().partial_fit([np.inf, 0.0])
+    with pytest.raises(ValueError, match=r"stream: point = \[1.0, 2.0\]: need 3 finite coordinates"):
+        ConstraintIdentifier(primitives="polygons", operations="table2").partial_fit([1.0, 2.0])

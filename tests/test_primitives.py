@@ -15,7 +15,7 @@ from cmaplib.primitives import (
     primitive_set,
 )
 
-ALL_KINDS = sorted(PRIMITIVE_TYPES)
+ALL_KINDS = sorted(k for k, cls in PRIMITIVE_TYPES.items() if cls.dimension == 2)  # 3-D: test_polygon.py
 
 
 @pytest.mark.parametrize("kind", ALL_KINDS)

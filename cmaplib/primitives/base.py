@@ -28,18 +28,21 @@ class Primitive(Protocol):
     Attributes
     ----------
     kind : str
-        Name of the primitive type (``"line"``, ``"arc"``, ``"cubic"``).
+        Name of the primitive type (``"line"``, ``"arc"``, ``"cubic"``, ``"polygon"``).
+    dimension : int
+        Coordinates per point: 2 for (x, y), 3 for (x, y, theta / 2).
     paper_nbytes : int
         Storage of one primitive as the paper accounts it (Section 4.2) [bytes].
-    points : ndarray, shape (n_j, 2)
+    points : ndarray, shape (n_j, dimension)
         The constrained points assigned to the primitive [m].
-    directions : ndarray, shape (n_j, 2)
+    directions : ndarray, shape (n_j, dimension)
         Unit motion direction of the robot when each point was observed
         (zeros when unknown); it tells which side is constrained.
     """
 
     kind: ClassVar[str]
     paper_nbytes: ClassVar[int]
+    dimension: ClassVar[int]
     points: np.ndarray
     directions: np.ndarray
 
@@ -71,29 +74,29 @@ class Primitive(Protocol):
     def error(self, beta: float) -> float: ...
 
 
-def as_points(points, name: str = "points") -> np.ndarray:
-    """Return ``points`` as a read-only float64 array of shape (n, 2).
+def as_points(points, name: str = "points", dimension: int = 2) -> np.ndarray:
+    """Return ``points`` as a read-only float64 array of shape (n, dimension).
 
     Raises
     ------
     ValueError
-        If the array is not (n, 2), is empty, or holds a non-finite value.
+        If the array is not (n, dimension), is empty, or holds a non-finite value.
     """
     array = np.array(points, dtype=np.float64, copy=True)
-    if array.size == 0 or array.size % 2 or (array.ndim == 2 and array.shape[1] != 2):
-        raise ValueError(f"{name}: need an array of shape (n, 2), n >= 1, got shape {array.shape}")
-    array = array.reshape(-1, 2)
+    if array.size == 0 or array.size % dimension or (array.ndim == 2 and array.shape[1] != dimension):
+        raise ValueError(f"{name}: need an array of shape (n, {dimension}), n >= 1, got shape {array.shape}")
+    array = array.reshape(-1, dimension)
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name}: every coordinate must be finite")
     array.setflags(write=False)
     return array
 
 
-def _as_directions(directions, n: int) -> np.ndarray:
+def _as_directions(directions, n: int, dimension: int = 2) -> np.ndarray:
     if directions is None:
-        array = np.zeros((n, 2))
+        array = np.zeros((n, dimension))
     else:
-        array = np.array(directions, dtype=np.float64, copy=True).reshape(-1, 2)
+        array = np.array(directions, dtype=np.float64, copy=True).reshape(-1, dimension)
         if array.shape[0] != n:
             raise ValueError(f"directions: expected {n} rows, got {array.shape[0]}")
         array[~np.isfinite(array)] = 0.0
@@ -149,21 +152,24 @@ def segment_distance(points: np.ndarray, start: np.ndarray, end: np.ndarray) -> 
 
 
 class FittedPrimitive:
-    """Shared behaviour of the 2-D primitives: point storage and Eq. (3).
+    """Shared behaviour of the primitives: point storage and Eq. (3).
 
-    Subclasses implement ``_fit`` (set their shape from ``self.points``),
+    Points have ``dimension`` coordinates: 2 for the circular robot (x, y),
+    3 for the rectangular one (x, y, theta / 2). Subclasses implement ``_fit`` (set their shape from ``self.points``),
     ``distance``, ``parameter``, ``length``, ``bounds``, ``params`` and
     ``geometry``.
     """
 
     kind: ClassVar[str] = ""
     paper_nbytes: ClassVar[int] = 0
+    dimension: ClassVar[int] = 2
 
     __slots__ = ("points", "directions", "_residual", "_geometry")
 
     def __init__(self, points, directions=None):
-        object.__setattr__(self, "points", as_points(points))
-        object.__setattr__(self, "directions", _as_directions(directions, self.points.shape[0]))
+        object.__setattr__(self, "points", as_points(points, dimension=self.dimension))
+        object.__setattr__(self, "directions",
+                           _as_directions(directions, self.points.shape[0], self.dimension))
         self._fit()
         object.__setattr__(self, "_residual", float(np.sum(self.distance(self.points))))
 
@@ -184,10 +190,10 @@ class FittedPrimitive:
 
     def with_point(self, point, direction=None):
         """The same kind of primitive refitted with one more point (a join, 4.2.2)."""
-        direction = np.zeros(2) if direction is None else np.asarray(direction, dtype=float)
+        direction = np.zeros(self.dimension) if direction is None else np.asarray(direction, dtype=float)
         return type(self)(
-            np.vstack([self.points, np.reshape(point, (1, 2))]),
-            np.vstack([self.directions, np.reshape(direction, (1, 2))]),
+            np.vstack([self.points, np.reshape(point, (1, self.dimension))]),
+            np.vstack([self.directions, np.reshape(direction, (1, self.dimension))]),
         )
 
     @property

@@ -17,7 +17,7 @@ from ..stream import Stream
 from .world import World
 
 __all__ = ["ROBOT_LENGTH", "ROBOT_WIDTH", "WHEELBASE", "MAX_STEERING", "footprint", "CarSpace",
-           "RandomCarController", "to_identification", "THETA_SCALE"]
+           "RandomCarController", "to_identification", "THETA_SCALE", "THETA_PERIOD"]
 
 ROBOT_LENGTH = 0.4  # [m] (Section 5.3)
 ROBOT_WIDTH = 0.2  # [m] (Section 5.3)
@@ -25,6 +25,8 @@ WHEELBASE = 0.3  # [m], our choice: three quarters of the length
 MAX_STEERING = np.deg2rad(30.0)  # [rad], our choice: minimum turning radius WHEELBASE / tan 30 deg = 0.52 m
 #: theta is scaled by this for identification (Section 5.3: "theta / 2 was used for the third axis").
 THETA_SCALE = 0.5
+#: Periods of (x, y, theta / 2) for the periodic-theta option (cmaplib.periodic): only theta is periodic.
+THETA_PERIOD = (0.0, 0.0, 2 * np.pi * THETA_SCALE)
 
 
 def footprint(x: float, y: float, theta: float, length: float = ROBOT_LENGTH, width: float = ROBOT_WIDTH):
@@ -86,11 +88,23 @@ class RandomCarController:
     seed : int
     step : float [m]
     mean_run : float [m]
+    contact_model : {"stepping", "exact"}
+        ``"stepping"`` (the paper's reading, as in 2-D): the constrained point
+        is the last free configuration, up to one step from the surface.
+        ``"exact"``: the blocked step is bisected (``BISECTIONS`` times) to
+        the configuration where the rectangle touches the wall.
     """
 
     name = "car_random"
+    #: Bisections of the blocked step for the exact contact: 2^-30 of a step.
+    BISECTIONS = 30
 
-    def __init__(self, space: CarSpace, seed: int = 0, step: float = 0.01, mean_run: float = 1.0):
+    def __init__(self, space: CarSpace, seed: int = 0, step: float = 0.01, mean_run: float = 1.0,
+                 contact_model: str = "stepping"):
+        if contact_model not in ("stepping", "exact"):
+            raise InputError("parameters", "contact_model", contact_model,
+                             "the car supports 'stepping' or 'exact'")
+        self.contact_model = contact_model
         self.space, self.seed, self.step, self.mean_run = space, seed, float(step), float(mean_run)
         self.rng = np.random.default_rng(seed)
         self.state = space.start.copy()
@@ -113,7 +127,8 @@ class RandomCarController:
         while True:
             candidate = self._next(self.state)
             if not self.space.is_free(*candidate):
-                point = np.array([*self.state[:2], np.mod(self.state[2], 2 * np.pi)])
+                contact = self._contact(candidate) if self.contact_model == "exact" else self.state
+                point = np.array([*contact[:2], np.mod(contact[2], 2 * np.pi)])
                 motion = to_identification(candidate - self.state)[0]
                 direction = motion / np.linalg.norm(motion)
                 for _ in range(1000):
@@ -129,6 +144,18 @@ class RandomCarController:
             if self.steps_left <= 0:
                 self._draw_controls()
 
+    def _contact(self, blocked):
+        """The last free configuration on the straight blend from the state to ``blocked``."""
+        free, hit = 0.0, 1.0
+        delta = blocked - self.state
+        for _ in range(self.BISECTIONS):
+            middle = 0.5 * (free + hit)
+            if self.space.is_free(*(self.state + middle * delta)):
+                free = middle
+            else:
+                hit = middle
+        return self.state + free * delta
+
     def run(self, n_points: int) -> Stream:
         """Collect ``n_points`` constrained configurations (x, y, theta)."""
         if not (isinstance(n_points, (int, np.integer)) and n_points > 0):
@@ -139,5 +166,6 @@ class RandomCarController:
             points.append(point)
             directions.append(direction)
             travelled.append(self.travelled)
-        info = {"controller": self.name, "seed": self.seed, "step": self.step, "environment": self.space.world.name}
+        info = {"controller": self.name, "seed": self.seed, "step": self.step, "environment": self.space.world.name,
+                "contact_model": self.contact_model}
         return Stream(np.array(points), np.array(directions), tuple(None for _ in points), np.array(travelled), info)

@@ -1,0 +1,261 @@
+"""Three degrees of freedom (Section 5): polygons, the car, its configuration space, the seam."""
+
+import json
+
+import numpy as np
+import pytest
+import shapely
+from shapely import affinity
+
+from cmaplib.cli import main
+from cmaplib.identify import ConstraintIdentifier, ReferenceIdentifier
+from cmaplib.model import ConstraintModel
+from cmaplib.operations import OPERATION_SETS, expand
+from cmaplib.periodic import align, as_period, canonical, image_distance, nearest_image
+from cmaplib.primitives import BoundedPlanarPolygon, PlanarPolygon
+from cmaplib.quality3d import coverage_percent_3d, polygon_samples, surface_distance
+from cmaplib.sim import World, load_world
+from cmaplib.sim.car import THETA_PERIOD, CarSpace, RandomCarController, footprint, to_identification
+from cmaplib.sim.cspace3d import constraint_surface_samples, free_slice
+from cmaplib.stream import read_stream, write_stream
+
+SQUARE = np.array([[0.0, 0.0, 0.5], [1.0, 0.0, 0.5], [1.0, 1.0, 0.5], [0.0, 1.0, 0.5], [0.5, 0.5, 0.5]])
+
+
+def _square_room(size=2.0):
+    return World("square", shapely.box(0, 0, size, size), shapely.GeometryCollection(),
+                 shapely.Point(size / 2, size / 2))
+
+
+# -- the planar polygon (5.1, Eq. 18) ------------------------------------------------------------
+
+
+def test_polygon_in_a_horizontal_plane_by_hand():
+    polygon = PlanarPolygon.from_points(SQUARE, directions=np.tile([0.0, 0.0, -1.0], (5, 1)))
+    assert polygon.is_planar
+    np.testing.assert_allclose(polygon.normal, [0.0, 0.0, -1.0], atol=1e-12)  # toward the motion
+    corners = {tuple(np.round(v, 12)) for v in polygon.vertices}
+    assert corners == {(0.0, 0.0, 0.5), (1.0, 0.0, 0.5), (1.0, 1.0, 0.5), (0.0, 1.0, 0.5)}  # centre is inside
+    assert polygon.length == pytest.approx(np.sqrt(2.0))  # length_p: the diagonal
+    assert polygon.residual == pytest.approx(0.0, abs=1e-12)
+    assert polygon.error(0.1) == pytest.approx(0.1 * np.sqrt(2.0) / 5)  # Eq. (18)
+    # Eq. (18) distance is to the (unbounded) plane; the option measures to the polygon
+    far = np.array([[0.5, 0.5, 0.8], [2.0, 0.5, 0.5], [2.0, 0.5, 0.9]])
+    np.testing.assert_allclose(polygon.distance(far), [0.3, 0.0, 0.4], atol=1e-12)
+    np.testing.assert_allclose(polygon.polygon_distance(far), [0.3, 1.0, np.hypot(1.0, 0.4)], atol=1e-12)
+    bounded = BoundedPlanarPolygon.from_points(SQUARE)
+    np.testing.assert_allclose(bounded.distance(far), [0.3, 1.0, np.hypot(1.0, 0.4)], atol=1e-12)
+    assert polygon.bounds == (-np.inf,) * 3 + (np.inf,) * 3
+    assert bounded.bounds == (0.0, 0.0, 0.5, 1.0, 1.0, 0.5)
+
+
+def test_polygon_in_a_tilted_plane_by_hand():
+    # z = x + 2 y: normal (1, 2, -1) / sqrt 6; the point (0, 0, 1) is 1 / sqrt 6 from it
+    xy = np.array([[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0.5]], dtype=float)
+    points = np.c_[xy, xy[:, 0] + 2 * xy[:, 1]]
+    polygon = PlanarPolygon.from_points(points, directions=np.tile([1.0, 2.0, -1.0], (5, 1)))
+    np.testing.assert_allclose(polygon.normal, np.array([1, 2, -1]) / np.sqrt(6), atol=1e-12)
+    assert polygon.distance([0.0, 0.0, 1.0])[0] == pytest.approx(1 / np.sqrt(6))
+    assert len(polygon.vertices) == 4
+    # the hull of the projections has the area of the square seen through the tilt, |n_z|^-1 = sqrt 6
+    assert polygon._hull2d.area == pytest.approx(np.sqrt(6.0))
+    # a saddle of +-1 cm along the normal is orthogonal to every plane: the fit stays, residual 4 cm
+    noisy = points + np.outer([0.01, -0.01, -0.01, 0.01, 0.0], polygon.normal)
+    assert PlanarPolygon.from_points(noisy).residual == pytest.approx(0.04, abs=1e-9)
+
+
+def test_degenerate_polygons_are_segments():
+    one = PlanarPolygon.from_points([[1.0, 2.0, 3.0]])
+    assert one.length == 0.0 and not one.is_planar
+    assert one.distance([[1.0, 2.0, 4.0]])[0] == pytest.approx(1.0)
+    line = PlanarPolygon.from_points([[0, 0, 0], [1, 0, 0], [2, 0, 0]])
+    assert not line.is_planar and line.length == pytest.approx(2.0)
+    np.testing.assert_allclose(line.distance([[1, 1, 0], [3, 0, 0]]), [1.0, 1.0])
+    assert np.isfinite(line.error(0.1))
+
+
+def test_table2_is_the_eight_operations():
+    assert OPERATION_SETS["table2"] == ("add", "join_closest", "join_second_closest", "join_third_closest",
+                                        "merge_closest_two", "merge_second_third", "merge_closest_three",
+                                        "join_and_split")
+    assert len(expand("table2", "polygons")) == 8  # one variant per primitive kind, one kind
+
+
+def test_identifier_refuses_mixed_dimensions():
+    with pytest.raises(ValueError, match="mixes primitives of different dimensions"):
+        ConstraintIdentifier(primitives=["line", "polygon"]).fit([[0.0, 0.0]])
+
+
+# -- the car and its configuration space ---------------------------------------------------------
+
+
+def test_footprint_is_the_rotated_rectangle(rng):
+    for x, y, theta in rng.uniform([0, 0, 0], [3, 2, 2 * np.pi], (20, 3)):
+        expected = affinity.rotate(shapely.box(x - 0.2, y - 0.1, x + 0.2, y + 0.1), theta, origin=(x, y),
+                                   use_radians=True)
+        assert shapely.symmetric_difference(footprint(x, y, theta), expected).area < 1e-12
+
+
+def test_collision_test_agrees_with_shapely(rng):
+    world = load_world("room3dof")
+    space = CarSpace(world)
+    configurations = rng.uniform([0, 0, 0], [3, 2, 2 * np.pi], (300, 3))
+    for x, y, theta in configurations:
+        corners = np.array([[0.2, 0.1], [-0.2, 0.1], [-0.2, -0.1], [0.2, -0.1]])
+        c, s = np.cos(theta), np.sin(theta)
+        rectangle = shapely.Polygon(corners @ np.array([[c, s], [-s, c]]) + [x, y])
+        assert space.is_free(x, y, theta) == world.boundary.covers(rectangle)
+    # by hand, against the west wall of the 2 m square: half length 0.2 at theta 0, half width 0.1 at pi / 2
+    assert space.is_free(0.2 + 1e-9, 1.0, 0.0) and not space.is_free(0.2 - 1e-6, 1.0, 0.0)
+    assert space.is_free(0.1 + 1e-9, 1.0, np.pi / 2) and not space.is_free(0.1 - 1e-6, 1.0, np.pi / 2)
+
+
+def test_free_slice_of_a_square_room_is_the_room_shrunk_by_half_the_sides():
+    square = _square_room()
+    assert shapely.symmetric_difference(free_slice(square, 0.0), shapely.box(0.2, 0.1, 1.8, 1.9)).area < 1e-12
+    assert shapely.symmetric_difference(free_slice(square, np.pi / 2), shapely.box(0.1, 0.2, 1.9, 1.8)).area < 1e-12
+    # at 45 degrees the half extent is (0.4 + 0.2) / (2 sqrt 2) on both axes
+    h = 0.3 / np.sqrt(2)
+    assert shapely.symmetric_difference(free_slice(square, np.pi / 4), shapely.box(h, h, 2 - h, 2 - h)).area < 1e-12
+
+
+def test_free_slice_of_room3dof_at_theta_zero():
+    expected = shapely.union(shapely.box(0.2, 0.1, 1.8, 1.9), shapely.box(0.2, 0.6, 2.8, 1.4))
+    assert shapely.symmetric_difference(free_slice(load_world("room3dof"), 0.0), expected).area < 1e-12
+
+
+def test_surface_samples_lie_on_the_slices():
+    samples = constraint_surface_samples(_square_room(), slices=4, spacing=0.1)
+    assert set(np.round(samples[:, 2], 12)) == {0.0, round(np.pi / 4, 12), round(np.pi / 2, 12),
+                                               round(3 * np.pi / 4, 12)}
+    at_zero = samples[samples[:, 2] == 0.0]
+    ring = shapely.box(0.2, 0.1, 1.8, 1.9).exterior
+    assert np.max(shapely.distance(ring, shapely.points(at_zero[:, :2]))) < 1e-12
+    assert len(at_zero) == round(ring.length / 0.1)
+
+
+#: One 0.01 m step moves the rectangle at most 0.01 m plus its turn (0.01 tan 30 deg / 0.3 rad) times its corner radius.
+STEP_REACH = 0.01 + 0.01 * np.tan(np.deg2rad(30.0)) / 0.3 * np.hypot(0.2, 0.1)
+
+
+@pytest.mark.parametrize("contact_model, tolerance", [("exact", 1e-6), ("stepping", STEP_REACH)])
+def test_car_points_are_on_the_constraint_surface(contact_model, tolerance):
+    world = load_world("room3dof")
+    stream = RandomCarController(CarSpace(world), seed=3, contact_model=contact_model).run(25)
+    assert stream.points.shape == (25, 3)
+    assert np.all((stream.points[:, 2] >= 0) & (stream.points[:, 2] < 2 * np.pi))
+    np.testing.assert_allclose(np.linalg.norm(stream.directions, axis=1), 1.0)
+    for x, y, theta in stream.points:
+        boundary = shapely.boundary(free_slice(world, theta))
+        assert shapely.distance(boundary, shapely.Point(x, y)) <= tolerance
+
+
+def test_car_stream_is_repeatable_and_survives_csv(tmp_path):
+    space = CarSpace(load_world("room3dof"))
+    first = RandomCarController(space, seed=5).run(20)
+    second = RandomCarController(space, seed=5).run(20)
+    np.testing.assert_array_equal(first.points, second.points)
+    write_stream(tmp_path / "car.csv", first)
+    replayed = read_stream(tmp_path / "car.csv")
+    np.testing.assert_array_equal(replayed.points, first.points)
+    np.testing.assert_array_equal(replayed.directions, first.directions)
+    assert replayed.paths == (None,) * 20
+
+
+# -- the seam (periodic theta) -------------------------------------------------------------------
+
+
+def test_periodic_helpers_by_hand():
+    period = as_period(THETA_PERIOD, 3)
+    np.testing.assert_array_equal(period, [0.0, 0.0, np.pi])
+    assert as_period((0, 0, 0), 3) is None
+    with pytest.raises(ValueError, match="period"):
+        as_period((0, np.pi), 3)
+    points = np.array([[0.0, 0.0, np.pi - 0.1], [1.0, 0.0, np.pi + 0.3]])
+    np.testing.assert_allclose(canonical(points, period), points - [0, 0, np.pi])  # mean pi + 0.1
+    np.testing.assert_allclose(align(points, np.array([[0.0, 0.0, 0.05]]), period), points - [0, 0, np.pi])
+    wall = PlanarPolygon.from_points([[0, 0.5, 0.0], [1, 0.5, 0.0], [0, 0.5, 0.2], [1, 0.5, 0.2]])  # plane y = 0.5
+    near = np.array([0.5, 0.5, np.pi - 0.05])
+    np.testing.assert_allclose(nearest_image(wall, near, period), near)  # the plane is unbounded: ties keep it
+    bounded = BoundedPlanarPolygon.from_points(wall.points)
+    np.testing.assert_allclose(nearest_image(bounded, near, period), near - [0, 0, np.pi])
+    assert image_distance(bounded.distance, near, period)[0] == pytest.approx(0.05)
+    assert bounded.distance(near)[0] == pytest.approx(np.pi - 0.25)
+
+
+def _seam_points():
+    """The plane y = 0.5 + 0.5 z sampled across theta / 2 = 0 (= pi), wrapped into [0, pi)."""
+    x = np.arange(0.0, 0.3, 0.01)
+    unwrapped = np.array([-0.02, -0.01, 0.0, 0.01])
+    grid = np.array([[xi, 0.5 + 0.5 * zi, np.mod(zi, np.pi)] for xi in x for zi in unwrapped])
+    return grid, np.tile([0.0, 1.0, 0.0], (len(grid), 1))
+
+
+def test_the_seam_splits_a_primitive_unless_theta_is_periodic():
+    points, directions = _seam_points()
+    kwargs = dict(primitives="bounded_polygons", operations="table2")
+    plain = ConstraintIdentifier(**kwargs).fit(points, directions)
+    periodic = ConstraintIdentifier(period=THETA_PERIOD, **kwargs).fit(points, directions)
+    assert len(plain.primitives_) >= 2
+    z_sides = [set(np.sign(p.points[:, 2] - 1.5)) for p in plain.primitives_]
+    assert all(len(side) == 1 for side in z_sides)  # no primitive crosses the seam
+    assert len(periodic.primitives_) == 1
+    (one,) = periodic.primitives_
+    assert one.n_points == len(points)
+    # unwrapped: its points span 0.03 across the seam (mean pi - 0.005, so it extends past pi)
+    assert one.points[:, 2].max() - one.points[:, 2].min() == pytest.approx(0.03)
+    assert one.points[:, 2].min() < np.pi < one.points[:, 2].max()
+    assert one.residual == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("primitives", ["polygons", "bounded_polygons"])
+@pytest.mark.parametrize("period", [None, THETA_PERIOD])
+def test_fast_identifier_matches_the_reference_in_3d(primitives, period):
+    stream = RandomCarController(CarSpace(load_world("room3dof")), seed=1).run(120)
+    points = to_identification(stream.points)
+    kwargs = dict(alpha=0.01, primitives=primitives, operations="table2", period=period, record=True)
+    fast = ConstraintIdentifier(**kwargs).fit(points, stream.directions)
+    reference = ReferenceIdentifier(**kwargs).fit(points, stream.directions)
+    assert [h.operation for h in fast.history_] == [h.operation for h in reference.history_]
+    assert fast.f_err_ == pytest.approx(reference.model_.f_err, rel=1e-12)
+
+
+# -- 3-D quality -------------------------------------------------------------------------------
+
+
+def test_coverage_3d_by_hand():
+    patch = PlanarPolygon.from_points(SQUARE - [0, 0, 0.5])  # the unit square at z = 0
+    model = ConstraintModel((patch,), 0.002, 0.1)
+    on = np.array([[0.5, 0.5, 0.0], [0.2, 0.9, 0.005], [0.5, 0.5, np.pi - 0.005]])  # last one: across the seam
+    off = np.array([[0.5, 0.5, 0.02], [1.5, 0.5, 0.0], [0.5, 0.5, np.pi / 2]])
+    assert coverage_percent_3d(model, on, 0.01) == 100.0
+    assert coverage_percent_3d(model, off, 0.01) == 0.0  # the second is on the plane but off the polygon
+    assert coverage_percent_3d(model, np.vstack([on, off]), 0.01) == 50.0
+
+
+def test_polygon_samples_and_surface_distance():
+    patch = PlanarPolygon.from_points([[0.2, 0.5, 0.0], [0.2, 1.5, 0.0], [0.2, 0.5, 0.2], [0.2, 1.5, 0.2]])
+    samples = polygon_samples(patch, 0.1)  # a 1 x 0.2 rectangle: a 10 x 2 grid of cell centres
+    assert len(samples) == 20 and np.allclose(samples[:, 0], 0.2)
+    np.testing.assert_allclose(np.unique(np.round(samples[:, 2], 12)), [0.05, 0.15])
+    thin = PlanarPolygon.from_points(patch.points * [1, 1, 0.05])  # narrower than the grid: its centroid
+    np.testing.assert_allclose(polygon_samples(thin, 0.1), [[0.2, 1.0, 0.005]])
+    # in-slice distances in the 2 m square: theta 0 puts the west wall 0.2 m in, theta pi / 2 puts it 0.1 m in
+    probes = [[0.2, 1.0, 0.0], [0.5, 1.0, 0.0], [0.1, 1.0, np.pi / 4], [1.0, 1.0, np.pi / 4]]
+    np.testing.assert_allclose(surface_distance(_square_room(), probes), [0.0, 0.3, 0.0, 0.8], atol=1e-12)
+
+
+def test_cli_three_dof_json_and_errors(capsys):
+    assert main(["identify", "room3dof", "--dof", "3", "--points", "40", "--seed", "2", "--json"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert main(["identify", "room3dof", "--dof", "3", "--points", "40", "--seed", "2", "--json"]) == 0
+    second = json.loads(capsys.readouterr().out)
+    for key in ("primitives", "coverage_percent", "precision_percent", "points", "primitives_by_type"):
+        assert key in first
+    timing = ("seconds_simulate", "seconds_identify", "points_per_second")
+    assert {k: v for k, v in first.items() if k not in timing} == {k: v for k, v in second.items() if k not in timing}
+    assert first["points"] == 40 and first["dof"] == 3 and 1 <= first["primitives"] <= 40
+    assert set(first["primitives_by_type"]) == {"polygon"} and first["grid_bytes_10cm"] == 30 * 20 * 36
+    assert main(["identify", "room3dof", "--dof", "3", "--primitives", "lines"]) == 2
+    assert "primitives = 'lines': three degrees of freedom need" in capsys.readouterr().err
