@@ -10,8 +10,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import shapely
 
+from .sim.car import THETA_SCALE
+
 __all__ = ["plot_world", "plot_constraints", "plot_model", "plot_points", "plot_path", "plot_map",
-           "plot_summary", "KIND_COLOURS", "METRIC_LABELS"]
+           "plot_summary", "plot_polygons", "KIND_COLOURS", "METRIC_LABELS"]
 
 #: Axis labels of the quality numbers.
 METRIC_LABELS = {
@@ -24,7 +26,8 @@ METRIC_LABELS = {
 }
 
 #: Colour of each primitive kind.
-KIND_COLOURS = {"line": "tab:blue", "arc": "tab:red", "cubic": "tab:green", "polygon": "tab:purple"}
+KIND_COLOURS = {"line": "tab:blue", "arc": "tab:red", "cubic": "tab:green", "polygon": "tab:purple",
+                "polygon_bounded": "tab:orange"}
 
 
 def _axes(ax):
@@ -133,4 +136,36 @@ def plot_summary(summary, x, metric, hue=None, ax=None, logx=False, marker="o"):
     if hue:
         ax.legend(title=hue, fontsize="small")
     ax.grid(alpha=0.3)
+    return ax
+
+
+def plot_polygons(model, ax=None, axes=(0, 1), period=None, **style):
+    """Planar polygons projected on two coordinates: x-y (Fig. 11) or y-theta (Fig. 12).
+
+    Coordinate 2 (theta / 2) is drawn as theta in degrees. With ``period``
+    (the identifier's, :mod:`cmaplib.periodic`) a polygon that extends past
+    the seam is drawn again one period over, so both of its ends show.
+    """
+    from matplotlib.collections import PolyCollection
+
+    ax = _axes(ax)
+    scale = np.array([1.0, 1.0, np.rad2deg(1.0) / THETA_SCALE])[list(axes)]
+    shapes = []
+    for primitive in model.primitives:
+        corners = primitive.vertices
+        copies = [corners]
+        if period is not None and 2 in axes:
+            step = np.asarray(period)
+            if corners[:, 2].max() >= step[2]:
+                copies.append(corners - step)
+            if corners[:, 2].min() < 0:
+                copies.append(corners + step)
+        shapes.extend(c[:, list(axes)] * scale for c in copies)
+    kind = model.primitives[0].kind if model.primitives else "polygon"
+    options = {"facecolor": KIND_COLOURS.get(kind, "tab:purple"), "edgecolor": "black", "alpha": 0.5,
+               "linewidth": 0.5, **style}
+    ax.add_collection(PolyCollection(shapes, closed=True, **options))
+    if 2 in axes:
+        ax.set_aspect("auto")  # metres against degrees
+    ax.autoscale_view()
     return ax

@@ -16,6 +16,8 @@ measures carry over (docs/decisions.md):
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import shapely
 
@@ -23,6 +25,7 @@ from .model import ConstraintModel, map_bytes
 from .quality import occupancy_grid_bytes
 from .sim.car import THETA_PERIOD, THETA_SCALE
 from .sim.cspace3d import constraint_surface_samples, free_slice
+from .sim.world import World
 
 __all__ = ["coverage_percent_3d", "precision_percent_3d", "polygon_samples", "surface_distance",
            "quality_report_3d", "PRECISION_GRID", "SLICE_STEP", "GRID_ANGLE_STEP"]
@@ -68,11 +71,18 @@ def surface_distance(world, points: np.ndarray) -> np.ndarray:
     theta = np.mod(points[:, 2] / THETA_SCALE, 2 * np.pi)
     index = np.round(theta / SLICE_STEP).astype(int) % int(round(2 * np.pi / SLICE_STEP))
     result = np.empty(len(points))
+    key = (shapely.to_wkb(world.boundary), shapely.to_wkb(world.obstacles))
     for k in np.unique(index):
         rows = index == k
-        boundary = shapely.boundary(free_slice(world, k * SLICE_STEP))
-        result[rows] = shapely.distance(boundary, shapely.points(points[rows, :2]))
+        result[rows] = shapely.distance(_slice_boundary(key, int(k)), shapely.points(points[rows, :2]))
     return result
+
+
+@lru_cache(maxsize=4 * 360)
+def _slice_boundary(world_key: tuple, k: int):
+    """The boundary of the free slice at theta = k * SLICE_STEP of the world given by its WKB."""
+    boundary, obstacles = (shapely.from_wkb(w) for w in world_key)
+    return shapely.boundary(free_slice(World("slice", boundary, obstacles, None), k * SLICE_STEP))
 
 
 def precision_percent_3d(model: ConstraintModel, world, eps: float, spacing: float = PRECISION_GRID) -> float:

@@ -92,6 +92,22 @@ def test_sweep_tables(quick):
     assert list(fig10["points"]) == [100, 200, 300] * 2 and sorted(set(fig10["wall_spacing"])) == [0.03, 0.25]
 
 
+def test_three_dof_tables(quick):
+    t = table(quick, "fig11_12_three_dof")
+    configurations = list(dict.fromkeys(t["configuration"]))
+    assert len(configurations) == 2 + 4 + 2  # paper alpha x seam, ours x polygon kind x seam, 2-D x contact
+    assert sum(c.startswith("3-D") and "periodic" in c for c in configurations) == 3
+    assert set(t["points"]) == {100, 200, 300}
+    assert t["coverage_percent_mean"].between(0, 100).all() and t["precision_percent_mean"].between(0, 100).all()
+    compare = table(quick, "fig11_12_paper_comparison")
+    assert set(compare["paper: points for its model"]) == {350, 500}
+    seam = table(quick, "fig12_seam")
+    assert list(seam["periodic"]) == [False, True]
+    assert seam.loc[0, "polygons_across_the_seam"] == 0  # without the option nothing can cross theta = 0
+    summary = table(quick, "summary")
+    assert (summary["where"] == "Section 5.3").sum() == 2 + 6
+
+
 def test_memory_table(quick):
     t = table(quick, "memory")
     assert len(t) == 4 + 2
