@@ -26,6 +26,8 @@ __all__ = ["ConstraintIdentifier", "ReferenceIdentifier", "StepRecord"]
 
 #: Neighbours any operation of Tables 1-2 needs (up to the third closest).
 N_NEIGHBOURS = 3
+#: Primitives whose exact distance the closest-primitive search computes before it checks the bound.
+FIRST_VISITS = 8
 
 
 @dataclass(frozen=True)
@@ -255,17 +257,16 @@ class ConstraintIdentifier:
         self.primitives_ = apply_change(self.primitives_, change)
         errors = [self._error(p) for p in change.added]
         self._errors = apply_change(self._errors, Change(change.removed, tuple(errors)))
-        rows = [p.bounds for p in change.added]
-        bounds = apply_change(list(self._bounds), Change(change.removed, tuple(np.array(r) for r in rows)))
-        self._bounds = np.array(bounds).reshape(-1, 2 * self._dimension)
+        self._bounds = _apply_rows(self._bounds, change.removed, [p.bounds for p in change.added])
 
     def _closest(self, point: np.ndarray) -> list[int]:
         """Indices of the N_NEIGHBOURS closest primitives, by (distance, index).
 
-        Exact: a primitive's distance is at least its bounding box's, so boxes
-        are visited by increasing lower bound until no box can beat the
-        third-best exact distance. On a periodic axis both use the nearest
-        image of the point.
+        Exact: a primitive's distance is at least its bounding box's, so after
+        the ``FIRST_VISITS`` smallest lower bounds only the boxes whose lower
+        bound does not exceed the third-best exact distance can be closer, and
+        those are visited too. On a periodic axis both use the nearest image
+        of the point.
         """
         if not self.primitives_:
             return []
@@ -274,14 +275,19 @@ class ConstraintIdentifier:
         images = point[None, :] if self._period is None else point + image_offsets(self._period)
         gap = np.maximum(np.maximum(lo[None] - images[:, None], images[:, None] - hi[None]), 0.0)
         lower = np.sqrt(np.sum(gap * gap, axis=-1)).min(axis=0)
-        found: list[tuple[float, int]] = []
-        for index in np.argsort(lower, kind="stable"):
-            if len(found) >= N_NEIGHBOURS and lower[index] > found[N_NEIGHBOURS - 1][0]:
-                break
-            distance = float(image_distance(self.primitives_[index].distance, point, self._period)[0])
-            found.append((distance, int(index)))
-            found.sort()
-        return [i for _, i in found[:N_NEIGHBOURS]]
+        found: dict[int, float] = {}
+
+        def visit(indices):
+            for index in indices:
+                found[int(index)] = float(image_distance(self.primitives_[index].distance, point, self._period)[0])
+
+        # the few smallest lower bounds first; then every box that could still beat the third best
+        first = min(len(lower), FIRST_VISITS)
+        visit(np.argpartition(lower, first - 1)[:first] if first < len(lower) else range(len(lower)))
+        best = sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]
+        if len(best) == N_NEIGHBOURS:  # (with fewer primitives every one was visited)
+            visit(i for i in np.flatnonzero(lower <= best[-1][0]) if int(i) not in found)
+        return [i for _, i in sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]]
 
     def _crossing_candidates(self, path_bounds) -> np.ndarray:
         lo, hi = path_bounds[:2], path_bounds[2:]
@@ -353,6 +359,19 @@ class ReferenceIdentifier(ConstraintIdentifier):
 
     def _crossing_candidates(self, path_bounds) -> np.ndarray:
         return np.arange(len(self.primitives_))
+
+
+def _apply_rows(array: np.ndarray, removed, rows) -> np.ndarray:
+    """:func:`cmaplib.operations.apply_change` on the rows of an array (one row per primitive)."""
+    rows = np.reshape(np.asarray(rows, dtype=float), (-1, array.shape[1]))
+    if not removed:
+        return np.vstack([array, rows])
+    first = min(removed)
+    kept = np.delete(array, sorted(set(removed) - {first}), axis=0)
+    if not len(rows):
+        return np.delete(kept, first, axis=0)
+    kept[first] = rows[0]
+    return np.vstack([kept, rows[1:]])
 
 
 def _first_least(scores, tolerance: float) -> int:

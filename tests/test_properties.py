@@ -12,7 +12,13 @@ coordinate = st.floats(-50, 50, allow_nan=False, allow_infinity=False)
 point_sets = st.lists(st.tuples(coordinate, coordinate), min_size=1, max_size=25).map(np.array)
 angles = st.floats(0, 2 * np.pi)
 shifts = st.tuples(st.floats(-100, 100), st.floats(-100, 100)).map(np.array)
-PROPERTY = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+#: Millimetre coordinates: a shift keeps distinct x distinct and equal x equal (a float shift can
+#: round two x a few ulps apart onto one, turning a cubic into the repeated-x fallback).
+millimetres = st.integers(-50_000, 50_000).map(lambda v: v / 1000)
+grid_point_sets = st.lists(st.tuples(millimetres, millimetres), min_size=1, max_size=25).map(np.array)
+grid_shifts = st.tuples(millimetres, millimetres).map(np.array)
+#: Derandomized, so that CI runs the same examples every time.
+PROPERTY = settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 
 
 def _rotate(points, angle, shift):
@@ -43,7 +49,7 @@ def test_line_and_arc_are_invariant_under_rigid_motions(points, queries, angle, 
 
 
 @PROPERTY
-@given(point_sets, point_sets, shifts)
+@given(grid_point_sets, point_sets, grid_shifts)
 def test_cubic_is_invariant_under_translation(points, queries, shift):
     before = CubicSegment.from_points(points)
     after = CubicSegment.from_points(points + shift)
@@ -88,7 +94,7 @@ def test_cubic_fitted_to_points_on_it_is_within_its_sampling(coefficients, x0, n
 streams = st.lists(st.tuples(st.floats(0, 10), st.floats(0, 10)), min_size=1, max_size=60).map(np.array)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(streams, st.sampled_from("ABCDE"), st.sampled_from(["lines", "lines+arcs", "lines+arcs+cubics"]),
        st.sampled_from([0.002, 0.02, 0.2]), st.booleans())
 def test_after_any_stream_points_are_assigned_once_and_f_err_is_exact(points, operations, primitives, alpha, paths):

@@ -1,0 +1,169 @@
+"""The performance table of issue 6: every workload against its goal, measured in one run.
+
+    python benchmarks/run.py [--quick] [--only NAME ...] [--out results/tables/benchmarks.csv]
+
+Workloads (``WORKLOADS``): identification of 4000 recorded random points of
+aaai1994 with all primitives and with lines only (set E); the fast
+identifier against the literal reference on the same stream in the same run;
+the random controller's simulation rate; 100,000 points on a world that
+grows with the stream (aaai1994 tiled along x, one tile per 4000 points);
+and a fixed world from 4000 to 40,000 points. Each row gives the measured
+value, the goal and whether it is met. Timings are wall-clock on this
+machine; nothing here is asserted by a test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import resource
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from cmaplib import ConstraintIdentifier, ReferenceIdentifier
+from cmaplib.experiment import RunSettings, simulate
+from cmaplib.results import save_table
+from cmaplib.stream import Stream
+
+ROOT = Path(__file__).resolve().parents[1]
+#: Width of one tile of the growing world: aaai1994 is 32 m wide, so tiles never touch [m].
+TILE_WIDTH = 40.0
+POINTS_PER_TILE = 4000
+
+
+def _stream(points: int, seed: int = 0, environment: str = "aaai1994") -> Stream:
+    return simulate(RunSettings(environment, points=points, seed=seed))
+
+
+def _identify(stream: Stream, cls=ConstraintIdentifier, every: int | None = None, **kwargs):
+    """Fit the stream point by point; seconds in total and per block of ``every`` points."""
+    identifier = cls(**kwargs)
+    blocks, started = [], time.perf_counter()
+    block_start = started
+    for i in range(len(stream)):
+        identifier.partial_fit(stream.points[i], stream.directions[i], stream.paths[i])
+        if every and (i + 1) % every == 0:
+            now = time.perf_counter()
+            blocks.append((i + 1, now - block_start, len(identifier.primitives_)))
+            block_start = now
+    return identifier, time.perf_counter() - started, blocks
+
+
+def identification(quick: bool):
+    n = 1000 if quick else 4000
+    stream = _stream(n)
+    rows = []
+    for primitives, goal in (("lines+arcs+cubics", 2000.0), ("lines", 5000.0)):
+        identifier, seconds, _ = _identify(stream, primitives=primitives, operations="E")
+        rows.append({"workload": f"identify aaai1994, {n} random points, {primitives}, set E",
+                     "measured": n / seconds, "unit": "points/s", "goal": goal, "met": n / seconds >= goal,
+                     "detail": f"{len(identifier.primitives_)} primitives, {seconds:.1f} s"})
+    return rows
+
+
+def reference_ratio(quick: bool):
+    n = 200 if quick else 500
+    stream = _stream(n)
+    fast, t_fast, _ = _identify(stream, record=True)
+    reference, t_reference, _ = _identify(stream, cls=ReferenceIdentifier, record=True)
+    same = [s.operation for s in fast.history_] == [s.operation for s in reference.history_]
+    ratio = t_reference / t_fast
+    return [{"workload": f"fast vs reference, aaai1994, first {n} random points, all primitives, set E",
+             "measured": ratio, "unit": "x", "goal": 10.0, "met": ratio >= 10.0 and same,
+             "detail": f"reference {t_reference:.1f} s, fast {t_fast:.1f} s, identical choices: {same}"}]
+
+
+def simulation(quick: bool):
+    n = 5000 if quick else 20000
+    started = time.perf_counter()
+    _stream(n)
+    seconds = time.perf_counter() - started
+    return [{"workload": f"random controller, aaai1994, {n} constrained points (stepping contact)",
+             "measured": n / seconds, "unit": "points/s", "goal": 20000.0, "met": n / seconds >= 20000.0,
+             "detail": f"{seconds:.2f} s, configuration space included"}]
+
+
+def tiled_stream(tiles: int, per_tile: int) -> Stream:
+    """aaai1994 repeated along x, ``per_tile`` random points in each tile in turn (a growing world)."""
+    parts = [_stream(per_tile, seed=t) for t in range(tiles)]
+    shift = [np.array([TILE_WIDTH * t, 0.0]) for t in range(tiles)]
+    points = np.vstack([p.points + s for p, s in zip(parts, shift)])
+    directions = np.vstack([p.directions for p in parts])
+    paths = tuple(path + s for p, s in zip(parts, shift) for path in p.paths)
+    travelled = np.concatenate([p.travelled for p in parts])
+    return Stream(points, directions, paths, travelled, {"environment": f"aaai1994 x {tiles}"})
+
+
+def _growth(blocks, first: int, last: int):
+    """Per-point seconds of the first and last ``first``/``last``-sized stretches of blocks."""
+    size = blocks[0][0]
+    head = sum(b[1] for b in blocks[: first // size]) / first
+    tail = sum(b[1] for b in blocks[-(last // size):]) / last
+    return head, tail
+
+
+def scale(quick: bool):
+    tiles, window = (3, 1000) if quick else (25, 10000)
+    per_tile = 1000 if quick else POINTS_PER_TILE
+    stream = tiled_stream(tiles, per_tile)
+    identifier, seconds, blocks = _identify(stream, every=window // 10)
+    head, tail = _growth(blocks, window, window)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # kB on Linux -> MiB
+    n = len(stream)
+    return [
+        {"workload": f"growing world, {n} points ({tiles} tiles of aaai1994): last/first {window} points per-point cost",
+         "measured": tail / head, "unit": "ratio", "goal": 1.5, "met": tail / head <= 1.5,
+         "detail": f"{1e3 * head:.2f} ms -> {1e3 * tail:.2f} ms per point; {len(identifier.primitives_)} primitives; "
+                   f"{n / seconds:.0f} points/s overall"},
+        {"workload": f"growing world, {n} points: peak memory of the benchmark process",
+         "measured": peak, "unit": "MiB", "goal": 1024.0, "met": peak < 1024.0, "detail": "ru_maxrss"},
+    ]
+
+
+def fixed_world(quick: bool):
+    n, window = (8000, 2000) if quick else (40000, 4000)
+    stream = _stream(n)
+    identifier, seconds, blocks = _identify(stream, every=window)
+    head, tail = _growth(blocks, window, window)
+    points_per_primitive = [b[0] / b[2] for b in blocks]
+    return [{"workload": f"fixed world aaai1994, {window} -> {n} points: last/first {window} points per-point cost",
+             "measured": tail / head, "unit": "ratio", "goal": float("nan"), "met": None,
+             "detail": f"{1e3 * head:.2f} ms -> {1e3 * tail:.2f} ms per point; points per primitive "
+                       f"{points_per_primitive[0]:.1f} -> {points_per_primitive[-1]:.1f} "
+                       f"({blocks[0][2]} -> {blocks[-1][2]} primitives)"}]
+
+
+WORKLOADS = {"identification": identification, "reference": reference_ratio, "simulation": simulation,
+             "scale": scale, "fixed_world": fixed_world}
+
+
+def main(argv=None) -> pd.DataFrame:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="small sizes: a minute, for a first look")
+    parser.add_argument("--only", nargs="*", choices=sorted(WORKLOADS), default=None)
+    parser.add_argument("--out", default=str(ROOT / "results"), help="results directory (tables/benchmarks.csv)")
+    args = parser.parse_args(argv)
+    rows = []
+    for name, workload in WORKLOADS.items():
+        if args.only and name not in args.only:
+            continue
+        print(f"benchmark: {name} ...", file=sys.stderr, flush=True)
+        rows.extend(workload(args.quick))
+    table = pd.DataFrame(rows)
+    machine = f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_implementation()} {platform.python_version()}"
+    table["machine"] = machine
+    print(f"machine: {machine}")
+    with pd.option_context("display.max_colwidth", 200, "display.width", 250):
+        print(table.drop(columns="machine").to_string(index=False, float_format=lambda v: f"{v:.3g}"))
+    name = "benchmarks_quick" if args.quick else "benchmarks"
+    save_table(table, args.out, name)
+    return table
+
+
+if __name__ == "__main__":
+    main()
