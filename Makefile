@@ -27,6 +27,7 @@ test-fast: $(STAMP)
 	$(BIN)/python -m pytest -m "not slow"
 
 bench: $(STAMP)
+	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/identify_bench.py
 	$(BIN)/python benchmarks/simulate_bench.py
 

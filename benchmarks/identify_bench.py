@@ -1,6 +1,6 @@
 """Points per second of the identifier for every primitive set and operation set.
 
-Replays one stream (a CSV with columns x, y[, dx, dy] given by --replay, or a
+Replays one stream (a CSV recorded by ``cmap simulate``, given by --replay, or a
 seeded synthetic stream) through the fast identifier, and, on its first
 --reference-points points, through the literal reference, reporting the
 ratio measured in the same run.
@@ -20,7 +20,8 @@ import shapely
 
 from cmaplib import ConstraintIdentifier, ReferenceIdentifier
 from cmaplib.operations import OPERATION_SETS
-from cmaplib.primitives import PRIMITIVE_SETS
+from cmaplib.primitives import primitive_sets_of_dimension
+from cmaplib.stream import read_stream
 from cmaplib.synthetic import points_on_curves
 
 
@@ -33,10 +34,8 @@ def synthetic_stream(n: int, seed: int = 0):
 
 
 def replayed_stream(path: str):
-    table = pd.read_csv(path)
-    points = table[["x", "y"]].to_numpy(float)
-    directions = table[["dx", "dy"]].to_numpy(float) if {"dx", "dy"} <= set(table) else None
-    return points, directions, None
+    stream = read_stream(path)
+    return stream.points, stream.directions, stream.paths
 
 
 def timed_fit(cls, points, directions, paths, **kwargs):
@@ -55,7 +54,7 @@ def main(argv=None) -> pd.DataFrame:
     points, directions, paths = (replayed_stream(args.replay) if args.replay else synthetic_stream(args.points))
     points = points[: args.points]
     rows = []
-    for primitives in PRIMITIVE_SETS:
+    for primitives in primitive_sets_of_dimension(2):
         for operations in "ABCDE":
             ident, seconds = timed_fit(ConstraintIdentifier, points, directions, paths,
                                        primitives=primitives, operations=operations)

@@ -51,7 +51,11 @@ def build_report(out_dir, names) -> Path:
         notebook = nbformat.read(path, as_version=4)
         body, _ = exporter.from_notebook_node(notebook)
         atomic_write_text(report / f"{name}.html", body)
-        entries.append((name, _title(json.loads(path.read_text()), name)))
+        raw = json.loads(path.read_text())
+        run = raw.get("metadata", {}).get("papermill", {})
+        when = f"executed {run['end_time'][:19].replace('T', ' ')} UTC in {run['duration']:.0f} s" if run.get(
+            "end_time") and run.get("duration") is not None else ""
+        entries.append((name, _title(raw, name), when))
     summary = out_dir / "tables" / "summary.csv"
     summary_html = ""
     if summary.exists():
@@ -59,7 +63,7 @@ def build_report(out_dir, names) -> Path:
 
         summary_html = pd.read_csv(summary).to_html(index=False, na_rep="", classes="summary", border=0)
     links = "\n".join(f'<li><a href="{html.escape(n)}.html">{html.escape(t)}</a> '
-                      f'<code>{html.escape(n)}.ipynb</code></li>' for n, t in entries)
+                      f'<code>{html.escape(n)}.ipynb</code> {html.escape(w)}</li>' for n, t, w in entries)
     index = f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>cmaplib reproduction report</title>
 <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.4}}

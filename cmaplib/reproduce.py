@@ -5,7 +5,9 @@
 Writes ``DIR/tables/*.csv``, ``DIR/figures/*.png``, executed notebooks in
 ``DIR/notebooks/`` and the HTML report in ``DIR/report/``. ``--quick`` runs
 the same notebooks with small parameters (``QUICK_PARAMETERS``) into
-``results/quick`` unless ``--out`` says otherwise. A failing notebook stops
+``results/quick`` unless ``--out`` says otherwise; ``--only`` reruns some
+notebooks and the report is rebuilt over every executed notebook in DIR,
+each with the time it ran. A failing notebook stops
 the run with exit status 1 and a line naming the notebook and cell; what was
 already written stays.
 """
@@ -105,7 +107,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 1800, 
                 f"{error.ename}: {error.evalue}")
             return 1
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
-    build_report(out_dir, [n for n in names if not only or n in only])
+    build_report(out_dir, names)  # every executed notebook in out_dir, also those of earlier runs
     log(f"reproduce: report at {out_dir / 'report' / 'index.html'}")
     return 0
 
