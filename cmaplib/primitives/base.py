@@ -137,18 +137,15 @@ def _hull_vertices(points: np.ndarray) -> np.ndarray:
 
 
 def segment_distance(points: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
-    """Euclidean distance from each point to the segment ``start``-``end`` [m].
+    """Euclidean distance from each point to the segment ``start``-``end`` [m], in 2 or 3 dimensions.
 
     A zero-length segment is a point.
     """
     delta = end - start
     length_sq = float(delta @ delta)
     rel = points - start
-    if length_sq == 0.0:
-        return np.hypot(rel[:, 0], rel[:, 1])
-    t = np.clip((rel @ delta) / length_sq, 0.0, 1.0)
-    foot = rel - t[:, None] * delta
-    return np.hypot(foot[:, 0], foot[:, 1])
+    foot = rel if length_sq == 0.0 else rel - np.clip((rel @ delta) / length_sq, 0.0, 1.0)[:, None] * delta
+    return np.hypot(foot[:, 0], foot[:, 1]) if foot.shape[1] == 2 else np.sqrt(np.sum(foot * foot, axis=1))
 
 
 class FittedPrimitive:

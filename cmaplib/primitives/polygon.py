@@ -6,7 +6,7 @@ import numpy as np
 import shapely
 from scipy.spatial.distance import pdist
 
-from .base import FittedPrimitive
+from .base import FittedPrimitive, segment_distance
 
 __all__ = ["PlanarPolygon", "BoundedPlanarPolygon"]
 
@@ -82,14 +82,14 @@ class PlanarPolygon(FittedPrimitive):
     def distance(self, points) -> np.ndarray:
         """Eq. (18): perpendicular distance from each point to the plane [scaled units]."""
         if not self.is_planar:
-            return _segment_distance_3d(np.reshape(points, (-1, 3)).astype(float), *self._ends)
+            return segment_distance(np.reshape(points, (-1, 3)).astype(float), *self._ends)
         height, _ = self._to_plane(points)
         return np.abs(height)
 
     def polygon_distance(self, points) -> np.ndarray:
         """Distance from each point to the polygon itself (the plane distance inside it)."""
         if not self.is_planar:
-            return _segment_distance_3d(np.reshape(points, (-1, 3)).astype(float), *self._ends)
+            return segment_distance(np.reshape(points, (-1, 3)).astype(float), *self._ends)
         height, flat = self._to_plane(points)
         in_plane = shapely.distance(self._hull2d, shapely.points(flat))
         return np.hypot(height, in_plane)
@@ -149,12 +149,3 @@ def _pair_from_flat(flat: int, n: int) -> tuple[int, int]:
 def _unit(vector):
     norm = np.linalg.norm(vector)
     return vector / norm if norm else np.array([1.0, 0.0, 0.0])
-
-
-def _segment_distance_3d(points, start, end) -> np.ndarray:
-    delta = end - start
-    length_sq = float(delta @ delta)
-    rel = points - start
-    t = np.clip((rel @ delta) / length_sq, 0.0, 1.0) if length_sq else np.zeros(len(points))
-    foot = rel - t[:, None] * delta
-    return np.sqrt(np.sum(foot * foot, axis=1))
