@@ -259,3 +259,25 @@ def test_cli_three_dof_json_and_errors(capsys):
     assert set(first["primitives_by_type"]) == {"polygon"} and first["grid_bytes_10cm"] == 30 * 20 * 36
     assert main(["identify", "room3dof", "--dof", "3", "--primitives", "lines"]) == 2
     assert "primitives = 'lines': three degrees of freedom need" in capsys.readouterr().err
+
+
+def test_three_dof_bad_input_is_named(tmp_path, capsys):
+    from cmaplib.experiment import RunSettings, run_identification
+    from cmaplib.errors import InputError
+
+    with pytest.raises(InputError, match="controller = 'wall': three degrees of freedom support only"):
+        RunSettings("room3dof", dof=3, primitives="polygons", controller="wall")
+    with pytest.raises(InputError, match="dof = 4: must be 2"):
+        RunSettings("room3dof", dof=4)
+    with pytest.raises(InputError, match=r"start = \[0.1, 1.0, 0.0\]: a 0.4 m x 0.2 m robot does not fit there"):
+        CarSpace(load_world("room3dof"), start=(0.1, 1.0, 0.0))
+    # a 2-D stream replayed in 3-D, and a 3-D stream replayed in 2-D
+    assert main(["simulate", "room3dof", "--points", "3", "--out", str(tmp_path / "flat.csv")]) == 0
+    assert main(["simulate", "room3dof", "--points", "3", "--dof", "3", "--out", str(tmp_path / "car.csv")]) == 0
+    capsys.readouterr()
+    assert main(["identify", "room3dof", "--dof", "3", "--replay", str(tmp_path / "flat.csv")]) == 2
+    assert "columns = ['x', 'y']: a 3-degree-of-freedom run needs x, y, theta" in capsys.readouterr().err
+    assert main(["identify", "room3dof", "--replay", str(tmp_path / "car.csv")]) == 2
+    assert "columns = ['x', 'y', 'theta']: a 2-degree-of-freedom run needs x, y without theta" in capsys.readouterr().err
+    with pytest.raises(InputError, match="contact_model = 'half_step'"):
+        run_identification(RunSettings("room3dof", dof=3, primitives="polygons", contact_model="half_step", points=2))
