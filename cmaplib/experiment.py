@@ -14,7 +14,7 @@ from .primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimens
 from .quality3d import quality_report_3d
 from .quality import SAMPLE_SPACING, quality_report
 from .sim import configuration_space, load_world, make_controller
-from .sim.car import THETA_PERIOD, CarSpace, RandomCarController, to_identification
+from .sim.car import CAR_CONTACT_MODELS, THETA_PERIOD, CarSpace, RandomCarController, to_identification
 from .sim.cspace3d import constraint_surface_samples
 from .stream import Stream, read_stream
 
@@ -67,7 +67,7 @@ class RunSettings:
             if self.controller != "random":
                 raise InputError("parameters", "controller", self.controller,
                                  "three degrees of freedom support only the random controller")
-            if self.contact_model not in ("stepping", "exact"):
+            if self.contact_model not in CAR_CONTACT_MODELS:
                 raise InputError("parameters", "contact_model", self.contact_model,
                                  "the rectangular robot supports 'stepping' or 'exact'")
 

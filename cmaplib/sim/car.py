@@ -17,7 +17,7 @@ from ..stream import Stream
 from .world import World
 
 __all__ = ["ROBOT_LENGTH", "ROBOT_WIDTH", "WHEELBASE", "MAX_STEERING", "footprint", "CarSpace",
-           "RandomCarController", "to_identification", "THETA_SCALE", "THETA_PERIOD"]
+           "RandomCarController", "to_identification", "THETA_SCALE", "THETA_PERIOD", "CAR_CONTACT_MODELS"]
 
 ROBOT_LENGTH = 0.4  # [m] (Section 5.3)
 ROBOT_WIDTH = 0.2  # [m] (Section 5.3)
@@ -27,6 +27,8 @@ MAX_STEERING = np.deg2rad(30.0)  # [rad], our choice: minimum turning radius WHE
 THETA_SCALE = 0.5
 #: Periods of (x, y, theta / 2) for the periodic-theta option (cmaplib.periodic): only theta is periodic.
 THETA_PERIOD = (0.0, 0.0, 2 * np.pi * THETA_SCALE)
+#: Contact models of the car (see RandomCarController).
+CAR_CONTACT_MODELS = ("stepping", "exact")
 
 
 def footprint(x: float, y: float, theta: float, length: float = ROBOT_LENGTH, width: float = ROBOT_WIDTH):
@@ -101,7 +103,7 @@ class RandomCarController:
 
     def __init__(self, space: CarSpace, seed: int = 0, step: float = 0.01, mean_run: float = 1.0,
                  contact_model: str = "stepping"):
-        if contact_model not in ("stepping", "exact"):
+        if contact_model not in CAR_CONTACT_MODELS:
             raise InputError("parameters", "contact_model", contact_model,
                              "the car supports 'stepping' or 'exact'")
         self.contact_model = contact_model
