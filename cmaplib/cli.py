@@ -1,8 +1,8 @@
 """The ``cmap`` command line: simulate streams and identify maps.
 
-    cmap simulate ENV --points N --seed S [--controller random|wall] [--robot-radius R]
+    cmap simulate ENV --points N --seed S [--controller random|wall|explore] [--robot-radius R]
                       [--contact-model M] [--dof 2|3] --out FILE.csv
-    cmap identify ENV [--points N] [--seed S] [--controller random|wall] [--replay FILE.csv]
+    cmap identify ENV [--points N] [--seed S] [--controller random|wall|explore] [--replay FILE.csv]
                       [--primitives SET] [--operations A-E|table2] [--alpha A] [--beta B] [--eps E]
                       [--robot-radius R] [--contact-model M] [--dof 2|3] [--periodic] [--json]
 

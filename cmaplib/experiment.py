@@ -82,6 +82,11 @@ class RunSettings:
             return CarSpace(self.world(), None if self.start is None else (*self.start[:2], 0.0))
         return configuration_space(self.world(), self.robot_radius)
 
+    def identifier_options(self) -> dict:
+        """Keyword arguments of the run's :class:`ConstraintIdentifier`."""
+        return {"alpha": self.alpha, "beta": self.beta, "eps": self.eps, "primitives": self.primitives,
+                "operations": self.operations, "forced_split": self.forced_split, "period": self.period}
+
     @property
     def period(self):
         """The identifier's period vector: theta / 2 periodic when ``periodic``, else None."""
@@ -89,9 +94,11 @@ class RunSettings:
 
     def stream_key(self) -> tuple:
         """What the stream depends on: runs with equal keys see identical points."""
+        explorer = ((self.alpha, self.beta, self.eps, self.primitives, self.operations, self.forced_split)
+                    if self.controller == "explore" else ())
         return (self.environment, self.points, self.seed, self.controller, self.contact_model,
                 self.robot_radius, self.step, self.start, self.replay, self.scale, self.heading,
-                self.wall_spacing, self.dof)
+                self.wall_spacing, self.dof, *explorer)
 
 
 def simulate(settings: RunSettings, space=None) -> Stream:
@@ -104,6 +111,8 @@ def simulate(settings: RunSettings, space=None) -> Stream:
     options = {} if settings.heading is None else {"heading": settings.heading}
     if settings.controller == "wall":
         options["spacing"] = settings.wall_spacing
+    if settings.controller == "explore":  # it maps as it goes, with the settings the stream is identified with
+        options["identifier"] = settings.identifier_options()
     controller = make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
                                  contact_model=settings.contact_model, start=settings.start, **options)
     return controller.run(settings.points)
@@ -153,9 +162,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     elif stream is None:
         stream = simulate(settings, space)
     seconds_simulate = time.perf_counter() - started
-    identifier = ConstraintIdentifier(alpha=settings.alpha, beta=settings.beta, eps=settings.eps,
-                                      primitives=settings.primitives, operations=settings.operations,
-                                      forced_split=settings.forced_split, period=settings.period)
+    identifier = ConstraintIdentifier(**settings.identifier_options())
     points = to_identification(stream.points) if settings.dof == 3 else stream.points
     surface = constraint_surface_samples(space.world) if settings.dof == 3 else None
     checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints} | {len(stream)})

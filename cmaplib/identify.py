@@ -10,6 +10,7 @@ for every operation. Both make the same choice at every step.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 from math import fsum
 
@@ -209,6 +210,19 @@ class ConstraintIdentifier:
     def model_(self) -> ConstraintModel:
         """The current G(n) as an immutable :class:`ConstraintModel`."""
         return ConstraintModel(tuple(self.primitives_), self.alpha, self.beta)
+
+    def primitive_of(self, point) -> int | None:
+        """Index in ``primitives_`` of the primitive holding ``point`` (one of its points), or None.
+
+        Searches the closest primitives first, then all of them.
+        """
+        point = np.asarray(point, dtype=float).reshape(self._dimension)
+        closest = self._closest(point)
+        rest = (i for i in range(len(self.primitives_)) if i not in closest)
+        for index in itertools.chain(closest, rest):
+            if np.any(np.all(self.primitives_[index].points == point, axis=1)):
+                return index
+        return None
 
     # -- internals --------------------------------------------------------------
 

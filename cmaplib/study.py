@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["summarize", "METRICS", "knee"]
+__all__ = ["summarize", "METRICS", "knee", "first_reaching"]
 
 #: The quality numbers a reproduction reports (Section 3.4, plus precision and size).
 METRICS = ("primitives", "coverage_percent", "precision_percent", "map_bytes")
@@ -39,3 +39,20 @@ def knee(x, coverage, fraction: float = 0.95) -> float:
     x, coverage = x[order], coverage[order]
     reached = np.flatnonzero(coverage >= fraction * coverage.max())
     return float(x[reached[0]])
+
+
+def first_reaching(table: pd.DataFrame, by, metric: str, goal: float, order: str = "points") -> pd.DataFrame:
+    """Per group, the first row (by ``order``) whose ``metric`` reaches ``goal``, or the last row.
+
+    Returns the group's columns, then every other column of that row and
+    ``reached`` (False where the group never reached the goal: its last row,
+    i.e. its budget, stands in, so a ratio against it is a bound).
+    """
+    by = [by] if isinstance(by, str) else list(by)
+    rows = []
+    for _, group in table.sort_values(order, kind="stable").groupby(by, sort=True):
+        hit = np.flatnonzero(group[metric].to_numpy() >= goal)
+        row = group.iloc[hit[0] if len(hit) else -1].to_dict()
+        row["reached"] = bool(len(hit))
+        rows.append(row)
+    return pd.DataFrame(rows, columns=[*table.columns, "reached"])

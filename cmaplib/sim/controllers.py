@@ -83,26 +83,35 @@ class Controller:
     # -- to override ----------------------------------------------------------------
 
     def next_contact(self):
-        """Move until constrained; return (point, direction, path)."""
+        """Move until constrained; return (point, direction, path), or None when the controller has finished."""
         raise NotImplementedError
 
     # -- shared ------------------------------------------------------------------------
 
     def run(self, n_points: int) -> Stream:
-        """Collect ``n_points`` constrained points."""
+        """Collect ``n_points`` constrained points, or fewer if the controller finishes first.
+
+        ``info["finished"]`` says whether it did (a controller that explores
+        until nothing is left, :class:`~cmaplib.sim.explore.ExploringController`).
+        """
         if not (isinstance(n_points, (int, np.integer)) and n_points > 0):
             raise InputError("parameters", "points", n_points, "must be a whole number > 0")
         points, directions, paths, travelled = [], [], [], []
+        finished = False
         for _ in range(n_points):
-            point, direction, path = self.next_contact()
+            contact = self.next_contact()
+            if contact is None:
+                finished = True
+                break
+            point, direction, path = contact
             points.append(point)
             directions.append(direction)
             paths.append(path)
             travelled.append(self.travelled)
         info = {"controller": self.name, "seed": self.seed, "step": self.step,
                 "contact_model": self.contact_model, "robot_radius": self.space.robot_radius,
-                "environment": self.space.world.name}
-        return Stream(np.array(points), np.array(directions), tuple(paths), np.array(travelled), info)
+                "environment": self.space.world.name, "finished": finished}
+        return Stream(np.array(points).reshape(-1, 2), np.array(directions).reshape(-1, 2), tuple(paths), np.array(travelled), info)
 
     def _at(self, origin, direction, k):
         return origin + (k * self.step) * direction

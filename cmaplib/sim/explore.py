@@ -1,0 +1,607 @@
+"""A controller that explores with the map it is building (beyond the paper: 4.2.8, 5.3, 6).
+
+The paper's random controller finds constraints by chance; it says a
+controller that uses the identified constraints and goes where the map is
+unknown "should be able to develop an accurate map many times faster". This
+module splits such a controller in two:
+
+- :class:`Explorer`, the decisions. It is built from what the robot knows of
+  itself (start, radius, the identifier's settings) and told only what the
+  robot observes: its position after each move and each constrained point.
+  It never sees the world.
+- :class:`ExploringController`, the body: the shared stepping and contact
+  models of :class:`~cmaplib.sim.controllers.Controller` executing the
+  Explorer's moves in the simulated world.
+
+The Explorer's strategy (docs/decisions.md, "The exploring controller"):
+
+1. *Seek*: drive straight in a random direction until constrained.
+2. *Trace*: follow the constraint, keeping it on the right, one contact per
+   step: back off at 45 degrees, approach at 45 degrees, turning further
+   toward the constraint while it is not met (it curves away). The spacing
+   of contacts comes from the model: a point joins a primitive of ``n``
+   points spaced ``s`` apart when the length term of Eq. (3) grows by less
+   than alpha, ``beta s / (n (n + 1)) < alpha``; the next contact is placed at
+   half that largest spacing, between ``alpha / beta`` and the robot's radius.
+   A trace ends when a contact lands on a constraint already traced in the
+   same direction.
+3. *Travel*: on a grid of what is enclosed by the traced constraints, go to
+   the reachable cell farthest from everywhere the robot has been (its path
+   and the constraints). A contact that is not on a traced constraint starts
+   a new trace (an obstacle inside the room).
+4. *Done* when no enclosed cell is a robot radius from everywhere it has
+   been: an unseen obstacle would hold a disc of that radius in the
+   configuration space, which the path cannot have entered.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from ..errors import InputError
+from ..identify import ConstraintIdentifier
+from ..primitives.base import segment_distance
+from .controllers import Controller
+
+__all__ = ["Explorer", "ExploringController", "SPACING_SAFETY", "GRID"]
+
+#: Fraction of the largest spacing at which a contact still joins its primitive (Eq. 3) that the trace uses.
+SPACING_SAFETY = 0.5
+#: Largest turn of the constraint between two contacts of a trace [rad]: caps the spacing where it curves.
+TURN_STEP = np.radians(20.0)
+#: A gap between primitives along a trace is probed while longer than this many minimum spacings.
+GAP_SPACINGS = 2.0
+#: Probes of one gap (bisection steps) before it is left.
+MAX_PROBES = 12
+#: A probe starts this far off the traced constraint [m] and moves toward it.
+PROBE_OFFSET = 0.15
+#: A gap this close [m] is reached by straight moves; farther ones by the planner.
+LOCAL_REACH = 1.0
+#: Half the width of the constraint a contact reveals across the robot's motion [m] (planning).
+BUMP_HALF_WIDTH = 0.1
+#: Contacts in a row, each after less than STUCK_DISTANCE [m] of motion, before the robot seeks afresh.
+STUCK_CONTACTS = 8
+STUCK_DISTANCE = 0.02
+#: Cell size of the Explorer's planning grid [m].
+GRID = 0.2
+#: A contact this close to a traced constraint [m] lies on it.
+KNOWN_DISTANCE = 0.1
+#: Trace length [m] behind the current contact that cannot close the trace (it is the constraint just traced).
+RECENT_LENGTH = 2.0
+#: Approach legs, each turned a further 45 degrees toward the constraint, before a trace gives up.
+APPROACH_LEGS = 7
+#: Replans toward one target before it is given up as unreachable.
+MAX_REPLANS = 4
+#: Extra cost per cell of passing within CLEARANCE of a traced constraint (planning).
+CLEARANCE = 0.3
+CLEARANCE_COST = 4.0
+
+
+def _unit(vector) -> np.ndarray:
+    vector = np.asarray(vector, dtype=float)
+    return vector / np.hypot(vector[0], vector[1])
+
+
+def _rotate(vector, angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([c * vector[0] - s * vector[1], s * vector[0] + c * vector[1]])
+
+
+def _right(tangent) -> np.ndarray:
+    """The normal toward the constraint for a trace that keeps it on the right."""
+    return np.array([tangent[1], -tangent[0]])
+
+
+class Explorer:
+    """Where the exploring robot goes next, from what it knows only.
+
+    Parameters
+    ----------
+    start : array_like, shape (2,)
+        The robot's start position [m].
+    robot_radius : float
+        The robot's radius [m] (it knows its own size).
+    identifier : ConstraintIdentifier
+        The identifier it builds its map with (its alpha and beta set the
+        trace's spacing); it is fed every constrained point.
+    seed : int
+        Seed of the random directions of the seek mode.
+    max_spacing : float, optional
+        Largest spacing of contacts along a trace [m]; the robot radius (or the
+        minimum spacing, if larger) by default.
+
+    Attributes
+    ----------
+    mode : {"seek", "trace", "travel", "refine", "done"}
+    traces : list of ndarray
+        The contacts of each trace, in order.
+    """
+
+    def __init__(self, start, robot_radius: float, identifier: ConstraintIdentifier, seed: int = 0,
+                 max_spacing: float | None = None):
+        self.position = np.asarray(start, dtype=float).reshape(2).copy()
+        self.robot_radius = float(robot_radius)
+        self.identifier = identifier
+        self.rng = np.random.default_rng(seed)
+        self.min_spacing = SPACING_SAFETY * 2.0 * identifier.alpha / identifier.beta
+        self.max_spacing = max(self.robot_radius, self.min_spacing) if max_spacing is None else float(max_spacing)
+        if not self.min_spacing <= self.max_spacing:
+            raise InputError("parameters", "max_spacing", self.max_spacing,
+                             f"must be at least alpha / beta = {self.min_spacing}")
+        self.mode = "seek"
+        self.traces: list[np.ndarray] = []
+        self._trace: list[np.ndarray] = []
+        self._trace_length = 0.0
+        # traced constraint: segment ends, direction, trace number, trace length at the segment
+        self._seg_a = np.empty((0, 2))
+        self._seg_b = np.empty((0, 2))
+        self._seg_trace = np.empty(0, dtype=int)
+        self._seg_along = np.empty(0)
+        self._moves: list[np.ndarray] = [self.position.copy()]
+        self._seek = None
+        self._tangent = None
+        self._spacing = self.min_spacing
+        self._phase = 0
+        self._leg = None
+        self._waypoints: list[np.ndarray] = []
+        self._replans = 0
+        self._given_up: list[np.ndarray] = []
+        self._after = "explore"
+        self._target = None
+        self._bumps: list = []
+        self._refined = False
+        self._approach = np.array([1.0, 0.0])
+        self._stuck = 0
+        self._gaps: list = []
+        self._stack: list = []
+        self._queue: list = []
+        self._probes = 0
+        self._curvature = 0.0
+
+    # -- the body asks, the Explorer answers -------------------------------------
+
+    def next_move(self):
+        """The next straight move: (unit direction, distance or None for 'until constrained'), or None when done."""
+        if self.mode == "seek":
+            if self._seek is None:
+                angle = self.rng.uniform(0.0, 2.0 * np.pi)
+                self._seek = np.array([np.cos(angle), np.sin(angle)])
+            return self._seek, None
+        if self.mode == "trace":
+            normal = _right(self._tangent)
+            if self._phase == 0:  # back off at 45 degrees
+                return _unit(self._tangent - normal), self._spacing / np.sqrt(2.0)
+            return self._leg, (self._spacing if self._phase == 1 else 0.5 * self._spacing)
+        if self.mode == "travel":
+            offset = self._waypoints[0] - self.position
+            distance = float(np.hypot(offset[0], offset[1]))
+            if distance > 1e-9:
+                return offset / distance, distance
+            self.moved(self.position)  # already there
+            return self.next_move()
+        if self.mode == "refine":
+            if not self._queue:
+                self._next_probe()
+                return self.next_move()
+            kind, value, distance = self._queue[0]
+            if kind == "ray":
+                return value, distance
+            offset = value - self.position
+            length = float(np.hypot(offset[0], offset[1]))
+            if length > 1e-9:
+                return offset / length, length
+            self.moved(self.position)
+            return self.next_move()
+        return None
+
+    def moved(self, position) -> None:
+        """The move ended unconstrained at ``position``."""
+        self._record_move(position)
+        if self.mode == "seek":
+            return
+        if self.mode == "trace":
+            if self._phase == 0:
+                self._phase, self._leg = 1, _unit(self._tangent + _right(self._tangent))
+            elif self._phase < APPROACH_LEGS:
+                self._phase += 1
+                self._leg = _rotate(self._leg, -np.pi / 4)
+            else:  # lost the constraint: look for it again
+                self._end_trace()
+                self.mode, self._seek = "seek", None
+            return
+        if self.mode == "refine":
+            kind, _, _ = self._queue.pop(0)
+            if kind == "ray":  # the probe met nothing: leave this gap
+                self._stack.pop()
+            return
+        self._waypoints.pop(0)
+        if not self._waypoints:
+            if self._after == "refine":
+                self.mode = "refine"
+            else:
+                self._plan()
+
+    def contact(self, position, point, direction, path) -> None:
+        """The move was constrained: the robot is at ``position`` and reports ``point``.
+
+        ``path`` is the polyline travelled since the previous constrained point
+        (the identifier's forced splits use it).
+        """
+        self._record_move(position)
+        point = np.asarray(point, dtype=float)
+        direction = np.asarray(direction, dtype=float)
+        self.identifier.partial_fit(point, direction, path)
+        self._approach = direction
+        # what blocked the robot is a constraint across its motion: the planner must go around it
+        # (a trace records what it follows as traced segments instead)
+        if self.mode != "trace":
+            across = BUMP_HALF_WIDTH * np.array([-direction[1], direction[0]])
+            self._bumps.append((point - across, point + across))
+        path = np.asarray(path, dtype=float)
+        self._stuck = self._stuck + 1 if np.sum(np.hypot(*np.diff(path, axis=0).T)) < STUCK_DISTANCE else 0
+        if self._stuck >= STUCK_CONTACTS and self.mode not in ("trace", "refine"):
+            self._stuck, self._seek, self.mode, self._after = 0, None, "seek", "explore"
+            self._stack, self._queue = [], []
+            return
+        if self.mode == "trace":
+            self._trace_contact(point)
+        elif self.mode == "refine" and self._queue and self._queue[0][0] != "ray":
+            self._queue = self._queue[-1:]  # blocked while getting into place: probe from here
+        elif self.mode == "refine":
+            self._probe_contact(point)
+        elif self._after == "refine":  # bumped on the way to a gap
+            self._replans += 1
+            if self._replans > MAX_REPLANS or not self._travel_to(self._target, "refine"):
+                self._queue, self.mode = [], "refine"
+                self._stack.pop()
+        elif self._on_traced(point):
+            self._replan()
+        else:
+            self._start_trace(point, direction)
+
+    # -- trace --------------------------------------------------------------------
+
+    def _start_trace(self, point, direction) -> None:
+        self.mode = "trace"
+        self._trace = [point]
+        self._trace_length = 0.0
+        # the approach direction is the best guess of the normal; the tangent keeps it on the right
+        self._tangent = np.array([-direction[1], direction[0]])
+        self._phase = 0
+        self._curvature = 0.0
+        self._spacing = self._model_spacing(point)
+
+    def _trace_contact(self, point) -> None:
+        previous = self._trace[-1]
+        offset = point - previous
+        advance = float(np.hypot(offset[0], offset[1]))
+        if advance < 0.5 * self.min_spacing:  # no progress: a corner ahead, turn along it
+            self._tangent = _rotate(self._tangent, np.pi / 4)
+        else:
+            tangent = offset / advance
+            turn = abs(float(np.arctan2(self._tangent[0] * tangent[1] - self._tangent[1] * tangent[0],
+                                        self._tangent @ tangent)))
+            self._curvature = turn / advance
+            self._tangent = tangent
+            closing = self._closing(point, self._tangent)
+            self._add_segment(previous, point)
+            self._trace.append(point)
+            if closing is not None:
+                self._add_segment(point, closing)
+                self._end_trace()
+                self._plan()
+                return
+        self._phase = 0
+        self._spacing = self._model_spacing(point)
+
+    def _model_spacing(self, point) -> float:
+        """Half the largest spacing at which the next point still joins this point's primitive (Eq. 3)."""
+        index = self.identifier.primitive_of(point)
+        n = 1 if index is None else self.identifier.primitives_[index].n_points
+        largest = SPACING_SAFETY * self.identifier.alpha * n * (n + 1) / self.identifier.beta
+        if self._curvature > 0.0:  # where the constraint turns, at most TURN_STEP per contact
+            largest = min(largest, TURN_STEP / self._curvature)
+        return float(np.clip(largest, self.min_spacing, self.max_spacing))
+
+    def _closing(self, point, tangent):
+        """The nearest point of an earlier traced constraint that ``point`` lies on, going the same way, or None."""
+        if not len(self._seg_a):
+            return None
+        current = len(self.traces)
+        old = (self._seg_trace != current) | (self._seg_along < self._trace_length - RECENT_LENGTH)
+        old &= np.einsum("ij,j->i", self._seg_b - self._seg_a, tangent) > 0.0
+        if not old.any():
+            return None
+        a, b = self._seg_a[old], self._seg_b[old]
+        distance = _segments_distance(point, a, b)
+        nearest = int(np.argmin(distance))
+        if distance[nearest] > KNOWN_DISTANCE:
+            return None
+        return _closest_on_segment(point, a[nearest], b[nearest])
+
+    def _add_segment(self, a, b) -> None:
+        self._seg_a = np.vstack([self._seg_a, a])
+        self._seg_b = np.vstack([self._seg_b, b])
+        self._seg_trace = np.append(self._seg_trace, len(self.traces))
+        self._seg_along = np.append(self._seg_along, self._trace_length)
+        self._trace_length += float(np.hypot(*(b - a)))
+
+    def _end_trace(self) -> None:
+        self.traces.append(np.array(self._trace))
+        self._trace = []
+
+    def _on_traced(self, point) -> bool:
+        return bool(len(self._seg_a)) and float(np.min(_segments_distance(point, self._seg_a, self._seg_b))) <= KNOWN_DISTANCE
+
+    # -- travel -------------------------------------------------------------------
+
+    def _record_move(self, position) -> None:
+        self.position = np.asarray(position, dtype=float).copy()
+        self._moves.append(self.position.copy())
+
+    def _replan(self) -> None:
+        self._replans += 1
+        if self.mode == "travel" and self._replans > MAX_REPLANS:
+            self._given_up.append(self._waypoints[-1])
+        self._plan(keep_target=self.mode == "travel" and self._replans <= MAX_REPLANS)
+
+    def _plan(self, keep_target: bool = False) -> None:
+        """Choose the enclosed cell farthest from everywhere the robot has been, and a path to it."""
+        if not keep_target:
+            self._replans = 0
+        self._after = "explore"
+        state = self._map_state()
+        if state is None:  # not enclosed by traced constraints: look for more of them
+            self.mode, self._seek = "seek", None
+            return
+        grid, here, reach, predecessor, distance_known = state
+        candidate = np.where(np.isfinite(reach), distance_known, -1.0)
+        if keep_target and self._waypoints:
+            goal = grid.cell(self._waypoints[-1])
+            if not np.isfinite(reach[goal]):
+                keep_target = False
+        if not keep_target:
+            goal = np.unravel_index(int(np.argmax(candidate)), candidate.shape)
+            if candidate[goal] < self.robot_radius:
+                if self._refined:
+                    self.mode = "done"
+                else:
+                    self._start_refine()
+                return
+        self._waypoints = grid.path(predecessor, here, goal)
+        self.mode = "travel"
+
+    def _travel_to(self, xy, after: str) -> bool:
+        """Plan a path to the point ``xy``; False if it is not reachable on the grid."""
+        state = self._map_state()
+        if state is None:
+            return False
+        grid, here, reach, predecessor, _ = state
+        goal = grid.cell(xy)
+        if not (0 <= goal[0] < grid.shape[0] and 0 <= goal[1] < grid.shape[1]) or not np.isfinite(reach[goal]):
+            return False
+        self._waypoints = grid.path(predecessor, here, goal) + [np.asarray(xy, dtype=float)]
+        self._target, self._after, self.mode = np.asarray(xy, dtype=float), after, "travel"
+        return True
+
+    def _map_state(self):
+        """The planning grid, the robot's cell, costs and predecessors from it, and distance to where it has been.
+
+        None when the robot's cell is not enclosed by traced constraints.
+        """
+        grid = _Grid(np.vstack([self._seg_a, self._seg_b, np.array(self._moves)]), GRID)
+        wall = grid.mark(self._seg_a, self._seg_b)
+        if self._bumps:
+            bumps = np.array(self._bumps)
+            wall |= grid.mark(bumps[:, 0], bumps[:, 1])
+        path = grid.mark(np.array(self._moves[:-1]), np.array(self._moves[1:]))
+        been = wall | path
+        for target in self._given_up:
+            been |= grid.mark(target[None], target[None])
+        # the free region is the enclosed part holding most of the path (the robot touches the traced
+        # constraints, and chords across a concave corner can put its own cell on their far side)
+        labels, _ = ndimage.label(~wall)
+        counts = np.bincount(labels[path & ~wall], minlength=2)
+        counts[0] = 0
+        region = labels == int(np.argmax(counts))
+        if not region.any() or counts.max() == 0:
+            return None
+        _, (rows, cols) = ndimage.distance_transform_edt(~region, return_indices=True)
+        robot = grid.cell(self.position)
+        here = (int(rows[robot]), int(cols[robot]))
+        if region[0, :].any() or region[-1, :].any() or region[:, 0].any() or region[:, -1].any():
+            return None
+        clearance = ndimage.distance_transform_edt(~wall) * GRID
+        distance_known = ndimage.distance_transform_edt(~been) * GRID
+        cost = 1.0 + CLEARANCE_COST * np.clip(1.0 - clearance / CLEARANCE, 0.0, 1.0)
+        reach, predecessor = grid.shortest_paths(region, cost, here)
+        return grid, here, reach, predecessor, distance_known
+
+    # -- refine: fill the gaps between primitives along the traces ---------------------
+
+    def _start_refine(self) -> None:
+        """List every gap: consecutive contacts of a trace held by different primitives, farther apart than GAP."""
+        gap = GAP_SPACINGS * self.min_spacing
+        self._gaps = []
+        for trace in self.traces:
+            owners = [self.identifier.primitive_of(c) for c in trace]
+            for i in range(len(trace) - 1):
+                if owners[i] != owners[i + 1] and np.hypot(*(trace[i + 1] - trace[i])) > gap:
+                    self._gaps.append((trace[i], trace[i + 1]))
+        self._stack, self._queue, self.mode, self._refined = [], [], "refine", True
+
+    def _next_probe(self) -> None:
+        """Queue the moves that probe the middle of the current gap (bisection), or pick the nearest gap."""
+        gap = GAP_SPACINGS * self.min_spacing
+        while True:
+            if not self._stack:
+                if not self._gaps:
+                    self.mode = "done"
+                    return
+                middles = np.array([0.5 * (p + q) for p, q in self._gaps])
+                nearest = int(np.argmin(np.hypot(*(middles - self.position).T)))
+                self._stack, self._probes = [self._gaps.pop(nearest)], 0
+            p, q = self._stack[-1]
+            if np.hypot(*(q - p)) > gap and self._probes < MAX_PROBES:
+                break
+            self._stack.pop()
+        self._probes += 1
+        middle = 0.5 * (p + q)
+        normal = _right(_unit(q - p))
+        start = middle - PROBE_OFFSET * normal
+        probe = ("ray", normal, 3.0 * PROBE_OFFSET)
+        if np.hypot(*(start - self.position)) <= LOCAL_REACH:
+            # back off the way the robot came to its last contact, then into place
+            self._queue = [("point", self.position - PROBE_OFFSET * self._approach, None), ("point", start, None), probe]
+        elif self._travel_to(start, "refine"):
+            self._replans, self._queue = 0, [probe]
+        else:
+            self._stack.pop()
+
+    def _probe_contact(self, point) -> None:
+        """Bisect the gap: keep the half whose ends are still held by different primitives."""
+        self._queue = []
+        p, q = self._stack.pop()
+        if np.hypot(*(point - 0.5 * (p + q))) > np.hypot(*(q - p)):  # met something else on the way
+            self._stack.append((p, q))
+            return
+        owner = self.identifier.primitive_of(point)
+        if owner == self.identifier.primitive_of(p):
+            self._stack.append((point, q))
+        elif owner == self.identifier.primitive_of(q):
+            self._stack.append((p, point))
+        else:
+            self._stack += [(point, q), (p, point)]
+
+
+class _Grid:
+    """A planning grid over the bounding box of ``points`` with a margin of a robot's reach."""
+
+    def __init__(self, points, size: float):
+        self.size = size
+        self.origin = points.min(axis=0) - 1.0
+        self.shape = tuple((np.ceil((points.max(axis=0) + 1.0 - self.origin) / size)).astype(int) + 1)
+
+    def cell(self, xy) -> tuple:
+        i, j = np.floor((np.asarray(xy) - self.origin) / self.size).astype(int)
+        return int(i), int(j)
+
+    def centre(self, cell) -> np.ndarray:
+        return self.origin + (np.asarray(cell, dtype=float) + 0.5) * self.size
+
+    def mark(self, a, b) -> np.ndarray:
+        """Cells touched by the segments a-b, sampled every half cell."""
+        mask = np.zeros(self.shape, dtype=bool)
+        if not len(a):
+            return mask
+        length = np.hypot(*(b - a).T)
+        counts = np.maximum(1, np.ceil(2.0 * length / self.size).astype(int)) + 1
+        which = np.repeat(np.arange(len(a)), counts)
+        t = np.concatenate([np.linspace(0.0, 1.0, c) for c in counts])
+        xy = a[which] + t[:, None] * (b - a)[which]
+        cells = np.floor((xy - self.origin) / self.size).astype(int)
+        mask[cells[:, 0], cells[:, 1]] = True
+        return mask
+
+    def shortest_paths(self, region, cost, source):
+        """Dijkstra over the 8-connected cells of ``region`` (edge cost: length x mean cell cost)."""
+        index = -np.ones(self.shape, dtype=int)
+        cells = np.argwhere(region)
+        index[region] = np.arange(len(cells))
+        rows, cols, weights = [], [], []
+        for di, dj in ((0, 1), (1, 0), (1, 1), (1, -1)):
+            a = cells
+            b = cells + (di, dj)
+            inside = (b[:, 0] >= 0) & (b[:, 0] < self.shape[0]) & (b[:, 1] >= 0) & (b[:, 1] < self.shape[1])
+            a, b = a[inside], b[inside]
+            keep = index[b[:, 0], b[:, 1]] >= 0
+            a, b = a[keep], b[keep]
+            step = np.hypot(di, dj) * 0.5 * (cost[a[:, 0], a[:, 1]] + cost[b[:, 0], b[:, 1]])
+            rows.append(index[a[:, 0], a[:, 1]])
+            cols.append(index[b[:, 0], b[:, 1]])
+            weights.append(step)
+        rows, cols, weights = (np.concatenate(x) for x in (rows, cols, weights))
+        graph = coo_matrix((weights, (rows, cols)), shape=(len(cells), len(cells))).tocsr()
+        distance, predecessor = dijkstra(graph, directed=False, indices=index[source], return_predecessors=True)
+        reach = np.full(self.shape, np.inf)
+        reach[region] = distance
+        self._cells, self._index = cells, index
+        return reach, predecessor
+
+    def path(self, predecessor, source, goal) -> list:
+        """Waypoints (cell centres) from ``source`` to ``goal``, keeping only where the direction changes."""
+        node, nodes = self._index[goal], []
+        while node >= 0:
+            nodes.append(node)
+            node = predecessor[node]
+        cells = self._cells[nodes[::-1]]
+        if len(cells) <= 2:
+            return [self.centre(c) for c in cells]
+        turn = np.any(np.diff(np.diff(cells, axis=0), axis=0) != 0, axis=1)
+        keep = np.concatenate([[True], turn, [True]])
+        return [self.centre(c) for c in cells[keep]]
+
+
+def _segments_distance(point, a, b) -> np.ndarray:
+    """Distance from one point to each segment a_i-b_i."""
+    delta = b - a
+    length_sq = np.einsum("ij,ij->i", delta, delta)
+    t = np.clip(np.einsum("ij,ij->i", point - a, delta) / np.where(length_sq > 0, length_sq, 1.0), 0.0, 1.0)
+    foot = a + t[:, None] * delta - point
+    return np.hypot(foot[:, 0], foot[:, 1])
+
+
+def _closest_on_segment(point, a, b) -> np.ndarray:
+    delta = b - a
+    length_sq = float(delta @ delta)
+    t = 0.0 if length_sq == 0.0 else float(np.clip((point - a) @ delta / length_sq, 0.0, 1.0))
+    return a + t * delta
+
+
+class ExploringController(Controller):
+    """The body that carries out an :class:`Explorer`'s moves (beyond the paper).
+
+    Builds its own :class:`Explorer` from the start, the robot radius, the
+    seed and the identifier's settings; the Explorer never receives the
+    space. The stream ends early (``info["finished"]``) when the Explorer has
+    nothing left to explore.
+
+    Parameters
+    ----------
+    space, seed, step, contact_model, start, stepping
+        As for :class:`~cmaplib.sim.controllers.Controller`.
+    identifier : dict, optional
+        Keyword arguments of the Explorer's :class:`ConstraintIdentifier`
+        (the paper's settings by default); use the settings the stream will
+        be identified with.
+    max_spacing : float, optional
+        See :class:`Explorer`.
+    """
+
+    name = "explore"
+
+    def __init__(self, space, seed=0, step=0.01, contact_model="stepping", start=None,
+                 stepping="raycast", identifier=None, max_spacing=None):
+        super().__init__(space, seed, step, contact_model, start, stepping)
+        self.explorer = Explorer(self.position.copy(), space.robot_radius,
+                                 ConstraintIdentifier(**(identifier or {})), seed, max_spacing)
+
+    def next_contact(self):
+        path = [self.position.copy()]
+        while True:
+            move = self.explorer.next_move()
+            if move is None:
+                return None
+            direction, distance = move
+            max_steps = None if distance is None else max(1, int(round(distance / self.step)))
+            _, constrained = self._move(direction, max_steps)
+            path.append(self.position.copy())
+            if constrained:
+                point = self._contact_point(direction)
+                path = np.array(path)
+                self.explorer.contact(self.position.copy(), point, direction, path)
+                return point, direction, path
+            self.explorer.moved(self.position.copy())

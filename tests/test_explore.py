@@ -1,0 +1,120 @@
+"""The exploring controller (issue 8): blind to the world, deterministic, finishes, and its spacing rule."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from cmaplib.errors import InputError
+from cmaplib.identify import ConstraintIdentifier
+from cmaplib.quality import constraint_samples, coverage_percent
+from cmaplib.sim import Explorer, ExploringController, configuration_space, load_world, make_controller
+from cmaplib.sim.explore import SPACING_SAFETY
+from cmaplib.study import first_reaching
+
+BUDGET = 3000
+
+
+@pytest.fixture(scope="module")
+def office():
+    return configuration_space(load_world("fig1_office"), 0.5)
+
+
+class _Recorder:
+    """Stands between the body and its Explorer and records every call and answer."""
+
+    def __init__(self, explorer):
+        self.explorer, self.calls = explorer, []
+
+    def next_move(self):
+        move = self.explorer.next_move()
+        self.calls.append(("next_move", None, None if move is None else (move[0].copy(), move[1])))
+        return move
+
+    def moved(self, position):
+        self.calls.append(("moved", (np.copy(position),), None))
+        self.explorer.moved(position)
+
+    def contact(self, position, point, direction, path):
+        self.calls.append(("contact", (np.copy(position), np.copy(point), np.copy(direction), np.copy(path)), None))
+        self.explorer.contact(position, point, direction, path)
+
+
+@pytest.fixture(scope="module")
+def explored(office):
+    """One exact-contact exploration of the office, with every call between body and Explorer recorded."""
+    controller = ExploringController(office, seed=3, contact_model="exact")
+    recorder = _Recorder(controller.explorer)
+    controller.explorer = recorder
+    stream = controller.run(BUDGET)
+    return controller, recorder, stream
+
+
+def test_the_explorer_decides_from_what_the_robot_observes_only(office, explored):
+    # a fresh Explorer built without any world, fed the same observations, makes the same moves
+    controller, recorder, _ = explored
+    blind = Explorer(office.start, office.robot_radius, ConstraintIdentifier(), seed=3)
+    for name, arguments, answer in recorder.calls:
+        if name == "next_move":
+            move = blind.next_move()
+            if answer is None:
+                assert move is None
+            else:
+                np.testing.assert_array_equal(move[0], answer[0])
+                assert move[1] == answer[1]
+        else:
+            getattr(blind, name)(*arguments)
+    assert blind.mode == "done"
+    # and nothing it holds is the world, its space or their geometry
+    held = [type(value).__module__ for value in vars(controller.explorer.explorer).values()]
+    assert not any(module.startswith(("shapely", "cmaplib.sim.world", "cmaplib.sim.space")) for module in held)
+
+
+def test_the_explorer_finishes_when_nothing_is_left_and_maps_the_office(office, explored):
+    _, recorder, stream = explored
+    assert stream.info["finished"] is True
+    assert len(stream) < BUDGET
+    assert recorder.explorer.mode == "done"
+    model = recorder.explorer.identifier.model_
+    coverage = coverage_percent(model, constraint_samples(office.constraints), 0.01)
+    assert coverage >= 90.0
+    # identifying the stream afresh with the same settings gives the Explorer's own model
+    again = ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
+    assert again.model_.m == model.m
+    assert again.f_err_ == pytest.approx(recorder.explorer.identifier.f_err_, abs=1e-12)
+
+
+def test_the_explorer_is_deterministic_for_a_seed(office, explored):
+    _, _, first = explored
+    again = make_controller("explore", office, seed=3, contact_model="exact").run(BUDGET)
+    np.testing.assert_array_equal(first.points, again.points)
+    np.testing.assert_array_equal(first.travelled, again.travelled)
+    other = make_controller("explore", office, seed=4, contact_model="exact").run(50)
+    assert not np.array_equal(first.points[:50], other.points)
+
+
+def test_the_trace_spacing_follows_eq3():
+    # beta s / (n (n + 1)) < alpha: the largest spacing at which the next contact still joins;
+    # the trace uses SPACING_SAFETY of it, at least alpha / beta and at most the robot radius
+    identifier = ConstraintIdentifier(alpha=0.002, beta=0.1)
+    line = np.column_stack([np.arange(4) * 0.05, np.zeros(4)])
+    identifier.fit(line, np.tile([0.0, -1.0], (4, 1)))
+    explorer = Explorer([0.0, 1.0], 0.5, identifier)
+    assert explorer.min_spacing == pytest.approx(0.02)
+    assert identifier.primitives_[identifier.primitive_of(line[-1])].n_points == 4
+    assert explorer._model_spacing(line[-1]) == pytest.approx(SPACING_SAFETY * 0.002 * 4 * 5 / 0.1)  # 0.2 m
+    assert explorer._model_spacing(np.array([9.0, 9.0])) == pytest.approx(0.02)  # not in the model: n = 1
+    # a large alpha raises the minimum above a small robot's radius: the radius no longer caps it
+    assert Explorer([0.0, 1.0], 0.1, ConstraintIdentifier(alpha=0.05, beta=0.1)).max_spacing == pytest.approx(0.5)
+
+
+def test_bad_spacing_is_named():
+    with pytest.raises(InputError, match="max_spacing"):
+        Explorer([0.0, 0.0], 0.5, ConstraintIdentifier(alpha=0.002, beta=0.1), max_spacing=0.01)
+
+
+def test_first_reaching_takes_the_first_row_at_the_goal_or_the_budget():
+    table = pd.DataFrame({"controller": ["a"] * 3 + ["b"] * 2, "points": [300, 100, 200, 100, 200],
+                          "coverage_percent": [97.0, 50.0, 95.0, 10.0, 20.0], "travelled": [3.0, 1.0, 2.0, 5.0, 9.0]})
+    reached = first_reaching(table, "controller", "coverage_percent", 95.0).set_index("controller")
+    assert reached.loc["a", "points"] == 200 and reached.loc["a", "travelled"] == 2.0 and reached.loc["a", "reached"]
+    assert reached.loc["b", "points"] == 200 and not reached.loc["b", "reached"]
