@@ -36,6 +36,9 @@ PAPER = {
     "fig10_points": {"where": "Fig. 10", "value": 969, "text": "wall following, 969 points"},
     "fig10_coverage": {"where": "Fig. 10", "value": 62.0, "text": "62% coverage"},
     "fig10_primitives": {"where": "Fig. 10", "value": 42, "text": "42 primitives"},
+    "explore_faster": {"where": "4.2.8, 6", "value": "many times faster",
+                       "text": "a controller that explores with the constraints should map accurately many times "
+                               "faster than the random controller"},
     "grid_3dof_factor": {"where": "Section 1", "value": 36, "text": "10 degree steps: 36 x the memory of 2-D"},
     "room3dof_points_3d": {"where": "Section 5.3", "value": 500, "text": "3-D model after 500 points"},
     "room3dof_points_2d": {"where": "Section 5.3", "value": 350, "text": "complete 2-D model after 350 points"},

@@ -108,6 +108,19 @@ def test_three_dof_tables(quick):
     assert (summary["where"] == "Section 5.3").sum() == 2 + 6
 
 
+def test_exploration_tables(quick):
+    curves = table(quick, "exploration_curves")
+    assert set(curves["controller"]) == {"random", "wall", "explore"}
+    assert curves["coverage_percent"].between(0, 100).all()
+    explore = curves[curves["controller"] == "explore"]
+    assert explore["points"].max() < 600  # the office is explored before the budget: the stream ends early
+    ratios = table(quick, "exploration")
+    assert list(ratios["world"]) == ["fig1_office"] and ratios.loc[0, "bound"] in ("=", ">=")
+    assert ratios.loc[0, "points_ratio_mean"] > 0 and ratios.loc[0, "travelled_ratio_mean"] > 0
+    summary = table(quick, "summary")
+    assert (summary["notebook"] == "exploration").sum() == 1
+
+
 def test_memory_table(quick):
     t = table(quick, "memory")
     assert len(t) == 4 + 2
