@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from cmaplib import ConstraintIdentifier, f_err
@@ -70,6 +70,9 @@ def test_line_fitted_to_points_on_it_has_zero_residual(origin, length, angle, n)
 @PROPERTY
 @given(st.tuples(coordinate, coordinate), st.floats(0.3, 10), angles, st.floats(0.3, 5.5), st.integers(3, 30))
 def test_arc_fitted_to_points_on_it_has_zero_residual(centre, radius, start, sweep, n):
+    # the arc's missing section is the largest angular gap between its points (docs/decisions.md):
+    # the property holds when that is the section outside the sweep
+    assume(2 * np.pi - sweep > 1.01 * sweep / (n - 1))
     a = start + np.linspace(0, sweep, n)
     points = np.array(centre) + radius * np.c_[np.cos(a), np.sin(a)]
     arc = ArcSegment.from_points(points)

@@ -25,9 +25,10 @@ The Explorer's strategy (docs/decisions.md, "The exploring controller"):
    half that largest spacing, between ``alpha / beta`` and the robot's radius.
    A trace ends when a contact lands on a constraint already traced in the
    same direction.
-3. *Travel*: on a grid of what is enclosed by the traced constraints, go to
-   the reachable cell farthest from everywhere the robot has been (its path
-   and the constraints). A contact that is not on a traced constraint starts
+3. *Travel*: on a grid of what the traced constraints enclose, go to the
+   reachable cell farthest from everywhere the robot has been (its path and
+   the constraints); where they do not enclose it yet, the same cell lies at
+   the frontier, beyond what is known. A contact that is not on a traced constraint starts
    a new trace (an obstacle inside the room).
 4. *Done* when no enclosed cell is a robot radius from everywhere it has
    been: an unseen obstacle would hold a disc of that radius in the
@@ -43,7 +44,6 @@ from scipy.sparse.csgraph import dijkstra
 
 from ..errors import InputError
 from ..identify import ConstraintIdentifier
-from ..primitives.base import segment_distance
 from .controllers import Controller
 
 __all__ = ["Explorer", "ExploringController", "SPACING_SAFETY", "GRID"]
@@ -354,10 +354,10 @@ class Explorer:
             self._replans = 0
         self._after = "explore"
         state = self._map_state()
-        if state is None:  # not enclosed by traced constraints: look for more of them
+        if state is None:  # no path yet
             self.mode, self._seek = "seek", None
             return
-        grid, here, reach, predecessor, distance_known = state
+        grid, here, reach, predecessor, distance_known, enclosed = state
         candidate = np.where(np.isfinite(reach), distance_known, -1.0)
         if keep_target and self._waypoints:
             goal = grid.cell(self._waypoints[-1])
@@ -365,6 +365,9 @@ class Explorer:
                 keep_target = False
         if not keep_target:
             goal = np.unravel_index(int(np.argmax(candidate)), candidate.shape)
+            if candidate[goal] < self.robot_radius and not enclosed:  # nowhere new in reach: look around
+                self.mode, self._seek = "seek", None
+                return
             if candidate[goal] < self.robot_radius:
                 if self._refined:
                     self.mode = "done"
@@ -379,7 +382,7 @@ class Explorer:
         state = self._map_state()
         if state is None:
             return False
-        grid, here, reach, predecessor, _ = state
+        grid, here, reach, predecessor, _, _ = state
         goal = grid.cell(xy)
         if not (0 <= goal[0] < grid.shape[0] and 0 <= goal[1] < grid.shape[1]) or not np.isfinite(reach[goal]):
             return False
@@ -390,7 +393,9 @@ class Explorer:
     def _map_state(self):
         """The planning grid, the robot's cell, costs and predecessors from it, and distance to where it has been.
 
-        None when the robot's cell is not enclosed by traced constraints.
+        Also whether that region is enclosed by traced constraints; when it is
+        not, it reaches the grid's margin (1 m beyond everything known), so its
+        farthest cell is a frontier. None before the robot has moved.
         """
         grid = _Grid(np.vstack([self._seg_a, self._seg_b, np.array(self._moves)]), GRID)
         wall = grid.mark(self._seg_a, self._seg_b)
@@ -412,13 +417,12 @@ class Explorer:
         _, (rows, cols) = ndimage.distance_transform_edt(~region, return_indices=True)
         robot = grid.cell(self.position)
         here = (int(rows[robot]), int(cols[robot]))
-        if region[0, :].any() or region[-1, :].any() or region[:, 0].any() or region[:, -1].any():
-            return None
+        enclosed = not (region[0, :].any() or region[-1, :].any() or region[:, 0].any() or region[:, -1].any())
         clearance = ndimage.distance_transform_edt(~wall) * GRID
         distance_known = ndimage.distance_transform_edt(~been) * GRID
         cost = 1.0 + CLEARANCE_COST * np.clip(1.0 - clearance / CLEARANCE, 0.0, 1.0)
         reach, predecessor = grid.shortest_paths(region, cost, here)
-        return grid, here, reach, predecessor, distance_known
+        return grid, here, reach, predecessor, distance_known, enclosed
 
     # -- refine: fill the gaps between primitives along the traces ---------------------
 
