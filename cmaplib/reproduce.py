@@ -83,10 +83,11 @@ def ensure_kernel() -> None:
     install(kernel_name=KERNEL_NAME, display_name="Python (cmaplib)", prefix=sys.prefix)
 
 
-def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 1800, log=print,
+def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, log=print,
                   notebook_dir=NOTEBOOK_DIR, names=NOTEBOOKS) -> int:
     """Execute the notebooks into ``out_dir``; return 0, or 1 after the first failure."""
     import papermill
+    from nbclient.exceptions import CellTimeoutError
     from papermill.exceptions import PapermillExecutionError
 
     ensure_kernel()
@@ -109,6 +110,10 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 1800, 
             log(f"reproduce: notebooks/{name}.ipynb failed in cell {error.exec_count}: "
                 f"{error.ename}: {error.evalue}")
             return 1
+        except CellTimeoutError:
+            log(f"reproduce: notebooks/{name}.ipynb: a cell ran longer than --timeout {timeout} s; "
+                f"sweeps resume from their cache when rerun with a longer --timeout")
+            return 1
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
     build_report(out_dir, names)  # every executed notebook in out_dir, also those of earlier runs
     log(f"reproduce: report at {out_dir / 'report' / 'index.html'}")
@@ -120,7 +125,7 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true", help="small parameters, into results/quick")
     parser.add_argument("--out", default=None)
     parser.add_argument("--only", nargs="*", default=None, help="run only these notebooks")
-    parser.add_argument("--timeout", type=int, default=1800, help="per-cell timeout [s]")
+    parser.add_argument("--timeout", type=int, default=7200, help="per-cell timeout [s]")
     args = parser.parse_args(argv)
     unknown = [n for n in (args.only or []) if n not in NOTEBOOKS]
     if unknown:
