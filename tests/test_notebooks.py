@@ -137,22 +137,35 @@ def test_summary_table(quick):
     assert t.loc[t["paper says"].str.contains("3.23e11"), "verdict"].item() == "reproduced"
 
 
-def test_a_failing_notebook_stops_the_run_and_names_its_cell(tmp_path):
+def _books(tmp_path, sources):
     books = tmp_path / "books"
     books.mkdir()
-    for name, source in [("good", "import pathlib\npathlib.Path(out_dir, 'good.txt').write_text('kept')"),
-                         ("bad", "raise RuntimeError('boom')"), ("never", "pass")]:
+    for name, source in sources:
         book = nbformat.v4.new_notebook()
         book.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
         parameters = nbformat.v4.new_code_cell("out_dir = '.'")
         parameters.metadata["tags"] = ["parameters"]
         book.cells = [nbformat.v4.new_markdown_cell(f"# {name}"), parameters, nbformat.v4.new_code_cell(source)]
         nbformat.write(book, books / f"{name}.ipynb")
-    lines = []
     out = tmp_path / "out"
     out.mkdir()
+    return books, out
+
+
+def test_a_failing_notebook_stops_the_run_and_names_its_cell(tmp_path):
+    books, out = _books(tmp_path, [("good", "import pathlib\npathlib.Path(out_dir, 'good.txt').write_text('kept')"),
+                                   ("bad", "raise RuntimeError('boom')"), ("never", "pass")])
+    lines = []
     code = run_notebooks(out, log=lines.append, notebook_dir=books, names=("good", "bad", "never"))
     assert code == 1
     assert any("notebooks/bad.ipynb failed in cell" in line and "RuntimeError: boom" in line for line in lines)
     assert (out / "good.txt").read_text() == "kept"
+    assert not (out / "notebooks" / "never.ipynb").exists()
+
+
+def test_a_cell_over_the_timeout_stops_the_run_with_one_line(tmp_path):
+    books, out = _books(tmp_path, [("slow", "import time\ntime.sleep(30)"), ("never", "pass")])
+    lines = []
+    assert run_notebooks(out, log=lines.append, notebook_dir=books, names=("slow", "never"), timeout=2) == 1
+    assert any("notebooks/slow.ipynb: a cell ran longer than --timeout 2 s" in line for line in lines)
     assert not (out / "notebooks" / "never.ipynb").exists()
