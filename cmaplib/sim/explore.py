@@ -30,9 +30,12 @@ The Explorer's strategy (docs/decisions.md, "The exploring controller"):
    the constraints); where they do not enclose it yet, the same cell lies at
    the frontier, beyond what is known. A contact that is not on a traced constraint starts
    a new trace (an obstacle inside the room).
-4. *Done* when no enclosed cell is a robot radius from everywhere it has
-   been: an unseen obstacle would hold a disc of that radius in the
-   configuration space, which the path cannot have entered.
+4. *Refine*, when no enclosed cell is a robot radius from everywhere it has
+   been (an unseen obstacle would hold a disc of that radius in the
+   configuration space, which the path cannot have entered): probe the gaps
+   between consecutive contacts of a trace held by different primitives, by
+   bisection (the line-to-arc transitions and corners the spacing skipped).
+5. *Done* when every gap is probed.
 """
 
 from __future__ import annotations
