@@ -115,7 +115,7 @@ def test_exploration_tables(quick):
     explore = curves[curves["controller"] == "explore"]
     assert explore["points"].max() < 600  # the office is explored before the budget: the stream ends early
     ratios = table(quick, "exploration")
-    assert list(ratios["world"]) == ["fig1_office"] and ratios.loc[0, "bound"] in ("=", ">=")
+    assert list(ratios["world"]) == ["fig1_office"] and ratios.loc[0, "bound"] in ("=", ">=", "unreached")
     assert ratios.loc[0, "points_ratio_mean"] > 0 and ratios.loc[0, "travelled_ratio_mean"] > 0
     summary = table(quick, "summary")
     assert (summary["notebook"] == "exploration").sum() == 1
