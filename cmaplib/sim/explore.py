@@ -319,11 +319,10 @@ class Explorer:
         if not old.any():
             return None
         a, b = self._seg_a[old], self._seg_b[old]
-        distance = _segments_distance(point, a, b)
+        feet = _feet(point, a, b)
+        distance = np.hypot(*(feet - point).T)
         nearest = int(np.argmin(distance))
-        if distance[nearest] > KNOWN_DISTANCE:
-            return None
-        return _closest_on_segment(point, a[nearest], b[nearest])
+        return None if distance[nearest] > KNOWN_DISTANCE else feet[nearest]
 
     def _add_segment(self, a, b) -> None:
         self._seg_a = np.vstack([self._seg_a, a])
@@ -552,20 +551,18 @@ class _Grid:
         return [self.centre(c) for c in cells[keep]]
 
 
-def _segments_distance(point, a, b) -> np.ndarray:
-    """Distance from one point to each segment a_i-b_i."""
+def _feet(point, a, b) -> np.ndarray:
+    """The point of each segment a_i-b_i nearest to ``point`` (a zero-length segment is its end)."""
     delta = b - a
     length_sq = np.einsum("ij,ij->i", delta, delta)
     t = np.clip(np.einsum("ij,ij->i", point - a, delta) / np.where(length_sq > 0, length_sq, 1.0), 0.0, 1.0)
-    foot = a + t[:, None] * delta - point
-    return np.hypot(foot[:, 0], foot[:, 1])
+    return a + t[:, None] * delta
 
 
-def _closest_on_segment(point, a, b) -> np.ndarray:
-    delta = b - a
-    length_sq = float(delta @ delta)
-    t = 0.0 if length_sq == 0.0 else float(np.clip((point - a) @ delta / length_sq, 0.0, 1.0))
-    return a + t * delta
+def _segments_distance(point, a, b) -> np.ndarray:
+    """Distance from one point to each segment a_i-b_i."""
+    offset = _feet(point, a, b) - point
+    return np.hypot(offset[:, 0], offset[:, 1])
 
 
 class ExploringController(Controller):
