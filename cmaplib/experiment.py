@@ -94,8 +94,8 @@ class RunSettings:
 
     def stream_key(self) -> tuple:
         """What the stream depends on: runs with equal keys see identical points."""
-        explorer = ((self.alpha, self.beta, self.eps, self.primitives, self.operations, self.forced_split)
-                    if self.controller == "explore" else ())
+        # the exploring controller maps as it goes, so its points depend on the identifier's settings too
+        explorer = tuple(self.identifier_options().values()) if self.controller == "explore" else ()
         return (self.environment, self.points, self.seed, self.controller, self.contact_model,
                 self.robot_radius, self.step, self.start, self.replay, self.scale, self.heading,
                 self.wall_spacing, self.dof, *explorer)

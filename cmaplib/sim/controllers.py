@@ -111,7 +111,8 @@ class Controller:
         info = {"controller": self.name, "seed": self.seed, "step": self.step,
                 "contact_model": self.contact_model, "robot_radius": self.space.robot_radius,
                 "environment": self.space.world.name, "finished": finished}
-        return Stream(np.array(points).reshape(-1, 2), np.array(directions).reshape(-1, 2), tuple(paths), np.array(travelled), info)
+        return Stream(np.array(points).reshape(-1, 2), np.array(directions).reshape(-1, 2), tuple(paths),
+                      np.array(travelled), info)
 
     def _at(self, origin, direction, k):
         return origin + (k * self.step) * direction

@@ -179,26 +179,23 @@ class Explorer:
                 return _unit(self._tangent - normal), self._spacing / np.sqrt(2.0)
             return self._leg, (self._spacing if self._phase == 1 else 0.5 * self._spacing)
         if self.mode == "travel":
-            offset = self._waypoints[0] - self.position
-            distance = float(np.hypot(offset[0], offset[1]))
-            if distance > 1e-9:
-                return offset / distance, distance
-            self.moved(self.position)  # already there
-            return self.next_move()
+            return self._toward(self._waypoints[0])
         if self.mode == "refine":
             if not self._queue:
                 self._next_probe()
                 return self.next_move()
             kind, value, distance = self._queue[0]
-            if kind == "ray":
-                return value, distance
-            offset = value - self.position
-            length = float(np.hypot(offset[0], offset[1]))
-            if length > 1e-9:
-                return offset / length, length
-            self.moved(self.position)
-            return self.next_move()
+            return (value, distance) if kind == "ray" else self._toward(value)
         return None
+
+    def _toward(self, xy):
+        """The straight move to the point ``xy``; where the robot already is, the move after it."""
+        offset = xy - self.position
+        distance = float(np.hypot(offset[0], offset[1]))
+        if distance > 1e-9:
+            return offset / distance, distance
+        self.moved(self.position)  # already there
+        return self.next_move()
 
     def moved(self, position) -> None:
         """The move ended unconstrained at ``position``."""
@@ -336,7 +333,9 @@ class Explorer:
         self._trace = []
 
     def _on_traced(self, point) -> bool:
-        return bool(len(self._seg_a)) and float(np.min(_segments_distance(point, self._seg_a, self._seg_b))) <= KNOWN_DISTANCE
+        if not len(self._seg_a):
+            return False
+        return float(np.min(_segments_distance(point, self._seg_a, self._seg_b))) <= KNOWN_DISTANCE
 
     # -- travel -------------------------------------------------------------------
 
@@ -461,7 +460,8 @@ class Explorer:
         probe = ("ray", normal, 3.0 * PROBE_OFFSET)
         if np.hypot(*(start - self.position)) <= LOCAL_REACH:
             # back off the way the robot came to its last contact, then into place
-            self._queue = [("point", self.position - PROBE_OFFSET * self._approach, None), ("point", start, None), probe]
+            back = self.position - PROBE_OFFSET * self._approach
+            self._queue = [("point", back, None), ("point", start, None), probe]
         elif self._travel_to(start, "refine"):
             self._replans, self._queue = 0, [probe]
         else:
