@@ -11,6 +11,7 @@ dependencies:
   - matplotlib>=3.8,<4
   - pandas>=2.2,<3
   - shapely>=2.0,<3
+  - numba>=0.60,<1
   - pyyaml>=6.0,<7
   - pillow>=10.0,<13
   - joblib>=1.3,<2

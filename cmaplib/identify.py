@@ -2,14 +2,16 @@
 
 :class:`ConstraintIdentifier` is the fast path: it evaluates each candidate by
 the change in f_err of the primitives the operation touches, and finds the
-closest primitives with a bounding-box search. :class:`ReferenceIdentifier`
-is the literal reference used as the test oracle: it scans every primitive
-for the closest ones and recomputes Eq. (4) over the whole candidate model
-for every operation. Both make the same choice at every step.
+closest primitives and the ones a path may cross with a grid of their
+bounding boxes (:mod:`cmaplib.grid_index`; a bounding-box scan in 3-D and
+on periodic axes). :class:`ReferenceIdentifier` is the literal reference used
+as the test oracle: it scans every primitive for the closest ones and
+recomputes Eq. (4) over the whole candidate model for every operation. Both make the same choice at every step.
 """
 
 from __future__ import annotations
 
+import bisect
 import itertools
 from dataclasses import dataclass, field
 from math import fsum
@@ -18,8 +20,9 @@ import numpy as np
 import shapely
 
 from .errors import InputError
+from .grid_index import GridIndex
 from .model import ConstraintModel, f_err
-from .operations import Change, apply_change, expand, propose, split_at_parameter
+from .operations import Change, apply_change, apply_change_in_place, expand, propose, split_at_parameter
 from .periodic import as_period, image_distance, image_offsets
 from .primitives import PRIMITIVE_TYPES, primitive_set
 
@@ -238,7 +241,11 @@ class ConstraintIdentifier:
         self._operations = expand(self.operations, self._kinds)
         self.primitives_ = []
         self._errors = []
-        self._bounds = np.empty((0, 2 * self._dimension))
+        # order keys: increasing along primitives_, kept by a primitive while it keeps its place
+        self._keys: list[int] = []
+        self._next_key = 0
+        self._index = GridIndex() if self._dimension == 2 and self._period is None else None
+        self._bounds = np.empty((0, 2 * self._dimension))  # the scan's boxes, when there is no grid
         self.n_points_ = 0
         self.n_forced_splits_ = 0
         self.history_ = []
@@ -268,15 +275,32 @@ class ConstraintIdentifier:
         return self.f_err_
 
     def _apply(self, change: Change) -> None:
-        self.primitives_ = apply_change(self.primitives_, change)
-        errors = [self._error(p) for p in change.added]
-        self._errors = apply_change(self._errors, Change(change.removed, tuple(errors)))
-        self._bounds = _apply_rows(self._bounds, change.removed, [p.bounds for p in change.added])
+        """Make ``change`` to the model, its cached err_j, order keys and boxes."""
+        apply_change_in_place(self.primitives_, change)
+        apply_change_in_place(self._errors, Change(change.removed, tuple(self._error(p) for p in change.added)))
+        # the first added primitive takes the place, and so the key, of the lowest removed one
+        reused = (self._keys[min(change.removed)],) if change.removed and change.added else ()
+        keys = reused + tuple(range(self._next_key, self._next_key + len(change.added) - len(reused)))
+        self._next_key += len(keys) - len(reused)
+        removed_keys = [self._keys[i] for i in change.removed]
+        apply_change_in_place(self._keys, Change(change.removed, keys))
+        if self._index is None:
+            self._bounds = _apply_rows(self._bounds, change.removed, [p.bounds for p in change.added])
+            return
+        for key in removed_keys:
+            self._index.remove(key)
+        for key, primitive in zip(keys, change.added):
+            self._index.insert(key, primitive.bounds)
+
+    def _position(self, key: int) -> int:
+        """Index in ``primitives_`` of the primitive with order key ``key``."""
+        return bisect.bisect_left(self._keys, key)
 
     def _closest(self, point: np.ndarray) -> list[int]:
         """Indices of the N_NEIGHBOURS closest primitives, by (distance, index).
 
-        Exact: a primitive's distance is at least its bounding box's, so after
+        In 2-D the grid answers (:meth:`GridIndex.closest`). Otherwise, a scan of
+        the boxes, exact: a primitive's distance is at least its bounding box's, so after
         the ``FIRST_VISITS`` smallest lower bounds only the boxes whose lower
         bound does not exceed the third-best exact distance can be closer, and
         those are visited too. On a periodic axis both use the nearest image
@@ -284,6 +308,10 @@ class ConstraintIdentifier:
         """
         if not self.primitives_:
             return []
+        if self._index is not None:
+            found = self._index.closest(point, N_NEIGHBOURS, lambda key: float(
+                self.primitives_[self._position(key)].distance(point)[0]))
+            return [self._position(key) for _, key in found]
         d = self._dimension
         lo, hi = self._bounds[:, :d], self._bounds[:, d:]
         images = point[None, :] if self._period is None else point + image_offsets(self._period)
@@ -303,8 +331,11 @@ class ConstraintIdentifier:
             visit(i for i in np.flatnonzero(lower <= best[-1][0]) if int(i) not in found)
         return [i for _, i in sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]]
 
-    def _crossing_candidates(self, path_bounds) -> np.ndarray:
-        lo, hi = path_bounds[:2], path_bounds[2:]
+    def _crossing_candidates(self, path: np.ndarray) -> np.ndarray:
+        """Sorted indices of the primitives whose box may meet the path (a superset of those it crosses)."""
+        if self._index is not None:
+            return np.array(sorted(self._position(key) for key in self._index.along(path)), dtype=int)
+        lo, hi = path.min(axis=0), path.max(axis=0)
         overlap = np.all(self._bounds[:, :2] <= hi, axis=1) & np.all(self._bounds[:, 2:] >= lo, axis=1)
         return np.flatnonzero(overlap)
 
@@ -324,7 +355,7 @@ class ConstraintIdentifier:
         if travelled.length == 0.0:
             return 0
         ends = path[[0, -1]]
-        candidates = self._crossing_candidates(np.array(travelled.bounds))
+        candidates = self._crossing_candidates(path)
         geometries = [self.primitives_[i].geometry for i in candidates]
         crossed = candidates[shapely.intersects(geometries, travelled)] if len(candidates) else candidates
         count = 0
@@ -340,7 +371,7 @@ class ConstraintIdentifier:
                 continue
             changes = [
                 Change((int(index),), tuple(
-                    PRIMITIVE_TYPES[kind].from_points(primitive.points[p], primitive.directions[p])
+                    PRIMITIVE_TYPES[kind].from_arrays(primitive.points[p], primitive.directions[p])
                     for p in parts))
                 for kind in self._kinds
             ]
@@ -371,7 +402,7 @@ class ReferenceIdentifier(ConstraintIdentifier):
         distances = np.array([float(image_distance(p.distance, point, self._period)[0]) for p in self.primitives_])
         return [int(i) for i in np.argsort(distances, kind="stable")[:N_NEIGHBOURS]]
 
-    def _crossing_candidates(self, path_bounds) -> np.ndarray:
+    def _crossing_candidates(self, path) -> np.ndarray:
         return np.arange(len(self.primitives_))
 
 

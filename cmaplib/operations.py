@@ -29,6 +29,7 @@ __all__ = [
     "expand",
     "propose",
     "apply_change",
+    "apply_change_in_place",
     "split_at_deviation",
     "split_at_parameter",
 ]
@@ -168,10 +169,10 @@ def propose(operation: Operation, primitives, neighbours, point, direction, memo
     if operation.action == "merge":
         # the merged primitive depends only on the combined points (4.2.3)
         first = primitives[used[0]]
-        points = np.vstack([first.points] + [periodic.align(primitives[i].points, first.points, period)
-                                              for i in used[1:]]
-                           + [periodic.nearest_image(first, point[0], period)[None, :]])
-        directions = np.vstack([primitives[i].directions for i in used] + [direction])
+        points = np.concatenate([first.points] + [periodic.align(primitives[i].points, first.points, period)
+                                                   for i in used[1:]]
+                                + [periodic.nearest_image(first, point[0], period)[None, :]])
+        directions = np.concatenate([primitives[i].directions for i in used] + [direction])
         return Change(tuple(sorted(used)), (_fitted(operation.kind, points, directions, period),))
     if operation.action == "join_split":
         joined = _joined(primitives, used[0], point, direction, memo, period)
@@ -185,7 +186,7 @@ def propose(operation: Operation, primitives, neighbours, point, direction, memo
 
 def _fitted(kind, points, directions, period):
     """A primitive of ``kind`` fitted to the points (moved to canonical position on a periodic axis)."""
-    return PRIMITIVE_TYPES[kind].from_points(periodic.canonical(points, period), directions)
+    return PRIMITIVE_TYPES[kind].from_arrays(periodic.canonical(points, period), directions)
 
 
 def _joined(primitives, index, point, direction, memo, period):
@@ -197,8 +198,8 @@ def _joined(primitives, index, point, direction, memo, period):
         joined = primitive.with_point(point, direction)
     else:
         image = periodic.nearest_image(primitive, point[0], period)[None, :]
-        joined = _fitted(primitive.kind, np.vstack([primitive.points, image]),
-                         np.vstack([primitive.directions, direction]), period)
+        joined = _fitted(primitive.kind, np.concatenate([primitive.points, image]),
+                         np.concatenate([primitive.directions, direction]), period)
     if memo is not None:
         memo[index] = joined
     return joined
@@ -243,15 +244,21 @@ def split_at_parameter(primitive, t: float) -> tuple[np.ndarray, np.ndarray] | N
 def apply_change(primitives, change: Change) -> list:
     """The primitive list after ``change`` (see :class:`Change` for the order)."""
     result = list(primitives)
+    apply_change_in_place(result, change)
+    return result
+
+
+def apply_change_in_place(items: list, change: Change) -> None:
+    """:func:`apply_change` on ``items`` itself (the identifier's model, without a copy)."""
     if not change.removed:
-        return result + list(change.added)
+        items.extend(change.added)
+        return
     first = min(change.removed)
     for index in sorted(change.removed, reverse=True):
         if index != first:
-            del result[index]
+            del items[index]
     if change.added:
-        result[first] = change.added[0]
-        result.extend(change.added[1:])
+        items[first] = change.added[0]
+        items.extend(change.added[1:])
     else:
-        del result[first]
-    return result
+        del items[first]

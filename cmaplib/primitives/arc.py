@@ -5,13 +5,12 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
-from .base import FittedPrimitive, farthest_pair, segment_distance
+from . import kernels
+from .base import FittedPrimitive, extreme_candidates, query_points, segment_distance
+from .kernels import COLLINEAR_TOLERANCE, TWO_PI  # noqa: F401 (documented here)
 
 __all__ = ["ArcSegment"]
 
-TWO_PI = 2.0 * np.pi
-#: Relative sagitta below which three points are taken as collinear.
-COLLINEAR_TOLERANCE = 1e-9
 #: Largest deviation of the polyline in ``geometry`` from the true arc [m].
 GEOMETRY_TOLERANCE = 1e-4
 
@@ -50,62 +49,21 @@ class ArcSegment(FittedPrimitive):
     paper_nbytes = 56
 
     __slots__ = ("center", "radius", "start_angle", "sweep", "inside", "is_straight",
-                 "_chord", "_ends")
+                 "_ends", "_length")
 
-    def _fit(self) -> None:
-        points = self.points
-        i, j = farthest_pair(points)
-        p, q = points[i], points[j]
-        chord = q - p
-        chord_length = float(np.hypot(*chord))
-        self._set(_chord=(p, q))
-        if chord_length == 0.0:
-            self._set_straight(p, q)
-            return
-        normal = np.array([-chord[1], chord[0]]) / chord_length
-        offsets = (points - p) @ normal
-        k = int(np.argmax(np.abs(offsets)))
-        if abs(offsets[k]) <= COLLINEAR_TOLERANCE * chord_length:
-            self._set_straight(p, q)
-            return
-        center = _circumcenter(p, q, points[k])
-        rel = points - center
-        radius = float(np.mean(np.hypot(*(np.array([p, q, points[k]]) - center).T)))
-        angles = np.sort(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), TWO_PI))
-        gaps = np.diff(np.concatenate([angles, angles[:1] + TWO_PI]))
-        widest = int(np.argmax(gaps))
-        start_angle = angles[(widest + 1) % len(angles)]
-        sweep = TWO_PI - gaps[widest]
-        radial = rel / np.hypot(rel[:, 0], rel[:, 1])[:, None]
-        # moving outwards into the constraint means the robot is inside the circle
-        inside = bool(np.sum(self.directions * radial) >= 0.0)
-        end_angle = start_angle + sweep
-        ends = center + radius * np.array(
-            [[np.cos(start_angle), np.sin(start_angle)], [np.cos(end_angle), np.sin(end_angle)]]
-        )
-        self._set(center=center, radius=radius, start_angle=float(start_angle),
-                  sweep=float(sweep), inside=inside, is_straight=False, _ends=ends)
-
-    def _set_straight(self, p: np.ndarray, q: np.ndarray) -> None:
-        mid = 0.5 * (p + q)
-        radius = np.inf if np.any(p != q) else 0.0
-        self._set(center=mid, radius=radius, start_angle=0.0, sweep=0.0, inside=False,
-                  is_straight=True, _ends=np.array([p, q]))
+    def _fit(self) -> float:
+        center, radius, start_angle, sweep, inside, straight, ends, length, residual = kernels.arc_fit(
+            self.points, self.directions, extreme_candidates(self.points))
+        self._set(center=center, radius=float(radius), start_angle=float(start_angle), sweep=float(sweep),
+                  inside=bool(inside), is_straight=bool(straight), _ends=ends, _length=float(length))
+        return residual
 
     def distance(self, points) -> np.ndarray:
         """Distance from each point to the arc [m] (radial within the extents)."""
-        points = np.reshape(points, (-1, 2)).astype(float)
+        points = query_points(points)
         if self.is_straight:
             return segment_distance(points, self._ends[0], self._ends[1])
-        rel = points - self.center
-        radial = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - self.radius)
-        within = self._angle_from_start(rel) <= self.sweep
-        if within.all():
-            return radial
-        to_ends = np.minimum(
-            np.hypot(*(points - self._ends[0]).T), np.hypot(*(points - self._ends[1]).T)
-        )
-        return np.where(within, radial, to_ends)
+        return kernels.arc_distance(points, self.center, self.radius, self.start_angle, self.sweep, self._ends)
 
     def _angle_from_start(self, rel: np.ndarray) -> np.ndarray:
         return np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - self.start_angle, TWO_PI)
@@ -122,9 +80,7 @@ class ArcSegment(FittedPrimitive):
     @property
     def length(self) -> float:
         """Arc length ``R * sweep`` (chord length when straight) [m]."""
-        if self.is_straight:
-            return float(np.hypot(*(self._ends[1] - self._ends[0])))
-        return float(self.radius * self.sweep)
+        return self._length
 
     @property
     def end_points(self) -> np.ndarray:
@@ -160,10 +116,3 @@ class ArcSegment(FittedPrimitive):
         angles = self.start_angle + np.linspace(0.0, self.sweep, count)
         return shapely.LineString(self.center + self.radius * np.c_[np.cos(angles), np.sin(angles)])
 
-
-def _circumcenter(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Centre of the circle through three non-collinear points."""
-    b, c = b - a, c - a
-    d = 2.0 * (b[0] * c[1] - b[1] * c[0])
-    bb, cc = b @ b, c @ c
-    return a + np.array([(c[1] * bb - b[1] * cc) / d, (b[0] * cc - c[0] * bb) / d])

@@ -12,11 +12,16 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 import shapely
 
+from . import kernels
+from .kernels import segment_distance
+
 __all__ = [
     "Primitive",
     "FittedPrimitive",
     "as_points",
+    "extreme_candidates",
     "farthest_pair",
+    "query_points",
     "segment_distance",
 ]
 
@@ -92,6 +97,11 @@ def as_points(points, name: str = "points", dimension: int = 2) -> np.ndarray:
     return array
 
 
+def query_points(points, dimension: int = 2) -> np.ndarray:
+    """``points`` as a C-contiguous float64 array of shape (n, dimension), what the kernels take."""
+    return np.ascontiguousarray(np.reshape(points, (-1, dimension)), dtype=np.float64)
+
+
 def _as_directions(directions, n: int, dimension: int = 2) -> np.ndarray:
     if directions is None:
         array = np.zeros((n, dimension))
@@ -107,21 +117,17 @@ def _as_directions(directions, n: int, dimension: int = 2) -> np.ndarray:
 def farthest_pair(points: np.ndarray) -> tuple[int, int]:
     """Indices (i, j), i <= j, of the two points farthest apart.
 
-    Brute force over the convex hull's vertices; ties go to the pair that
-    comes first in row-major order, so the result is deterministic.
+    Brute force over the convex hull's vertices (all points up to 64); ties
+    go to the pair that comes first in row-major order, so the result is
+    deterministic.
     """
-    n = points.shape[0]
-    if n == 1:
-        return 0, 0
-    candidates = np.arange(n)
-    if n > 64:
-        candidates = _hull_vertices(points)
-    sub = points[candidates]
-    d2 = np.sum((sub[:, None, :] - sub[None, :, :]) ** 2, axis=-1)
-    flat = int(np.argmax(d2))
-    a, b = divmod(flat, len(candidates))
-    i, j = sorted((int(candidates[a]), int(candidates[b])))
-    return i, j
+    i, j = kernels.farthest_pair_of(points, extreme_candidates(points))
+    return int(i), int(j)
+
+
+def extreme_candidates(points: np.ndarray) -> np.ndarray:
+    """Sorted indices of the points that can be a farthest pair: all, or the hull's vertices past 64."""
+    return np.arange(points.shape[0]) if points.shape[0] <= 64 else _hull_vertices(points)
 
 
 def _hull_vertices(points: np.ndarray) -> np.ndarray:
@@ -136,25 +142,13 @@ def _hull_vertices(points: np.ndarray) -> np.ndarray:
     return np.unique(np.argmax(match, axis=1))
 
 
-def segment_distance(points: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
-    """Euclidean distance from each point to the segment ``start``-``end`` [m], in 2 or 3 dimensions.
-
-    A zero-length segment is a point.
-    """
-    delta = end - start
-    length_sq = float(delta @ delta)
-    rel = points - start
-    foot = rel if length_sq == 0.0 else rel - np.clip((rel @ delta) / length_sq, 0.0, 1.0)[:, None] * delta
-    return np.hypot(foot[:, 0], foot[:, 1]) if foot.shape[1] == 2 else np.sqrt(np.sum(foot * foot, axis=1))
-
-
 class FittedPrimitive:
     """Shared behaviour of the primitives: point storage and Eq. (3).
 
     Points have ``dimension`` coordinates: 2 for the circular robot (x, y),
     3 for the rectangular one (x, y, theta / 2). Subclasses implement ``_fit`` (set their shape from ``self.points``),
     ``distance``, ``parameter``, ``length``, ``bounds``, ``params`` and
-    ``geometry``.
+    ``geometry``; ``_fit`` returns the residual (the first term of Eq. 3).
     """
 
     kind: ClassVar[str] = ""
@@ -167,8 +161,7 @@ class FittedPrimitive:
         object.__setattr__(self, "points", as_points(points, dimension=self.dimension))
         object.__setattr__(self, "directions",
                            _as_directions(directions, self.points.shape[0], self.dimension))
-        self._fit()
-        object.__setattr__(self, "_residual", float(np.sum(self.distance(self.points))))
+        object.__setattr__(self, "_residual", float(self._fit()))
 
     def __setattr__(self, name, value):
         raise AttributeError(f"{type(self).__name__} is immutable")
@@ -177,7 +170,7 @@ class FittedPrimitive:
         for name, value in fields.items():
             object.__setattr__(self, name, value)
 
-    def _fit(self) -> None:  # pragma: no cover - abstract
+    def _fit(self) -> float:  # pragma: no cover - abstract
         raise NotImplementedError
 
     @classmethod
@@ -185,13 +178,31 @@ class FittedPrimitive:
         """Fit the primitive to ``points`` (and the robot's motion ``directions``)."""
         return cls(points, directions)
 
+    @classmethod
+    def from_arrays(cls, points: np.ndarray, directions: np.ndarray):
+        """Fit to checked arrays without checking them again (the identifier's path).
+
+        ``points`` and ``directions`` must be float64 of shape (n, dimension),
+        finite, n >= 1 (what ``from_points`` checks); views are copied (an
+        array that owns its memory is kept), and both are made read-only.
+        """
+        self = object.__new__(cls)
+        for name, array in (("points", points), ("directions", directions)):
+            array = array.copy() if array.base is not None else array
+            array.setflags(write=False)
+            object.__setattr__(self, name, array)
+        object.__setattr__(self, "_residual", float(self._fit()))
+        return self
+
     def with_point(self, point, direction=None):
         """The same kind of primitive refitted with one more point (a join, 4.2.2)."""
-        direction = np.zeros(self.dimension) if direction is None else np.asarray(direction, dtype=float)
-        return type(self)(
-            np.vstack([self.points, np.reshape(point, (1, self.dimension))]),
-            np.vstack([self.directions, np.reshape(direction, (1, self.dimension))]),
-        )
+        point = np.asarray(point, dtype=float).reshape(1, self.dimension)
+        if not np.all(np.isfinite(point)):
+            raise ValueError("point: every coordinate must be finite")
+        direction = np.zeros((1, self.dimension)) if direction is None else np.where(
+            np.isfinite(direction), direction, 0.0).reshape(1, self.dimension)
+        return self.from_arrays(np.concatenate([self.points, point]),
+                                np.concatenate([self.directions, direction]))
 
     @property
     def n_points(self) -> int:

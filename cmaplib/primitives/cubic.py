@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
-from .base import FittedPrimitive, farthest_pair
+from . import kernels
+from .base import FittedPrimitive, extreme_candidates, query_points
+from .kernels import cubic_normal_equations
 
 __all__ = ["CubicSegment", "cubic_normal_equations"]
 
@@ -13,29 +15,6 @@ __all__ = ["CubicSegment", "cubic_normal_equations"]
 DISTANCE_SAMPLES = 100
 #: Chords used by the length function (4.1.3).
 LENGTH_CHORDS = 20
-
-
-def cubic_normal_equations(x: np.ndarray, y: np.ndarray, degree: int = 3):
-    """The normal equations of Eq. (16) for ``y = a x^3 + b x^2 + c x + d``.
-
-    Row ``r`` of the system is ``sum_i x_i^r (a x_i^3 + b x_i^2 + c x_i + d) =
-    sum_i x_i^r y_i`` for ``r = 0 .. 3``, exactly as Eq. (16) prints it.
-    A lower ``degree`` drops the highest powers (used when fewer than four
-    distinct x values make Eq. (16) singular).
-
-    Returns
-    -------
-    matrix : ndarray, shape (degree + 1, degree + 1)
-    rhs : ndarray, shape (degree + 1,)
-        Unknowns ordered from the highest power down, as in Eq. (16).
-    """
-    powers = np.arange(degree, -1, -1)
-    rows = np.arange(degree + 1)
-    vander = x[:, None] ** np.arange(2 * degree + 1)  # x^0 .. x^(2 degree)
-    moments = vander.sum(axis=0)
-    matrix = moments[rows[:, None] + powers[None, :]]
-    rhs = y @ vander[:, : degree + 1]
-    return matrix, rhs
 
 
 class CubicSegment(FittedPrimitive):
@@ -69,29 +48,12 @@ class CubicSegment(FittedPrimitive):
 
     __slots__ = ("coefficients_u", "x0", "scale", "x_min", "x_max", "_samples", "_length")
 
-    def _fit(self) -> None:
-        x, y = self.points[:, 0], self.points[:, 1]
-        x0 = float(x.mean())
-        scale = float(np.max(np.abs(x - x0)))
-        scale = scale if scale > 0.0 else 1.0
-        u = (x - x0) / scale
-        degree = min(3, len(np.unique(u)) - 1)
-        if degree == 0:
-            coefficients = np.array([0.0, 0.0, 0.0, float(y.mean())])
-        else:
-            matrix, rhs = cubic_normal_equations(u, y, degree)
-            try:
-                solution = np.linalg.solve(matrix, rhs)
-            except np.linalg.LinAlgError:  # distinct x closer than rounding: least squares
-                solution = np.linalg.lstsq(matrix, rhs, rcond=None)[0]
-            coefficients = np.concatenate([np.zeros(3 - degree), solution])
-        i, j = farthest_pair(self.points)
-        x_min, x_max = sorted((float(x[i]), float(x[j])))
-        self._set(coefficients_u=coefficients, x0=x0, scale=scale, x_min=x_min, x_max=x_max)
-        samples = self.evaluate_xy(np.linspace(x_min, x_max, DISTANCE_SAMPLES))
-        chords = self.evaluate_xy(np.linspace(x_min, x_max, LENGTH_CHORDS + 1))
-        length = float(np.sum(np.hypot(*np.diff(chords, axis=0).T)))
-        self._set(_samples=samples, _length=length)
+    def _fit(self) -> float:
+        coefficients, x0, scale, x_min, x_max, samples, length, residual = kernels.cubic_fit(
+            self.points, extreme_candidates(self.points), DISTANCE_SAMPLES, LENGTH_CHORDS)
+        self._set(coefficients_u=coefficients, x0=float(x0), scale=float(scale), x_min=float(x_min),
+                  x_max=float(x_max), _samples=samples, _length=float(length))
+        return residual
 
     @property
     def coefficients(self) -> np.ndarray:
@@ -103,9 +65,7 @@ class CubicSegment(FittedPrimitive):
 
     def evaluate(self, x) -> np.ndarray:
         """f(x) of Eq. (15) [m]."""
-        u = (np.asarray(x, dtype=float) - self.x0) / self.scale
-        a, b, c, d = self.coefficients_u
-        return ((a * u + b) * u + c) * u + d
+        return kernels.cubic_evaluate(self.coefficients_u, self.x0, self.scale, np.asarray(x, dtype=float))
 
     def evaluate_xy(self, x) -> np.ndarray:
         """Points (x, f(x)) on the cubic, shape (len(x), 2) [m]."""
@@ -114,10 +74,7 @@ class CubicSegment(FittedPrimitive):
 
     def distance(self, points) -> np.ndarray:
         """Minimum distance from each point to the ``DISTANCE_SAMPLES`` samples [m]."""
-        points = np.reshape(points, (-1, 2)).astype(float)
-        dx = points[:, 0, None] - self._samples[None, :, 0]
-        dy = points[:, 1, None] - self._samples[None, :, 1]
-        return np.sqrt(np.min(dx * dx + dy * dy, axis=1))
+        return kernels.cubic_distance(query_points(points), self._samples)
 
     def parameter(self, points) -> np.ndarray:
         """The x coordinate of each point, the cubic's natural parameter [m]."""

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
-from .base import FittedPrimitive, segment_distance
+from . import kernels
+from .base import FittedPrimitive, query_points, segment_distance
 
 __all__ = ["LineSegment"]
 
@@ -35,36 +36,18 @@ class LineSegment(FittedPrimitive):
     kind = "line"
     paper_nbytes = 48
 
-    __slots__ = ("start", "end", "direction", "normal", "_centroid")
+    __slots__ = ("start", "end", "direction", "normal", "_centroid", "_length")
 
-    def _fit(self) -> None:
-        points = self.points
-        centroid = points.mean(axis=0)
-        rel = points - centroid
-        sxx, syy, sxy = rel[:, 0] @ rel[:, 0], rel[:, 1] @ rel[:, 1], rel[:, 0] @ rel[:, 1]
-        approach = self.directions.sum(axis=0)
-        if sxx + syy == 0.0:
-            # coincident points: the wall runs across the motion direction
-            theta = np.arctan2(approach[1], approach[0]) + np.pi / 2 if approach.any() else 0.0
-        else:
-            # principal axis of the scatter matrix (total least squares)
-            theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
-        direction = np.array([np.cos(theta), np.sin(theta)])
-        normal = np.array([-direction[1], direction[0]])
-        if normal @ approach < 0.0:
-            normal = -normal
-        t = rel @ direction
-        self._set(
-            _centroid=centroid,
-            direction=direction,
-            normal=normal,
-            start=centroid + t.min() * direction,
-            end=centroid + t.max() * direction,
-        )
+    def _fit(self) -> float:
+        centroid, direction, normal, start, end, length, residual = kernels.line_fit(
+            self.points, self.directions.sum(axis=0))
+        self._set(_centroid=centroid, direction=direction, normal=normal, start=start, end=end,
+                  _length=float(length))
+        return residual
 
     def distance(self, points) -> np.ndarray:
         """Euclidean distance from each point to the segment [m]."""
-        return segment_distance(np.reshape(points, (-1, 2)).astype(float), self.start, self.end)
+        return segment_distance(query_points(points), self.start, self.end)
 
     def parameter(self, points) -> np.ndarray:
         """Position of each point's projection along the segment from ``start`` [m]."""
@@ -73,7 +56,7 @@ class LineSegment(FittedPrimitive):
     @property
     def length(self) -> float:
         """Segment length [m]."""
-        return float(np.hypot(*(self.end - self.start)))
+        return self._length
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:
@@ -92,3 +75,4 @@ class LineSegment(FittedPrimitive):
         if self.length == 0.0:
             return shapely.Point(self.start)
         return shapely.LineString([self.start, self.end])
+

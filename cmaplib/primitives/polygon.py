@@ -6,7 +6,7 @@ import numpy as np
 import shapely
 from scipy.spatial.distance import pdist
 
-from .base import FittedPrimitive, segment_distance
+from .base import FittedPrimitive, query_points, segment_distance
 
 __all__ = ["PlanarPolygon", "BoundedPlanarPolygon"]
 
@@ -44,7 +44,7 @@ class PlanarPolygon(FittedPrimitive):
 
     __slots__ = ("centroid", "normal", "axes", "vertices", "is_planar", "_hull2d", "_ends", "_length")
 
-    def _fit(self) -> None:
+    def _fit(self) -> float:
         points = self.points
         centroid = points.mean(axis=0)
         rel = points - centroid
@@ -74,6 +74,7 @@ class PlanarPolygon(FittedPrimitive):
             hull, vertices = None, ends.copy()
         self._set(centroid=centroid, normal=normal, axes=axes, vertices=vertices, is_planar=planar,
                   _hull2d=hull, _ends=ends, _length=length)
+        return float(np.sum(self.distance(points)))
 
     def _to_plane(self, points):
         rel = np.reshape(points, (-1, 3)).astype(float) - self.centroid
@@ -82,14 +83,14 @@ class PlanarPolygon(FittedPrimitive):
     def distance(self, points) -> np.ndarray:
         """Eq. (18): perpendicular distance from each point to the plane [scaled units]."""
         if not self.is_planar:
-            return segment_distance(np.reshape(points, (-1, 3)).astype(float), *self._ends)
+            return segment_distance(query_points(points, 3), *self._ends)
         height, _ = self._to_plane(points)
         return np.abs(height)
 
     def polygon_distance(self, points) -> np.ndarray:
         """Distance from each point to the polygon itself (the plane distance inside it)."""
         if not self.is_planar:
-            return segment_distance(np.reshape(points, (-1, 3)).astype(float), *self._ends)
+            return segment_distance(query_points(points, 3), *self._ends)
         height, flat = self._to_plane(points)
         in_plane = shapely.distance(self._hull2d, shapely.points(flat))
         return np.hypot(height, in_plane)

@@ -1,0 +1,305 @@
+"""The arithmetic of the 2-D primitives: fits (Sections 4.1.1-4.1.3) and distances.
+
+Each function is plain numpy that numba compiles when it is installed
+(``njit(cache=True)``); without numba, or with ``NUMBA_DISABLE_JIT=1``, the
+same source runs as numpy. The primitive classes call these and nothing
+else does the arithmetic, so the fast identifier and the reference share
+every floating-point operation. The compiled and the numpy runs may differ
+in the last bits (numba sums in order, numpy pairwise; docs/decisions.md).
+
+Arrays are float64, points of shape (n, 2) (``segment_distance`` also takes
+(n, 3)). Fits return flat tuples of floats and arrays, unpacked by the
+primitive classes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+try:
+    from numba import njit
+except ImportError:  # pragma: no cover - numba is in requirements.txt
+    njit = None
+
+__all__ = [
+    "COMPILED",
+    "segment_distance",
+    "farthest_pair_of",
+    "line_fit",
+    "arc_fit",
+    "arc_distance",
+    "cubic_normal_equations",
+    "cubic_fit",
+    "cubic_distance",
+]
+
+#: True when the kernels are compiled by numba.
+COMPILED = njit is not None
+
+
+def _kernel(function):
+    return njit(cache=True, nogil=True)(function) if COMPILED else function
+
+
+TWO_PI = 2.0 * np.pi
+#: Relative sagitta below which three points are taken as collinear (arcs, 4.1.2).
+COLLINEAR_TOLERANCE = 1e-9
+
+
+@_kernel
+def segment_distance(points, start, end):
+    """Euclidean distance from each point to the segment ``start``-``end`` [m] (2 or 3 dimensions).
+
+    A zero-length segment is a point.
+    """
+    delta = end - start
+    length_sq = np.sum(delta * delta)
+    rel = points - start
+    if length_sq == 0.0:
+        return np.sqrt(np.sum(rel * rel, axis=1))
+    t = np.minimum(np.maximum(np.sum(rel * delta, axis=1) / length_sq, 0.0), 1.0)
+    foot = rel - np.outer(t, delta)
+    return np.sqrt(np.sum(foot * foot, axis=1))
+
+
+@_kernel
+def farthest_pair_of(points, candidates):
+    """Indices (i, j), i <= j, of the two points farthest apart among ``candidates``.
+
+    Brute force over the candidate pairs (sorted indices: all points, or the
+    convex hull's vertices, which hold every farthest pair); ties go to the
+    pair that comes first in row-major order.
+    """
+    x = points[candidates, 0]
+    y = points[candidates, 1]
+    dx = x[:, None] - x[None, :]
+    dy = y[:, None] - y[None, :]
+    flat = np.argmax(dx * dx + dy * dy)
+    a, b = flat // len(candidates), flat % len(candidates)
+    i, j = candidates[a], candidates[b]
+    return (i, j) if i <= j else (j, i)
+
+
+@_kernel
+def line_fit(points, approach):
+    """Total-least-squares segment through the points (4.1.1).
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 2)
+    approach : ndarray, shape (2,)
+        Sum of the robot's motion directions at the points; the normal
+        points towards it (4.2.1), and coincident points give a segment
+        across it (+x when it is zero).
+
+    Returns
+    -------
+    centroid, direction, normal, start, end : ndarray, shape (2,)
+    length : float
+        Segment length [m].
+    residual : float
+        Sum of the point distances to the segment, first term of Eq. (3) [m].
+    """
+    n = points.shape[0]
+    centroid = np.array([np.sum(points[:, 0]) / n, np.sum(points[:, 1]) / n])
+    rx = points[:, 0] - centroid[0]
+    ry = points[:, 1] - centroid[1]
+    sxx, syy, sxy = np.sum(rx * rx), np.sum(ry * ry), np.sum(rx * ry)
+    if sxx + syy == 0.0:
+        # coincident points: the wall runs across the motion direction
+        moving = approach[0] != 0.0 or approach[1] != 0.0
+        theta = np.arctan2(approach[1], approach[0]) + np.pi / 2 if moving else 0.0
+    else:
+        # principal axis of the scatter matrix (total least squares)
+        theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+    direction = np.array([np.cos(theta), np.sin(theta)])
+    normal = np.array([-direction[1], direction[0]])
+    if normal[0] * approach[0] + normal[1] * approach[1] < 0.0:
+        normal = -normal
+    t = rx * direction[0] + ry * direction[1]
+    start = centroid + t.min() * direction
+    end = centroid + t.max() * direction
+    residual = np.sum(segment_distance(points, start, end))
+    return centroid, direction, normal, start, end, (t.max() - t.min()), residual
+
+
+@_kernel
+def _circumcenter(a, b, c):
+    """Centre of the circle through three non-collinear points."""
+    b, c = b - a, c - a
+    d = 2.0 * (b[0] * c[1] - b[1] * c[0])
+    bb, cc = b[0] * b[0] + b[1] * b[1], c[0] * c[0] + c[1] * c[1]
+    return a + np.array([(c[1] * bb - b[1] * cc) / d, (b[0] * cc - c[0] * bb) / d])
+
+
+@_kernel
+def arc_distance(points, center, radius, start_angle, sweep, ends):
+    """Distance from each point to a (non-straight) arc [m]: radial within the extents, else to the nearer end."""
+    rx = points[:, 0] - center[0]
+    ry = points[:, 1] - center[1]
+    radial = np.abs(np.hypot(rx, ry) - radius)
+    within = np.mod(np.arctan2(ry, rx) - start_angle, TWO_PI) <= sweep
+    to_ends = np.minimum(np.hypot(points[:, 0] - ends[0, 0], points[:, 1] - ends[0, 1]),
+                         np.hypot(points[:, 0] - ends[1, 0], points[:, 1] - ends[1, 1]))
+    return np.where(within, radial, to_ends)
+
+
+@_kernel
+def arc_fit(points, directions, candidates):
+    """The arc through three characteristic points, with its extents (4.1.2).
+
+    The two points farthest apart (among ``candidates``), the point farthest
+    from the line through them, the circle through these three; the largest
+    angular gap between neighbouring points is the missing section. When no
+    point lies off the chord by more than ``COLLINEAR_TOLERANCE`` times its
+    length the arc is the straight chord (a point when the chord is empty).
+
+    Returns
+    -------
+    center : ndarray, shape (2,)
+        Centre (the chord's mid-point when straight) [m].
+    radius, start_angle, sweep : float
+        ``inf`` (0 for a point), 0, 0 when straight.
+    inside, straight : bool
+    ends : ndarray, shape (2, 2)
+        End-points [m].
+    length : float
+        ``radius * sweep``, the chord's length when straight [m].
+    residual : float
+        Sum of the point distances to the arc, first term of Eq. (3) [m].
+    """
+    i, j = farthest_pair_of(points, candidates)
+    p, q = points[i].copy(), points[j].copy()
+    chord = q - p
+    chord_length = np.hypot(chord[0], chord[1])
+    k = 0
+    off = 0.0
+    if chord_length > 0.0:
+        offsets = ((points[:, 0] - p[0]) * -chord[1] + (points[:, 1] - p[1]) * chord[0]) / chord_length
+        k = np.argmax(np.abs(offsets))
+        off = abs(offsets[k])
+    if chord_length == 0.0 or off <= COLLINEAR_TOLERANCE * chord_length:
+        ends = np.empty((2, 2))
+        ends[0], ends[1] = p, q
+        radius = np.inf if chord_length > 0.0 else 0.0
+        residual = np.sum(segment_distance(points, p, q))
+        return 0.5 * (p + q), radius, 0.0, 0.0, False, True, ends, chord_length, residual
+    r = points[k].copy()
+    center = _circumcenter(p, q, r)
+    radius = (np.hypot(p[0] - center[0], p[1] - center[1]) + np.hypot(q[0] - center[0], q[1] - center[1])
+              + np.hypot(r[0] - center[0], r[1] - center[1])) / 3.0
+    rx = points[:, 0] - center[0]
+    ry = points[:, 1] - center[1]
+    angles = np.sort(np.mod(np.arctan2(ry, rx), TWO_PI))
+    gaps = np.empty(len(angles))
+    gaps[:-1] = angles[1:] - angles[:-1]
+    gaps[-1] = angles[0] + TWO_PI - angles[-1]
+    widest = np.argmax(gaps)
+    start_angle = angles[(widest + 1) % len(angles)]
+    sweep = TWO_PI - gaps[widest]
+    norm = np.hypot(rx, ry)
+    # moving outwards into the constraint means the robot is inside the circle
+    inside = np.sum(directions[:, 0] * rx / norm + directions[:, 1] * ry / norm) >= 0.0
+    end_angle = start_angle + sweep
+    ends = np.empty((2, 2))
+    ends[0, 0], ends[0, 1] = center[0] + radius * np.cos(start_angle), center[1] + radius * np.sin(start_angle)
+    ends[1, 0], ends[1, 1] = center[0] + radius * np.cos(end_angle), center[1] + radius * np.sin(end_angle)
+    residual = np.sum(arc_distance(points, center, radius, start_angle, sweep, ends))
+    return center, radius, start_angle, sweep, inside, False, ends, radius * sweep, residual
+
+
+@_kernel
+def cubic_normal_equations(x, y, degree=3):
+    """The normal equations of Eq. (16) for ``y = a x^3 + b x^2 + c x + d``.
+
+    Row ``r`` of the system is ``sum_i x_i^r (a x_i^3 + b x_i^2 + c x_i + d) =
+    sum_i x_i^r y_i`` for ``r = 0 .. 3``, exactly as Eq. (16) prints it.
+    A lower ``degree`` drops the highest powers (used when fewer than four
+    distinct x values make Eq. (16) singular).
+
+    Returns
+    -------
+    matrix : ndarray, shape (degree + 1, degree + 1)
+    rhs : ndarray, shape (degree + 1,)
+        Unknowns ordered from the highest power down, as in Eq. (16).
+    """
+    size = degree + 1
+    moments = np.empty(2 * degree + 1)
+    power = np.ones_like(x)
+    rhs = np.empty(size)
+    for k in range(2 * degree + 1):  # sum_i x_i^k, and sum_i x_i^k y_i for the rows
+        moments[k] = np.sum(power)
+        if k < size:
+            rhs[k] = np.sum(y * power)
+        power = power * x
+    matrix = np.empty((size, size))
+    for row in range(size):
+        for column in range(size):
+            matrix[row, column] = moments[row + degree - column]
+    return matrix, rhs
+
+
+@_kernel
+def cubic_distance(points, samples):
+    """Minimum distance from each point to the sample points of a cubic [m] (4.1.3)."""
+    dx = points[:, 0][:, None] - samples[:, 0][None, :]
+    dy = points[:, 1][:, None] - samples[:, 1][None, :]
+    d2 = dx * dx + dy * dy
+    nearest = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        nearest[i] = d2[i].min()
+    return np.sqrt(nearest)
+
+
+@_kernel
+def cubic_evaluate(coefficients_u, x0, scale, x):
+    """f(x) of Eq. (15) from the coefficients in ``u = (x - x0) / scale`` [m]."""
+    u = (x - x0) / scale
+    a, b, c, d = coefficients_u[0], coefficients_u[1], coefficients_u[2], coefficients_u[3]
+    return ((a * u + b) * u + c) * u + d
+
+
+@_kernel
+def cubic_fit(points, candidates, n_samples, n_chords):
+    """Least-squares cubic of Eq. (16) in the centred, scaled x, with its extents (4.1.3).
+
+    Returns
+    -------
+    coefficients_u : ndarray, shape (4,)
+        (a, b, c, d) in ``u = (x - x0) / scale``.
+    x0, scale, x_min, x_max : float
+        Mean x, largest ``|x - x0|`` (1 when 0), and the x of the farthest pair [m].
+    samples : ndarray, shape (n_samples, 2)
+        Evenly spaced points of the segment (the distance function).
+    length : float
+        Sum of ``n_chords`` chords [m].
+    residual : float
+        Sum of the point distances to the samples, first term of Eq. (3) [m].
+    """
+    x, y = points[:, 0], points[:, 1]
+    n = points.shape[0]
+    x0 = np.sum(x) / n
+    scale = np.max(np.abs(x - x0))
+    scale = scale if scale > 0.0 else 1.0
+    u = (x - x0) / scale
+    degree = min(3, len(np.unique(u)) - 1)
+    coefficients = np.zeros(4)
+    if degree == 0:
+        coefficients[3] = np.sum(y) / n
+    else:
+        matrix, rhs = cubic_normal_equations(u, y, degree)
+        try:
+            solution = np.linalg.solve(matrix, rhs)
+        except Exception:  # distinct x closer than rounding: least squares
+            solution = np.linalg.lstsq(matrix, rhs, -1.0)[0]
+        coefficients[3 - degree:] = solution
+    i, j = farthest_pair_of(points, candidates)
+    x_min, x_max = min(x[i], x[j]), max(x[i], x[j])
+    samples = np.empty((n_samples, 2))
+    samples[:, 0] = np.linspace(x_min, x_max, n_samples)
+    samples[:, 1] = cubic_evaluate(coefficients, x0, scale, samples[:, 0])
+    cx = np.linspace(x_min, x_max, n_chords + 1)
+    cy = cubic_evaluate(coefficients, x0, scale, cx)
+    length = np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
+    residual = np.sum(cubic_distance(points, samples))
+    return coefficients, x0, scale, x_min, x_max, samples, length, residual
