@@ -2,9 +2,11 @@
 
     python benchmarks/run.py [--quick] [--only NAME ...] [--out results/tables/benchmarks.csv]
 
-Workloads (``WORKLOADS``): identification of 4000 recorded random points of
-aaai1994 with all primitives and with lines only (set E); the fast
-identifier against the literal reference on the same stream in the same run;
+Workloads (``WORKLOADS``): the first use of the compiled kernels (always run
+first, so that the rates after it do not include it); identification of
+4000 recorded random points of aaai1994 with all primitives and with lines
+only (set E); the fast identifier against the literal reference on the same
+stream in the same run;
 the random controller's simulation rate; 100,000 points on a world that
 grows with the stream (aaai1994 tiled along x, one tile per 4000 points);
 and a fixed world from 4000 to 40,000 points. Each row gives the measured
@@ -26,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from cmaplib import ConstraintIdentifier, ReferenceIdentifier
+from cmaplib.compiled import COMPILED
 from cmaplib.experiment import RunSettings, simulate
 from cmaplib.results import save_table
 from cmaplib.stream import Stream
@@ -52,6 +55,17 @@ def _identify(stream: Stream, cls=ConstraintIdentifier, every: int | None = None
             blocks.append((i + 1, now - block_start, len(identifier.primitives_)))
             block_start = now
     return identifier, time.perf_counter() - started, blocks
+
+
+def warm_up(quick: bool):
+    """The first use of the compiled kernels in a process (numba compiles them, or loads its cache)."""
+    started = time.perf_counter()
+    _identify(_stream(100, seed=99))
+    seconds = time.perf_counter() - started
+    return [{"workload": "compiled kernels: first use in a process (100 points simulated and identified)",
+             "measured": seconds, "unit": "s", "goal": float("nan"), "met": None,
+             "detail": f"compiled: {COMPILED}; numba compiles on the first run after an install (about a "
+                       "minute), later processes load its on-disk cache; not counted in the rates below"}]
 
 
 def identification(quick: bool):
@@ -138,7 +152,7 @@ def fixed_world(quick: bool):
                        f"({blocks[0][2]} -> {blocks[-1][2]} primitives)"}]
 
 
-WORKLOADS = {"identification": identification, "reference": reference_ratio, "simulation": simulation,
+WORKLOADS = {"warm_up": warm_up, "identification": identification, "reference": reference_ratio, "simulation": simulation,
              "scale": scale, "fixed_world": fixed_world}
 
 
@@ -150,7 +164,7 @@ def main(argv=None) -> pd.DataFrame:
     args = parser.parse_args(argv)
     rows = []
     for name, workload in WORKLOADS.items():
-        if args.only and name not in args.only:
+        if args.only and name not in args.only and name != "warm_up":
             continue
         print(f"benchmark: {name} ...", file=sys.stderr, flush=True)
         rows.extend(workload(args.quick))

@@ -24,6 +24,9 @@ __all__ = ["GridIndex", "CELL_SIZE"]
 
 #: Side of a grid cell [m]: about the distance to the third-closest primitive in the paper's worlds.
 CELL_SIZE = 1.0
+#: Relative margin by which the lower bounds are lowered, so that rounding (a box distance or the
+#: border computed an ulp above a primitive's computed distance) cannot skip a primitive.
+_ROUNDING = 1e-12
 
 
 class GridIndex:
@@ -39,6 +42,7 @@ class GridIndex:
         self.cell = float(cell)
         self._cells: dict[tuple[int, int], set[int]] = defaultdict(set)
         self._boxes: dict[int, tuple[float, float, float, float]] = {}
+        self._spans: dict[int, tuple[int, int, int, int]] = {}  # the block of cells of each box
         self._extent = [math.inf, math.inf, -math.inf, -math.inf]  # cells ever used (only grows)
 
     def __len__(self) -> int:
@@ -52,6 +56,7 @@ class GridIndex:
         x0, y0, x1, y1 = (float(b) for b in bounds)
         self._boxes[key] = (x0, y0, x1, y1)
         columns, rows = self._range(x0, x1), self._range(y0, y1)
+        self._spans[key] = (columns[0], rows[0], columns[-1], rows[-1])
         for ix in columns:
             for iy in rows:
                 self._cells[ix, iy].add(key)
@@ -61,17 +66,14 @@ class GridIndex:
 
     def remove(self, key: int) -> None:
         """Take ``key`` out of every cell it was filed under."""
-        x0, y0, x1, y1 = self._boxes.pop(key)
-        for ix in self._range(x0, x1):
-            for iy in self._range(y0, y1):
+        del self._boxes[key]
+        ix0, iy0, ix1, iy1 = self._spans.pop(key)
+        for ix in range(ix0, ix1 + 1):
+            for iy in range(iy0, iy1 + 1):
                 cell = self._cells[ix, iy]
                 cell.discard(key)
                 if not cell:
                     del self._cells[ix, iy]
-
-    def boxes(self, keys) -> np.ndarray:
-        """The boxes of ``keys``, shape (len(keys), 4)."""
-        return np.array([self._boxes[k] for k in keys], dtype=float).reshape(-1, 4)
 
     def closest(self, point: np.ndarray, count: int, distance) -> list[tuple[float, int]]:
         """The ``count`` least (distance, key) pairs, exactly.
@@ -102,10 +104,10 @@ class GridIndex:
         for r in range(reach + 1):
             new = self._ring(cx, cy, r)
             if new:
-                boxes = self.boxes(new)
-                gap_x = np.maximum(np.maximum(boxes[:, 0] - px, px - boxes[:, 2]), 0.0)
-                gap_y = np.maximum(np.maximum(boxes[:, 1] - py, py - boxes[:, 3]), 0.0)
-                pending.extend(zip(np.hypot(gap_x, gap_y).tolist(), new))
+                for key in new:
+                    x0, y0, x1, y1 = self._boxes[key]
+                    gap = math.hypot(max(x0 - px, px - x1, 0.0), max(y0 - py, py - y1, 0.0))
+                    pending.append((gap * (1.0 - _ROUNDING), key))
                 pending.sort()
             while pending and (len(best) < count or pending[0][0] <= best[-1][0]):
                 _, key = pending.pop(0)
@@ -114,7 +116,7 @@ class GridIndex:
                 del best[count:]
             border = min(px - (cx - r) * self.cell, (cx + r + 1) * self.cell - px,
                          py - (cy - r) * self.cell, (cy + r + 1) * self.cell - py)
-            if len(best) == count and best[-1][0] < border:
+            if len(best) == count and best[-1][0] < border * (1.0 - _ROUNDING):
                 break
         return best
 
@@ -135,9 +137,8 @@ class GridIndex:
 
     def _overlaps(self, key: int, cells: tuple[int, int, int, int]) -> bool:
         """Whether ``key``'s box overlaps the block of cells (ix0, iy0, ix1, iy1)."""
-        x0, y0, x1, y1 = self._boxes[key]
-        return (math.floor(x0 / self.cell) <= cells[2] and math.floor(x1 / self.cell) >= cells[0]
-                and math.floor(y0 / self.cell) <= cells[3] and math.floor(y1 / self.cell) >= cells[1])
+        ix0, iy0, ix1, iy1 = self._spans[key]
+        return ix0 <= cells[2] and ix1 >= cells[0] and iy0 <= cells[3] and iy1 >= cells[1]
 
     def along(self, path: np.ndarray) -> set[int]:
         """Keys filed in the cells a polyline passes through (all of them, and perhaps a few more).

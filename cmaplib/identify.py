@@ -24,7 +24,7 @@ from .grid_index import GridIndex
 from .model import ConstraintModel, f_err
 from .operations import Change, apply_change, apply_change_in_place, expand, propose, split_at_parameter
 from .periodic import as_period, image_distance, image_offsets
-from .primitives import PRIMITIVE_TYPES, primitive_set
+from .primitives import PRIMITIVE_TYPES, kernels, primitive_set
 
 __all__ = ["ConstraintIdentifier", "ReferenceIdentifier", "StepRecord"]
 
@@ -161,25 +161,19 @@ class ConstraintIdentifier:
         if not hasattr(self, "primitives_"):
             self._reset()
         d = self._dimension
-        point = np.asarray(point, dtype=float)
-        if point.size != d or not np.all(np.isfinite(point)):
+        point = np.array(point, dtype=float)  # a copy: the model keeps it
+        if point.size != d or not np.isfinite(point).all():
             raise InputError("stream", "point", point.tolist(), f"need {d} finite coordinates")
         point = point.reshape(d)
-        direction = np.zeros(d) if direction is None else np.asarray(direction, dtype=float).reshape(d)
-        direction = np.where(np.isfinite(direction), direction, 0.0)
+        direction = np.zeros(d) if direction is None else np.array(direction, dtype=float).reshape(d)
+        direction[~np.isfinite(direction)] = 0.0
         use_path = path is not None and self.forced_split and d == 2
         forced = self._forced_splits(path) if use_path else 0
         neighbours = self._closest(point)
-        memo: dict = {}
-        candidates = []
-        for operation in self._operations:
-            if operation.action == "add" and self._closed_form_add:
-                candidates.append((operation, None))  # scored without building it, see _scores
-                continue
-            change = propose(operation, self.primitives_, neighbours, point, direction, memo, self._period)
-            if change is not None:
-                candidates.append((operation, change))
-        scores = self._scores([c for _, c in candidates])
+        if self._compiled:
+            candidates, scores = self._compiled_candidates(neighbours, point, direction)
+        else:
+            candidates, scores = self._proposed_candidates(neighbours, point, direction)
         best = _first_least(scores, self.tie_tolerance)
         offset = self._score_offset() if self.record == "candidates" else 0.0
         operation, change = candidates[best]
@@ -239,16 +233,68 @@ class ConstraintIdentifier:
         self._dimension = dimensions[0]
         self._period = as_period(self.period, self._dimension)
         self._operations = expand(self.operations, self._kinds)
+        self._compiled = self._compiled_scoring and self._dimension == 2 and self._period is None
+        # the operations as the kernel's codes: actions, ranks (-1 padded), kinds built (-1 for none)
+        self._codes = (
+            np.array([kernels.ACTION_CODES[o.action] for o in self._operations], dtype=np.int64),
+            np.array([list(o.ranks) + [-1] * (3 - len(o.ranks)) for o in self._operations], dtype=np.int64),
+            np.array([kernels.KIND_CODES.get(o.kind, -1) for o in self._operations], dtype=np.int64),
+        ) if self._compiled else None
         self.primitives_ = []
         self._errors = []
         # order keys: increasing along primitives_, kept by a primitive while it keeps its place
         self._keys: list[int] = []
         self._next_key = 0
         self._index = GridIndex() if self._dimension == 2 and self._period is None else None
+        self._divisible = GridIndex() if self._index is not None else None  # of 2 points or more (4.2.4)
         self._bounds = np.empty((0, 2 * self._dimension))  # the scan's boxes, when there is no grid
         self.n_points_ = 0
         self.n_forced_splits_ = 0
         self.history_ = []
+
+    def _proposed_candidates(self, neighbours, point, direction):
+        """(operation, change) of every applicable operation and its score, building each change."""
+        memo: dict = {}
+        candidates = []
+        for operation in self._operations:
+            if operation.action == "add" and self._closed_form_add:
+                candidates.append((operation, None))  # scored without building it, see _scores
+                continue
+            change = propose(operation, self.primitives_, neighbours, point, direction, memo, self._period)
+            if change is not None:
+                candidates.append((operation, change))
+        return candidates, self._scores([c for _, c in candidates])
+
+    def _compiled_candidates(self, neighbours, point, direction):
+        """The same as ``_proposed_candidates``, scored by :func:`kernels.candidate_errors` (no change built).
+
+        The kernel fits what ``propose`` would build, with the same
+        floating-point operations, and the scores combine its err_j as
+        ``_scores`` does, so both give the same numbers; only the chosen
+        change is built (its change is None here).
+        """
+        used = [self.primitives_[i] for i in neighbours]
+        offsets = np.cumsum([0] + [p.n_points for p in used])
+        points = np.concatenate([p.points for p in used]) if used else np.empty((0, 2))
+        directions = np.concatenate([p.directions for p in used]) if used else np.empty((0, 2))
+        kinds = np.array([kernels.KIND_CODES[p.kind] for p in used], dtype=np.int64)
+        errors, valid = kernels.candidate_errors(self._codes[0], self._codes[1], self._codes[2], points,
+                                                 directions, offsets, kinds, point, direction, self.beta)
+        held = [self._errors[i] for i in neighbours]
+        removed = {}  # fsum of the err_j an operation removes, once per set of ranks
+        candidates, scores = [], []
+        for k, (first, second) in zip(np.flatnonzero(valid).tolist(), errors[valid].tolist()):
+            operation = self._operations[k]
+            candidates.append((operation, None))
+            if operation.action == "add":
+                scores.append(self.alpha)
+                continue
+            ranks = operation.ranks
+            if ranks not in removed:
+                removed[ranks] = fsum(held[r] for r in ranks)
+            added = [first] if operation.action != "join_split" else [first, second]
+            scores.append(fsum(added) - removed[ranks] + self.alpha * (len(added) - len(ranks)))
+        return candidates, scores
 
     def _error(self, primitive) -> float:
         return primitive.error(self.beta)
@@ -257,6 +303,8 @@ class ConstraintIdentifier:
     #: err = 0 (no distance, zero length in Eq. 3), so adding one changes
     #: Eq. (4) by exactly alpha; it is built only when chosen.
     _closed_form_add = True
+    #: In 2-D the candidates are scored by a compiled kernel without building them.
+    _compiled_scoring = True
 
     def _scores(self, changes) -> list[float]:
         """Change of f_err each candidate makes (Eq. 4 restricted to what it touches)."""
@@ -275,22 +323,27 @@ class ConstraintIdentifier:
         return self.f_err_
 
     def _apply(self, change: Change) -> None:
-        """Make ``change`` to the model, its cached err_j, order keys and boxes."""
-        apply_change_in_place(self.primitives_, change)
+        """Make ``change`` to the model, its cached err_j, order keys and boxes (or grids)."""
         apply_change_in_place(self._errors, Change(change.removed, tuple(self._error(p) for p in change.added)))
         # the first added primitive takes the place, and so the key, of the lowest removed one
         reused = (self._keys[min(change.removed)],) if change.removed and change.added else ()
         keys = reused + tuple(range(self._next_key, self._next_key + len(change.added) - len(reused)))
         self._next_key += len(keys) - len(reused)
-        removed_keys = [self._keys[i] for i in change.removed]
+        removed = [(self._keys[i], self.primitives_[i].n_points > 1) for i in change.removed]
         apply_change_in_place(self._keys, Change(change.removed, keys))
+        apply_change_in_place(self.primitives_, change)
         if self._index is None:
             self._bounds = _apply_rows(self._bounds, change.removed, [p.bounds for p in change.added])
             return
-        for key in removed_keys:
+        for key, divisible in removed:
             self._index.remove(key)
+            if divisible:
+                self._divisible.remove(key)
         for key, primitive in zip(keys, change.added):
-            self._index.insert(key, primitive.bounds)
+            bounds = primitive.bounds
+            self._index.insert(key, bounds)
+            if primitive.n_points > 1:
+                self._divisible.insert(key, bounds)
 
     def _position(self, key: int) -> int:
         """Index in ``primitives_`` of the primitive with order key ``key``."""
@@ -333,8 +386,8 @@ class ConstraintIdentifier:
 
     def _crossing_candidates(self, path: np.ndarray) -> np.ndarray:
         """Sorted indices of the primitives whose box may meet the path (a superset of those it crosses)."""
-        if self._index is not None:
-            return np.array(sorted(self._position(key) for key in self._index.along(path)), dtype=int)
+        if self._index is not None:  # only primitives that a split can divide
+            return np.array(sorted(self._position(key) for key in self._divisible.along(path)), dtype=int)
         lo, hi = path.min(axis=0), path.max(axis=0)
         overlap = np.all(self._bounds[:, :2] <= hi, axis=1) & np.all(self._bounds[:, 2:] >= lo, axis=1)
         return np.flatnonzero(overlap)
@@ -349,19 +402,20 @@ class ConstraintIdentifier:
         is scored by Eq. (4); the best is kept.
         """
         path = np.asarray(path, dtype=float).reshape(-1, 2)
-        if len(path) < 2 or not self.primitives_ or not np.all(np.isfinite(path)):
+        if len(path) < 2 or not self.primitives_ or not np.isfinite(path).all() or (path == path[0]).all():
+            return 0  # (the last: a path of length 0)
+        ends = path[::len(path) - 1]  # the first and the last point
+        # a primitive of one point cannot be split
+        candidates = [i for i in self._crossing_candidates(path).tolist() if self.primitives_[i].n_points > 1]
+        if not candidates:
             return 0
-        travelled = shapely.LineString(path)
-        if travelled.length == 0.0:
-            return 0
-        ends = path[[0, -1]]
-        candidates = self._crossing_candidates(path)
+        travelled = shapely.linestrings(path)
         geometries = [self.primitives_[i].geometry for i in candidates]
-        crossed = candidates[shapely.intersects(geometries, travelled)] if len(candidates) else candidates
+        crossed = np.asarray(candidates)[shapely.intersects(geometries, travelled)]
         count = 0
         for index in crossed:
             primitive = self.primitives_[index]
-            if primitive.n_points < 2 or np.any(primitive.distance(ends) <= self.eps):
+            if np.any(primitive.distance(ends) <= self.eps):
                 continue
             crossing = travelled.intersection(primitive.geometry)
             coords = shapely.get_coordinates(crossing)
@@ -391,6 +445,7 @@ class ReferenceIdentifier(ConstraintIdentifier):
     """
 
     _closed_form_add = False
+    _compiled_scoring = False
 
     def _scores(self, changes) -> list[float]:
         return [f_err(apply_change(self.primitives_, c), self.alpha, self.beta) for c in changes]
@@ -421,8 +476,8 @@ def _apply_rows(array: np.ndarray, removed, rows) -> np.ndarray:
 
 def _first_least(scores, tolerance: float) -> int:
     """Index of the first score within ``tolerance`` of the least (Eq. 7 with ties)."""
-    scores = np.asarray(scores, dtype=float)
-    return int(np.flatnonzero(scores <= scores.min() + tolerance)[0])
+    bound = min(scores) + tolerance
+    return next(i for i, score in enumerate(scores) if score <= bound)
 
 
 def _check_parameters(alpha, beta, eps) -> None:

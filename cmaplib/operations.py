@@ -20,6 +20,7 @@ import numpy as np
 from . import periodic
 from .errors import InputError
 from .primitives import PRIMITIVE_TYPES, Primitive, primitive_set
+from .primitives.kernels import central_half
 
 __all__ = [
     "Operation",
@@ -221,8 +222,7 @@ def split_at_deviation(primitive) -> tuple[np.ndarray, np.ndarray] | None:
     if n < 2:
         return None
     order = np.argsort(primitive.parameter(primitive.points), kind="stable")
-    lo = n // 4
-    hi = max(min(-(-3 * n // 4) - 1, n - 2), lo)
+    lo, hi = central_half(n)
     central = order[lo: hi + 1]
     deviation = primitive.distance(primitive.points[central])
     cut = lo + int(np.argmax(deviation))

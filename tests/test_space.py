@@ -79,3 +79,35 @@ def test_robot_that_fits_nowhere_is_named():
         configuration_space(_world(shapely.box(0, 0, 4, 3)), 2.0)
     with pytest.raises(InputError, match="robot_radius = -1"):
         configuration_space(_world(shapely.box(0, 0, 4, 3)), -1)
+
+
+@pytest.mark.parametrize("name", ["aaai1994", "nmah"])
+def test_is_free_xy_is_shapelys_intersects(name, rng):
+    from cmaplib.sim.world import load_world
+
+    space = configuration_space(load_world(name), 0.5)
+    lo, hi = np.array(space.free.bounds[:2]) - 1.0, np.array(space.free.bounds[2:]) + 1.0
+    uniform = rng.uniform(lo, hi, (3000, 2))
+    # on and next to the constraints, and on the horizontals through their vertices
+    vertices = shapely.get_coordinates(space.constraints)
+    near = vertices[rng.integers(len(vertices), size=1000)] + rng.normal(0, 1e-6, (1000, 2)) * rng.choice(
+        [0.0, 1e-6, 1.0], (1000, 1))
+    along = np.c_[rng.uniform(lo[0], hi[0], 1000), vertices[rng.integers(len(vertices), size=1000), 1]]
+    points = np.vstack([uniform, near, along])
+    expected = shapely.intersects_xy(space.free, points[:, 0], points[:, 1])
+    assert [space.is_free_xy(x, y) for x, y in points] == expected.tolist()
+    assert 0.2 < expected.mean() < 0.9
+
+
+def test_ray_exit_equals_shapelys_first_crossing(rng):
+    from cmaplib.sim.world import load_world
+
+    space = configuration_space(load_world("aaai1994"), 0.5)
+    for _ in range(200):
+        origin = space.start + rng.uniform(-0.5, 0.5, 2)
+        angle = rng.uniform(0, 2 * np.pi)
+        direction = np.array([np.cos(angle), np.sin(angle)])
+        ray = shapely.linestrings([origin, origin + 100.0 * direction])
+        hits = shapely.get_coordinates(shapely.intersection(ray, space.constraints))
+        expected = np.min(np.hypot(*(hits - origin).T))
+        assert space.ray_exit(origin, direction) == pytest.approx(expected, abs=1e-9)

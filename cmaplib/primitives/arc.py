@@ -6,8 +6,8 @@ import numpy as np
 import shapely
 
 from . import kernels
-from .base import FittedPrimitive, extreme_candidates, query_points, segment_distance
-from .kernels import COLLINEAR_TOLERANCE, TWO_PI  # noqa: F401 (documented here)
+from .base import FittedPrimitive, query_points
+from .kernels import COLLINEAR_TOLERANCE, TWO_PI  # noqa: F401 (the tolerance is named in the docstring)
 
 __all__ = ["ArcSegment"]
 
@@ -53,29 +53,20 @@ class ArcSegment(FittedPrimitive):
 
     def _fit(self) -> float:
         center, radius, start_angle, sweep, inside, straight, ends, length, residual = kernels.arc_fit(
-            self.points, self.directions, extreme_candidates(self.points))
+            self.points, self.directions)
         self._set(center=center, radius=float(radius), start_angle=float(start_angle), sweep=float(sweep),
                   inside=bool(inside), is_straight=bool(straight), _ends=ends, _length=float(length))
         return residual
 
     def distance(self, points) -> np.ndarray:
         """Distance from each point to the arc [m] (radial within the extents)."""
-        points = query_points(points)
-        if self.is_straight:
-            return segment_distance(points, self._ends[0], self._ends[1])
-        return kernels.arc_distance(points, self.center, self.radius, self.start_angle, self.sweep, self._ends)
-
-    def _angle_from_start(self, rel: np.ndarray) -> np.ndarray:
-        return np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - self.start_angle, TWO_PI)
+        return kernels.arc_distance(query_points(points), self.center, self.radius, self.start_angle,
+                                    self.sweep, self.is_straight, self._ends)
 
     def parameter(self, points) -> np.ndarray:
         """Arc length from the start of the arc to each point's angle [m]."""
-        points = np.reshape(points, (-1, 2)).astype(float)
-        if self.is_straight:
-            chord = self._ends[1] - self._ends[0]
-            norm = np.hypot(*chord)
-            return (points - self._ends[0]) @ (chord / norm) if norm else np.zeros(len(points))
-        return self.radius * self._angle_from_start(points - self.center)
+        return kernels.arc_parameter(query_points(points), self.center, self.radius, self.start_angle,
+                                     self.is_straight, self._ends)
 
     @property
     def length(self) -> float:
@@ -110,9 +101,9 @@ class ArcSegment(FittedPrimitive):
         if self.length == 0.0:
             return shapely.Point(self._ends[0])
         if self.is_straight:
-            return shapely.LineString(self._ends)
+            return shapely.linestrings(self._ends)
         step = 2.0 * np.arccos(max(1.0 - GEOMETRY_TOLERANCE / self.radius, -1.0))
         count = int(min(max(np.ceil(self.sweep / max(step, 1e-12)), 2), 4096)) + 1
         angles = self.start_angle + np.linspace(0.0, self.sweep, count)
-        return shapely.LineString(self.center + self.radius * np.c_[np.cos(angles), np.sin(angles)])
+        return shapely.linestrings(self.center + self.radius * np.c_[np.cos(angles), np.sin(angles)])
 

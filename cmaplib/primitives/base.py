@@ -12,14 +12,12 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 import shapely
 
-from . import kernels
-from .kernels import segment_distance
+from .kernels import farthest_pair, segment_distance
 
 __all__ = [
     "Primitive",
     "FittedPrimitive",
     "as_points",
-    "extreme_candidates",
     "farthest_pair",
     "query_points",
     "segment_distance",
@@ -112,34 +110,6 @@ def _as_directions(directions, n: int, dimension: int = 2) -> np.ndarray:
         array[~np.isfinite(array)] = 0.0
     array.setflags(write=False)
     return array
-
-
-def farthest_pair(points: np.ndarray) -> tuple[int, int]:
-    """Indices (i, j), i <= j, of the two points farthest apart.
-
-    Brute force over the convex hull's vertices (all points up to 64); ties
-    go to the pair that comes first in row-major order, so the result is
-    deterministic.
-    """
-    i, j = kernels.farthest_pair_of(points, extreme_candidates(points))
-    return int(i), int(j)
-
-
-def extreme_candidates(points: np.ndarray) -> np.ndarray:
-    """Sorted indices of the points that can be a farthest pair: all, or the hull's vertices past 64."""
-    return np.arange(points.shape[0]) if points.shape[0] <= 64 else _hull_vertices(points)
-
-
-def _hull_vertices(points: np.ndarray) -> np.ndarray:
-    """Sorted indices of the convex hull vertices (all extremes for collinear sets)."""
-    hull = shapely.convex_hull(shapely.multipoints(points))
-    if hull.geom_type == "Polygon":
-        corners = np.asarray(hull.exterior.coords)[:-1]
-    else:  # collinear or coincident points: a LineString or a Point
-        corners = np.asarray(hull.coords)
-    # map hull corners back to point indices (first occurrence)
-    match = np.all(points[None, :, :] == corners[:, None, :], axis=-1)
-    return np.unique(np.argmax(match, axis=1))
 
 
 class FittedPrimitive:

@@ -6,15 +6,11 @@ import numpy as np
 import shapely
 
 from . import kernels
-from .base import FittedPrimitive, extreme_candidates, query_points
-from .kernels import cubic_normal_equations
+from .base import FittedPrimitive, query_points
+from .kernels import DISTANCE_SAMPLES, LENGTH_CHORDS, cubic_normal_equations
 
-__all__ = ["CubicSegment", "cubic_normal_equations"]
+__all__ = ["CubicSegment", "cubic_normal_equations", "DISTANCE_SAMPLES", "LENGTH_CHORDS"]
 
-#: Samples on the cubic used by the distance function (4.1.3).
-DISTANCE_SAMPLES = 100
-#: Chords used by the length function (4.1.3).
-LENGTH_CHORDS = 20
 
 
 class CubicSegment(FittedPrimitive):
@@ -49,8 +45,7 @@ class CubicSegment(FittedPrimitive):
     __slots__ = ("coefficients_u", "x0", "scale", "x_min", "x_max", "_samples", "_length")
 
     def _fit(self) -> float:
-        coefficients, x0, scale, x_min, x_max, samples, length, residual = kernels.cubic_fit(
-            self.points, extreme_candidates(self.points), DISTANCE_SAMPLES, LENGTH_CHORDS)
+        coefficients, x0, scale, x_min, x_max, samples, length, residual = kernels.cubic_fit(self.points)
         self._set(coefficients_u=coefficients, x0=float(x0), scale=float(scale), x_min=float(x_min),
                   x_max=float(x_max), _samples=samples, _length=float(length))
         return residual
@@ -100,4 +95,4 @@ class CubicSegment(FittedPrimitive):
         """The distance samples as a LineString (a Point when zero-width)."""
         if self.x_max == self.x_min:
             return shapely.Point(self._samples[0])
-        return shapely.LineString(self._samples)
+        return shapely.linestrings(self._samples)

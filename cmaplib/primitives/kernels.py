@@ -1,11 +1,11 @@
 """The arithmetic of the 2-D primitives: fits (Sections 4.1.1-4.1.3) and distances.
 
-Each function is plain numpy that numba compiles when it is installed
-(``njit(cache=True)``); without numba, or with ``NUMBA_DISABLE_JIT=1``, the
-same source runs as numpy. The primitive classes call these and nothing
-else does the arithmetic, so the fast identifier and the reference share
-every floating-point operation. The compiled and the numpy runs may differ
-in the last bits (numba sums in order, numpy pairwise; docs/decisions.md).
+Each function is a kernel (:mod:`cmaplib.compiled`: numba-compiled when
+numba is installed, numpy otherwise). The primitive classes call these and
+nothing else does the arithmetic, so the fast identifier, its compiled
+scoring of candidates and the reference share every floating-point
+operation. The compiled and the numpy runs may differ in the last bits
+(numba sums in order, numpy pairwise; docs/decisions.md).
 
 Arrays are float64, points of shape (n, 2) (``segment_distance`` also takes
 (n, 3)). Fits return flat tuples of floats and arrays, unpacked by the
@@ -16,37 +16,41 @@ from __future__ import annotations
 
 import numpy as np
 
-try:
-    from numba import njit
-except ImportError:  # pragma: no cover - numba is in requirements.txt
-    njit = None
+from ..compiled import COMPILED, kernel
 
 __all__ = [
     "COMPILED",
+    "KIND_CODES",
+    "ACTION_CODES",
     "segment_distance",
-    "farthest_pair_of",
+    "hull_vertices",
+    "extreme_candidates",
+    "farthest_pair",
     "line_fit",
+    "line_parameter",
     "arc_fit",
     "arc_distance",
+    "arc_parameter",
     "cubic_normal_equations",
     "cubic_fit",
     "cubic_distance",
+    "cubic_evaluate",
+    "fit_error",
+    "central_half",
+    "split_order",
+    "candidate_errors",
 ]
-
-#: True when the kernels are compiled by numba.
-COMPILED = njit is not None
-
-
-def _kernel(function):
-    return njit(cache=True, nogil=True)(function) if COMPILED else function
-
 
 TWO_PI = 2.0 * np.pi
 #: Relative sagitta below which three points are taken as collinear (arcs, 4.1.2).
 COLLINEAR_TOLERANCE = 1e-9
+#: Samples on a cubic used by its distance function (4.1.3).
+DISTANCE_SAMPLES = 100
+#: Chords used by a cubic's length function (4.1.3).
+LENGTH_CHORDS = 20
 
 
-@_kernel
+@kernel
 def segment_distance(points, start, end):
     """Euclidean distance from each point to the segment ``start``-``end`` [m] (2 or 3 dimensions).
 
@@ -62,14 +66,62 @@ def segment_distance(points, start, end):
     return np.sqrt(np.sum(foot * foot, axis=1))
 
 
-@_kernel
-def farthest_pair_of(points, candidates):
-    """Indices (i, j), i <= j, of the two points farthest apart among ``candidates``.
+@kernel
+def hull_vertices(points):
+    """Sorted indices of the convex hull's corners (Andrew's monotone chain; collinear points left out).
+
+    Of coincident points the first is taken. For collinear points the hull
+    is the two extremes.
+    """
+    n = points.shape[0]
+    by_y = np.argsort(points[:, 1], kind="mergesort")
+    order = by_y[np.argsort(points[by_y, 0], kind="mergesort")]  # by x, then y, then index
+    unique = np.empty(n, dtype=np.int64)
+    count = 0
+    for index in order:
+        if count and points[index, 0] == points[unique[count - 1], 0] and \
+                points[index, 1] == points[unique[count - 1], 1]:
+            continue
+        unique[count] = index
+        count += 1
+    if count <= 2:
+        return np.sort(unique[:count])
+    chain = np.empty(2 * count, dtype=np.int64)
+    size = 0
+    for sweep in range(2):  # lower hull left to right, then upper hull right to left
+        floor = size
+        for position in range(count):
+            index = unique[position] if sweep == 0 else unique[count - 1 - position]
+            while size >= floor + 2:
+                o, a = chain[size - 2], chain[size - 1]
+                cross = ((points[a, 0] - points[o, 0]) * (points[index, 1] - points[o, 1])
+                         - (points[a, 1] - points[o, 1]) * (points[index, 0] - points[o, 0]))
+                if cross > 0.0:
+                    break
+                size -= 1
+            chain[size] = index
+            size += 1
+        size -= 1  # the last point of each chain starts the other
+    return np.unique(chain[:size])
+
+
+@kernel
+def extreme_candidates(points):
+    """Sorted indices of the points that can be a farthest pair: all of them, or the hull's corners past 64."""
+    n = points.shape[0]
+    return np.arange(n) if n <= 64 else hull_vertices(points)
+
+
+@kernel
+def farthest_pair(points):
+    """Indices (i, j), i <= j, of the two points farthest apart.
 
     Brute force over the candidate pairs (sorted indices: all points, or the
-    convex hull's vertices, which hold every farthest pair); ties go to the
-    pair that comes first in row-major order.
+    convex hull's corners, which hold every farthest pair: the first of
+    coincident points, the only one a tie can pick); ties go to the pair
+    that comes first in row-major order.
     """
+    candidates = extreme_candidates(points)
     x = points[candidates, 0]
     y = points[candidates, 1]
     dx = x[:, None] - x[None, :]
@@ -80,17 +132,17 @@ def farthest_pair_of(points, candidates):
     return (i, j) if i <= j else (j, i)
 
 
-@_kernel
-def line_fit(points, approach):
+@kernel
+def line_fit(points, directions):
     """Total-least-squares segment through the points (4.1.1).
 
     Parameters
     ----------
     points : ndarray, shape (n, 2)
-    approach : ndarray, shape (2,)
-        Sum of the robot's motion directions at the points; the normal
-        points towards it (4.2.1), and coincident points give a segment
-        across it (+x when it is zero).
+    directions : ndarray, shape (n, 2)
+        The robot's motion at each point; the normal points along their sum
+        (4.2.1), and coincident points give a segment across it (+x when it
+        is zero).
 
     Returns
     -------
@@ -101,6 +153,7 @@ def line_fit(points, approach):
         Sum of the point distances to the segment, first term of Eq. (3) [m].
     """
     n = points.shape[0]
+    approach = np.array([np.sum(directions[:, 0]), np.sum(directions[:, 1])])
     centroid = np.array([np.sum(points[:, 0]) / n, np.sum(points[:, 1]) / n])
     rx = points[:, 0] - centroid[0]
     ry = points[:, 1] - centroid[1]
@@ -123,7 +176,7 @@ def line_fit(points, approach):
     return centroid, direction, normal, start, end, (t.max() - t.min()), residual
 
 
-@_kernel
+@kernel
 def _circumcenter(a, b, c):
     """Centre of the circle through three non-collinear points."""
     b, c = b - a, c - a
@@ -132,9 +185,14 @@ def _circumcenter(a, b, c):
     return a + np.array([(c[1] * bb - b[1] * cc) / d, (b[0] * cc - c[0] * bb) / d])
 
 
-@_kernel
-def arc_distance(points, center, radius, start_angle, sweep, ends):
-    """Distance from each point to a (non-straight) arc [m]: radial within the extents, else to the nearer end."""
+@kernel
+def arc_distance(points, center, radius, start_angle, sweep, straight, ends):
+    """Distance from each point to an arc [m]: radial within the extents, else to the nearer end.
+
+    A straight arc is the segment between its ends.
+    """
+    if straight:
+        return segment_distance(points, ends[0], ends[1])
     rx = points[:, 0] - center[0]
     ry = points[:, 1] - center[1]
     radial = np.abs(np.hypot(rx, ry) - radius)
@@ -144,11 +202,29 @@ def arc_distance(points, center, radius, start_angle, sweep, ends):
     return np.where(within, radial, to_ends)
 
 
-@_kernel
-def arc_fit(points, directions, candidates):
+@kernel
+def arc_parameter(points, center, radius, start_angle, straight, ends):
+    """Arc length from the start of an arc to each point's angle [m] (along the chord when straight)."""
+    if straight:
+        cx, cy = ends[1, 0] - ends[0, 0], ends[1, 1] - ends[0, 1]
+        norm = np.hypot(cx, cy)
+        if norm == 0.0:
+            return np.zeros(points.shape[0])
+        return (points[:, 0] - ends[0, 0]) * (cx / norm) + (points[:, 1] - ends[0, 1]) * (cy / norm)
+    return radius * np.mod(np.arctan2(points[:, 1] - center[1], points[:, 0] - center[0]) - start_angle, TWO_PI)
+
+
+@kernel
+def line_parameter(points, start, direction):
+    """Position of each point's projection along a segment from ``start`` [m]."""
+    return (points[:, 0] - start[0]) * direction[0] + (points[:, 1] - start[1]) * direction[1]
+
+
+@kernel
+def arc_fit(points, directions):
     """The arc through three characteristic points, with its extents (4.1.2).
 
-    The two points farthest apart (among ``candidates``), the point farthest
+    The two points farthest apart, the point farthest
     from the line through them, the circle through these three; the largest
     angular gap between neighbouring points is the missing section. When no
     point lies off the chord by more than ``COLLINEAR_TOLERANCE`` times its
@@ -168,7 +244,7 @@ def arc_fit(points, directions, candidates):
     residual : float
         Sum of the point distances to the arc, first term of Eq. (3) [m].
     """
-    i, j = farthest_pair_of(points, candidates)
+    i, j = farthest_pair(points)
     p, q = points[i].copy(), points[j].copy()
     chord = q - p
     chord_length = np.hypot(chord[0], chord[1])
@@ -204,11 +280,11 @@ def arc_fit(points, directions, candidates):
     ends = np.empty((2, 2))
     ends[0, 0], ends[0, 1] = center[0] + radius * np.cos(start_angle), center[1] + radius * np.sin(start_angle)
     ends[1, 0], ends[1, 1] = center[0] + radius * np.cos(end_angle), center[1] + radius * np.sin(end_angle)
-    residual = np.sum(arc_distance(points, center, radius, start_angle, sweep, ends))
+    residual = np.sum(arc_distance(points, center, radius, start_angle, sweep, False, ends))
     return center, radius, start_angle, sweep, inside, False, ends, radius * sweep, residual
 
 
-@_kernel
+@kernel
 def cubic_normal_equations(x, y, degree=3):
     """The normal equations of Eq. (16) for ``y = a x^3 + b x^2 + c x + d``.
 
@@ -239,7 +315,7 @@ def cubic_normal_equations(x, y, degree=3):
     return matrix, rhs
 
 
-@_kernel
+@kernel
 def cubic_distance(points, samples):
     """Minimum distance from each point to the sample points of a cubic [m] (4.1.3)."""
     dx = points[:, 0][:, None] - samples[:, 0][None, :]
@@ -251,7 +327,7 @@ def cubic_distance(points, samples):
     return np.sqrt(nearest)
 
 
-@_kernel
+@kernel
 def cubic_evaluate(coefficients_u, x0, scale, x):
     """f(x) of Eq. (15) from the coefficients in ``u = (x - x0) / scale`` [m]."""
     u = (x - x0) / scale
@@ -259,8 +335,8 @@ def cubic_evaluate(coefficients_u, x0, scale, x):
     return ((a * u + b) * u + c) * u + d
 
 
-@_kernel
-def cubic_fit(points, candidates, n_samples, n_chords):
+@kernel
+def cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
     """Least-squares cubic of Eq. (16) in the centred, scaled x, with its extents (4.1.3).
 
     Returns
@@ -293,7 +369,7 @@ def cubic_fit(points, candidates, n_samples, n_chords):
         except Exception:  # distinct x closer than rounding: least squares
             solution = np.linalg.lstsq(matrix, rhs, -1.0)[0]
         coefficients[3 - degree:] = solution
-    i, j = farthest_pair_of(points, candidates)
+    i, j = farthest_pair(points)
     x_min, x_max = min(x[i], x[j]), max(x[i], x[j])
     samples = np.empty((n_samples, 2))
     samples[:, 0] = np.linspace(x_min, x_max, n_samples)
@@ -303,3 +379,140 @@ def cubic_fit(points, candidates, n_samples, n_chords):
     length = np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
     residual = np.sum(cubic_distance(points, samples))
     return coefficients, x0, scale, x_min, x_max, samples, length, residual
+
+
+# -- scoring the candidate operations of one step (Eq. 6-7) -------------------------------
+
+#: Codes of the 2-D primitive kinds in the kernels.
+KIND_CODES = {"line": 0, "arc": 1, "cubic": 2}
+#: Codes of the operations' actions (cmaplib.operations) in the kernels.
+ACTION_CODES = {"add": 0, "join": 1, "merge": 2, "join_split": 3}
+
+
+@kernel
+def fit_error(kind, points, directions, beta):
+    """err_j of Eq. (3) of a primitive of ``kind`` (a ``KIND_CODES`` value) fitted to the points.
+
+    The same floating-point operations as ``FittedPrimitive.error`` on the
+    primitive the class fits: residual + beta * length / n_j.
+    """
+    n = points.shape[0]
+    if kind == 0:
+        line = line_fit(points, directions)
+        return line[6] + beta * line[5] / n
+    if kind == 1:
+        arc = arc_fit(points, directions)
+        return arc[8] + beta * arc[7] / n
+    cubic = cubic_fit(points)
+    return cubic[7] + beta * cubic[6] / n
+
+
+@kernel
+def central_half(n):
+    """First and last position, in order along a primitive of n points, of its central half (4.2.4)."""
+    lo = n // 4
+    return lo, max(min(-(-3 * n // 4) - 1, n - 2), lo)
+
+
+@kernel
+def split_order(kind, points, directions):
+    """Where ``split_at_deviation`` divides the primitive of ``kind`` fitted to the points.
+
+    Returns
+    -------
+    order : ndarray of int
+        The points in order along the primitive (stable).
+    cut : int
+        Position in ``order`` of the last point of the first part.
+    """
+    if kind == 0:
+        line = line_fit(points, directions)
+        order = np.argsort(line_parameter(points, line[3], line[1]), kind="mergesort")
+        lo, hi = central_half(points.shape[0])
+        deviation = segment_distance(points[order[lo:hi + 1]], line[3], line[4])
+    elif kind == 1:
+        arc = arc_fit(points, directions)
+        order = np.argsort(arc_parameter(points, arc[0], arc[1], arc[2], arc[5], arc[6]), kind="mergesort")
+        lo, hi = central_half(points.shape[0])
+        deviation = arc_distance(points[order[lo:hi + 1]], arc[0], arc[1], arc[2], arc[3], arc[5], arc[6])
+    else:
+        cubic = cubic_fit(points)
+        order = np.argsort(points[:, 0], kind="mergesort")
+        lo, hi = central_half(points.shape[0])
+        deviation = cubic_distance(points[order[lo:hi + 1]], cubic[5])
+    return order, lo + np.argmax(deviation)
+
+
+@kernel
+def _gathered(points, offsets, ranks, point):
+    """The points of the neighbours of ``ranks`` (in that order), then ``point``."""
+    total = 1
+    for rank in ranks:
+        total += offsets[rank + 1] - offsets[rank]
+    out = np.empty((total, points.shape[1]))
+    at = 0
+    for rank in ranks:
+        size = offsets[rank + 1] - offsets[rank]
+        out[at:at + size] = points[offsets[rank]:offsets[rank + 1]]
+        at += size
+    out[at] = point
+    return out
+
+
+@kernel
+def candidate_errors(actions, ranks, kinds, points, directions, offsets, neighbour_kinds, point, direction,
+                     beta):
+    """err_j (Eq. 3) of the primitives each candidate operation adds, without building them.
+
+    What ``cmaplib.operations.propose`` builds, fitted here: a join refits
+    the neighbour (its own kind) with the new point; a merge fits ``kinds[k]``
+    to the neighbours' points in rank order and the new point; a join and
+    split divides the joined primitive (``split_order``) and fits
+    ``kinds[k]`` to each part. An add is not scored here (its change of
+    Eq. 4 is alpha).
+
+    Parameters
+    ----------
+    actions, kinds : ndarray of int, shape (k,)
+        ``ACTION_CODES`` and ``KIND_CODES`` (-1 where the action takes none).
+    ranks : ndarray of int, shape (k, 3)
+        Ranks of the neighbours each operation uses, -1 padded.
+    points, directions : ndarray, shape (total, 2)
+        The neighbours' points and directions, closest first;
+        ``offsets[r]:offsets[r + 1]`` are those of rank r.
+    neighbour_kinds : ndarray of int
+    point, direction : ndarray, shape (2,)
+
+    Returns
+    -------
+    errors : ndarray, shape (k, 2)
+        err_j of the first and second added primitive (nan when none).
+    valid : ndarray of bool, shape (k,)
+        Whether there are enough neighbours for the operation.
+    """
+    count = actions.shape[0]
+    errors = np.full((count, 2), np.nan)
+    valid = np.zeros(count, dtype=np.bool_)
+    available = len(neighbour_kinds)
+    order, cut = np.empty(0, dtype=np.int64), -1  # the split of the joined closest, once per step
+    for k in range(count):
+        used = ranks[k][ranks[k] >= 0]
+        if len(used) and used.max() >= available:
+            continue
+        valid[k] = True
+        action = actions[k]
+        if action == 0:
+            continue
+        gathered = _gathered(points, offsets, used, point)
+        gathered_directions = _gathered(directions, offsets, used, direction)
+        if action == 1:
+            errors[k, 0] = fit_error(neighbour_kinds[used[0]], gathered, gathered_directions, beta)
+        elif action == 2:
+            errors[k, 0] = fit_error(kinds[k], gathered, gathered_directions, beta)
+        else:
+            if cut < 0:
+                order, cut = split_order(neighbour_kinds[used[0]], gathered, gathered_directions)
+            first, second = order[:cut + 1], order[cut + 1:]
+            errors[k, 0] = fit_error(kinds[k], gathered[first], gathered_directions[first], beta)
+            errors[k, 1] = fit_error(kinds[k], gathered[second], gathered_directions[second], beta)
+    return errors, valid

@@ -40,7 +40,7 @@ class LineSegment(FittedPrimitive):
 
     def _fit(self) -> float:
         centroid, direction, normal, start, end, length, residual = kernels.line_fit(
-            self.points, self.directions.sum(axis=0))
+            self.points, self.directions)
         self._set(_centroid=centroid, direction=direction, normal=normal, start=start, end=end,
                   _length=float(length))
         return residual
@@ -51,7 +51,7 @@ class LineSegment(FittedPrimitive):
 
     def parameter(self, points) -> np.ndarray:
         """Position of each point's projection along the segment from ``start`` [m]."""
-        return (np.reshape(points, (-1, 2)) - self.start) @ self.direction
+        return kernels.line_parameter(query_points(points), self.start, self.direction)
 
     @property
     def length(self) -> float:
@@ -74,5 +74,5 @@ class LineSegment(FittedPrimitive):
         """The segment as a shapely LineString (a Point when zero-length)."""
         if self.length == 0.0:
             return shapely.Point(self.start)
-        return shapely.LineString([self.start, self.end])
+        return shapely.linestrings(np.array([self.start, self.end]))
 

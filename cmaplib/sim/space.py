@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
+from ..compiled import kernel
 from ..errors import InputError
 from .world import World
 
@@ -14,6 +15,8 @@ __all__ = ["ConfigurationSpace", "configuration_space", "quad_segments"]
 
 #: Largest deviation of a buffered arc from the true circle, as a fraction of eps (0.01 m).
 ARC_TOLERANCE = 0.001
+#: Distance from a constraint within which ``is_free_xy`` asks shapely, not the crossing count [m].
+BORDER = 1e-9
 
 
 def quad_segments(radius: float, tolerance: float = ARC_TOLERANCE) -> int:
@@ -56,26 +59,24 @@ class ConfigurationSpace:
         return shapely.intersects_xy(self.free, points[:, 0], points[:, 1])
 
     def is_free_xy(self, x: float, y: float) -> bool:
-        """``is_free`` for one point given by its coordinates (the simulator's hot path)."""
-        return bool(shapely.intersects_xy(self.free, x, y))
+        """``is_free`` for one point given by its coordinates (the simulator's hot path).
+
+        Decided by :func:`_inside` (crossings of the constraint segments);
+        within ``BORDER`` of a constraint, by shapely (the definition).
+        """
+        ax, ay, ex, ey, _, by = self._segments
+        inside = _inside(ax, ay, ex, ey, by, float(x), float(y), BORDER)
+        return bool(shapely.intersects_xy(self.free, x, y)) if inside < 0 else bool(inside)
 
     def ray_exit(self, origin: np.ndarray, direction: np.ndarray) -> float:
         """Distance along the ray from ``origin`` to the first constraint it meets [m].
 
-        Vectorised ray-segment intersection against every constraint segment
-        (a + s e, 0 <= s <= 1, meets origin + t d at t >= 0); ``inf`` if none
-        (cannot happen for a bounded free region).
+        Ray-segment intersection against every constraint segment (a + s e,
+        0 <= s <= 1, meets origin + t d at t >= 0); ``inf`` if none (cannot
+        happen for a bounded free region).
         """
-        ax, ay, ex, ey, cross_ae = self._segments
-        px, py = float(origin[0]), float(origin[1])
-        dx, dy = float(direction[0]), float(direction[1])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            inverse = 1.0 / (dx * ey - dy * ex)
-            # t = cross(a - p, e) / cross(d, e),  s = cross(a - p, d) / cross(d, e)
-            t = (cross_ae - px * ey + py * ex) * inverse
-            s = (ax * dy - ay * dx - (px * dy - py * dx)) * inverse
-        hit = (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
-        return float(np.min(t, where=hit, initial=np.inf))
+        return float(_ray_exit(*self._segments[:5], float(origin[0]), float(origin[1]),
+                               float(direction[0]), float(direction[1])))
 
     @property
     def constraint_length(self) -> float:
@@ -121,6 +122,42 @@ def configuration_space(world: World, robot_radius: float = 0.5) -> Configuratio
     shapely.prepare(component)
     edge = b - a
     segments = (a[:, 0].copy(), a[:, 1].copy(), edge[:, 0].copy(), edge[:, 1].copy(),
-                a[:, 0] * edge[:, 1] - a[:, 1] * edge[:, 0])
+                a[:, 0] * edge[:, 1] - a[:, 1] * edge[:, 0], b[:, 1].copy())
     return ConfigurationSpace(world, float(robot_radius), component, np.array(start.coords[0]),
                               constraints, segments)
+
+
+@kernel
+def _ray_exit(ax, ay, ex, ey, cross_ae, px, py, dx, dy):
+    """Least t >= 0 at which the ray p + t d meets a segment a + s e, 0 <= s <= 1 (inf if none)."""
+    best = np.inf
+    for i in range(ax.shape[0]):
+        inverse = 1.0 / (dx * ey[i] - dy * ex[i])
+        # t = cross(a - p, e) / cross(d, e),  s = cross(a - p, d) / cross(d, e)
+        t = (cross_ae[i] - px * ey[i] + py * ex[i]) * inverse
+        s = (ax[i] * dy - ay[i] * dx - (px * dy - py * dx)) * inverse
+        if t >= 0.0 and s >= 0.0 and s <= 1.0 and t < best:
+            best = t
+    return best
+
+
+@kernel
+def _inside(ax, ay, ex, ey, by, px, py, border):
+    """1 if (px, py) is inside the rings of segments (even-odd), 0 if outside, -1 within ``border`` of one.
+
+    ``by`` are the segments' end y as given (not ``ay + ey``), so that a
+    vertex on the horizontal through p counts once.
+    """
+    crossings = 0
+    for i in range(ax.shape[0]):
+        rx, ry = px - ax[i], py - ay[i]
+        length_sq = ex[i] * ex[i] + ey[i] * ey[i]
+        s = 0.0 if length_sq == 0.0 else min(max((rx * ex[i] + ry * ey[i]) / length_sq, 0.0), 1.0)
+        fx, fy = rx - s * ex[i], ry - s * ey[i]
+        if fx * fx + fy * fy <= border * border:
+            return -1
+        if (ay[i] > py) != (by[i] > py):  # the edge straddles the horizontal through p: crossing to its right?
+            x = ax[i] + (py - ay[i]) / ey[i] * ex[i]
+            if x > px:
+                crossings += 1
+    return crossings % 2

@@ -1,0 +1,28 @@
+"""Compiling the numeric kernels: numba when installed, plain numpy otherwise.
+
+A kernel is written once, in the subset of numpy that numba compiles. With
+numba (``requirements.txt``) it runs compiled, cached on disk
+(``cache=True``); without numba, or with ``NUMBA_DISABLE_JIT=1``, the same
+source runs as numpy. Division follows numpy (``error_model="numpy"``:
+x / 0 is inf or nan, as in the numpy run), so both runs compute the same
+values, up to the order of long sums (docs/decisions.md).
+"""
+
+from __future__ import annotations
+
+try:
+    import numba
+except ImportError:  # pragma: no cover - numba is in requirements.txt
+    numba = None
+
+__all__ = ["COMPILED", "kernel"]
+
+#: True when the kernels are compiled by numba.
+COMPILED = numba is not None and not numba.config.DISABLE_JIT
+
+
+def kernel(function):
+    """``function`` compiled by numba (cached), or itself without numba."""
+    if numba is None:
+        return function
+    return numba.njit(cache=True, nogil=True, error_model="numpy")(function)
