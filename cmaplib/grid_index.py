@@ -101,9 +101,11 @@ class GridIndex:
         reach = max(cx - x_lo, x_hi - cx, cy - y_lo, y_hi - cy, 0)  # rings until every cell is searched
         best: list[tuple[float, int]] = []  # sorted, at most count
         pending: list[tuple[float, int]] = []  # (box distance, key) not visited yet
+        seen: set[int] = set()
         for r in range(reach + 1):
-            new = self._ring(cx, cy, r)
+            new = self._ring(cx, cy, r) - seen
             if new:
+                seen |= new
                 for key in new:
                     x0, y0, x1, y1 = self._boxes[key]
                     gap = math.hypot(max(x0 - px, px - x1, 0.0), max(y0 - py, py - y1, 0.0))
@@ -120,11 +122,11 @@ class GridIndex:
                 break
         return best
 
-    def _ring(self, cx: int, cy: int, r: int) -> list[int]:
-        """Keys filed in the cells at Chebyshev distance ``r`` from (cx, cy) and in none nearer."""
-        if r == 0:
-            return sorted(self._cells.get((cx, cy), ()))
+    def _ring(self, cx: int, cy: int, r: int) -> set[int]:
+        """Keys filed in the cells at Chebyshev distance ``r`` from (cx, cy)."""
         cells = self._cells
+        if r == 0:
+            return set(cells.get((cx, cy), ()))
         found: set[int] = set()
         for ix in range(cx - r, cx + r + 1):
             for iy in (cy - r, cy + r):
@@ -132,13 +134,7 @@ class GridIndex:
         for iy in range(cy - r + 1, cy + r):
             for ix in (cx - r, cx + r):
                 found.update(cells.get((ix, iy), ()))
-        inner = (cx - r + 1, cy - r + 1, cx + r - 1, cy + r - 1)
-        return sorted(k for k in found if not self._overlaps(k, inner))
-
-    def _overlaps(self, key: int, cells: tuple[int, int, int, int]) -> bool:
-        """Whether ``key``'s box overlaps the block of cells (ix0, iy0, ix1, iy1)."""
-        ix0, iy0, ix1, iy1 = self._spans[key]
-        return ix0 <= cells[2] and ix1 >= cells[0] and iy0 <= cells[3] and iy1 >= cells[1]
+        return found
 
     def along(self, path: np.ndarray) -> set[int]:
         """Keys filed in the cells a polyline passes through (all of them, and perhaps a few more).

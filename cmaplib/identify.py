@@ -240,6 +240,10 @@ class ConstraintIdentifier:
             np.array([list(o.ranks) + [-1] * (3 - len(o.ranks)) for o in self._operations], dtype=np.int64),
             np.array([kernels.KIND_CODES.get(o.kind, -1) for o in self._operations], dtype=np.int64),
         ) if self._compiled else None
+        # per operation: the ranks it removes, whether it adds two primitives, alpha * (added - removed)
+        self._scoring = [(o, o.ranks, o.action == "join_split",
+                          self.alpha * ((2 if o.action == "join_split" else 1) - len(o.ranks)))
+                         for o in self._operations]
         self.primitives_ = []
         self._errors = []
         # order keys: increasing along primitives_, kept by a primitive while it keeps its place
@@ -274,7 +278,7 @@ class ConstraintIdentifier:
         change is built (its change is None here).
         """
         used = [self.primitives_[i] for i in neighbours]
-        offsets = np.cumsum([0] + [p.n_points for p in used])
+        offsets = np.array([0, *itertools.accumulate(p.n_points for p in used)], dtype=np.int64)
         points = np.concatenate([p.points for p in used]) if used else np.empty((0, 2))
         directions = np.concatenate([p.directions for p in used]) if used else np.empty((0, 2))
         kinds = np.array([kernels.KIND_CODES[p.kind] for p in used], dtype=np.int64)
@@ -284,16 +288,15 @@ class ConstraintIdentifier:
         removed = {}  # fsum of the err_j an operation removes, once per set of ranks
         candidates, scores = [], []
         for k, (first, second) in zip(np.flatnonzero(valid).tolist(), errors[valid].tolist()):
-            operation = self._operations[k]
+            operation, ranks, pair, penalty = self._scoring[k]
             candidates.append((operation, None))
             if operation.action == "add":
                 scores.append(self.alpha)
                 continue
-            ranks = operation.ranks
             if ranks not in removed:
                 removed[ranks] = fsum(held[r] for r in ranks)
-            added = [first] if operation.action != "join_split" else [first, second]
-            scores.append(fsum(added) - removed[ranks] + self.alpha * (len(added) - len(ranks)))
+            added = first + second if pair else first  # = fsum of the one or two err_j
+            scores.append(added - removed[ranks] + penalty)
         return candidates, scores
 
     def _error(self, primitive) -> float:
@@ -384,13 +387,17 @@ class ConstraintIdentifier:
             visit(i for i in np.flatnonzero(lower <= best[-1][0]) if int(i) not in found)
         return [i for _, i in sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]]
 
-    def _crossing_candidates(self, path: np.ndarray) -> np.ndarray:
-        """Sorted indices of the primitives whose box may meet the path (a superset of those it crosses)."""
-        if self._index is not None:  # only primitives that a split can divide
-            return np.array(sorted(self._position(key) for key in self._divisible.along(path)), dtype=int)
+    def _crossing_candidates(self, path: np.ndarray) -> list[int]:
+        """Sorted indices of the primitives of two points or more whose box may meet the path.
+
+        A superset of those the path crosses; one-point primitives are left
+        out (a forced split cannot divide them).
+        """
+        if self._index is not None:
+            return [self._position(key) for key in sorted(self._divisible.along(path))]
         lo, hi = path.min(axis=0), path.max(axis=0)
         overlap = np.all(self._bounds[:, :2] <= hi, axis=1) & np.all(self._bounds[:, 2:] >= lo, axis=1)
-        return np.flatnonzero(overlap)
+        return [i for i in np.flatnonzero(overlap).tolist() if self.primitives_[i].n_points > 1]
 
     def _forced_splits(self, path) -> int:
         """Split every primitive the robot has passed through (4.1.1, 4.2.4).
@@ -405,8 +412,7 @@ class ConstraintIdentifier:
         if len(path) < 2 or not self.primitives_ or not np.isfinite(path).all() or (path == path[0]).all():
             return 0  # (the last: a path of length 0)
         ends = path[::len(path) - 1]  # the first and the last point
-        # a primitive of one point cannot be split
-        candidates = [i for i in self._crossing_candidates(path).tolist() if self.primitives_[i].n_points > 1]
+        candidates = self._crossing_candidates(path)
         if not candidates:
             return 0
         travelled = shapely.linestrings(path)
@@ -457,8 +463,8 @@ class ReferenceIdentifier(ConstraintIdentifier):
         distances = np.array([float(image_distance(p.distance, point, self._period)[0]) for p in self.primitives_])
         return [int(i) for i in np.argsort(distances, kind="stable")[:N_NEIGHBOURS]]
 
-    def _crossing_candidates(self, path) -> np.ndarray:
-        return np.arange(len(self.primitives_))
+    def _crossing_candidates(self, path) -> list[int]:
+        return list(range(len(self.primitives_)))
 
 
 def _apply_rows(array: np.ndarray, removed, rows) -> np.ndarray:

@@ -195,12 +195,9 @@ def _joined(primitives, index, point, direction, memo, period):
     if memo is not None and index in memo:
         return memo[index]
     primitive = primitives[index]
-    if period is None:
-        joined = primitive.with_point(point, direction)
-    else:
-        image = periodic.nearest_image(primitive, point[0], period)[None, :]
-        joined = _fitted(primitive.kind, np.concatenate([primitive.points, image]),
-                         np.concatenate([primitive.directions, direction]), period)
+    image = periodic.nearest_image(primitive, point[0], period)[None, :]
+    joined = _fitted(primitive.kind, np.concatenate([primitive.points, image]),
+                     np.concatenate([primitive.directions, direction]), period)
     if memo is not None:
         memo[index] = joined
     return joined

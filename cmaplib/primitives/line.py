@@ -61,9 +61,8 @@ class LineSegment(FittedPrimitive):
     @property
     def bounds(self) -> tuple[float, float, float, float]:
         """(min x, min y, max x, max y) [m]."""
-        lo = np.minimum(self.start, self.end)
-        hi = np.maximum(self.start, self.end)
-        return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+        (x0, y0), (x1, y1) = self.start.tolist(), self.end.tolist()
+        return min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1)
 
     @property
     def params(self) -> np.ndarray:

@@ -149,13 +149,16 @@ def _inside(ax, ay, ex, ey, by, px, py, border):
     vertex on the horizontal through p counts once.
     """
     crossings = 0
+    reach = 2.0 * border  # the box test below is rounded too
     for i in range(ax.shape[0]):
         rx, ry = px - ax[i], py - ay[i]
-        length_sq = ex[i] * ex[i] + ey[i] * ey[i]
-        s = 0.0 if length_sq == 0.0 else min(max((rx * ex[i] + ry * ey[i]) / length_sq, 0.0), 1.0)
-        fx, fy = rx - s * ex[i], ry - s * ey[i]
-        if fx * fx + fy * fy <= border * border:
-            return -1
+        if min(0.0, ex[i]) - reach <= rx <= max(0.0, ex[i]) + reach and \
+                min(0.0, ey[i]) - reach <= ry <= max(0.0, ey[i]) + reach:  # near the segment's box
+            length_sq = ex[i] * ex[i] + ey[i] * ey[i]
+            s = 0.0 if length_sq == 0.0 else min(max((rx * ex[i] + ry * ey[i]) / length_sq, 0.0), 1.0)
+            fx, fy = rx - s * ex[i], ry - s * ey[i]
+            if fx * fx + fy * fy <= border * border:
+                return -1
         if (ay[i] > py) != (by[i] > py):  # the edge straddles the horizontal through p: crossing to its right?
             x = ax[i] + (py - ay[i]) / ey[i] * ex[i]
             if x > px:
