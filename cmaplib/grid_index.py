@@ -108,8 +108,9 @@ class GridIndex:
                 seen |= new
                 for key in new:
                     x0, y0, x1, y1 = self._boxes[key]
-                    gap = math.hypot(max(x0 - px, px - x1, 0.0), max(y0 - py, py - y1, 0.0))
-                    pending.append((gap * (1.0 - _ROUNDING), key))
+                    gap_x = x0 - px if px < x0 else (px - x1 if px > x1 else 0.0)
+                    gap_y = y0 - py if py < y0 else (py - y1 if py > y1 else 0.0)
+                    pending.append((math.hypot(gap_x, gap_y) * (1.0 - _ROUNDING), key))
                 pending.sort()
             while pending and (len(best) < count or pending[0][0] <= best[-1][0]):
                 _, key = pending.pop(0)

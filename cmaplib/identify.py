@@ -240,10 +240,6 @@ class ConstraintIdentifier:
             np.array([list(o.ranks) + [-1] * (3 - len(o.ranks)) for o in self._operations], dtype=np.int64),
             np.array([kernels.KIND_CODES.get(o.kind, -1) for o in self._operations], dtype=np.int64),
         ) if self._compiled else None
-        # per operation: the ranks it removes, whether it adds two primitives, alpha * (added - removed)
-        self._scoring = [(o, o.ranks, o.action == "join_split",
-                          self.alpha * ((2 if o.action == "join_split" else 1) - len(o.ranks)))
-                         for o in self._operations]
         self.primitives_ = []
         self._errors = []
         # order keys: increasing along primitives_, kept by a primitive while it keeps its place
@@ -270,34 +266,26 @@ class ConstraintIdentifier:
         return candidates, self._scores([c for _, c in candidates])
 
     def _compiled_candidates(self, neighbours, point, direction):
-        """The same as ``_proposed_candidates``, scored by :func:`kernels.candidate_errors` (no change built).
+        """The same as ``_proposed_candidates``, scored by :func:`kernels.candidate_scores` (no change built).
 
         The kernel fits what ``propose`` would build, with the same
-        floating-point operations, and the scores combine its err_j as
-        ``_scores`` does, so both give the same numbers; only the chosen
-        change is built (its change is None here).
+        floating-point operations, and sums as ``_scores`` does, so both
+        give the same numbers; only the chosen change is built (its change
+        is None here). Unless every candidate's score is recorded, merges
+        and splits that provably cannot be chosen are not fitted (exact:
+        :func:`kernels.error_lower_bound`).
         """
         used = [self.primitives_[i] for i in neighbours]
         offsets = np.array([0, *itertools.accumulate(p.n_points for p in used)], dtype=np.int64)
         points = np.concatenate([p.points for p in used]) if used else np.empty((0, 2))
         directions = np.concatenate([p.directions for p in used]) if used else np.empty((0, 2))
         kinds = np.array([kernels.KIND_CODES[p.kind] for p in used], dtype=np.int64)
-        errors, valid = kernels.candidate_errors(self._codes[0], self._codes[1], self._codes[2], points,
-                                                 directions, offsets, kinds, point, direction, self.beta)
-        held = [self._errors[i] for i in neighbours]
-        removed = {}  # fsum of the err_j an operation removes, once per set of ranks
-        candidates, scores = [], []
-        for k, (first, second) in zip(np.flatnonzero(valid).tolist(), errors[valid].tolist()):
-            operation, ranks, pair, penalty = self._scoring[k]
-            candidates.append((operation, None))
-            if operation.action == "add":
-                scores.append(self.alpha)
-                continue
-            if ranks not in removed:
-                removed[ranks] = fsum(held[r] for r in ranks)
-            added = first + second if pair else first  # = fsum of the one or two err_j
-            scores.append(added - removed[ranks] + penalty)
-        return candidates, scores
+        scores = kernels.candidate_scores(
+            *self._codes, points, directions, offsets, kinds, np.array(neighbours, dtype=np.int64),
+            np.array([self._errors[i] for i in neighbours]), point, direction, self.alpha, self.beta,
+            np.inf if self.record == "candidates" else self.tie_tolerance).tolist()
+        applicable = [k for k, score in enumerate(scores) if score != np.inf]  # (and those that cannot win)
+        return [(self._operations[k], None) for k in applicable], [scores[k] for k in applicable]
 
     def _error(self, primitive) -> float:
         return primitive.error(self.beta)
@@ -316,8 +304,9 @@ class ConstraintIdentifier:
             if change is None:
                 scores.append(self.alpha)
                 continue
-            added = fsum(self._error(p) for p in change.added)
-            removed = fsum(self._errors[i] for i in change.removed)
+            # plain sums in the change's order: the compiled scoring adds the same way
+            added = sum(self._error(p) for p in change.added)
+            removed = sum(self._errors[i] for i in change.removed)
             scores.append(added - removed + self.alpha * (len(change.added) - len(change.removed)))
         return scores
 

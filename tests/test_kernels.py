@@ -54,6 +54,27 @@ def test_compiled_scores_equal_the_built_candidates_bit_for_bit(pillar_stream):
         assert len(compiled.history_[-1].candidates) == (7 if primitives == "lines" else 15)
 
 
+def test_pruned_scoring_makes_the_same_choices(pillar_stream):
+    points, paths = pillar_stream
+    pruned = ConstraintIdentifier(record=True).fit(points[:400], paths=paths[:400])
+    proposed = ProposingIdentifier(record=True).fit(points[:400], paths=paths[:400])
+    assert [s.operation for s in pruned.history_] == [s.operation for s in proposed.history_]
+    assert pruned.f_err_ == proposed.f_err_
+
+
+def test_error_lower_bound_is_below_every_fit(rng):
+    for n in (1, 2, 3, 5, 12, 70):
+        for scale in (0.01, 1.0, 30.0):
+            for _ in range(20):
+                points = rng.normal(size=(n, 2)) * scale * rng.uniform(0.1, 1.0, 2)
+                directions = rng.normal(size=(n, 2))
+                for code in kernels.KIND_CODES.values():
+                    bound = kernels.error_lower_bound(code, points, 0.1)
+                    assert bound <= kernels.fit_error(code, points, directions, 0.1)
+    # and it is not trivial: two points 1 m apart cost at least beta / 2 * 1 m
+    assert kernels.error_lower_bound(0, np.array([[0.0, 0.0], [1.0, 0.0]]), 0.1) == pytest.approx(0.05)
+
+
 def test_fit_error_is_the_primitives_eq3(rng):
     from cmaplib.primitives import PRIMITIVE_TYPES
 

@@ -38,7 +38,8 @@ __all__ = [
     "fit_error",
     "central_half",
     "split_order",
-    "candidate_errors",
+    "error_lower_bound",
+    "candidate_scores",
 ]
 
 TWO_PI = 2.0 * np.pi
@@ -146,7 +147,9 @@ def line_fit(points, directions):
 
     Returns
     -------
-    centroid, direction, normal, start, end : ndarray, shape (2,)
+    frame : ndarray, shape (5, 2)
+        Rows: centroid, direction, normal, start, end (one array: each array a
+        kernel returns costs a conversion).
     length : float
         Segment length [m].
     residual : float
@@ -165,15 +168,19 @@ def line_fit(points, directions):
     else:
         # principal axis of the scatter matrix (total least squares)
         theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
-    direction = np.array([np.cos(theta), np.sin(theta)])
-    normal = np.array([-direction[1], direction[0]])
+    frame = np.empty((5, 2))
+    frame[0] = centroid
+    direction = frame[1]
+    direction[0], direction[1] = np.cos(theta), np.sin(theta)
+    normal = frame[2]
+    normal[0], normal[1] = -direction[1], direction[0]
     if normal[0] * approach[0] + normal[1] * approach[1] < 0.0:
-        normal = -normal
+        normal[0], normal[1] = -normal[0], -normal[1]
     t = rx * direction[0] + ry * direction[1]
-    start = centroid + t.min() * direction
-    end = centroid + t.max() * direction
-    residual = np.sum(segment_distance(points, start, end))
-    return centroid, direction, normal, start, end, (t.max() - t.min()), residual
+    frame[3] = centroid + t.min() * direction
+    frame[4] = centroid + t.max() * direction
+    residual = np.sum(segment_distance(points, frame[3], frame[4]))
+    return frame, (t.max() - t.min()), residual
 
 
 @kernel
@@ -399,7 +406,7 @@ def fit_error(kind, points, directions, beta):
     n = points.shape[0]
     if kind == 0:
         line = line_fit(points, directions)
-        return line[6] + beta * line[5] / n
+        return line[2] + beta * line[1] / n
     if kind == 1:
         arc = arc_fit(points, directions)
         return arc[8] + beta * arc[7] / n
@@ -426,10 +433,10 @@ def split_order(kind, points, directions):
         Position in ``order`` of the last point of the first part.
     """
     if kind == 0:
-        line = line_fit(points, directions)
-        order = np.argsort(line_parameter(points, line[3], line[1]), kind="mergesort")
+        frame = line_fit(points, directions)[0]
+        order = np.argsort(line_parameter(points, frame[3], frame[1]), kind="mergesort")
         lo, hi = central_half(points.shape[0])
-        deviation = segment_distance(points[order[lo:hi + 1]], line[3], line[4])
+        deviation = segment_distance(points[order[lo:hi + 1]], frame[3], frame[4])
     elif kind == 1:
         arc = arc_fit(points, directions)
         order = np.argsort(arc_parameter(points, arc[0], arc[1], arc[2], arc[5], arc[6]), kind="mergesort")
@@ -460,16 +467,38 @@ def _gathered(points, offsets, ranks, point):
 
 
 @kernel
-def candidate_errors(actions, ranks, kinds, points, directions, offsets, neighbour_kinds, point, direction,
-                     beta):
-    """err_j (Eq. 3) of the primitives each candidate operation adds, without building them.
+def error_lower_bound(kind, points, beta):
+    """A lower bound of the err_j (Eq. 3) of any primitive of ``kind`` fitted to the points.
 
-    What ``cmaplib.operations.propose`` builds, fitted here: a join refits
-    the neighbour (its own kind) with the new point; a merge fits ``kinds[k]``
-    to the neighbours' points in rank order and the new point; a join and
-    split divides the joined primitive (``split_order``) and fits
-    ``kinds[k]`` to each part. An add is not scored here (its change of
-    Eq. 4 is alpha).
+    For two of the points a, b: |a - b| <= d(a) + d(b) + (length between
+    their nearest points on the primitive), so residual + length >= |a - b|
+    for a line or an arc (their distance is the Euclidean distance to the
+    curve, their length the curve's), hence >= the larger coordinate range;
+    for a cubic (distance to samples on the curve, a chord polyline spanning
+    its x extent) it is >= the range in x. And err = residual +
+    beta * length / n >= min(1, beta / n) (residual + length).
+    """
+    n = points.shape[0]
+    spread = points[:, 0].max() - points[:, 0].min()
+    if kind != 2:
+        spread = max(spread, points[:, 1].max() - points[:, 1].min())
+    return min(1.0, beta / n) * spread
+
+
+@kernel
+def candidate_scores(actions, ranks, kinds, points, directions, offsets, neighbour_kinds, neighbours, held,
+                     point, direction, alpha, beta, prune_above):
+    """The change of Eq. (4) each candidate operation makes (inf where it cannot apply), without building it.
+
+    The primitives are fitted as ``cmaplib.operations.propose`` builds them:
+    a join refits the neighbour (its own kind) with the new point; a merge
+    fits ``kinds[k]`` to the neighbours' points in rank order and the new
+    point; a join and split divides the joined closest (``split_order``)
+    and fits ``kinds[k]`` to each part. The score is what
+    ``ConstraintIdentifier._scores`` computes for that change, in the same
+    order of operations: the added err_j summed, minus the removed err_j
+    summed in the order the change lists them (a merge's by index), plus
+    alpha times the change in the number of primitives; alpha for an add.
 
     Parameters
     ----------
@@ -480,39 +509,57 @@ def candidate_errors(actions, ranks, kinds, points, directions, offsets, neighbo
     points, directions : ndarray, shape (total, 2)
         The neighbours' points and directions, closest first;
         ``offsets[r]:offsets[r + 1]`` are those of rank r.
-    neighbour_kinds : ndarray of int
+    neighbour_kinds, neighbours : ndarray of int
+        Their ``KIND_CODES`` and their indices in the model.
+    held : ndarray
+        Their err_j.
     point, direction : ndarray, shape (2,)
-
-    Returns
-    -------
-    errors : ndarray, shape (k, 2)
-        err_j of the first and second added primitive (nan when none).
-    valid : ndarray of bool, shape (k,)
-        Whether there are enough neighbours for the operation.
+    alpha, beta : float
+        Eq. (4) and Eq. (3).
+    prune_above : float
+        A merge or a split whose score cannot come within this of the least
+        so far (by ``error_lower_bound``, with 1e-9 to spare for rounding)
+        is not fitted, and scores inf: it cannot be chosen. ``inf`` fits
+        every candidate.
     """
     count = actions.shape[0]
-    errors = np.full((count, 2), np.nan)
-    valid = np.zeros(count, dtype=np.bool_)
+    scores = np.full(count, np.inf)
     available = len(neighbour_kinds)
+    best = np.inf
     order, cut = np.empty(0, dtype=np.int64), -1  # the split of the joined closest, once per step
     for k in range(count):
         used = ranks[k][ranks[k] >= 0]
+        action = actions[k]
         if len(used) and used.max() >= available:
             continue
-        valid[k] = True
-        action = actions[k]
         if action == 0:
+            scores[k] = alpha
+            best = min(best, alpha)
             continue
+        removed_ranks = used[np.argsort(neighbours[used])] if action == 2 else used  # as the change lists them
+        removed = 0.0
+        for rank in removed_ranks:
+            removed += held[rank]
+        added_count = 2 if action == 3 else 1
+        penalty = alpha * (added_count - len(used))
         gathered = _gathered(points, offsets, used, point)
         gathered_directions = _gathered(directions, offsets, used, direction)
         if action == 1:
-            errors[k, 0] = fit_error(neighbour_kinds[used[0]], gathered, gathered_directions, beta)
+            added = 0.0 + fit_error(neighbour_kinds[used[0]], gathered, gathered_directions, beta)
         elif action == 2:
-            errors[k, 0] = fit_error(kinds[k], gathered, gathered_directions, beta)
+            if error_lower_bound(kinds[k], gathered, beta) - removed + penalty > best + prune_above + 1e-9:
+                continue
+            added = 0.0 + fit_error(kinds[k], gathered, gathered_directions, beta)
         else:
             if cut < 0:
                 order, cut = split_order(neighbour_kinds[used[0]], gathered, gathered_directions)
             first, second = order[:cut + 1], order[cut + 1:]
-            errors[k, 0] = fit_error(kinds[k], gathered[first], gathered_directions[first], beta)
-            errors[k, 1] = fit_error(kinds[k], gathered[second], gathered_directions[second], beta)
-    return errors, valid
+            bound = (error_lower_bound(kinds[k], gathered[first], beta)
+                     + error_lower_bound(kinds[k], gathered[second], beta))
+            if bound - removed + penalty > best + prune_above + 1e-9:
+                continue
+            added = 0.0 + fit_error(kinds[k], gathered[first], gathered_directions[first], beta)
+            added += fit_error(kinds[k], gathered[second], gathered_directions[second], beta)
+        scores[k] = added - removed + penalty
+        best = min(best, scores[k])
+    return scores

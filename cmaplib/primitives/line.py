@@ -39,8 +39,8 @@ class LineSegment(FittedPrimitive):
     __slots__ = ("start", "end", "direction", "normal", "_centroid", "_length")
 
     def _fit(self) -> float:
-        centroid, direction, normal, start, end, length, residual = kernels.line_fit(
-            self.points, self.directions)
+        frame, length, residual = kernels.line_fit(self.points, self.directions)
+        centroid, direction, normal, start, end = frame
         self._set(_centroid=centroid, direction=direction, normal=normal, start=start, end=end,
                   _length=float(length))
         return residual

@@ -51,7 +51,7 @@ class ConfigurationSpace:
     free: shapely.Polygon
     start: np.ndarray
     constraints: shapely.Geometry
-    _segments: tuple = field(repr=False, default=())
+    _segments: np.ndarray = field(repr=False, compare=False, default=None)  # rows a_x, a_y, e_x, e_y, cross(a, e), b_y
 
     def is_free(self, points) -> np.ndarray:
         """True for each point in the closed free region."""
@@ -64,8 +64,7 @@ class ConfigurationSpace:
         Decided by :func:`_inside` (crossings of the constraint segments);
         within ``BORDER`` of a constraint, by shapely (the definition).
         """
-        ax, ay, ex, ey, _, by = self._segments
-        inside = _inside(ax, ay, ex, ey, by, float(x), float(y), BORDER)
+        inside = _inside(self._segments, float(x), float(y), BORDER)
         return bool(shapely.intersects_xy(self.free, x, y)) if inside < 0 else bool(inside)
 
     def ray_exit(self, origin: np.ndarray, direction: np.ndarray) -> float:
@@ -75,7 +74,7 @@ class ConfigurationSpace:
         0 <= s <= 1, meets origin + t d at t >= 0); ``inf`` if none (cannot
         happen for a bounded free region).
         """
-        return float(_ray_exit(*self._segments[:5], float(origin[0]), float(origin[1]),
+        return float(_ray_exit(self._segments, float(origin[0]), float(origin[1]),
                                float(direction[0]), float(direction[1])))
 
     @property
@@ -121,15 +120,16 @@ def configuration_space(world: World, robot_radius: float = 0.5) -> Configuratio
     b = np.vstack([r[1:] for r in rings])
     shapely.prepare(component)
     edge = b - a
-    segments = (a[:, 0].copy(), a[:, 1].copy(), edge[:, 0].copy(), edge[:, 1].copy(),
-                a[:, 0] * edge[:, 1] - a[:, 1] * edge[:, 0], b[:, 1].copy())
+    segments = np.array([a[:, 0], a[:, 1], edge[:, 0], edge[:, 1], a[:, 0] * edge[:, 1] - a[:, 1] * edge[:, 0],
+                         b[:, 1]])
     return ConfigurationSpace(world, float(robot_radius), component, np.array(start.coords[0]),
                               constraints, segments)
 
 
 @kernel
-def _ray_exit(ax, ay, ex, ey, cross_ae, px, py, dx, dy):
+def _ray_exit(segments, px, py, dx, dy):
     """Least t >= 0 at which the ray p + t d meets a segment a + s e, 0 <= s <= 1 (inf if none)."""
+    ax, ay, ex, ey, cross_ae = segments[0], segments[1], segments[2], segments[3], segments[4]
     best = np.inf
     for i in range(ax.shape[0]):
         inverse = 1.0 / (dx * ey[i] - dy * ex[i])
@@ -142,12 +142,13 @@ def _ray_exit(ax, ay, ex, ey, cross_ae, px, py, dx, dy):
 
 
 @kernel
-def _inside(ax, ay, ex, ey, by, px, py, border):
+def _inside(segments, px, py, border):
     """1 if (px, py) is inside the rings of segments (even-odd), 0 if outside, -1 within ``border`` of one.
 
-    ``by`` are the segments' end y as given (not ``ay + ey``), so that a
-    vertex on the horizontal through p counts once.
+    The segments' end y are used as given (not a_y + e_y), so that a vertex
+    on the horizontal through p counts once.
     """
+    ax, ay, ex, ey, by = segments[0], segments[1], segments[2], segments[3], segments[5]
     crossings = 0
     reach = 2.0 * border  # the box test below is rounded too
     for i in range(ax.shape[0]):
