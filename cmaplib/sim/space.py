@@ -51,7 +51,8 @@ class ConfigurationSpace:
     free: shapely.Polygon
     start: np.ndarray
     constraints: shapely.Geometry
-    _segments: np.ndarray = field(repr=False, compare=False, default=None)  # rows a_x, a_y, e_x, e_y, cross(a, e), b_y
+    # the constraint segments a + s e, rows a_x, a_y, e_x, e_y, cross(a, e), b_y
+    _segments: np.ndarray = field(repr=False, compare=False, default=None)
 
     def is_free(self, points) -> np.ndarray:
         """True for each point in the closed free region."""
