@@ -97,12 +97,15 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
     for name in names:
         if only and name not in only:
             continue
-        parameters = {"out_dir": str(out_dir), **(QUICK_PARAMETERS.get(name, {}) if quick else {})}
+        # paths relative to where the notebook runs, and to here: the notebook records them
+        parameters = {"out_dir": os.path.relpath(out_dir, notebook_dir),
+                      **(QUICK_PARAMETERS.get(name, {}) if quick else {})}
         started = time.perf_counter()
         log(f"reproduce: {name}.ipynb ...")
         try:
             papermill.execute_notebook(
-                str(Path(notebook_dir) / f"{name}.ipynb"), str(out_dir / "notebooks" / f"{name}.ipynb"),
+                os.path.relpath(Path(notebook_dir) / f"{name}.ipynb"),
+                os.path.relpath(out_dir / "notebooks" / f"{name}.ipynb"),
                 parameters=parameters, kernel_name=KERNEL_NAME, cwd=str(notebook_dir),
                 progress_bar=False, execution_timeout=timeout, stdout_file=sys.stdout,
             )

@@ -47,6 +47,9 @@ def test_every_notebook_executed_and_reported(quick):
         errors = [o for c in book.cells if c.cell_type == "code" for o in c.get("outputs", [])
                   if o.get("output_type") == "error"]
         assert not errors, name
+        # the notebook records no absolute path of this machine (parameters, papermill's metadata)
+        text = (quick / "notebooks" / f"{name}.ipynb").read_text()
+        assert str(quick) not in text and str(NOTEBOOK_DIR.parent) not in text, name
     index = (quick / "report" / "index.html").read_text()
     for name in NOTEBOOKS:
         assert f'href="{name}.html"' in index
