@@ -6,7 +6,8 @@ closest primitives and the ones a path may cross with a grid of their
 bounding boxes (:mod:`cmaplib.grid_index`; a bounding-box scan in 3-D and
 on periodic axes). :class:`ReferenceIdentifier` is the literal reference used
 as the test oracle: it scans every primitive for the closest ones and
-recomputes Eq. (4) over the whole candidate model for every operation. Both make the same choice at every step.
+recomputes Eq. (4) over the whole candidate model for every operation. Both
+make the same choice at every step.
 """
 
 from __future__ import annotations
