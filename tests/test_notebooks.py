@@ -2,6 +2,7 @@
 
 import ast
 import json
+import re
 from pathlib import Path
 
 import nbformat
@@ -47,9 +48,11 @@ def test_every_notebook_executed_and_reported(quick):
         errors = [o for c in book.cells if c.cell_type == "code" for o in c.get("outputs", [])
                   if o.get("output_type") == "error"]
         assert not errors, name
-        # the notebook records no absolute path of this machine (parameters, papermill's metadata)
+        # the notebook records no absolute path of this machine (parameters, papermill's metadata);
+        # a relative path that climbs to the root ("../../tmp/...") spells the same characters
         text = (quick / "notebooks" / f"{name}.ipynb").read_text()
-        assert str(quick) not in text and str(NOTEBOOK_DIR.parent) not in text, name
+        for path in (quick, NOTEBOOK_DIR.parent):
+            assert not re.search(r"(?<!\.\.)" + re.escape(str(path)), text), (name, str(path))
     index = (quick / "report" / "index.html").read_text()
     for name in NOTEBOOKS:
         assert f'href="{name}.html"' in index
