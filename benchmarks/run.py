@@ -29,7 +29,7 @@ import pandas as pd
 
 from cmaplib import ConstraintIdentifier, ReferenceIdentifier
 from cmaplib.compiled import COMPILED
-from cmaplib.experiment import RunSettings, simulate
+from cmaplib.experiment import RunSettings, simulate, warm_up as use_kernels_once
 from cmaplib.results import save_table
 from cmaplib.stream import Stream
 
@@ -59,9 +59,7 @@ def _identify(stream: Stream, cls=ConstraintIdentifier, every: int | None = None
 
 def warm_up(quick: bool):
     """The first use of the compiled kernels in a process (numba compiles them, or loads its cache)."""
-    started = time.perf_counter()
-    _identify(_stream(100, seed=99))
-    seconds = time.perf_counter() - started
+    seconds = use_kernels_once()
     return [{"workload": "compiled kernels: first use in a process (100 points simulated and identified)",
              "measured": seconds, "unit": "s", "goal": float("nan"), "met": None,
              "detail": f"compiled: {COMPILED}; numba compiles on the first run after an install (about a "

@@ -18,7 +18,7 @@ from .sim.car import CAR_CONTACT_MODELS, THETA_PERIOD, CarSpace, RandomCarContro
 from .sim.cspace3d import constraint_surface_samples
 from .stream import Stream, read_stream
 
-__all__ = ["RunSettings", "simulate", "run_identification", "PAPER_DEFAULTS"]
+__all__ = ["RunSettings", "simulate", "run_identification", "warm_up", "PAPER_DEFAULTS"]
 
 #: The paper's settings (Section 4.2): alpha, beta, eps, robot radius, step.
 PAPER_DEFAULTS = {"alpha": 0.002, "beta": 0.1, "eps": 0.01, "robot_radius": 0.5, "step": 0.01}
@@ -200,3 +200,18 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             "points_per_second": checkpoint / seconds_identify if seconds_identify > 0 else float("inf"),
         })
     return rows, identifier, stream
+
+
+def warm_up(points: int = 100, seed: int = 99) -> float:
+    """Use the compiled kernels once in this process; return the seconds it took.
+
+    Simulates ``points`` random points of aaai1994 and identifies them with
+    every 2-D primitive. After an install numba compiles the kernels here
+    (about a minute) and caches them on disk; later processes load the cache
+    (:mod:`cmaplib.compiled`). Run it before starting parallel workers, which
+    would otherwise each compile the same kernels.
+    """
+    started = time.perf_counter()
+    stream = simulate(RunSettings("aaai1994", points=points, seed=seed))
+    ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
+    return time.perf_counter() - started

@@ -1,23 +1,30 @@
 """Run every notebook headless with papermill, then render the report.
 
-    python -m cmaplib.reproduce [--quick] [--out DIR] [--only NAME ...] [--timeout SECONDS]
+    python -m cmaplib.reproduce [--quick] [--out DIR] [--only NAME ...] [--timeout SECONDS] [--jobs N]
 
 Writes ``DIR/tables/*.csv``, ``DIR/figures/*.png``, executed notebooks in
 ``DIR/notebooks/`` and the HTML report in ``DIR/report/``. ``--quick`` runs
 the same notebooks with small parameters (``QUICK_PARAMETERS``) into
 ``results/quick`` unless ``--out`` says otherwise; ``--only`` reruns some
 notebooks and the report is rebuilt over every executed notebook in DIR,
-each with the time it ran. A failing notebook stops
-the run with exit status 1 and a line naming the notebook and cell; what was
-already written stays.
+each with the time it ran. ``--jobs`` notebooks run at once (one per core
+by default), the longest first, and the summary after the others. A failing
+notebook stops the run with exit status 1 and a line naming the notebook and
+cell: no further notebook starts, those running finish, and what was already
+written stays.
 """
 
 from __future__ import annotations
 
 import argparse
+import io
+import json
+import math
 import os
 import sys
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from .report import build_report
@@ -45,6 +52,9 @@ NOTEBOOKS = (
     "interactive",
     "summary",
 )
+
+#: Notebooks that read the others' tables: they run after all the others.
+RUN_LAST = ("summary",)
 
 #: Small parameters for ``--quick`` (CI and a first try); every other parameter keeps its default.
 QUICK_PARAMETERS = {
@@ -83,20 +93,58 @@ def ensure_kernel() -> None:
     install(kernel_name=KERNEL_NAME, display_name="Python (cmaplib)", prefix=sys.prefix)
 
 
+def default_jobs() -> int:
+    """Notebooks run at once by default: one per core this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def schedule(names, out_dir) -> list[str]:
+    """``names`` in the order to start them: longest first by their last run in ``out_dir``.
+
+    Starting the longest first keeps the workers busy to the end (the
+    durations papermill recorded in the executed notebooks; a notebook that
+    never ran comes first, in ``NOTEBOOKS`` order). The notebooks of
+    ``RUN_LAST`` are not included: they read the others' tables.
+    """
+    def last_duration(name):
+        try:
+            book = json.loads((Path(out_dir) / "notebooks" / f"{name}.ipynb").read_text())
+            return float(book["metadata"]["papermill"]["duration"])
+        except (OSError, ValueError, KeyError, TypeError):
+            return math.inf
+    rest = [n for n in names if n not in RUN_LAST]
+    return sorted(rest, key=lambda n: (-last_duration(n), rest.index(n)))
+
+
 def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, log=print,
-                  notebook_dir=NOTEBOOK_DIR, names=NOTEBOOKS) -> int:
-    """Execute the notebooks into ``out_dir``; return 0, or 1 after the first failure."""
+                  notebook_dir=NOTEBOOK_DIR, names=NOTEBOOKS, jobs: int | None = None) -> int:
+    """Execute the notebooks into ``out_dir``, ``jobs`` at a time; return 0, or 1 after a failure.
+
+    The compiled kernels are used once first (:func:`cmaplib.experiment.warm_up`),
+    so that notebooks started together do not each compile them. After a
+    failure no further notebook starts; those running finish.
+    """
     import papermill
     from nbclient.exceptions import CellTimeoutError
     from papermill.exceptions import PapermillExecutionError
+
+    from .experiment import warm_up
 
     ensure_kernel()
     out_dir = Path(out_dir).resolve()
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("CMAPLIB_BATCH", "1")
-    for name in names:
-        if only and name not in only:
-            continue
+    selected = [n for n in names if not only or n in only]
+    jobs = default_jobs() if jobs is None else max(1, int(jobs))
+    log(f"reproduce: compiled kernels ready in {warm_up():.0f} s")
+    failed = threading.Event()
+
+    def execute(name) -> None:
+        if failed.is_set():
+            return
         # paths relative to where the notebook runs, and to here: the notebook records them
         parameters = {"out_dir": os.path.relpath(out_dir, notebook_dir),
                       **(QUICK_PARAMETERS.get(name, {}) if quick else {})}
@@ -107,20 +155,47 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
                 os.path.relpath(Path(notebook_dir) / f"{name}.ipynb"),
                 os.path.relpath(out_dir / "notebooks" / f"{name}.ipynb"),
                 parameters=parameters, kernel_name=KERNEL_NAME, cwd=str(notebook_dir),
-                progress_bar=False, execution_timeout=timeout, stdout_file=sys.stdout,
+                progress_bar=False, execution_timeout=timeout,
+                stdout_file=_Prefixed(sys.stdout, name) if jobs > 1 else sys.stdout,
             )
         except PapermillExecutionError as error:
+            failed.set()
             log(f"reproduce: notebooks/{name}.ipynb failed in cell {error.exec_count}: "
                 f"{error.ename}: {error.evalue}")
-            return 1
+            return
         except CellTimeoutError:
+            failed.set()
             log(f"reproduce: notebooks/{name}.ipynb: a cell ran longer than --timeout {timeout} s; "
                 f"sweeps resume from their cache when rerun with a longer --timeout")
-            return 1
+            return
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
+
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        for future in [pool.submit(execute, name) for name in schedule(selected, out_dir)]:
+            future.result()  # (an unexpected error is raised here, not lost)
+    for name in selected:
+        if name in RUN_LAST and not failed.is_set():
+            execute(name)
+    if failed.is_set():
+        return 1
     build_report(out_dir, names)  # every executed notebook in out_dir, also those of earlier runs
     log(f"reproduce: report at {out_dir / 'report' / 'index.html'}")
     return 0
+
+
+class _Prefixed(io.TextIOBase):
+    """A text stream that writes each line to ``stream`` after ``[name] ``."""
+
+    def __init__(self, stream, name: str):
+        self._stream, self._prefix, self._partial = stream, f"[{name}] ", ""
+
+    def write(self, text: str) -> int:
+        lines = (self._partial + text).split("\n")
+        self._partial = lines.pop()
+        for line in lines:
+            self._stream.write(self._prefix + line + "\n")
+        self._stream.flush()
+        return len(text)
 
 
 def main(argv=None) -> int:
@@ -129,13 +204,15 @@ def main(argv=None) -> int:
     parser.add_argument("--out", default=None)
     parser.add_argument("--only", nargs="*", default=None, help="run only these notebooks")
     parser.add_argument("--timeout", type=int, default=7200, help="per-cell timeout [s]")
+    parser.add_argument("--jobs", type=int, default=None,
+                        help="notebooks run at once (default: one per core)")
     args = parser.parse_args(argv)
     unknown = [n for n in (args.only or []) if n not in NOTEBOOKS]
     if unknown:
         print(f"reproduce: error: --only = {unknown}: not notebooks ({', '.join(NOTEBOOKS)})", file=sys.stderr)
         return 2
     out = args.out or str(ROOT / ("results/quick" if args.quick else "results"))
-    return run_notebooks(out, quick=args.quick, only=args.only, timeout=args.timeout)
+    return run_notebooks(out, quick=args.quick, only=args.only, timeout=args.timeout, jobs=args.jobs)
 
 
 if __name__ == "__main__":

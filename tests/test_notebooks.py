@@ -9,7 +9,7 @@ import nbformat
 import pandas as pd
 import pytest
 
-from cmaplib.reproduce import NOTEBOOK_DIR, NOTEBOOKS, QUICK_PARAMETERS, run_notebooks
+from cmaplib.reproduce import NOTEBOOK_DIR, NOTEBOOKS, QUICK_PARAMETERS, RUN_LAST, run_notebooks, schedule
 
 pytestmark = pytest.mark.slow
 
@@ -162,7 +162,7 @@ def test_a_failing_notebook_stops_the_run_and_names_its_cell(tmp_path):
     books, out = _books(tmp_path, [("good", "import pathlib\npathlib.Path(out_dir, 'good.txt').write_text('kept')"),
                                    ("bad", "raise RuntimeError('boom')"), ("never", "pass")])
     lines = []
-    code = run_notebooks(out, log=lines.append, notebook_dir=books, names=("good", "bad", "never"))
+    code = run_notebooks(out, log=lines.append, notebook_dir=books, names=("good", "bad", "never"), jobs=1)
     assert code == 1
     assert any("notebooks/bad.ipynb failed in cell" in line and "RuntimeError: boom" in line for line in lines)
     assert (out / "good.txt").read_text() == "kept"
@@ -172,6 +172,33 @@ def test_a_failing_notebook_stops_the_run_and_names_its_cell(tmp_path):
 def test_a_cell_over_the_timeout_stops_the_run_with_one_line(tmp_path):
     books, out = _books(tmp_path, [("slow", "import time\ntime.sleep(30)"), ("never", "pass")])
     lines = []
-    assert run_notebooks(out, log=lines.append, notebook_dir=books, names=("slow", "never"), timeout=2) == 1
+    assert run_notebooks(out, log=lines.append, notebook_dir=books, names=("slow", "never"), timeout=2,
+                         jobs=1) == 1
     assert any("notebooks/slow.ipynb: a cell ran longer than --timeout 2 s" in line for line in lines)
     assert not (out / "notebooks" / "never.ipynb").exists()
+
+
+def test_notebooks_run_together_and_the_summary_last(tmp_path):
+    # each of a and b waits for the other's file: both finish only if they run at the same time
+    wait = ("import pathlib, time\nout = pathlib.Path(out_dir)\n(out / '{me}.started').write_text('')\n"
+            "deadline = time.time() + 60\n"
+            "while not (out / '{other}.started').exists() and time.time() < deadline:\n    time.sleep(0.05)\n"
+            "assert (out / '{other}.started').exists()\n(out / '{me}.done').write_text('')")
+    summary = ("import pathlib\nout = pathlib.Path(out_dir)\n"
+               "assert (out / 'a.done').exists() and (out / 'b.done').exists()")
+    books, out = _books(tmp_path, [("a", wait.format(me="a", other="b")), ("b", wait.format(me="b", other="a")),
+                                   ("summary", summary)])
+    lines = []
+    assert RUN_LAST == ("summary",)
+    assert run_notebooks(out, log=lines.append, notebook_dir=books, names=("summary", "a", "b"), jobs=2) == 0, lines
+    assert [line for line in lines if line.endswith("...")][-1] == "reproduce: summary.ipynb ..."
+
+
+def test_schedule_starts_the_longest_first_and_the_never_run_before_them(tmp_path):
+    (tmp_path / "notebooks").mkdir()
+    for name, seconds in (("short", 5.0), ("long", 300.0), ("middle", 40.0), ("summary", 900.0)):
+        (tmp_path / "notebooks" / f"{name}.ipynb").write_text(
+            json.dumps({"metadata": {"papermill": {"duration": seconds}}}))
+    (tmp_path / "notebooks" / "broken.ipynb").write_text("{not json")
+    names = ("short", "broken", "long", "new", "middle", "summary")
+    assert schedule(names, tmp_path) == ["broken", "new", "long", "middle", "short"]
