@@ -48,15 +48,25 @@ def coverage_percent(model: ConstraintModel, samples: np.ndarray, eps: float) ->
     return 100.0 * float(np.mean(model.distance(samples) < eps))
 
 
-def _distance_to(constraints, points) -> np.ndarray:
-    """Exact distance from each point to the constraints, through an STRtree of their segments."""
+def _distance_to(constraints, points, reach: float | None = None) -> np.ndarray:
+    """Exact distance from each point to the constraints, through an STRtree of their segments.
+
+    With ``reach``, only distances up to ``reach`` are computed (from the
+    segments within it, the same values) and farther points get inf: what
+    a threshold at or below ``reach`` needs, at a third of the cost.
+    """
     if len(points) == 0:
         return np.empty(0)
     coords = [shapely.get_coordinates(ring) for ring in shapely.get_parts(constraints)]
     segments = shapely.linestrings(np.concatenate([np.stack([c[:-1], c[1:]], axis=1) for c in coords]))
-    index, distance = shapely.STRtree(segments).query_nearest(points, return_distance=True, all_matches=False)
-    result = np.empty(len(points))
-    result[index[0]] = distance
+    tree = shapely.STRtree(segments)
+    result = np.full(len(points), np.inf)
+    if reach is None:
+        index, distance = tree.query_nearest(points, return_distance=True, all_matches=False)
+        result[index[0]] = distance
+    else:
+        point, segment = tree.query(points, predicate="dwithin", distance=reach)
+        np.minimum.at(result, point, shapely.distance(points[point], segments[segment]))
     return result
 
 
@@ -75,6 +85,26 @@ def _model_samples(model: ConstraintModel, spacing: float):
     return np.concatenate(samples), np.concatenate(owner)
 
 
+def _model_distances(model: ConstraintModel, constraints, eps: float, spacing: float):
+    """Distance to the actual constraints of each sample along the model (inf beyond
+    ``FALSE_JOIN_DISTANCE * eps``, all that precision and false joins ask), and the sample's primitive."""
+    samples, owner = _model_samples(model, spacing)
+    return _distance_to(constraints, samples, FALSE_JOIN_DISTANCE * eps), owner
+
+
+def _precision(distance, owner, model: ConstraintModel, eps: float) -> float:
+    if len(distance) == 0:
+        return 100.0
+    lengths = np.array([p.length for p in model.primitives])
+    share = np.bincount(owner, weights=distance <= eps, minlength=len(lengths)) / np.maximum(
+        np.bincount(owner, minlength=len(lengths)), 1)
+    return 100.0 * float(np.sum(lengths * share) / np.sum(lengths))
+
+
+def _false_joins(distance, owner, eps: float) -> int:
+    return int(len(np.unique(owner[distance > FALSE_JOIN_DISTANCE * eps])))
+
+
 def precision_percent(model: ConstraintModel, constraints, eps: float,
                       spacing: float = PRECISION_SPACING) -> float:
     """Percentage of the model's length that lies within eps of an actual constraint.
@@ -83,14 +113,7 @@ def precision_percent(model: ConstraintModel, constraints, eps: float,
     weighted by the length they stand for. An empty model (or one of
     zero-length primitives only) has no length and a precision of 100.
     """
-    samples, owner = _model_samples(model, spacing)
-    if len(samples) == 0:
-        return 100.0
-    close = _distance_to(constraints, samples) <= eps
-    lengths = np.array([p.length for p in model.primitives])
-    share = np.bincount(owner, weights=close, minlength=len(lengths)) / np.maximum(
-        np.bincount(owner, minlength=len(lengths)), 1)
-    return 100.0 * float(np.sum(lengths * share) / np.sum(lengths))
+    return _precision(*_model_distances(model, constraints, eps, spacing), model, eps)
 
 
 def false_joins(model: ConstraintModel, constraints, eps: float, spacing: float = PRECISION_SPACING) -> int:
@@ -100,11 +123,7 @@ def false_joins(model: ConstraintModel, constraints, eps: float, spacing: float 
     through free space somewhere along it; one that only fits noisy points
     stays within a few eps.
     """
-    samples, owner = _model_samples(model, spacing)
-    if len(samples) == 0:
-        return 0
-    far = _distance_to(constraints, samples) > FALSE_JOIN_DISTANCE * eps
-    return int(len(np.unique(owner[far])))
+    return _false_joins(*_model_distances(model, constraints, eps, spacing), eps)
 
 
 def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> int:
@@ -117,14 +136,15 @@ def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> 
 def quality_report(model: ConstraintModel, space, eps: float, spacing: float = SAMPLE_SPACING) -> dict:
     """Every quality number of a model in one dictionary."""
     samples = constraint_samples(space.constraints, spacing)
+    distance, owner = _model_distances(model, space.constraints, eps, PRECISION_SPACING)  # (both below)
     sizes = map_bytes(model.primitives)
     bounds = space.world.bounds
     return {
         "primitives": model.m,
         "primitives_by_type": model.counts_by_kind(),
         "coverage_percent": coverage_percent(model, samples, eps),
-        "precision_percent": precision_percent(model, space.constraints, eps),
-        "false_joins": false_joins(model, space.constraints, eps),
+        "precision_percent": _precision(distance, owner, model, eps),
+        "false_joins": _false_joins(distance, owner, eps),
         "samples": int(len(samples)),
         "constraint_length": space.constraint_length,
         "map_bytes": sizes["paper"],

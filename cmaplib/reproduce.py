@@ -119,7 +119,7 @@ def schedule(names, out_dir) -> list[str]:
     return sorted(rest, key=lambda n: (-last_duration(n), rest.index(n)))
 
 
-def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, log=print,
+def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, log=None,
                   notebook_dir=NOTEBOOK_DIR, names=NOTEBOOKS, jobs: int | None = None) -> int:
     """Execute the notebooks into ``out_dir``, ``jobs`` at a time; return 0, or 1 after a failure.
 
@@ -133,6 +133,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
 
     from .experiment import warm_up
 
+    log = log or _say
     ensure_kernel()
     out_dir = Path(out_dir).resolve()
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
@@ -183,6 +184,16 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
     return 0
 
 
+_OUTPUT = threading.Lock()
+
+
+def _say(line: str) -> None:
+    """Write one whole line to stdout and flush it (notebooks running together write too)."""
+    with _OUTPUT:
+        sys.stdout.write(line + "\n")
+        sys.stdout.flush()
+
+
 class _Prefixed(io.TextIOBase):
     """A text stream that writes each line to ``stream`` after ``[name] ``."""
 
@@ -192,9 +203,10 @@ class _Prefixed(io.TextIOBase):
     def write(self, text: str) -> int:
         lines = (self._partial + text).split("\n")
         self._partial = lines.pop()
-        for line in lines:
-            self._stream.write(self._prefix + line + "\n")
-        self._stream.flush()
+        with _OUTPUT:
+            for line in lines:
+                self._stream.write(self._prefix + line + "\n")
+            self._stream.flush()
         return len(text)
 
 

@@ -202,3 +202,16 @@ def test_schedule_starts_the_longest_first_and_the_never_run_before_them(tmp_pat
     (tmp_path / "notebooks" / "broken.ipynb").write_text("{not json")
     names = ("short", "broken", "long", "new", "middle", "summary")
     assert schedule(names, tmp_path) == ["broken", "new", "long", "middle", "short"]
+
+
+def test_output_of_notebooks_running_together_is_prefixed_line_by_line():
+    import io
+
+    from cmaplib.reproduce import _Prefixed
+
+    sink = io.StringIO()
+    stream = _Prefixed(sink, "fig02")
+    assert stream.write("runs 1/3\nruns") == len("runs 1/3\nruns")
+    assert sink.getvalue() == "[fig02] runs 1/3\n"  # a partial line waits for its end
+    stream.write(" 2/3\n")
+    assert sink.getvalue() == "[fig02] runs 1/3\n[fig02] runs 2/3\n"

@@ -70,8 +70,24 @@ def test_strtree_distances_equal_shapely(room_space):
     from cmaplib.quality import _distance_to
 
     points = shapely.points(np.random.default_rng(3).uniform(-1, 5, (300, 2)))
-    np.testing.assert_allclose(_distance_to(room_space.constraints, points),
-                               shapely.distance(room_space.constraints, points), atol=1e-12)
+    exact = shapely.distance(room_space.constraints, points)
+    np.testing.assert_allclose(_distance_to(room_space.constraints, points), exact, atol=1e-12)
+    # within reach the same values bit for bit as the nearest query, inf beyond it
+    nearest = _distance_to(room_space.constraints, points)
+    reached = _distance_to(room_space.constraints, points, reach=0.3)
+    assert (nearest <= 0.3).sum() > 20 and (nearest > 0.3).sum() > 20
+    np.testing.assert_array_equal(reached, np.where(nearest <= 0.3, nearest, np.inf))
+
+
+def test_quality_report_shares_one_set_of_model_distances(room_space):
+    from cmaplib.quality import false_joins, quality_report
+
+    rng = np.random.default_rng(5)
+    lines = tuple(LineSegment.from_points(rng.uniform(0.4, 3.6, (2, 2))) for _ in range(6))
+    model = ConstraintModel(_lines_on(np.asarray(room_space.free.exterior.coords))[:2] + lines, 0.002, 0.1)
+    report = quality_report(model, room_space, 0.01)
+    assert report["precision_percent"] == precision_percent(model, room_space.constraints, 0.01) < 100.0
+    assert report["false_joins"] == false_joins(model, room_space.constraints, 0.01) >= 1
 
 
 def test_false_joins_count_primitives_through_free_space():
