@@ -22,6 +22,7 @@ import numpy as np
 import shapely
 
 from .model import ConstraintModel, map_bytes
+from .periodic import image_offsets
 from .quality import occupancy_grid_bytes
 from .sim.car import THETA_PERIOD, THETA_SCALE
 from .sim.cspace3d import constraint_surface_samples, free_slice
@@ -39,11 +40,25 @@ GRID_ANGLE_STEP = 10
 
 
 def coverage_percent_3d(model: ConstraintModel, samples: np.ndarray, eps: float) -> float:
-    """Eq. (9)-(10) on the constraint surface: samples within eps of a polygon, periodic in theta."""
+    """Eq. (9)-(10) on the constraint surface: samples within eps of a polygon, periodic in theta.
+
+    A sample is covered when some image of it (theta shifted by 0, -2 pi,
+    +2 pi) is within eps of some polygon (``polygon_distance``). The plane
+    distance is a lower bound of it, so only the samples within eps of a
+    polygon's plane are measured to that polygon.
+    """
     if len(samples) == 0:
         raise ValueError("samples: need at least one sample")
-    distance = model.distance(samples, np.asarray(THETA_PERIOD), metric="polygon_distance")
-    return 100.0 * float(np.mean(distance < eps))
+    samples = np.reshape(samples, (-1, 3)).astype(float)
+    covered = np.zeros(len(samples), dtype=bool)
+    for primitive in model.primitives:
+        for offset in image_offsets(np.asarray(THETA_PERIOD)):
+            rows = np.flatnonzero(~covered)
+            images = samples[rows] + offset
+            near = np.abs(primitive.plane_distance(images)) < eps * (1.0 + 1e-9)
+            if near.any():
+                covered[rows[near]] = primitive.polygon_distance(images[near]) < eps
+    return 100.0 * float(np.mean(covered))
 
 
 def polygon_samples(primitive, spacing: float = PRECISION_GRID) -> np.ndarray:

@@ -82,6 +82,10 @@ class PlanarPolygon(FittedPrimitive):
 
     def distance(self, points) -> np.ndarray:
         """Eq. (18): perpendicular distance from each point to the plane [scaled units]."""
+        return self.plane_distance(points)
+
+    def plane_distance(self, points) -> np.ndarray:
+        """Eq. (18)'s distance to the plane (to the segment when not planar), at most the polygon distance."""
         if not self.is_planar:
             return segment_distance(query_points(points, 3), *self._ends)
         height, _ = self._to_plane(points)
