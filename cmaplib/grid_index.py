@@ -138,16 +138,21 @@ class GridIndex:
         return found
 
     def along(self, path: np.ndarray) -> set[int]:
-        """Keys filed in the cells a polyline passes through (all of them, and perhaps a few more).
+        """Keys whose box a polyline meets (all of them, and perhaps a few within rounding of it).
+
+        The cells each segment passes through give the keys filed there;
+        of those, the boxes the segment itself meets are kept (a clip of the
+        segment to the box widened by rounding).
 
         Parameters
         ----------
         path : ndarray, shape (k, 2)
         """
-        cells = self._cells
+        cells, boxes = self._cells, self._boxes
         found: set[int] = set()
         for (ax, ay), (bx, by) in zip(path[:-1].tolist(), path[1:].tolist()):
             slack = 1e-9 * (1.0 + abs(ax) + abs(bx))
+            near: set[int] = set()
             for ix in self._range(min(ax, bx) - slack, max(ax, bx) + slack):
                 # the part of the segment inside this column, widened by rounding
                 lo, hi = ix * self.cell, (ix + 1) * self.cell
@@ -159,5 +164,25 @@ class GridIndex:
                     ys = (ay + t0 * (by - ay), ay + t1 * (by - ay))
                 slack = 1e-9 * (1.0 + abs(ys[0]) + abs(ys[1]))
                 for iy in self._range(min(ys) - slack, max(ys) + slack):
-                    found.update(cells.get((ix, iy), ()))
+                    near.update(cells.get((ix, iy), ()))
+            slack = 1e-9 * (1.0 + abs(ax) + abs(ay) + abs(bx) + abs(by))
+            found.update(key for key in near - found if _meets(ax, ay, bx, by, boxes[key], slack))
         return found
+
+
+def _meets(ax: float, ay: float, bx: float, by: float, box, slack: float) -> bool:
+    """Whether the segment a-b meets ``box`` widened by ``slack`` on every side (Liang-Barsky clip)."""
+    x0, y0, x1, y1 = box
+    dx, dy = bx - ax, by - ay
+    enter, leave = 0.0, 1.0
+    for step, room in ((-dx, ax - x0 + slack), (dx, x1 + slack - ax), (-dy, ay - y0 + slack), (dy, y1 + slack - ay)):
+        if step == 0.0:
+            if room < 0.0:
+                return False
+        elif step < 0.0:
+            enter = max(enter, room / step)
+        else:
+            leave = min(leave, room / step)
+        if enter > leave:
+            return False
+    return True

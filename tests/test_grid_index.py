@@ -70,11 +70,19 @@ def test_along_holds_every_segment_the_path_crosses(filed):
         found = index.along(path)
         assert crossed <= found
         assert not removed & found
+        # and no box that the path's own box misses
+        lo, hi = path.min(axis=0), path.max(axis=0)
+        assert all(g.bounds[0] <= hi[0] and g.bounds[2] >= lo[0] and g.bounds[1] <= hi[1] and g.bounds[3] >= lo[1]
+                   for g in (lines[k] for k in found))
 
 
 def test_along_a_path_on_a_cell_border():
     index = GridIndex(cell=1.0)
-    index.insert(1, (0.5, 2.0, 0.5, 2.0))  # a point in cell (0, 2)
-    index.insert(2, (1.5, 0.0, 1.5, 0.5))  # cell (1, 0)
+    index.insert(1, (0.5, 2.0, 1.0, 2.0))  # in column 0, ending on x = 1
+    index.insert(2, (1.0, 0.0, 1.5, 0.5))  # in column 1, starting on x = 1
+    index.insert(3, (0.5, 2.5, 0.9, 2.5))  # in a cell the path passes, short of x = 1
     assert index.along(np.array([[1.0, -1.0], [1.0, 3.0]])) == {1, 2}  # x = 1 borders both columns
     assert index.along(np.array([[3.0, 3.0], [4.0, 4.0]])) == set()
+    # a diagonal through the cells of box 3 that passes it by 1e-6 m, and one that touches its corner
+    assert index.along(np.array([[0.9 + 1e-6, 2.5], [1.9 + 1e-6, 1.5]])) == set()
+    assert index.along(np.array([[0.9, 2.5], [1.9, 1.5]])) == {3}

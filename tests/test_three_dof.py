@@ -110,6 +110,30 @@ def test_collision_test_agrees_with_shapely(rng):
     assert space.is_free(0.1 + 1e-9, 1.0, np.pi / 2) and not space.is_free(0.1 - 1e-6, 1.0, np.pi / 2)
 
 
+def test_compiled_collision_test_is_shapely_covers_near_walls_and_around_small_obstacles(rng):
+    from cmaplib.sim.car import BORDER, _corners, _covered
+
+    # a room with a pillar, and a speck of 4 cm that fits inside the 0.4 x 0.2 m footprint
+    obstacles = shapely.union(shapely.box(1.0, 0.8, 1.4, 1.2), shapely.box(2.2, 0.5, 2.24, 0.54))
+    world = World("pillars", shapely.box(0, 0, 3, 2), obstacles, shapely.Point(0.5, 0.5))
+    space = CarSpace(world)
+    configurations = list(rng.uniform([0, 0, 0], [3, 2, 2 * np.pi], (3000, 3)))
+    configurations += [(2.22 + dx, 0.52 + dy, t) for dx, dy, t in rng.uniform([-0.05, -0.02, 0], [0.05, 0.02, 7], (300, 3))]
+    controller = RandomCarController(space, seed=4, contact_model="exact")
+    for _ in range(40):  # contacts: within 2^-30 of a step of touching, and around them
+        point, _ = controller.next_contact()
+        configurations += [point + rng.normal(0, scale, 3) for scale in (0.0, 1e-12, 1e-9, 1e-6, 1e-3)]
+    answers = set()
+    for x, y, theta in configurations:
+        corners = _corners(x, y, theta, space.length, space.width)
+        answers.add(int(_covered(space._segments, corners, BORDER)))
+        assert space.is_free(x, y, theta) == space.region.covers(footprint(x, y, theta)), (x, y, theta)
+    assert answers == {-1, 0, 1}  # every branch was taken: covered, not covered, left to shapely
+    # the speck inside the footprint: every corner free, no edge crossed, yet not covered
+    assert not space.is_free(2.22, 0.52, 0.0)
+    assert space.is_free(2.22, 0.3, 0.0)
+
+
 def test_free_slice_of_a_square_room_is_the_room_shrunk_by_half_the_sides():
     square = _square_room()
     assert shapely.symmetric_difference(free_slice(square, 0.0), shapely.box(0.2, 0.1, 1.8, 1.9)).area < 1e-12

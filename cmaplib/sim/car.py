@@ -12,8 +12,10 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
+from ..compiled import kernel
 from ..errors import InputError
 from ..stream import Stream
+from .space import BORDER, _inside, ring_segments
 from .world import World
 
 __all__ = ["ROBOT_LENGTH", "ROBOT_WIDTH", "WHEELBASE", "MAX_STEERING", "footprint", "CarSpace",
@@ -33,10 +35,66 @@ CAR_CONTACT_MODELS = ("stepping", "exact")
 
 def footprint(x: float, y: float, theta: float, length: float = ROBOT_LENGTH, width: float = ROBOT_WIDTH):
     """The robot's rectangle at (x, y, theta): centred, long side along theta."""
+    return shapely.Polygon(_corners(x, y, theta, length, width))
+
+
+def _corners(x, y, theta, length, width) -> np.ndarray:
+    """The footprint's corners, counter-clockwise from front left, shape (4, 2)."""
     c, s = np.cos(theta), np.sin(theta)
     half = np.array([[length, width], [-length, width], [-length, -width], [length, -width]]) / 2.0
-    corners = half @ np.array([[c, s], [-s, c]]) + [x, y]
-    return shapely.Polygon(corners)
+    return half @ np.array([[c, s], [-s, c]]) + [x, y]
+
+
+@kernel
+def _covered(segments, corners, border):
+    """1 if the region bounded by ``segments`` covers the convex polygon ``corners``, 0 if not,
+    -1 if some corner or edge lies within ``border`` of the region's boundary (undecided).
+
+    Away from the boundary the answer is topological: no edge crosses the
+    boundary, the first corner is inside (even-odd, :func:`space._inside`)
+    and no boundary vertex lies inside the polygon (a hole in it).
+    """
+    ax, ay, ex, ey = segments[0], segments[1], segments[2], segments[3]
+    k = corners.shape[0]
+    for i in range(ax.shape[0]):
+        for j in range(k):
+            px, py = corners[j, 0], corners[j, 1]
+            qx, qy = corners[(j + 1) % k, 0] - px, corners[(j + 1) % k, 1] - py
+            # the least of the four end-to-segment distances; the edges cross where it is not 0 and
+            # each edge's ends lie on either side of the other
+            near = min(_point_segment(px, py, ax[i], ay[i], ex[i], ey[i]),
+                       _point_segment(px + qx, py + qy, ax[i], ay[i], ex[i], ey[i]),
+                       _point_segment(ax[i], ay[i], px, py, qx, qy),
+                       _point_segment(ax[i] + ex[i], ay[i] + ey[i], px, py, qx, qy))
+            if near <= border:
+                return -1
+            side_p = ex[i] * (py - ay[i]) - ey[i] * (px - ax[i])
+            side_q = ex[i] * (py + qy - ay[i]) - ey[i] * (px + qx - ax[i])
+            side_a = qx * (ay[i] - py) - qy * (ax[i] - px)
+            side_b = qx * (ay[i] + ey[i] - py) - qy * (ax[i] + ex[i] - px)
+            if (side_p > 0.0) != (side_q > 0.0) and (side_a > 0.0) != (side_b > 0.0):
+                return 0
+    if _inside(segments, corners[0, 0], corners[0, 1], border) != 1:
+        return 0
+    for i in range(ax.shape[0]):  # a boundary vertex inside the (counter-clockwise) polygon
+        inside = True
+        for j in range(k):
+            qx, qy = corners[(j + 1) % k, 0] - corners[j, 0], corners[(j + 1) % k, 1] - corners[j, 1]
+            if qx * (ay[i] - corners[j, 1]) - qy * (ax[i] - corners[j, 0]) <= 0.0:
+                inside = False
+                break
+        if inside:
+            return 0
+    return 1
+
+
+@kernel
+def _point_segment(px, py, ax, ay, ex, ey):
+    """Distance from (px, py) to the segment a + s e, 0 <= s <= 1."""
+    rx, ry = px - ax, py - ay
+    length_sq = ex * ex + ey * ey
+    s = 0.0 if length_sq == 0.0 else min(max((rx * ex + ry * ey) / length_sq, 0.0), 1.0)
+    return np.hypot(rx - s * ex, ry - s * ey)
 
 
 def to_identification(configurations) -> np.ndarray:
@@ -61,6 +119,7 @@ class CarSpace:
         region = world.boundary if world.obstacles.is_empty else shapely.difference(world.boundary, world.obstacles)
         self.region = region
         shapely.prepare(self.region)
+        self._segments = ring_segments(region)
         if start is None:
             start = (*world.start.coords[0], 0.0)
         self.start = np.array(start, dtype=float)
@@ -69,8 +128,14 @@ class CarSpace:
                              f"a {length} m x {width} m robot does not fit there")
 
     def is_free(self, x, y, theta) -> bool:
-        """True when the rectangle at (x, y, theta) lies in the closed free region."""
-        return bool(self.region.covers(footprint(x, y, theta, self.length, self.width)))
+        """True when the rectangle at (x, y, theta) lies in the closed free region.
+
+        Decided by :func:`_covered` (crossings of the region's edges); within
+        ``BORDER`` of the region's boundary, by shapely's ``covers`` (the definition).
+        """
+        corners = _corners(x, y, theta, self.length, self.width)
+        covered = _covered(self._segments, corners, BORDER)
+        return bool(self.region.covers(shapely.Polygon(corners))) if covered < 0 else bool(covered)
 
 
 class RandomCarController:

@@ -116,15 +116,19 @@ def configuration_space(world: World, robot_radius: float = 0.5) -> Configuratio
                          f"(closer than that to a wall or obstacle)")
     component = shapely.normalize(component)
     constraints = shapely.MultiLineString([ring for ring in (component.exterior, *component.interiors)])
-    rings = [np.asarray(r.coords) for r in (component.exterior, *component.interiors)]
+    shapely.prepare(component)
+    return ConfigurationSpace(world, float(robot_radius), component, np.array(start.coords[0]),
+                              constraints, ring_segments(component))
+
+
+def ring_segments(region) -> np.ndarray:
+    """The edges a + s e of every ring of a (multi)polygon: rows a_x, a_y, e_x, e_y, cross(a, e), b_y."""
+    rings = [np.asarray(r.coords) for r in shapely.get_rings(shapely.get_parts(region))]
     a = np.vstack([r[:-1] for r in rings])
     b = np.vstack([r[1:] for r in rings])
-    shapely.prepare(component)
     edge = b - a
-    segments = np.array([a[:, 0], a[:, 1], edge[:, 0], edge[:, 1], a[:, 0] * edge[:, 1] - a[:, 1] * edge[:, 0],
-                         b[:, 1]])
-    return ConfigurationSpace(world, float(robot_radius), component, np.array(start.coords[0]),
-                              constraints, segments)
+    return np.array([a[:, 0], a[:, 1], edge[:, 0], edge[:, 1], a[:, 0] * edge[:, 1] - a[:, 1] * edge[:, 0],
+                     b[:, 1]])
 
 
 @kernel
