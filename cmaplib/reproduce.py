@@ -155,7 +155,9 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             papermill.execute_notebook(
                 os.path.relpath(Path(notebook_dir) / f"{name}.ipynb"),
                 os.path.relpath(out_dir / "notebooks" / f"{name}.ipynb"),
-                parameters=parameters, kernel_name=KERNEL_NAME, cwd=str(notebook_dir),
+                # the kernel starts in notebook_dir (nbclient's resources); papermill's cwd= would
+                # chdir this whole process, under the feet of the notebooks running beside
+                parameters=parameters, kernel_name=KERNEL_NAME, resources={"metadata": {"path": str(notebook_dir)}},
                 progress_bar=False, execution_timeout=timeout,
                 stdout_file=_Prefixed(sys.stdout, name) if jobs > 1 else sys.stdout,
             )

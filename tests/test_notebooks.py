@@ -2,6 +2,7 @@
 
 import ast
 import json
+import os
 import re
 from pathlib import Path
 
@@ -178,7 +179,7 @@ def test_a_cell_over_the_timeout_stops_the_run_with_one_line(tmp_path):
     assert not (out / "notebooks" / "never.ipynb").exists()
 
 
-def test_notebooks_run_together_and_the_summary_last(tmp_path):
+def test_notebooks_run_together_and_the_summary_last(tmp_path, monkeypatch):
     # each of a and b waits for the other's file: both finish only if they run at the same time
     wait = ("import pathlib, time\nout = pathlib.Path(out_dir)\n(out / '{me}.started').write_text('')\n"
             "deadline = time.time() + 60\n"
@@ -190,6 +191,14 @@ def test_notebooks_run_together_and_the_summary_last(tmp_path):
                                    ("summary", summary)])
     lines = []
     assert RUN_LAST == ("summary",)
+
+    here = Path.cwd().resolve()
+
+    def no_chdir(path):  # a chdir moves every thread: relative paths of the other notebook break
+        if Path(path).resolve() != here:  # (papermill's file handler "changes" to where it is)
+            raise AssertionError(f"os.chdir({path!r}) while notebooks run together")
+
+    monkeypatch.setattr(os, "chdir", no_chdir)
     assert run_notebooks(out, log=lines.append, notebook_dir=books, names=("summary", "a", "b"), jobs=2) == 0, lines
     assert [line for line in lines if line.endswith("...")][-1] == "reproduce: summary.ipynb ..."
 
