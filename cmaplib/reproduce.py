@@ -171,6 +171,9 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             log(f"reproduce: notebooks/{name}.ipynb: a cell ran longer than --timeout {timeout} s; "
                 f"sweeps resume from their cache when rerun with a longer --timeout")
             return
+        except BaseException:
+            failed.set()  # (raised by future.result() below; no further notebook starts)
+            raise
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
