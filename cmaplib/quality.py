@@ -48,25 +48,21 @@ def coverage_percent(model: ConstraintModel, samples: np.ndarray, eps: float) ->
     return 100.0 * float(np.mean(model.distance(samples) < eps))
 
 
-def _distance_to(constraints, points, reach: float | None = None) -> np.ndarray:
-    """Exact distance from each point to the constraints, through an STRtree of their segments.
+def _distance_to(constraints, points, reach: float) -> np.ndarray:
+    """Exact distance from each point to the constraints where it is at most ``reach``, else inf.
 
-    With ``reach``, only distances up to ``reach`` are computed (from the
-    segments within it, the same values) and farther points get inf: what
-    a threshold at or below ``reach`` needs, at a third of the cost.
+    An STRtree of the constraint segments gives the segments within
+    ``reach`` of each point (``dwithin``); the distance is the least to
+    those. What a threshold at or below ``reach`` needs, at a third of the
+    cost of a nearest query (and the same values within reach).
     """
     if len(points) == 0:
         return np.empty(0)
     coords = [shapely.get_coordinates(ring) for ring in shapely.get_parts(constraints)]
     segments = shapely.linestrings(np.concatenate([np.stack([c[:-1], c[1:]], axis=1) for c in coords]))
-    tree = shapely.STRtree(segments)
+    point, segment = shapely.STRtree(segments).query(points, predicate="dwithin", distance=reach)
     result = np.full(len(points), np.inf)
-    if reach is None:
-        index, distance = tree.query_nearest(points, return_distance=True, all_matches=False)
-        result[index[0]] = distance
-    else:
-        point, segment = tree.query(points, predicate="dwithin", distance=reach)
-        np.minimum.at(result, point, shapely.distance(points[point], segments[segment]))
+    np.minimum.at(result, point, shapely.distance(points[point], segments[segment]))
     return result
 
 

@@ -66,17 +66,15 @@ def test_occupancy_grid_bytes():
     assert occupancy_grid_bytes((0, 0, 32, 23), 0.01) == 3200 * 2300
 
 
-def test_strtree_distances_equal_shapely(room_space):
+def test_strtree_distances_equal_shapely_within_reach(room_space):
     from cmaplib.quality import _distance_to
 
     points = shapely.points(np.random.default_rng(3).uniform(-1, 5, (300, 2)))
     exact = shapely.distance(room_space.constraints, points)
-    np.testing.assert_allclose(_distance_to(room_space.constraints, points), exact, atol=1e-12)
-    # within reach the same values bit for bit as the nearest query, inf beyond it
-    nearest = _distance_to(room_space.constraints, points)
     reached = _distance_to(room_space.constraints, points, reach=0.3)
-    assert (nearest <= 0.3).sum() > 20 and (nearest > 0.3).sum() > 20
-    np.testing.assert_array_equal(reached, np.where(nearest <= 0.3, nearest, np.inf))
+    assert (exact <= 0.3).sum() > 20 and (exact > 0.3).sum() > 20
+    np.testing.assert_allclose(reached[exact <= 0.3], exact[exact <= 0.3], atol=1e-12)
+    assert np.isinf(reached[exact > 0.3]).all()
 
 
 def test_quality_report_shares_one_set_of_model_distances(room_space):
