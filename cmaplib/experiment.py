@@ -206,7 +206,8 @@ def warm_up(points: int = 100, seed: int = 99) -> float:
     """Use the compiled kernels once in this process; return the seconds it took.
 
     Simulates ``points`` random points of aaai1994 and identifies them with
-    every 2-D primitive. After an install numba compiles the kernels here
+    every 2-D primitive, and simulates a few contacts of the car (its
+    footprint test is compiled too). After an install numba compiles the kernels here
     (about a minute) and caches them on disk; later processes load the cache
     (:mod:`cmaplib.compiled`). Run it before starting parallel workers, which
     would otherwise each compile the same kernels.
@@ -214,4 +215,5 @@ def warm_up(points: int = 100, seed: int = 99) -> float:
     started = time.perf_counter()
     stream = simulate(RunSettings("aaai1994", points=points, seed=seed))
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
+    simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
     return time.perf_counter() - started

@@ -15,7 +15,7 @@ import shapely
 from ..compiled import kernel
 from ..errors import InputError
 from ..stream import Stream
-from .space import BORDER, _inside, ring_segments
+from .space import BORDER, _inside, point_segment_distance, ring_segments
 from .world import World
 
 __all__ = ["ROBOT_LENGTH", "ROBOT_WIDTH", "WHEELBASE", "MAX_STEERING", "footprint", "CarSpace",
@@ -62,10 +62,10 @@ def _covered(segments, corners, border):
             qx, qy = corners[(j + 1) % k, 0] - px, corners[(j + 1) % k, 1] - py
             # the least of the four end-to-segment distances; the edges cross where it is not 0 and
             # each edge's ends lie on either side of the other
-            near = min(_point_segment(px, py, ax[i], ay[i], ex[i], ey[i]),
-                       _point_segment(px + qx, py + qy, ax[i], ay[i], ex[i], ey[i]),
-                       _point_segment(ax[i], ay[i], px, py, qx, qy),
-                       _point_segment(ax[i] + ex[i], ay[i] + ey[i], px, py, qx, qy))
+            near = min(point_segment_distance(px, py, ax[i], ay[i], ex[i], ey[i]),
+                       point_segment_distance(px + qx, py + qy, ax[i], ay[i], ex[i], ey[i]),
+                       point_segment_distance(ax[i], ay[i], px, py, qx, qy),
+                       point_segment_distance(ax[i] + ex[i], ay[i] + ey[i], px, py, qx, qy))
             if near <= border:
                 return -1
             side_p = ex[i] * (py - ay[i]) - ey[i] * (px - ax[i])
@@ -86,15 +86,6 @@ def _covered(segments, corners, border):
         if inside:
             return 0
     return 1
-
-
-@kernel
-def _point_segment(px, py, ax, ay, ex, ey):
-    """Distance from (px, py) to the segment a + s e, 0 <= s <= 1."""
-    rx, ry = px - ax, py - ay
-    length_sq = ex * ex + ey * ey
-    s = 0.0 if length_sq == 0.0 else min(max((rx * ex + ry * ey) / length_sq, 0.0), 1.0)
-    return np.hypot(rx - s * ex, ry - s * ey)
 
 
 def to_identification(configurations) -> np.ndarray:

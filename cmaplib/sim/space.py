@@ -147,6 +147,15 @@ def _ray_exit(segments, px, py, dx, dy):
 
 
 @kernel
+def point_segment_distance(px, py, ax, ay, ex, ey):
+    """Distance from (px, py) to the segment a + s e, 0 <= s <= 1."""
+    rx, ry = px - ax, py - ay
+    length_sq = ex * ex + ey * ey
+    s = 0.0 if length_sq == 0.0 else min(max((rx * ex + ry * ey) / length_sq, 0.0), 1.0)
+    return np.hypot(rx - s * ex, ry - s * ey)
+
+
+@kernel
 def _inside(segments, px, py, border):
     """1 if (px, py) is inside the rings of segments (even-odd), 0 if outside, -1 within ``border`` of one.
 
@@ -160,10 +169,7 @@ def _inside(segments, px, py, border):
         rx, ry = px - ax[i], py - ay[i]
         if min(0.0, ex[i]) - reach <= rx <= max(0.0, ex[i]) + reach and \
                 min(0.0, ey[i]) - reach <= ry <= max(0.0, ey[i]) + reach:  # near the segment's box
-            length_sq = ex[i] * ex[i] + ey[i] * ey[i]
-            s = 0.0 if length_sq == 0.0 else min(max((rx * ex[i] + ry * ey[i]) / length_sq, 0.0), 1.0)
-            fx, fy = rx - s * ex[i], ry - s * ey[i]
-            if fx * fx + fy * fy <= border * border:
+            if point_segment_distance(px, py, ax[i], ay[i], ex[i], ey[i]) <= border:
                 return -1
         if (ay[i] > py) != (by[i] > py):  # the edge straddles the horizontal through p: crossing to its right?
             x = ax[i] + (py - ay[i]) / ey[i] * ex[i]
