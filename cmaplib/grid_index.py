@@ -11,14 +11,23 @@ Primitives are filed by an *order key*, an integer that orders them as the
 model's list does (see ``ConstraintIdentifier._apply``), so answers are
 returned in the list's order and ties are broken exactly as a scan would.
 2-D only: the 3-DOF and periodic identifiers keep the scan.
+
+The grid lives in arrays and its queries are kernels (:mod:`cmaplib.compiled`):
+a hash table of the cells in use (open addressing), each cell the head of a
+linked list of entries, one per key filed there. A key filed with its segment
+(a line primitive) has its exact distance computed inside the closest query;
+for any other key the query asks the caller's ``distance`` once and is run
+again (it is deterministic, so it retraces its steps to the same point).
 """
 
 from __future__ import annotations
 
 import math
-from collections import defaultdict
 
 import numpy as np
+
+from .compiled import kernel
+from .primitives.kernels import segment_distance
 
 __all__ = ["GridIndex", "CELL_SIZE"]
 
@@ -27,6 +36,281 @@ CELL_SIZE = 1.0
 #: Relative margin by which the lower bounds are lowered, so that rounding (a box distance or the
 #: border computed an ulp above a primitive's computed distance) cannot skip a primitive.
 _ROUNDING = 1e-12
+#: A table slot no cell uses; the end of a cell's list of entries.
+_UNUSED, _END = -2, -1
+#: What the key arrays hold for a key: not filed, filed by its box, filed with its segment.
+_ABSENT, _BOX, _SEGMENT = -1, 0, 1
+#: Entries of the state array: first free entry, free entries, cells in use, filed keys,
+#: the extent of the cells ever used (it only grows), the last stamp handed out.
+_FREE, _N_FREE, _N_CELLS, _N_KEYS, _X_LO, _Y_LO, _X_HI, _Y_HI, _STAMP = range(9)
+_FAR = 2 ** 62
+
+
+@kernel
+def _slot(cell_x, cell_y, heads, ix, iy):
+    """Slot of cell (ix, iy) in the hash table, or the unused slot where it would go (linear probing)."""
+    mask = heads.shape[0] - 1
+    slot = ((ix * 73856093) ^ (iy * 19349663)) & mask
+    while heads[slot] != _UNUSED and (cell_x[slot] != ix or cell_y[slot] != iy):
+        slot = (slot + 1) & mask
+    return slot
+
+
+@kernel
+def _file(key, box, segment, kind, cell, boxes, spans, segments, kinds, cell_x, cell_y, heads, entry_key,
+          entry_next, state):
+    """File ``key``: push an entry onto the list of every cell its box overlaps.
+
+    Returns 0, or, when the pool of entries or the table lacks room (the
+    table is kept at most half full), the number of cells the box needs and
+    files nothing.
+    """
+    span = spans[key]
+    for side in range(4):
+        span[side] = math.floor(box[side] / cell)
+    needed = (span[2] - span[0] + 1) * (span[3] - span[1] + 1)
+    if state[_N_FREE] < needed or 2 * (state[_N_CELLS] + needed) > heads.shape[0]:
+        return needed
+    boxes[key] = box
+    segments[key] = segment
+    kinds[key] = kind
+    for ix in range(span[0], span[2] + 1):
+        for iy in range(span[1], span[3] + 1):
+            slot = _slot(cell_x, cell_y, heads, ix, iy)
+            if heads[slot] == _UNUSED:
+                cell_x[slot], cell_y[slot], heads[slot] = ix, iy, _END
+                state[_N_CELLS] += 1
+            entry = state[_FREE]
+            state[_FREE] = entry_next[entry]
+            state[_N_FREE] -= 1
+            entry_key[entry], entry_next[entry] = key, heads[slot]
+            heads[slot] = entry
+    state[_X_LO], state[_Y_LO] = min(state[_X_LO], span[0]), min(state[_Y_LO], span[1])
+    state[_X_HI], state[_Y_HI] = max(state[_X_HI], span[2]), max(state[_Y_HI], span[3])
+    state[_N_KEYS] += 1
+    return 0
+
+
+@kernel
+def _unfile(key, span, cell_x, cell_y, heads, entry_key, entry_next, state):
+    """Unlink ``key``'s entry from the list of every cell of ``span`` and free it."""
+    for ix in range(span[0], span[2] + 1):
+        for iy in range(span[1], span[3] + 1):
+            slot = _slot(cell_x, cell_y, heads, ix, iy)
+            previous, entry = _END, heads[slot]
+            while entry_key[entry] != key:
+                previous, entry = entry, entry_next[entry]
+            if previous == _END:
+                heads[slot] = entry_next[entry]
+            else:
+                entry_next[previous] = entry_next[entry]
+            entry_next[entry] = state[_FREE]
+            state[_FREE] = entry
+            state[_N_FREE] += 1
+    state[_N_KEYS] -= 1
+
+
+@kernel
+def _rehash(cell_x, cell_y, heads, new_x, new_y, new_heads):
+    """Move every cell in use into the larger table (its list of entries stays as it is)."""
+    for old in range(heads.shape[0]):
+        if heads[old] != _UNUSED:
+            slot = _slot(new_x, new_y, new_heads, cell_x[old], cell_y[old])
+            new_x[slot], new_y[slot], new_heads[slot] = cell_x[old], cell_y[old], heads[old]
+
+
+@kernel
+def _ring_cell(cx, cy, r, t):
+    """The ``t``-th of the 8 r cells at Chebyshev distance r > 0 from (cx, cy), each once."""
+    side = 2 * r
+    if t < side:
+        return cx - r + t, cy - r
+    if t < 2 * side:
+        return cx + r, cy - r + (t - side)
+    if t < 3 * side:
+        return cx + r - (t - 2 * side), cy + r
+    return cx - r, cy + r - (t - 3 * side)
+
+
+@kernel
+def _closest(px, py, count, cell, boxes, segments, kinds, known, known_at, query, cell_x, cell_y, heads,
+             entry_key, entry_next, state, seen, pending_bound, pending_key):
+    """The ``count`` least (distance, key) pairs, or the key whose distance the caller must supply.
+
+    Returns (distances, keys, found, need): ``need`` is -1 when the answer is
+    complete, else a key filed without a segment whose distance has not been
+    supplied for this ``query`` (``known[key]`` with ``known_at[key] == query``).
+    """
+    stamp = state[_STAMP] + 1
+    state[_STAMP] = stamp
+    point = np.empty((1, 2))
+    point[0, 0], point[0, 1] = px, py
+    cx, cy = int(math.floor(px / cell)), int(math.floor(py / cell))
+    reach = max(cx - state[_X_LO], state[_X_HI] - cx, cy - state[_Y_LO], state[_Y_HI] - cy, 0)
+    best_d = np.full(count, np.inf)
+    best_k = np.full(count, -1, dtype=np.int64)
+    found = 0
+    n_pending = 0
+    for r in range(reach + 1):
+        for t in range(max(8 * r, 1)):
+            ix, iy = (cx, cy) if r == 0 else _ring_cell(cx, cy, r, t)
+            slot = _slot(cell_x, cell_y, heads, ix, iy)
+            entry = heads[slot] if heads[slot] != _UNUSED else _END
+            while entry != _END:
+                key = entry_key[entry]
+                entry = entry_next[entry]
+                if seen[key] == stamp:
+                    continue
+                seen[key] = stamp
+                x0, y0, x1, y1 = boxes[key, 0], boxes[key, 1], boxes[key, 2], boxes[key, 3]
+                gap_x = x0 - px if px < x0 else (px - x1 if px > x1 else 0.0)
+                gap_y = y0 - py if py < y0 else (py - y1 if py > y1 else 0.0)
+                pending_bound[n_pending] = math.hypot(gap_x, gap_y) * (1.0 - _ROUNDING)
+                pending_key[n_pending] = key
+                n_pending += 1
+        # visit by increasing (box distance, key) while a box could hold a nearer primitive
+        while n_pending > 0:
+            least = 0
+            for i in range(1, n_pending):
+                if pending_bound[i] < pending_bound[least] or (
+                        pending_bound[i] == pending_bound[least] and pending_key[i] < pending_key[least]):
+                    least = i
+            if found == count and pending_bound[least] > best_d[count - 1]:
+                break
+            key = pending_key[least]
+            n_pending -= 1
+            pending_bound[least], pending_key[least] = pending_bound[n_pending], pending_key[n_pending]
+            if kinds[key] == _SEGMENT:
+                distance = segment_distance(point, segments[key, 0:2], segments[key, 2:4])[0]
+            elif known_at[key] == query:
+                distance = known[key]
+            else:
+                return best_d[:0], best_k[:0], 0, key
+            # insert (distance, key) into the sorted best, keeping count
+            position = min(found, count - 1)
+            if found == count and (distance > best_d[position] or (
+                    distance == best_d[position] and key > best_k[position])):
+                continue
+            while position > 0 and (distance < best_d[position - 1] or (
+                    distance == best_d[position - 1] and key < best_k[position - 1])):
+                best_d[position], best_k[position] = best_d[position - 1], best_k[position - 1]
+                position -= 1
+            best_d[position], best_k[position] = distance, key
+            found = min(found + 1, count)
+        border = min(px - (cx - r) * cell, (cx + r + 1) * cell - px, py - (cy - r) * cell, (cy + r + 1) * cell - py)
+        if found == count and best_d[count - 1] < border * (1.0 - _ROUNDING):
+            break
+    return best_d[:found], best_k[:found], found, -1
+
+
+@kernel
+def _meets(ax, ay, bx, by, box, slack):
+    """Whether the segment a-b meets ``box`` widened by ``slack`` on every side (Liang-Barsky clip)."""
+    dx, dy = bx - ax, by - ay
+    enter, leave = 0.0, 1.0
+    steps = (-dx, dx, -dy, dy)
+    rooms = (ax - box[0] + slack, box[2] + slack - ax, ay - box[1] + slack, box[3] + slack - ay)
+    for side in range(4):
+        step, room = steps[side], rooms[side]
+        if step == 0.0:
+            if room < 0.0:
+                return False
+        elif step < 0.0:
+            enter = max(enter, room / step)
+        else:
+            leave = min(leave, room / step)
+        if enter > leave:
+            return False
+    return True
+
+
+@kernel
+def _along(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, state, seen, hit, out):
+    """Keys whose box a polyline meets, into ``out``; returns how many.
+
+    Column by column, the cells each segment passes through (widened by
+    rounding) give the keys filed there; of those, the boxes the segment
+    itself meets are kept.
+    """
+    found_stamp = state[_STAMP] + 1
+    state[_STAMP] = found_stamp
+    n = 0
+    for s in range(path.shape[0] - 1):
+        ax, ay, bx, by = path[s, 0], path[s, 1], path[s + 1, 0], path[s + 1, 1]
+        stamp = state[_STAMP] + 1  # keys tested against this segment
+        state[_STAMP] = stamp
+        meet_slack = 1e-9 * (1.0 + abs(ax) + abs(ay) + abs(bx) + abs(by))
+        slack = 1e-9 * (1.0 + abs(ax) + abs(bx))
+        for ix in range(math.floor((min(ax, bx) - slack) / cell), math.floor((max(ax, bx) + slack) / cell) + 1):
+            # the part of the segment inside this column, widened by rounding
+            if ax == bx:
+                y0, y1 = ay, by
+            else:
+                t0 = min(max((ix * cell - ax) / (bx - ax), 0.0), 1.0)
+                t1 = min(max(((ix + 1) * cell - ax) / (bx - ax), 0.0), 1.0)
+                y0, y1 = ay + t0 * (by - ay), ay + t1 * (by - ay)
+            y_slack = 1e-9 * (1.0 + abs(y0) + abs(y1))
+            for iy in range(math.floor((min(y0, y1) - y_slack) / cell),
+                            math.floor((max(y0, y1) + y_slack) / cell) + 1):
+                slot = _slot(cell_x, cell_y, heads, ix, iy)
+                entry = heads[slot] if heads[slot] != _UNUSED else _END
+                while entry != _END:
+                    key = entry_key[entry]
+                    entry = entry_next[entry]
+                    if hit[key] == found_stamp or seen[key] == stamp:
+                        continue
+                    seen[key] = stamp
+                    if _meets(ax, ay, bx, by, boxes[key], meet_slack):
+                        hit[key] = found_stamp
+                        out[n] = key
+                        n += 1
+    return n
+
+
+#: Relative error bound of an orientation determinant computed in floating point, generous against
+#: Shewchuk's (3 + 16 eps) eps: within it the sign is not taken as known.
+_ORIENTATION_BOUND = 1e-14
+
+
+@kernel
+def _side(ax, ay, bx, by, cx, cy):
+    """Sign of the orientation of c against the line a-b (+1 left, -1 right), 0 when not certain."""
+    left, right = (ax - cx) * (by - cy), (ay - cy) * (bx - cx)
+    determinant = left - right
+    if abs(determinant) <= _ORIENTATION_BOUND * (abs(left) + abs(right)):
+        return 0
+    return 1 if determinant > 0.0 else -1
+
+
+@kernel
+def _passes(path, segment):
+    """Whether the polyline meets the segment: 1 certainly, 0 certainly not, -1 not certain."""
+    p0, p1, p2, p3 = segment[0], segment[1], segment[2], segment[3]
+    certain = True
+    for s in range(path.shape[0] - 1):
+        ax, ay, bx, by = path[s, 0], path[s, 1], path[s + 1, 0], path[s + 1, 1]
+        a, b = _side(p0, p1, p2, p3, ax, ay), _side(p0, p1, p2, p3, bx, by)
+        c, d = _side(ax, ay, bx, by, p0, p1), _side(ax, ay, bx, by, p2, p3)
+        if (a != 0 and a == b) or (c != 0 and c == d):
+            continue  # both ends strictly on one side of the other segment
+        if a != 0 and b != 0 and c != 0 and d != 0:
+            return 1  # each segment's ends strictly on both sides of the other: a proper crossing
+        certain = False
+    return 0 if certain else -1
+
+
+@kernel
+def _crossing_status(path, ends, eps, keys, n, kinds, segments, status):
+    """For each of ``keys[:n]``: 1 a forced split, 0 none, -1 for the caller to decide (see ``crossings``)."""
+    for i in range(n):
+        key = keys[i]
+        status[i] = -1
+        if kinds[key] == _SEGMENT:
+            near = segment_distance(ends, segments[key, 0:2], segments[key, 2:4])
+            if near[0] <= eps or near[1] <= eps:
+                status[i] = 0
+            else:
+                status[i] = _passes(path, segments[key])
 
 
 class GridIndex:
@@ -36,44 +320,97 @@ class GridIndex:
     ----------
     cell : float
         Side of a cell [m].
+
+    Keys are non-negative integers (the arrays indexed by key grow to the
+    largest one filed).
     """
 
     def __init__(self, cell: float = CELL_SIZE):
         self.cell = float(cell)
-        self._cells: dict[tuple[int, int], set[int]] = defaultdict(set)
-        self._boxes: dict[int, tuple[float, float, float, float]] = {}
-        self._spans: dict[int, tuple[int, int, int, int]] = {}  # the block of cells of each box
-        self._extent = [math.inf, math.inf, -math.inf, -math.inf]  # cells ever used (only grows)
+        self._cell_x = np.zeros(64, dtype=np.int64)
+        self._cell_y = np.zeros(64, dtype=np.int64)
+        self._heads = np.full(64, _UNUSED, dtype=np.int64)
+        self._entry_key = np.zeros(0, dtype=np.int64)
+        self._entry_next = np.zeros(0, dtype=np.int64)
+        self._state = np.zeros(9, dtype=np.int64)
+        self._state[[_FREE, _X_LO, _Y_LO, _X_HI, _Y_HI]] = (_END, _FAR, _FAR, -_FAR, -_FAR)
+        self._keyed = {}  # name -> array indexed by key, grown together
+        self._grow_keys(16)
+        self._query = 0
 
     def __len__(self) -> int:
-        return len(self._boxes)
+        return int(self._state[_N_KEYS])
 
-    def _range(self, lo: float, hi: float) -> range:
-        return range(math.floor(lo / self.cell), math.floor(hi / self.cell) + 1)
+    def _grow_keys(self, size: int) -> None:
+        old = len(self._keyed.get("kinds", ()))
+        fills = {"boxes": (np.float64, (4,), 0.0), "segments": (np.float64, (4,), 0.0),
+                 "spans": (np.int64, (4,), 0), "kinds": (np.int64, (), _ABSENT),
+                 "known": (np.float64, (), 0.0), "known_at": (np.int64, (), 0), "seen": (np.int64, (), 0),
+                 "hit": (np.int64, (), 0), "pending_bound": (np.float64, (), 0.0),
+                 "pending_key": (np.int64, (), 0), "out": (np.int64, (), 0)}
+        for name, (dtype, shape, fill) in fills.items():
+            grown = np.full((size, *shape), fill, dtype=dtype)
+            if old:
+                grown[:old] = self._keyed[name]
+            self._keyed[name] = grown
 
-    def insert(self, key: int, bounds) -> None:
-        """File ``key`` under every cell its box (min x, min y, max x, max y) overlaps."""
-        x0, y0, x1, y1 = (float(b) for b in bounds)
-        self._boxes[key] = (x0, y0, x1, y1)
-        columns, rows = self._range(x0, x1), self._range(y0, y1)
-        self._spans[key] = (columns[0], rows[0], columns[-1], rows[-1])
-        for ix in columns:
-            for iy in rows:
-                self._cells[ix, iy].add(key)
-        extent = self._extent
-        extent[:] = (min(extent[0], columns[0]), min(extent[1], rows[0]),
-                     max(extent[2], columns[-1]), max(extent[3], rows[-1]))
+    def _reserve(self, cells: int) -> None:
+        """Room for ``cells`` more entries and cells in use (the pool and the table double as needed)."""
+        state = self._state
+        if state[_N_FREE] < cells:
+            old = len(self._entry_key)
+            size = max(2 * old, old + cells, 256)
+            self._entry_key = np.concatenate([self._entry_key, np.zeros(size - old, dtype=np.int64)])
+            # the new entries, linked in order, go before the free ones left
+            links = np.arange(old + 1, size + 1, dtype=np.int64)
+            links[-1] = state[_FREE]
+            self._entry_next = np.concatenate([self._entry_next, links])
+            state[_FREE] = old
+            state[_N_FREE] += size - old
+        size = len(self._heads)
+        while 2 * (state[_N_CELLS] + cells) > size:
+            size *= 2
+        if size > len(self._heads):
+            new = (np.zeros(size, dtype=np.int64), np.zeros(size, dtype=np.int64),
+                   np.full(size, _UNUSED, dtype=np.int64))
+            _rehash(self._cell_x, self._cell_y, self._heads, *new)
+            self._cell_x, self._cell_y, self._heads = new
+
+    def _cells(self):
+        return self._cell_x, self._cell_y, self._heads, self._entry_key, self._entry_next, self._state
+
+    def insert(self, key: int, bounds, segment=None) -> None:
+        """File ``key`` under every cell its box (min x, min y, max x, max y) overlaps.
+
+        ``segment`` (start x, start y, end x, end y), when given, is the
+        primitive itself, a line segment: the closest query then computes its
+        distance (the kernel :func:`~cmaplib.primitives.kernels.segment_distance`)
+        and :meth:`crossings` decides whether a path passes through it.
+        """
+        key = int(key)
+        if key < 0:
+            raise ValueError(f"grid index: keys are non-negative integers, got {key}")
+        if key >= len(self._keyed["kinds"]):
+            self._grow_keys(max(2 * len(self._keyed["kinds"]), key + 1))
+        keyed = self._keyed
+        if keyed["kinds"][key] != _ABSENT:
+            raise ValueError(f"grid index: key {key} is filed already")
+        box = np.array(bounds, dtype=np.float64)
+        kind, segment = (_BOX, box) if segment is None else (_SEGMENT, np.array(segment, dtype=np.float64))
+        arguments = (key, box, segment, kind, self.cell, keyed["boxes"], keyed["spans"], keyed["segments"],
+                     keyed["kinds"])
+        needed = _file(*arguments, *self._cells())
+        if needed:
+            self._reserve(int(needed))  # (new arrays)
+            _file(*arguments, *self._cells())
 
     def remove(self, key: int) -> None:
         """Take ``key`` out of every cell it was filed under."""
-        del self._boxes[key]
-        ix0, iy0, ix1, iy1 = self._spans.pop(key)
-        for ix in range(ix0, ix1 + 1):
-            for iy in range(iy0, iy1 + 1):
-                cell = self._cells[ix, iy]
-                cell.discard(key)
-                if not cell:
-                    del self._cells[ix, iy]
+        key = int(key)
+        if not 0 <= key < len(self._keyed["kinds"]) or self._keyed["kinds"][key] == _ABSENT:
+            raise KeyError(key)
+        _unfile(key, self._keyed["spans"][key], *self._cells())
+        self._keyed["kinds"][key] = _ABSENT
 
     def closest(self, point: np.ndarray, count: int, distance) -> list[tuple[float, int]]:
         """The ``count`` least (distance, key) pairs, exactly.
@@ -91,51 +428,51 @@ class GridIndex:
         point : ndarray, shape (2,)
         count : int
         distance : callable
-            ``distance(key) -> float``, the exact distance of a primitive.
+            ``distance(key) -> float``, the exact distance of a primitive;
+            called at most once per key, and only for keys filed without
+            a segment.
         """
-        if not self._boxes:
+        if not len(self) or count < 1:
             return []
+        self._query += 1
+        keyed = self._keyed
         px, py = float(point[0]), float(point[1])
-        cx, cy = math.floor(px / self.cell), math.floor(py / self.cell)
-        x_lo, y_lo, x_hi, y_hi = self._extent
-        reach = max(cx - x_lo, x_hi - cx, cy - y_lo, y_hi - cy, 0)  # rings until every cell is searched
-        best: list[tuple[float, int]] = []  # sorted, at most count
-        pending: list[tuple[float, int]] = []  # (box distance, key) not visited yet
-        seen: set[int] = set()
-        for r in range(reach + 1):
-            new = self._ring(cx, cy, r) - seen
-            if new:
-                seen |= new
-                for key in new:
-                    x0, y0, x1, y1 = self._boxes[key]
-                    gap_x = x0 - px if px < x0 else (px - x1 if px > x1 else 0.0)
-                    gap_y = y0 - py if py < y0 else (py - y1 if py > y1 else 0.0)
-                    pending.append((math.hypot(gap_x, gap_y) * (1.0 - _ROUNDING), key))
-                pending.sort()
-            while pending and (len(best) < count or pending[0][0] <= best[-1][0]):
-                _, key = pending.pop(0)
-                best.append((distance(key), key))
-                best.sort()
-                del best[count:]
-            border = min(px - (cx - r) * self.cell, (cx + r + 1) * self.cell - px,
-                         py - (cy - r) * self.cell, (cy + r + 1) * self.cell - py)
-            if len(best) == count and best[-1][0] < border * (1.0 - _ROUNDING):
-                break
-        return best
+        while True:
+            distances, keys, _, need = _closest(
+                px, py, int(count), self.cell, keyed["boxes"], keyed["segments"], keyed["kinds"], keyed["known"],
+                keyed["known_at"], self._query, *self._cells(), keyed["seen"], keyed["pending_bound"],
+                keyed["pending_key"])
+            if need < 0:
+                return list(zip(distances.tolist(), keys.tolist()))
+            keyed["known"][need] = float(distance(int(need)))
+            keyed["known_at"][need] = self._query
 
-    def _ring(self, cx: int, cy: int, r: int) -> set[int]:
-        """Keys filed in the cells at Chebyshev distance ``r`` from (cx, cy)."""
-        cells = self._cells
-        if r == 0:
-            return set(cells.get((cx, cy), ()))
-        found: set[int] = set()
-        for ix in range(cx - r, cx + r + 1):
-            for iy in (cy - r, cy + r):
-                found.update(cells.get((ix, iy), ()))
-        for iy in range(cy - r + 1, cy + r):
-            for ix in (cx - r, cx + r):
-                found.update(cells.get((ix, iy), ()))
-        return found
+    def crossings(self, path: np.ndarray, eps: float) -> tuple[list[int], list[int]]:
+        """Keys the path passes through (4.2.4), decided where the key was filed with its segment.
+
+        A path passes through a primitive when it meets it while both of the
+        path's ends are farther than ``eps`` from it. For a key filed with its
+        segment this is decided here: the ends' distances by the kernel the
+        line primitive uses, the meeting by the signs of orientation
+        determinants, each certain beyond a relative error bound (as exact as
+        a robust predicate); where a sign is not certain, or the key has no
+        segment, the key is left to the caller.
+
+        Returns
+        -------
+        passed, undecided : sorted lists of keys among :meth:`along`'s
+        """
+        keys = sorted(self.along(path))
+        if not keys:
+            return [], []
+        keyed = self._keyed
+        path = np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
+        candidates = np.array(keys, dtype=np.int64)
+        status = np.empty(len(keys), dtype=np.int64)
+        _crossing_status(path, path[::len(path) - 1].copy(), float(eps), candidates, len(keys), keyed["kinds"],
+                         keyed["segments"], status)
+        return ([k for k, s in zip(keys, status.tolist()) if s == 1],
+                [k for k, s in zip(keys, status.tolist()) if s == -1])
 
     def along(self, path: np.ndarray) -> set[int]:
         """Keys whose box a polyline meets (all of them, and perhaps a few within rounding of it).
@@ -148,41 +485,9 @@ class GridIndex:
         ----------
         path : ndarray, shape (k, 2)
         """
-        cells, boxes = self._cells, self._boxes
-        found: set[int] = set()
-        for (ax, ay), (bx, by) in zip(path[:-1].tolist(), path[1:].tolist()):
-            slack = 1e-9 * (1.0 + abs(ax) + abs(bx))
-            near: set[int] = set()
-            for ix in self._range(min(ax, bx) - slack, max(ax, bx) + slack):
-                # the part of the segment inside this column, widened by rounding
-                lo, hi = ix * self.cell, (ix + 1) * self.cell
-                if ax == bx:
-                    ys = (ay, by)
-                else:
-                    t0 = min(max((lo - ax) / (bx - ax), 0.0), 1.0)
-                    t1 = min(max((hi - ax) / (bx - ax), 0.0), 1.0)
-                    ys = (ay + t0 * (by - ay), ay + t1 * (by - ay))
-                slack = 1e-9 * (1.0 + abs(ys[0]) + abs(ys[1]))
-                for iy in self._range(min(ys) - slack, max(ys) + slack):
-                    near.update(cells.get((ix, iy), ()))
-            slack = 1e-9 * (1.0 + abs(ax) + abs(ay) + abs(bx) + abs(by))
-            found.update(key for key in near - found if _meets(ax, ay, bx, by, boxes[key], slack))
-        return found
-
-
-def _meets(ax: float, ay: float, bx: float, by: float, box, slack: float) -> bool:
-    """Whether the segment a-b meets ``box`` widened by ``slack`` on every side (Liang-Barsky clip)."""
-    x0, y0, x1, y1 = box
-    dx, dy = bx - ax, by - ay
-    enter, leave = 0.0, 1.0
-    for step, room in ((-dx, ax - x0 + slack), (dx, x1 + slack - ax), (-dy, ay - y0 + slack), (dy, y1 + slack - ay)):
-        if step == 0.0:
-            if room < 0.0:
-                return False
-        elif step < 0.0:
-            enter = max(enter, room / step)
-        else:
-            leave = min(leave, room / step)
-        if enter > leave:
-            return False
-    return True
+        if not len(self):
+            return set()
+        keyed = self._keyed
+        path = np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
+        n = _along(path, self.cell, keyed["boxes"], *self._cells(), keyed["seen"], keyed["hit"], keyed["out"])
+        return set(keyed["out"][:n].tolist())

@@ -333,10 +333,10 @@ class ConstraintIdentifier:
             if divisible:
                 self._divisible.remove(key)
         for key, primitive in zip(keys, change.added):
-            bounds = primitive.bounds
-            self._index.insert(key, bounds)
+            bounds, segment = primitive.bounds, _segment(primitive)
+            self._index.insert(key, bounds, segment)
             if primitive.n_points > 1:
-                self._divisible.insert(key, bounds)
+                self._divisible.insert(key, bounds, segment)
 
     def _position(self, key: int) -> int:
         """Index in ``primitives_`` of the primitive with order key ``key``."""
@@ -377,42 +377,47 @@ class ConstraintIdentifier:
             visit(i for i in np.flatnonzero(lower <= best[-1][0]) if int(i) not in found)
         return [i for _, i in sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]]
 
-    def _crossing_candidates(self, path: np.ndarray) -> list[int]:
-        """Sorted indices of the primitives of two points or more whose box may meet the path.
+    def _crossings(self, path: np.ndarray) -> tuple[list[int], list[int]]:
+        """Indices of the primitives the path passes through, and of those still to test (both sorted).
 
-        A superset of those the path crosses; one-point primitives are left
-        out (a forced split cannot divide them).
+        The grid decides for the line primitives (:meth:`GridIndex.crossings`)
+        and leaves the others, and any too near to call, to the caller; the
+        scan leaves every primitive of two points or more whose box meets the
+        path's (one-point primitives are left out: a forced split cannot
+        divide them).
         """
         if self._index is not None:
-            return [self._position(key) for key in sorted(self._divisible.along(path))]
+            passed, undecided = self._divisible.crossings(path, self.eps)
+            return [self._position(key) for key in passed], [self._position(key) for key in undecided]
         lo, hi = path.min(axis=0), path.max(axis=0)
         overlap = np.all(self._bounds[:, :2] <= hi, axis=1) & np.all(self._bounds[:, 2:] >= lo, axis=1)
-        return [i for i in np.flatnonzero(overlap).tolist() if self.primitives_[i].n_points > 1]
+        return [], [i for i in np.flatnonzero(overlap).tolist() if self.primitives_[i].n_points > 1]
 
     def _forced_splits(self, path) -> int:
         """Split every primitive the robot has passed through (4.1.1, 4.2.4).
 
         The robot passed through a primitive when its path since the previous
         constrained point intersects the primitive while both of the path's
-        ends lie farther than ``eps`` from it. The primitive's points are
-        divided at the crossing and each split variant (one per enabled kind)
-        is scored by Eq. (4); the best is kept.
+        ends lie farther than ``eps`` from it (shapely decides what
+        :meth:`_crossings` leaves). The primitive's points are divided at the
+        crossing and each split variant (one per enabled kind) is scored by
+        Eq. (4); the best is kept.
         """
         path = np.asarray(path, dtype=float).reshape(-1, 2)
         if len(path) < 2 or not self.primitives_ or not np.isfinite(path).all() or (path == path[0]).all():
             return 0  # (the last: a path of length 0)
-        ends = path[::len(path) - 1]  # the first and the last point
-        candidates = self._crossing_candidates(path)
-        if not candidates:
+        passed, undecided = self._crossings(path)
+        if not passed and not undecided:
             return 0
+        ends = path[::len(path) - 1]  # the first and the last point
         travelled = shapely.linestrings(path)
-        geometries = [self.primitives_[i].geometry for i in candidates]
-        crossed = np.asarray(candidates)[shapely.intersects(geometries, travelled)]
+        if undecided:
+            meets = shapely.intersects([self.primitives_[i].geometry for i in undecided], travelled)
+            passed = sorted(passed + [i for i, meet in zip(undecided, meets.tolist())
+                                      if meet and not np.any(self.primitives_[i].distance(ends) <= self.eps)])
         count = 0
-        for index in crossed:
+        for index in passed:
             primitive = self.primitives_[index]
-            if np.any(primitive.distance(ends) <= self.eps):
-                continue
             crossing = travelled.intersection(primitive.geometry)
             coords = shapely.get_coordinates(crossing)
             first = coords[np.argmin(shapely.line_locate_point(travelled, shapely.points(coords)))]
@@ -453,8 +458,13 @@ class ReferenceIdentifier(ConstraintIdentifier):
         distances = np.array([float(image_distance(p.distance, point, self._period)[0]) for p in self.primitives_])
         return [int(i) for i in np.argsort(distances, kind="stable")[:N_NEIGHBOURS]]
 
-    def _crossing_candidates(self, path) -> list[int]:
-        return list(range(len(self.primitives_)))
+    def _crossings(self, path) -> tuple[list[int], list[int]]:
+        return [], list(range(len(self.primitives_)))
+
+
+def _segment(primitive):
+    """A line primitive's end-points, which the grid index measures itself; None for the other kinds."""
+    return (*primitive.start.tolist(), *primitive.end.tolist()) if primitive.kind == "line" else None
 
 
 def _apply_rows(array: np.ndarray, removed, rows) -> np.ndarray:
