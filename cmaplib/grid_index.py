@@ -57,22 +57,22 @@ def _slot(cell_x, cell_y, heads, ix, iy):
 
 
 @kernel
-def _file(key, box, segment, kind, cell, boxes, spans, segments, kinds, cell_x, cell_y, heads, entry_key,
-          entry_next, state):
-    """File ``key``: push an entry onto the list of every cell its box overlaps.
+def _file(key, x0, y0, x1, y1, segment, kind, cell, boxes, spans, segments, kinds, cell_x, cell_y, heads,
+          entry_key, entry_next, state):
+    """File ``key``: push an entry onto the list of every cell its box (x0, y0)-(x1, y1) overlaps.
 
     Returns 0, or, when the pool of entries or the table lacks room (the
     table is kept at most half full), the number of cells the box needs and
     files nothing.
     """
     span = spans[key]
-    for side in range(4):
-        span[side] = math.floor(box[side] / cell)
+    span[0], span[1] = math.floor(x0 / cell), math.floor(y0 / cell)
+    span[2], span[3] = math.floor(x1 / cell), math.floor(y1 / cell)
     needed = (span[2] - span[0] + 1) * (span[3] - span[1] + 1)
     if state[_N_FREE] < needed or 2 * (state[_N_CELLS] + needed) > heads.shape[0]:
         return needed
-    boxes[key] = box
-    segments[key] = segment
+    boxes[key, 0], boxes[key, 1], boxes[key, 2], boxes[key, 3] = x0, y0, x1, y1
+    segments[key, 0], segments[key, 1], segments[key, 2], segments[key, 3] = segment
     kinds[key] = kind
     for ix in range(span[0], span[2] + 1):
         for iy in range(span[1], span[3] + 1):
@@ -133,13 +133,13 @@ def _ring_cell(cx, cy, r, t):
 
 
 @kernel
-def _closest(px, py, count, cell, boxes, segments, kinds, known, known_at, query, cell_x, cell_y, heads,
-             entry_key, entry_next, state, seen, pending_bound, pending_key):
-    """The ``count`` least (distance, key) pairs, or the key whose distance the caller must supply.
+def _closest(px, py, cell, boxes, segments, kinds, known, known_at, query, cell_x, cell_y, heads,
+             entry_key, entry_next, state, seen, pending_bound, pending_key, best_d, best_k):
+    """The ``len(best_d)`` least (distance, key) pairs into ``best_d``, ``best_k``, sorted.
 
-    Returns (distances, keys, found, need): ``need`` is -1 when the answer is
-    complete, else a key filed without a segment whose distance has not been
-    supplied for this ``query`` (``known[key]`` with ``known_at[key] == query``).
+    Returns (found, need): ``need`` is -1 when the answer is complete, else a
+    key filed without a segment whose distance has not been supplied for this
+    ``query`` (``known[key]`` with ``known_at[key] == query``).
     """
     stamp = state[_STAMP] + 1
     state[_STAMP] = stamp
@@ -147,8 +147,7 @@ def _closest(px, py, count, cell, boxes, segments, kinds, known, known_at, query
     point[0, 0], point[0, 1] = px, py
     cx, cy = int(math.floor(px / cell)), int(math.floor(py / cell))
     reach = max(cx - state[_X_LO], state[_X_HI] - cx, cy - state[_Y_LO], state[_Y_HI] - cy, 0)
-    best_d = np.full(count, np.inf)
-    best_k = np.full(count, -1, dtype=np.int64)
+    count = best_d.shape[0]
     found = 0
     n_pending = 0
     for r in range(reach + 1):
@@ -185,7 +184,7 @@ def _closest(px, py, count, cell, boxes, segments, kinds, known, known_at, query
             elif known_at[key] == query:
                 distance = known[key]
             else:
-                return best_d[:0], best_k[:0], 0, key
+                return 0, key
             # insert (distance, key) into the sorted best, keeping count
             position = min(found, count - 1)
             if found == count and (distance > best_d[position] or (
@@ -200,7 +199,7 @@ def _closest(px, py, count, cell, boxes, segments, kinds, known, known_at, query
         border = min(px - (cx - r) * cell, (cx + r + 1) * cell - px, py - (cy - r) * cell, (cy + r + 1) * cell - py)
         if found == count and best_d[count - 1] < border * (1.0 - _ROUNDING):
             break
-    return best_d[:found], best_k[:found], found, -1
+    return found, -1
 
 
 @kernel
@@ -300,10 +299,20 @@ def _passes(path, segment):
 
 
 @kernel
-def _crossing_status(path, ends, eps, keys, n, kinds, segments, status):
-    """For each of ``keys[:n]``: 1 a forced split, 0 none, -1 for the caller to decide (see ``crossings``)."""
+def _pass_through(path, eps, cell, boxes, segments, kinds, cell_x, cell_y, heads, entry_key, entry_next, state,
+                  seen, hit, out, status):
+    """``_along`` into ``out`` (sorted), and for each key found a status into ``status``; returns how many.
+
+    Status 1: a forced split (the path meets the key's segment, both of its
+    ends farther than ``eps``); 0: none; -1: for the caller to decide (no
+    segment filed, or a sign not certain).
+    """
+    n = _along(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, state, seen, hit, out)
+    out[:n] = np.sort(out[:n])
+    ends = np.empty((2, 2))
+    ends[0], ends[1] = path[0], path[path.shape[0] - 1]
     for i in range(n):
-        key = keys[i]
+        key = out[i]
         status[i] = -1
         if kinds[key] == _SEGMENT:
             near = segment_distance(ends, segments[key, 0:2], segments[key, 2:4])
@@ -311,6 +320,7 @@ def _crossing_status(path, ends, eps, keys, n, kinds, segments, status):
                 status[i] = 0
             else:
                 status[i] = _passes(path, segments[key])
+    return n
 
 
 class GridIndex:
@@ -325,6 +335,13 @@ class GridIndex:
     largest one filed).
     """
 
+    #: The arrays indexed by key: dtype, shape of a row, initial value.
+    _KEYED = {"_boxes": (np.float64, (4,), 0.0), "_segments": (np.float64, (4,), 0.0),
+              "_spans": (np.int64, (4,), 0), "_kinds": (np.int64, (), _ABSENT),
+              "_known": (np.float64, (), 0.0), "_known_at": (np.int64, (), 0), "_seen": (np.int64, (), 0),
+              "_hit": (np.int64, (), 0), "_pending_bound": (np.float64, (), 0.0),
+              "_pending_key": (np.int64, (), 0), "_out": (np.int64, (), 0), "_status": (np.int64, (), 0)}
+
     def __init__(self, cell: float = CELL_SIZE):
         self.cell = float(cell)
         self._cell_x = np.zeros(64, dtype=np.int64)
@@ -334,25 +351,20 @@ class GridIndex:
         self._entry_next = np.zeros(0, dtype=np.int64)
         self._state = np.zeros(9, dtype=np.int64)
         self._state[[_FREE, _X_LO, _Y_LO, _X_HI, _Y_HI]] = (_END, _FAR, _FAR, -_FAR, -_FAR)
-        self._keyed = {}  # name -> array indexed by key, grown together
-        self._grow_keys(16)
+        for name, (dtype, shape, fill) in self._KEYED.items():
+            setattr(self, name, np.full((16, *shape), fill, dtype=dtype))
+        self._best_d, self._best_k = np.zeros(0), np.zeros(0, dtype=np.int64)
         self._query = 0
 
     def __len__(self) -> int:
         return int(self._state[_N_KEYS])
 
     def _grow_keys(self, size: int) -> None:
-        old = len(self._keyed.get("kinds", ()))
-        fills = {"boxes": (np.float64, (4,), 0.0), "segments": (np.float64, (4,), 0.0),
-                 "spans": (np.int64, (4,), 0), "kinds": (np.int64, (), _ABSENT),
-                 "known": (np.float64, (), 0.0), "known_at": (np.int64, (), 0), "seen": (np.int64, (), 0),
-                 "hit": (np.int64, (), 0), "pending_bound": (np.float64, (), 0.0),
-                 "pending_key": (np.int64, (), 0), "out": (np.int64, (), 0)}
-        for name, (dtype, shape, fill) in fills.items():
+        for name, (dtype, shape, fill) in self._KEYED.items():
+            old = getattr(self, name)
             grown = np.full((size, *shape), fill, dtype=dtype)
-            if old:
-                grown[:old] = self._keyed[name]
-            self._keyed[name] = grown
+            grown[:len(old)] = old
+            setattr(self, name, grown)
 
     def _reserve(self, cells: int) -> None:
         """Room for ``cells`` more entries and cells in use (the pool and the table double as needed)."""
@@ -376,9 +388,6 @@ class GridIndex:
             _rehash(self._cell_x, self._cell_y, self._heads, *new)
             self._cell_x, self._cell_y, self._heads = new
 
-    def _cells(self):
-        return self._cell_x, self._cell_y, self._heads, self._entry_key, self._entry_next, self._state
-
     def insert(self, key: int, bounds, segment=None) -> None:
         """File ``key`` under every cell its box (min x, min y, max x, max y) overlaps.
 
@@ -390,27 +399,29 @@ class GridIndex:
         key = int(key)
         if key < 0:
             raise ValueError(f"grid index: keys are non-negative integers, got {key}")
-        if key >= len(self._keyed["kinds"]):
-            self._grow_keys(max(2 * len(self._keyed["kinds"]), key + 1))
-        keyed = self._keyed
-        if keyed["kinds"][key] != _ABSENT:
+        if key >= len(self._kinds):
+            self._grow_keys(max(2 * len(self._kinds), key + 1))
+        if self._kinds[key] != _ABSENT:
             raise ValueError(f"grid index: key {key} is filed already")
-        box = np.array(bounds, dtype=np.float64)
-        kind, segment = (_BOX, box) if segment is None else (_SEGMENT, np.array(segment, dtype=np.float64))
-        arguments = (key, box, segment, kind, self.cell, keyed["boxes"], keyed["spans"], keyed["segments"],
-                     keyed["kinds"])
-        needed = _file(*arguments, *self._cells())
-        if needed:
-            self._reserve(int(needed))  # (new arrays)
-            _file(*arguments, *self._cells())
+        x0, y0, x1, y1 = (float(b) for b in bounds)
+        kind, segment = (_BOX, (x0, y0, x1, y1)) if segment is None else (
+            _SEGMENT, tuple(float(c) for c in segment))
+        for attempt in range(2):
+            needed = _file(key, x0, y0, x1, y1, segment, kind, self.cell, self._boxes, self._spans,
+                           self._segments, self._kinds, self._cell_x, self._cell_y, self._heads,
+                           self._entry_key, self._entry_next, self._state)
+            if not needed:
+                return
+            self._reserve(int(needed))  # (new arrays, then the second attempt files it)
 
     def remove(self, key: int) -> None:
         """Take ``key`` out of every cell it was filed under."""
         key = int(key)
-        if not 0 <= key < len(self._keyed["kinds"]) or self._keyed["kinds"][key] == _ABSENT:
+        if not 0 <= key < len(self._kinds) or self._kinds[key] == _ABSENT:
             raise KeyError(key)
-        _unfile(key, self._keyed["spans"][key], *self._cells())
-        self._keyed["kinds"][key] = _ABSENT
+        _unfile(key, self._spans[key], self._cell_x, self._cell_y, self._heads, self._entry_key,
+                self._entry_next, self._state)
+        self._kinds[key] = _ABSENT
 
     def closest(self, point: np.ndarray, count: int, distance) -> list[tuple[float, int]]:
         """The ``count`` least (distance, key) pairs, exactly.
@@ -434,18 +445,19 @@ class GridIndex:
         """
         if not len(self) or count < 1:
             return []
+        if len(self._best_d) != count:
+            self._best_d, self._best_k = np.zeros(count), np.zeros(count, dtype=np.int64)
         self._query += 1
-        keyed = self._keyed
         px, py = float(point[0]), float(point[1])
         while True:
-            distances, keys, _, need = _closest(
-                px, py, int(count), self.cell, keyed["boxes"], keyed["segments"], keyed["kinds"], keyed["known"],
-                keyed["known_at"], self._query, *self._cells(), keyed["seen"], keyed["pending_bound"],
-                keyed["pending_key"])
+            found, need = _closest(px, py, self.cell, self._boxes, self._segments, self._kinds, self._known,
+                                   self._known_at, self._query, self._cell_x, self._cell_y, self._heads,
+                                   self._entry_key, self._entry_next, self._state, self._seen,
+                                   self._pending_bound, self._pending_key, self._best_d, self._best_k)
             if need < 0:
-                return list(zip(distances.tolist(), keys.tolist()))
-            keyed["known"][need] = float(distance(int(need)))
-            keyed["known_at"][need] = self._query
+                return list(zip(self._best_d[:found].tolist(), self._best_k[:found].tolist()))
+            self._known[need] = float(distance(int(need)))
+            self._known_at[need] = self._query
 
     def crossings(self, path: np.ndarray, eps: float) -> tuple[list[int], list[int]]:
         """Keys the path passes through (4.2.4), decided where the key was filed with its segment.
@@ -462,17 +474,15 @@ class GridIndex:
         -------
         passed, undecided : sorted lists of keys among :meth:`along`'s
         """
-        keys = sorted(self.along(path))
-        if not keys:
+        if not len(self):
             return [], []
-        keyed = self._keyed
-        path = np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
-        candidates = np.array(keys, dtype=np.int64)
-        status = np.empty(len(keys), dtype=np.int64)
-        _crossing_status(path, path[::len(path) - 1].copy(), float(eps), candidates, len(keys), keyed["kinds"],
-                         keyed["segments"], status)
-        return ([k for k, s in zip(keys, status.tolist()) if s == 1],
-                [k for k, s in zip(keys, status.tolist()) if s == -1])
+        n = _pass_through(self._path(path), float(eps), self.cell, self._boxes, self._segments, self._kinds,
+                          self._cell_x, self._cell_y, self._heads, self._entry_key, self._entry_next,
+                          self._state, self._seen, self._hit, self._out, self._status)
+        if not n:
+            return [], []
+        keys, status = self._out[:n].tolist(), self._status[:n].tolist()
+        return [k for k, s in zip(keys, status) if s == 1], [k for k, s in zip(keys, status) if s == -1]
 
     def along(self, path: np.ndarray) -> set[int]:
         """Keys whose box a polyline meets (all of them, and perhaps a few within rounding of it).
@@ -487,7 +497,10 @@ class GridIndex:
         """
         if not len(self):
             return set()
-        keyed = self._keyed
-        path = np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
-        n = _along(path, self.cell, keyed["boxes"], *self._cells(), keyed["seen"], keyed["hit"], keyed["out"])
-        return set(keyed["out"][:n].tolist())
+        n = _along(self._path(path), self.cell, self._boxes, self._cell_x, self._cell_y, self._heads,
+                   self._entry_key, self._entry_next, self._state, self._seen, self._hit, self._out)
+        return set(self._out[:n].tolist())
+
+    @staticmethod
+    def _path(path) -> np.ndarray:
+        return np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
