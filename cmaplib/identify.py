@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import bisect
 import itertools
+import math
 from dataclasses import dataclass, field
 from math import fsum
 
@@ -23,7 +24,7 @@ import shapely
 from .errors import InputError
 from .grid_index import GridIndex
 from .model import ConstraintModel, f_err
-from .operations import Change, apply_change, apply_change_in_place, expand, propose, split_at_parameter
+from .operations import Change, apply_change, expand, propose, replace_in_place, split_at_parameter
 from .periodic import as_period, image_distance, image_offsets
 from .primitives import PRIMITIVE_TYPES, kernels, primitive_set
 
@@ -163,11 +164,12 @@ class ConstraintIdentifier:
             self._reset()
         d = self._dimension
         point = np.array(point, dtype=float)  # a copy: the model keeps it
-        if point.size != d or not np.isfinite(point).all():
+        if point.size != d or not all(map(math.isfinite, point.ravel().tolist())):
             raise InputError("stream", "point", point.tolist(), f"need {d} finite coordinates")
         point = point.reshape(d)
         direction = np.zeros(d) if direction is None else np.array(direction, dtype=float).reshape(d)
-        direction[~np.isfinite(direction)] = 0.0
+        if not all(map(math.isfinite, direction.tolist())):
+            direction[~np.isfinite(direction)] = 0.0
         use_path = path is not None and self.forced_split and d == 2
         forced = self._forced_splits(path) if use_path else 0
         neighbours = self._closest(point)
@@ -277,12 +279,14 @@ class ConstraintIdentifier:
         :func:`kernels.error_lower_bound`).
         """
         used = [self.primitives_[i] for i in neighbours]
-        offsets = np.array([0, *itertools.accumulate(p.n_points for p in used)], dtype=np.int64)
+        k = len(used)
+        # one integer array: the offsets of the neighbours' points, their kind codes, their indices
+        codes = np.array([0, *itertools.accumulate(p.n_points for p in used),
+                          *(kernels.KIND_CODES[p.kind] for p in used), *neighbours], dtype=np.int64)
         points = np.concatenate([p.points for p in used]) if used else np.empty((0, 2))
         directions = np.concatenate([p.directions for p in used]) if used else np.empty((0, 2))
-        kinds = np.array([kernels.KIND_CODES[p.kind] for p in used], dtype=np.int64)
         scores = kernels.candidate_scores(
-            *self._codes, points, directions, offsets, kinds, np.array(neighbours, dtype=np.int64),
+            *self._codes, points, directions, codes[:k + 1], codes[k + 1:2 * k + 1], codes[2 * k + 1:],
             np.array([self._errors[i] for i in neighbours]), point, direction, self.alpha, self.beta,
             np.inf if self.record == "candidates" else self.tie_tolerance).tolist()
         applicable = [k for k, score in enumerate(scores) if score != np.inf]  # (and those that cannot win)
@@ -317,23 +321,26 @@ class ConstraintIdentifier:
 
     def _apply(self, change: Change) -> None:
         """Make ``change`` to the model, its cached err_j, order keys and boxes (or grids)."""
-        apply_change_in_place(self._errors, Change(change.removed, tuple(self._error(p) for p in change.added)))
+        removed, added = change.removed, change.added
         # the first added primitive takes the place, and so the key, of the lowest removed one
-        reused = (self._keys[min(change.removed)],) if change.removed and change.added else ()
-        keys = reused + tuple(range(self._next_key, self._next_key + len(change.added) - len(reused)))
-        self._next_key += len(keys) - len(reused)
-        removed = [(self._keys[i], self.primitives_[i].n_points > 1) for i in change.removed]
-        apply_change_in_place(self._keys, Change(change.removed, keys))
-        apply_change_in_place(self.primitives_, change)
+        keys = [self._keys[min(removed)]] if removed and added else []
+        fresh = len(added) - len(keys)
+        keys.extend(range(self._next_key, self._next_key + fresh))
+        self._next_key += fresh
+        filed = [(self._keys[i], self.primitives_[i].n_points > 1) for i in removed]
+        replace_in_place(self._errors, removed, [self._error(p) for p in added])
+        replace_in_place(self._keys, removed, keys)
+        replace_in_place(self.primitives_, removed, added)
         if self._index is None:
-            self._bounds = _apply_rows(self._bounds, change.removed, [p.bounds for p in change.added])
+            self._bounds = _apply_rows(self._bounds, removed, [p.bounds for p in added])
             return
-        for key, divisible in removed:
+        for key, divisible in filed:
             self._index.remove(key)
             if divisible:
                 self._divisible.remove(key)
-        for key, primitive in zip(keys, change.added):
-            bounds, segment = primitive.bounds, _segment(primitive)
+        for key, primitive in zip(keys, added):
+            segment = _segment(primitive)
+            bounds = primitive.bounds if segment is None else None  # (the grid takes a segment's box)
             self._index.insert(key, bounds, segment)
             if primitive.n_points > 1:
                 self._divisible.insert(key, bounds, segment)
@@ -404,7 +411,11 @@ class ConstraintIdentifier:
         Eq. (4); the best is kept.
         """
         path = np.asarray(path, dtype=float).reshape(-1, 2)
-        if len(path) < 2 or not self.primitives_ or not np.isfinite(path).all() or (path == path[0]).all():
+        if len(path) < 2 or not self.primitives_:
+            return 0
+        vertices = path.tolist()  # (Python's checks are quicker than numpy's on a few vertices)
+        if not all(math.isfinite(c) for vertex in vertices for c in vertex) or all(
+                vertex == vertices[0] for vertex in vertices):
             return 0  # (the last: a path of length 0)
         passed, undecided = self._crossings(path)
         if not passed and not undecided:

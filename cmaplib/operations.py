@@ -30,7 +30,7 @@ __all__ = [
     "expand",
     "propose",
     "apply_change",
-    "apply_change_in_place",
+    "replace_in_place",
     "split_at_deviation",
     "split_at_parameter",
 ]
@@ -162,7 +162,7 @@ def propose(operation: Operation, primitives, neighbours, point, direction, memo
     ):
         return None
     used = tuple(int(neighbours[r]) for r in operation.ranks)
-    point, direction = np.reshape(point, (1, -1)), np.reshape(direction, (1, -1))
+    point, direction = np.asarray(point).reshape(1, -1), np.asarray(direction).reshape(1, -1)
     if operation.action == "add":
         return Change((), (_fitted(operation.kind, point, direction, period),))
     if operation.action == "join":
@@ -241,21 +241,25 @@ def split_at_parameter(primitive, t: float) -> tuple[np.ndarray, np.ndarray] | N
 def apply_change(primitives, change: Change) -> list:
     """The primitive list after ``change`` (see :class:`Change` for the order)."""
     result = list(primitives)
-    apply_change_in_place(result, change)
+    replace_in_place(result, change.removed, change.added)
     return result
 
 
-def apply_change_in_place(items: list, change: Change) -> None:
-    """:func:`apply_change` on ``items`` itself (the identifier's model, without a copy)."""
-    if not change.removed:
-        items.extend(change.added)
+def replace_in_place(items: list, removed, added) -> None:
+    """Remove the items at the indices ``removed`` and put ``added`` in their place (see :class:`Change`).
+
+    The identifier's cached values per primitive (err_j, order keys) follow
+    its model with this.
+    """
+    if not removed:
+        items.extend(added)
         return
-    first = min(change.removed)
-    for index in sorted(change.removed, reverse=True):
+    first = min(removed)
+    for index in sorted(removed, reverse=True):
         if index != first:
             del items[index]
-    if change.added:
-        items[first] = change.added[0]
-        items.extend(change.added[1:])
+    if added:
+        items[first] = added[0]
+        items.extend(added[1:])
     else:
         del items[first]

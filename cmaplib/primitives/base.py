@@ -157,10 +157,12 @@ class FittedPrimitive:
         array that owns its memory is kept), and both are made read-only.
         """
         self = object.__new__(cls)
-        for name, array in (("points", points), ("directions", directions)):
-            array = array.copy() if array.base is not None else array
-            array.setflags(write=False)
-            object.__setattr__(self, name, array)
+        points = points.copy() if points.base is not None else points
+        directions = directions.copy() if directions.base is not None else directions
+        points.setflags(write=False)
+        directions.setflags(write=False)
+        object.__setattr__(self, "points", points)
+        object.__setattr__(self, "directions", directions)
         object.__setattr__(self, "_residual", float(self._fit()))
         return self
 
