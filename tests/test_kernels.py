@@ -91,23 +91,27 @@ import numpy as np
 from cmaplib import ConstraintIdentifier
 from cmaplib.primitives import kernels
 data = np.load(sys.argv[1])
-ident = ConstraintIdentifier(record=True).fit(data["points"])
+ident = ConstraintIdentifier(record=True).fit(data["points"], paths=list(data["paths"]))
 print(json.dumps({"compiled": kernels.COMPILED, "operations": [s.operation for s in ident.history_],
-                  "f_err": ident.f_err_}))
+                  "f_err": ident.f_err_, "forced_splits": ident.n_forced_splits_}))
 """
 
 
 @pytest.mark.slow
 def test_the_numpy_fallback_makes_the_same_choices(pillar_stream, tmp_path):
-    points, _ = pillar_stream
-    np.savez(tmp_path / "stream.npz", points=points[:150])
+    points, paths = pillar_stream
+    # every path as two vertices (the first, a single point, repeated: a path of length 0 either way)
+    paths = np.array([np.resize(path, (2, 2)) for path in paths[:150]])
+    np.savez(tmp_path / "stream.npz", points=points[:150], paths=paths)
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
     run = subprocess.run([sys.executable, "-c", _FALLBACK, str(tmp_path / "stream.npz")], env=env, cwd=ROOT,
                          capture_output=True, text=True, check=True)
     fallback = json.loads(run.stdout)
     assert fallback["compiled"] is False
-    compiled = ConstraintIdentifier(record=True).fit(points[:150])
-    reference = ReferenceIdentifier(record=True).fit(points[:150])
+    compiled = ConstraintIdentifier(record=True).fit(points[:150], paths=list(paths))
+    reference = ReferenceIdentifier(record=True).fit(points[:150], paths=list(paths))
     assert fallback["operations"] == [s.operation for s in compiled.history_] == \
         [s.operation for s in reference.history_]
     assert fallback["f_err"] == pytest.approx(compiled.f_err_, rel=1e-12)
+    # the grid's kernels ran as numpy too, forced splits included
+    assert fallback["forced_splits"] == compiled.n_forced_splits_ == reference.n_forced_splits_ > 0
