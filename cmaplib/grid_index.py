@@ -394,8 +394,7 @@ class GridIndex:
         ``segment`` (start x, start y, end x, end y), when given, is the
         primitive itself, a line segment: the closest query then computes its
         distance (the kernel :func:`~cmaplib.primitives.kernels.segment_distance`)
-        and :meth:`crossings` decides whether a path passes through it. Its
-        box is then the segment's when ``bounds`` is None.
+        and :meth:`crossings` decides whether a path passes through it.
         """
         key = int(key)
         if key < 0:
@@ -404,14 +403,9 @@ class GridIndex:
             self._grow_keys(max(2 * len(self._kinds), key + 1))
         if self._kinds[key] != _ABSENT:
             raise ValueError(f"grid index: key {key} is filed already")
-        if segment is None:
-            kind, (x0, y0, x1, y1) = _BOX, (float(b) for b in bounds)
-            segment = (x0, y0, x1, y1)
-        else:
-            kind, segment = _SEGMENT, tuple(float(c) for c in segment)
-            x0, y0, x1, y1 = (float(b) for b in bounds) if bounds is not None else (
-                min(segment[0], segment[2]), min(segment[1], segment[3]),
-                max(segment[0], segment[2]), max(segment[1], segment[3]))
+        x0, y0, x1, y1 = (float(b) for b in bounds)
+        kind, segment = (_BOX, (x0, y0, x1, y1)) if segment is None else (
+            _SEGMENT, tuple(float(c) for c in segment))
         for attempt in range(2):
             needed = _file(key, x0, y0, x1, y1, segment, kind, self.cell, self._boxes, self._spans,
                            self._segments, self._kinds, self._cell_x, self._cell_y, self._heads,

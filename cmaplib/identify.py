@@ -339,8 +339,7 @@ class ConstraintIdentifier:
             if divisible:
                 self._divisible.remove(key)
         for key, primitive in zip(keys, added):
-            segment = _segment(primitive)
-            bounds = primitive.bounds if segment is None else None  # (the grid takes a segment's box)
+            bounds, segment = primitive.bounds, _segment(primitive)
             self._index.insert(key, bounds, segment)
             if primitive.n_points > 1:
                 self._divisible.insert(key, bounds, segment)

@@ -198,7 +198,7 @@ def test_closest_distance_of_a_filed_line_is_the_line_primitives_own_to_the_bit(
              for _ in range(200)]
     index = GridIndex()
     for key, line in enumerate(lines):
-        index.insert(key, None, (*line.start, *line.end))
+        index.insert(key, line.bounds, (*line.start, *line.end))
     for point in rng.uniform(-7, 7, (300, 2)):
         for distance, key in index.closest(point, 3, None):
             assert distance == float(lines[key].distance(point)[0])
