@@ -115,3 +115,15 @@ def test_the_numpy_fallback_makes_the_same_choices(pillar_stream, tmp_path):
     assert fallback["f_err"] == pytest.approx(compiled.f_err_, rel=1e-12)
     # the grid's kernels ran as numpy too, forced splits included
     assert fallback["forced_splits"] == compiled.n_forced_splits_ == reference.n_forced_splits_ > 0
+
+
+@pytest.mark.parametrize("samples_of", ["even", "repeated x", "unordered", "one x"])
+def test_cubic_distance_is_the_minimum_over_every_sample_to_the_bit(samples_of):
+    rng = np.random.default_rng(21)
+    x = {"even": np.linspace(-2.0, 3.0, 100), "repeated x": np.repeat(np.linspace(-2.0, 3.0, 25), 4),
+         "unordered": rng.permutation(np.linspace(-2.0, 3.0, 100)), "one x": np.full(100, 0.5)}[samples_of]
+    samples = np.c_[x, 0.2 * x ** 3 - x + rng.normal(0.0, 0.01, 100)]
+    points = np.vstack([rng.uniform(-4.0, 5.0, (400, 2)), samples[::7], [[-1e3, 2.0], [1e3, -2.0]]])
+    # the literal minimum: every squared distance, the least of them, its root
+    d2 = (points[:, :1] - samples[None, :, 0]) ** 2 + (points[:, 1:] - samples[None, :, 1]) ** 2
+    assert np.array_equal(kernels.cubic_distance(points, samples), np.sqrt(d2.min(axis=1)))

@@ -324,14 +324,43 @@ def cubic_normal_equations(x, y, degree=3):
 
 @kernel
 def cubic_distance(points, samples):
-    """Minimum distance from each point to the sample points of a cubic [m] (4.1.3)."""
-    dx = points[:, 0][:, None] - samples[:, 0][None, :]
-    dy = points[:, 1][:, None] - samples[:, 1][None, :]
-    d2 = dx * dx + dy * dy
+    """Minimum distance from each point to the sample points of a cubic [m] (4.1.3).
+
+    When the samples' x never decreases (``cubic_fit`` spaces them evenly
+    along x; checked here), the samples are visited outwards from the point's
+    x, each way only while the squared gap in x alone is below the least
+    squared distance found: a sample beyond is at least that far (rounding is
+    monotone), so the minimum is the one over all samples, to the bit.
+    Otherwise every sample is visited.
+    """
+    sx, sy = samples[:, 0], samples[:, 1]
+    m = sx.shape[0]
+    ordered = True
+    for j in range(1, m):
+        if sx[j] < sx[j - 1]:
+            ordered = False
+            break
     nearest = np.empty(points.shape[0])
     for i in range(points.shape[0]):
-        nearest[i] = d2[i].min()
-    return np.sqrt(nearest)
+        px, py = points[i, 0], points[i, 1]
+        first = np.searchsorted(sx, px) if ordered else 0  # (the first sample with x >= px)
+        least = np.inf
+        for j in range(first, m):
+            dx = px - sx[j]
+            gap = dx * dx
+            if ordered and gap >= least:
+                break
+            dy = py - sy[j]
+            least = min(least, gap + dy * dy)
+        for j in range(first - 1, -1, -1):  # (none unless ordered)
+            dx = px - sx[j]
+            gap = dx * dx
+            if gap >= least:
+                break
+            dy = py - sy[j]
+            least = min(least, gap + dy * dy)
+        nearest[i] = np.sqrt(least)
+    return nearest
 
 
 @kernel
