@@ -117,6 +117,10 @@ def _summary(result: dict) -> str:
         f"  precision  {result['precision_percent']:.1f}% of the model's {extent} within eps",
         f"  map        {paper} {result['map_bytes_ours']} bytes ours; "
         f"occupancy grid {result['grid_bytes_10cm']} bytes at 0.1 m{grid}",
+        *([] if result.get("truth_f_err") is None else [
+            f"  objective  f_err {result['f_err']:.3f} (Eq. 4); the ground-truth model of the same points: "
+            f"{result['truth_primitives']} primitives, f_err {result['truth_f_err']:.3f}, "
+            f"{result['truth_coverage_percent']:.1f}% coverage; ceiling {result['coverage_ceiling_percent']:.1f}%"]),
         f"  time       simulate {result['seconds_simulate']:.2f} s, identify {result['seconds_identify']:.2f} s "
         f"({result['points_per_second']:.0f} points/s)",
     ])
@@ -138,7 +142,20 @@ def main(argv=None) -> int:
         print(f"cmap: error: {error}", file=sys.stderr)
         return 2
     print(json.dumps(result) if args.json else _summary(result))
+    hint = fragmentation_hint(result)
+    if hint:
+        print(hint, file=sys.stderr)
     return 0
+
+
+def fragmentation_hint(result: dict) -> str:
+    """One line for a run whose points mostly stayed single primitives, saying what to try ('' otherwise)."""
+    points, single = result["points"], result.get("single_points") or 0
+    if points == 0 or single <= points / 2:
+        return ""
+    return (f"cmap: note: {single} of {points} points stayed single primitives: alpha {result['alpha']:g} is "
+            f"below what joining these contacts costs (Eq. 3-4); try --alpha {result['eps']:g} (alpha = eps, "
+            f"the top of Eq. 8) and see notebooks/gap_anatomy.ipynb")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -9,6 +9,7 @@ import numpy as np
 import shapely
 
 from .errors import InputError
+from .ground_truth import GAP_KEYS, gap_report, single_points
 from .identify import ConstraintIdentifier
 from .primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
 from .quality3d import quality_report_3d
@@ -145,7 +146,8 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         One per checkpoint (``settings.checkpoints``, or only the whole
         stream): the settings, the quality report
         (``cmaplib.quality.quality_report``) of the model after that many
-        points, forced splits, distance travelled and timings.
+        points, its f_err and the ground-truth numbers beside it
+        (``cmaplib.ground_truth.gap_report``; None in 3-D), forced splits, distance travelled and timings.
     identifier : ConstraintIdentifier
     stream : Stream
     """
@@ -175,8 +177,12 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         done = checkpoint
         if settings.dof == 3:
             report = quality_report_3d(identifier.model_, space.world, settings.eps, surface)
+            report.update({key: None for key in GAP_KEYS}, f_err=identifier.model_.f_err,
+                          single_points=single_points(identifier.model_))
         else:
             report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing)
+            report.update(gap_report(identifier.model_, space, points[:checkpoint], stream.directions[:checkpoint],
+                                     settings.eps, settings.primitives, settings.sample_spacing))
         rows.append({
             "environment": space.world.name,
             "points": checkpoint,

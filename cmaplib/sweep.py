@@ -28,6 +28,9 @@ from .stream import atomic_write_text, read_stream, write_stream
 
 __all__ = ["run_sweep", "grid", "TIMING_COLUMNS", "settings_key"]
 
+#: Version of a run's rows: part of a finished run's file name, so that rows of an older layout are recomputed.
+ROWS_VERSION = 2
+
 #: Columns that measure time and may differ between identical runs.
 TIMING_COLUMNS = ("seconds_simulate", "seconds_identify", "points_per_second")
 
@@ -155,7 +158,7 @@ def run_sweep(runs, cache_dir, n_jobs: int = 2, backend: str = "loky", scheduler
     close()
 
     def run_path(run):
-        return cache / "runs" / f"{settings_key(run)}.json"
+        return cache / "runs" / f"{settings_key(run)}-v{ROWS_VERSION}.json"
 
     pending = [(run, run.replay or str(_stream_path(cache, run))) for run in runs if not run_path(run).exists()]
     unique = list({settings_key(run): (run, path) for run, path in pending}.values())

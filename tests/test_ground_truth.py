@@ -1,0 +1,145 @@
+"""The constraint pieces, the ground-truth assignment model and the coverage ceiling (cmaplib.ground_truth)."""
+
+import numpy as np
+import pytest
+import shapely
+
+from cmaplib.experiment import RunSettings, simulate
+from cmaplib.ground_truth import (assign_points, constraint_pieces, coverage_ceiling_percent, gap_report,
+                                  ground_truth_model)
+from cmaplib.model import ConstraintModel
+from cmaplib.primitives import ArcSegment, LineSegment
+from cmaplib.quality import constraint_samples
+from cmaplib.sim import configuration_space
+from cmaplib.sim.world import World
+
+ALPHA, BETA, EPS = 0.002, 0.1, 0.01
+
+
+def _space(boundary, obstacles=shapely.GeometryCollection(), start=(1.0, 1.0), radius=0.5):
+    return configuration_space(World("hand", boundary, obstacles, shapely.Point(start)), radius)
+
+
+@pytest.fixture(scope="module")
+def square():
+    """A 4 m square room: for a robot of radius 0.5 m, the constraint is the square 0.5 .. 3.5."""
+    return _space(shapely.box(0, 0, 4, 4))
+
+
+def _wall_points(count, x0=1.0, x1=3.0):
+    """``count`` exact contacts on each of the four constraint lines, between x0 and x1 along each."""
+    s = np.linspace(x0, x1, count)
+    low, high = np.full(count, 0.5), np.full(count, 3.5)
+    return np.vstack([np.c_[s, low], np.c_[high, s], np.c_[s, high], np.c_[low, s]])
+
+
+def test_a_square_room_is_four_line_pieces(square):
+    pieces = constraint_pieces(square)
+    assert [p.kind for p in pieces] == ["line"] * 4
+    assert [p.line.length for p in pieces] == pytest.approx([3.0] * 4, abs=1e-12)
+    assert len({p.feature for p in pieces}) == 4
+
+
+def test_dense_points_on_the_walls_give_four_lines_whose_f_err_is_computed_by_hand(square):
+    points = _wall_points(11)
+    model = ground_truth_model(square, points, alpha=ALPHA, beta=BETA)
+    assert model.m == 4
+    assert all(isinstance(p, LineSegment) and p.n_points == 11 for p in model.primitives)
+    # each line: points on it exactly (residual 0), length 2 m, 11 points: err = 0.1 * 2 / 11 (Eq. 3)
+    assert model.f_err == pytest.approx(4 * (BETA * 2.0 / 11) + 4 * ALPHA, abs=1e-12)
+    # the library's primitive: its distance is shapely's
+    line = model.primitives[0]
+    query = np.array([[2.0, 1.7], [0.0, 0.0], [5.0, 0.4]])
+    expected = shapely.distance(line.geometry, shapely.points(query))
+    np.testing.assert_allclose(line.distance(query), expected, atol=1e-12)
+
+
+def test_sparse_points_on_one_wall_stay_single(square):
+    points = np.array([[1.0, 0.5], [3.0, 0.5]])
+    # one line: err = 0.1 * 2 / 2 = 0.1, plus alpha, against 2 alpha as single points
+    model = ground_truth_model(square, points, alpha=ALPHA, beta=BETA)
+    assert model.m == 2 and all(p.n_points == 1 for p in model.primitives)
+    assert model.f_err == pytest.approx(2 * ALPHA, abs=1e-15)
+    report = gap_report(ConstraintModel((), ALPHA, BETA), square, points, None, EPS, "lines")
+    assert report["truth_single_points"] == 2 and report["pieces_reached"] == 1
+
+
+def test_the_coverage_ceiling_of_a_hand_stream(square):
+    points = np.array([[1.0, 0.5], [1.7, 0.5], [2.5, 0.5], [3.5, 2.0]])  # a stretch 1.5 m long and one point
+    samples = constraint_samples(square.constraints)
+    along_stretch = (np.abs(samples[:, 1] - 0.5) < 1e-9) & (samples[:, 0] > 1.0 - EPS) & (samples[:, 0] < 2.5 + EPS)
+    at_point = np.hypot(samples[:, 0] - 3.5, samples[:, 1] - 2.0) < EPS
+    expected = 100.0 * np.mean(along_stretch | at_point)
+    assert coverage_ceiling_percent(square, points, EPS, samples) == pytest.approx(expected, abs=1e-12)
+    # 24 samples every 0.5 m of the 12 m ring, 0.25 m in: 1.25, 1.75, 2.25 on the stretch, none at (3.5, 2.0)
+    assert expected == pytest.approx(100 * 3 / 24)
+
+
+def test_a_box_obstacle_gives_lines_and_quarter_arcs_about_its_corners():
+    space = _space(shapely.box(0, 0, 10, 10), shapely.box(4, 4, 6, 6))
+    pieces = constraint_pieces(space)
+    arcs = [p for p in pieces if p.kind == "arc"]
+    assert len(pieces) == 4 + 8 and len(arcs) == 4
+    corners = {tuple(c) for c in [(4, 4), (6, 4), (6, 6), (4, 6)]}
+    for arc in arcs:
+        coords = np.asarray(arc.line.coords)
+        centre = min(corners, key=lambda c: np.hypot(*(coords[0] - c)))
+        np.testing.assert_allclose(np.hypot(*(coords - centre).T), 0.5, atol=1e-9)
+        assert arc.line.length == pytest.approx(np.pi / 4, rel=1e-3)  # a quarter circle of radius 0.5
+
+
+def test_a_polygonal_circle_is_one_arc_piece_and_its_points_one_arc():
+    island = shapely.Point(5, 5).buffer(2.0, quad_segs=32)  # a 128-gon, as the museum's round walls are drawn
+    space = _space(shapely.box(0, 0, 10, 10), island)
+    pieces = constraint_pieces(space)
+    round_pieces = [p for p in pieces if p.kind == "arc"]
+    assert len(round_pieces) == 1 and round_pieces[0].closed
+    angles = np.linspace(0.3, 2.5, 40)
+    points = np.array([5, 5]) + 2.5 * np.c_[np.cos(angles), np.sin(angles)]
+    model = ground_truth_model(space, points, alpha=ALPHA, beta=BETA, primitives="lines+arcs")
+    assert model.m == 1 and isinstance(model.primitives[0], ArcSegment)
+    assert model.primitives[0].radius == pytest.approx(2.5, abs=1e-3)
+    # without arcs in the primitive set the piece is priced as a line
+    lines = ground_truth_model(space, points, alpha=ALPHA, beta=BETA, primitives="lines")
+    assert all(isinstance(p, LineSegment) for p in lines.primitives)
+
+
+def test_points_go_to_the_piece_of_the_nearest_constraint_segment(square):
+    pieces = constraint_pieces(square)
+    points = np.array([[2.0, 0.51], [3.49, 2.0], [2.0, 3.4], [0.6, 2.0]])
+    owner = assign_points(pieces, points)
+    nearest = [int(np.argmin([shapely.distance(p.line, shapely.Point(x)) for p in pieces])) for x in points]
+    assert owner.tolist() == nearest and len(set(nearest)) == 4
+
+
+def test_the_museum_round_walls_are_arc_pieces():
+    space = RunSettings("nmah").space()
+    pieces = constraint_pieces(space)
+    closed = [p for p in pieces if p.closed]
+    # the island of radius 2 m about (40, 8): one closed arc at 2.5 m
+    island = [p for p in closed if np.allclose(np.asarray(p.line.centroid.coords)[0], (40, 8), atol=1e-2)]
+    assert len(island) == 1 and island[0].kind == "arc"
+    coords = np.asarray(island[0].line.coords)
+    np.testing.assert_allclose(np.hypot(*(coords - (40, 8)).T), 2.5, atol=2e-3)
+
+
+def test_the_aaai1994_exact_stream_ground_truth_model():
+    """The numbers of an independent script over the same stream (the issue that asked for this module)."""
+    settings = RunSettings("aaai1994", points=4000, contact_model="exact")
+    space = settings.space()
+    stream = simulate(settings, space)
+    model = ground_truth_model(space, stream.points, stream.directions, ALPHA, BETA)
+    assert model.m == 204
+    assert model.f_err == pytest.approx(1.305, abs=5e-4)
+    assert model.n == 4000
+
+
+def test_the_truth_coverage_is_eq_9_of_the_truth_model(square):
+    from cmaplib.quality import coverage_percent
+
+    rng = np.random.default_rng(3)
+    points = np.vstack([_wall_points(6), rng.uniform(0.5, 3.5, (5, 2)) * [1, 0] + [0, 0.5]])
+    report = gap_report(ConstraintModel((), ALPHA, BETA), square, points, None, EPS, "lines")
+    truth = ground_truth_model(square, points, alpha=ALPHA, beta=BETA, primitives="lines")
+    assert report["truth_coverage_percent"] == coverage_percent(truth, constraint_samples(square.constraints), EPS)
+    assert report["truth_f_err"] == truth.f_err and report["truth_primitives"] == truth.m
