@@ -9,7 +9,7 @@ import numpy as np
 import shapely
 
 from .errors import InputError
-from .ground_truth import GAP_KEYS, gap_report, single_points
+from .ground_truth import GAP_KEYS, assign_points, constraint_pieces, gap_report, single_points
 from .identify import ConstraintIdentifier
 from .primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
 from .quality3d import quality_report_3d
@@ -168,6 +168,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     points = to_identification(stream.points) if settings.dof == 3 else stream.points
     surface = constraint_surface_samples(space.world) if settings.dof == 3 else None
     checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints} | {len(stream)})
+    owner = assign_points(constraint_pieces(space), stream.points) if settings.dof == 2 and len(stream) else None
     rows, done, seconds_identify = [], 0, 0.0
     for checkpoint in checkpoints:
         started = time.perf_counter()
@@ -182,7 +183,8 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         else:
             report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing)
             report.update(gap_report(identifier.model_, space, points[:checkpoint], stream.directions[:checkpoint],
-                                     settings.eps, settings.primitives, settings.sample_spacing))
+                                     settings.eps, settings.primitives, settings.sample_spacing,
+                                     None if owner is None else owner[:checkpoint]))
         rows.append({
             "environment": space.world.name,
             "points": checkpoint,

@@ -33,12 +33,13 @@ the reasons for each definition.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from math import fsum
 import numpy as np
 import shapely
 import shapely.ops
 from scipy.spatial import cKDTree
 
-from .model import ConstraintModel, map_bytes
+from .model import ConstraintModel, map_bytes, primitive_errors
 from .primitives import PRIMITIVE_TYPES, LineSegment, primitive_set
 from .quality import SAMPLE_SPACING, constraint_samples
 
@@ -268,6 +269,24 @@ def _piece_class(kind: str, primitives):
     return PRIMITIVE_TYPES[kind if kind in kinds else "line"]
 
 
+def _piece_primitives(space, points, directions, alpha, beta, primitives, owner):
+    """Per piece with points: its indices, and its primitive, or None where its points stay single (Eq. 3-4)."""
+    pieces = constraint_pieces(space)
+    chosen = []
+    for j in np.unique(owner):
+        index = np.flatnonzero(owner == j)
+        primitive = _piece_class(pieces[j].kind, primitives).from_arrays(points[index], directions[index])
+        chosen.append((index, primitive if primitive.error(beta) + alpha < len(index) * alpha else None))
+    return chosen
+
+
+def _as_stream(points, directions):
+    points = np.ascontiguousarray(np.reshape(np.asarray(points, dtype=float), (-1, 2)))
+    directions = (np.zeros_like(points) if directions is None else
+                  np.ascontiguousarray(np.reshape(np.asarray(directions, dtype=float), (-1, 2))))
+    return points, directions
+
+
 def ground_truth_model(space, points, directions=None, alpha: float = 0.002, beta: float = 0.1,
                        primitives="lines+arcs+cubics", assignment=None) -> ConstraintModel:
     """The ground-truth assignment model of a 2-D stream (see the module docstring).
@@ -293,16 +312,13 @@ def ground_truth_model(space, points, directions=None, alpha: float = 0.002, bet
     Returns
     -------
     ConstraintModel
+        Piece by piece, each piece's single points in stream order.
     """
-    pieces = constraint_pieces(space)
-    points = np.reshape(np.asarray(points, dtype=float), (-1, 2))
-    directions = np.zeros_like(points) if directions is None else np.reshape(np.asarray(directions, float), (-1, 2))
-    owner = assign_points(pieces, points) if assignment is None else assignment
+    points, directions = _as_stream(points, directions)
+    owner = assign_points(constraint_pieces(space), points) if assignment is None else assignment
     model = []
-    for j in np.unique(owner):
-        index = np.flatnonzero(owner == j)
-        primitive = _piece_class(pieces[j].kind, primitives).from_points(points[index], directions[index])
-        if primitive.error(beta) + alpha < len(index) * alpha:
+    for index, primitive in _piece_primitives(space, points, directions, alpha, beta, primitives, owner):
+        if primitive is not None:
             model.append(primitive)
         else:
             model.extend(LineSegment.from_arrays(points[i:i + 1].copy(), directions[i:i + 1].copy()) for i in index)
@@ -358,8 +374,26 @@ def coverage_ceiling_percent(space, points, eps: float, samples=None, assignment
 
 
 def gap_report(model: ConstraintModel, space, points, directions, eps: float, primitives,
-               spacing: float = SAMPLE_SPACING) -> dict:
+               spacing: float = SAMPLE_SPACING, assignment=None) -> dict:
     """The numbers that split the gap to the paper, by name (``GAP_KEYS``).
+
+    The ground-truth model's numbers are those of :func:`ground_truth_model`
+    (the same f_err to the bit), computed without building its single points.
+
+    Parameters
+    ----------
+    model : ConstraintModel
+        The identified model of ``points``.
+    space : ConfigurationSpace
+    points, directions : array_like, shape (n, 2)
+    eps : float
+        Eq. (9) [m].
+    primitives : str
+        The run's primitive set.
+    spacing : float
+        Of the coverage samples [m].
+    assignment : ndarray, optional
+        :func:`assign_points` of ``points`` (a prefix of a whole stream's is the prefix's).
 
     Returns
     -------
@@ -367,11 +401,12 @@ def gap_report(model: ConstraintModel, space, points, directions, eps: float, pr
         ``f_err``: the model's Eq. (4); ``single_points``: its one-point
         primitives; ``truth_primitives``, ``truth_f_err``,
         ``truth_coverage_percent``, ``truth_map_bytes``: the ground-truth
-        model's; ``truth_single_points``: its points left single (Eq. 4
-        prices their piece higher); ``pieces_reached`` of ``constraint_pieces``:
-        pieces with an assigned point; ``coverage_ceiling_percent``.
+        model's; ``truth_single_points``: its points left single although
+        their piece has others (Eq. 4 prices the piece higher);
+        ``pieces_reached`` of ``constraint_pieces``: pieces with an assigned
+        point; ``coverage_ceiling_percent``.
     """
-    points = np.reshape(np.asarray(points, dtype=float), (-1, 2))
+    points, directions = _as_stream(points, directions)
     pieces = constraint_pieces(space)
     report = {"f_err": model.f_err, "single_points": single_points(model), "constraint_pieces": len(pieces)}
     if len(points) == 0:
@@ -379,38 +414,27 @@ def gap_report(model: ConstraintModel, space, points, directions, eps: float, pr
                 "truth_map_bytes": 0, "truth_single_points": 0, "pieces_reached": 0,
                 "coverage_ceiling_percent": 0.0}
     samples = constraint_samples(space.constraints, spacing)
-    owner = assign_points(pieces, points)
-    truth = ground_truth_model(space, points, directions, model.alpha, model.beta, primitives, owner)
-    reached = len(np.unique(owner))
+    owner = assign_points(pieces, points) if assignment is None else assignment
+    chosen = _piece_primitives(space, points, directions, model.alpha, model.beta, primitives, owner)
+    kept = [primitive for _, primitive in chosen if primitive is not None]
+    single = np.concatenate([index for index, primitive in chosen if primitive is None] or [np.empty(0, int)])
+    errors = primitive_errors(kept, model.beta) + [0.0] * len(single)  # a single point's err_j is 0 (Eq. 3)
+    covered = ConstraintModel(tuple(kept), model.alpha, model.beta).distance(samples) < eps
+    if len(single):
+        distance, _ = cKDTree(points[single]).query(samples, distance_upper_bound=eps)
+        covered |= distance < eps  # Eq. (9) for a one-point primitive: the distance to its point
     return {
         **report,
-        "truth_primitives": truth.m,
-        "truth_f_err": truth.f_err,
-        "truth_coverage_percent": _coverage_percent(truth, samples, eps),
-        "truth_map_bytes": map_bytes(truth.primitives)["paper"],
-        "truth_single_points": sum(p.n_points == 1 for p in truth.primitives) - _single_pieces(owner),
-        "pieces_reached": reached,
+        "truth_primitives": len(errors),
+        "truth_f_err": fsum(errors) + model.alpha * len(errors),
+        "truth_coverage_percent": 100.0 * float(np.mean(covered)),
+        "truth_map_bytes": map_bytes(kept)["paper"] + len(single) * LineSegment.paper_nbytes,
+        "truth_single_points": len(single) - int(np.sum(np.bincount(owner) == 1)),
+        "pieces_reached": len(chosen),
         "coverage_ceiling_percent": coverage_ceiling_percent(space, points, eps, samples, owner),
     }
-
-
-def _coverage_percent(model: ConstraintModel, samples: np.ndarray, eps: float) -> float:
-    """``quality.coverage_percent`` with the one-point primitives measured together (a k-d tree of them)."""
-    single = [p for p in model.primitives if p.n_points == 1 and p.length == 0.0]
-    rest = ConstraintModel(tuple(p for p in model.primitives if not (p.n_points == 1 and p.length == 0.0)),
-                           model.alpha, model.beta)
-    covered = rest.distance(samples) < eps
-    if single:
-        distance, _ = cKDTree(np.vstack([p.points for p in single])).query(samples, distance_upper_bound=eps)
-        covered |= distance < eps
-    return 100.0 * float(np.mean(covered))
 
 
 def single_points(model: ConstraintModel) -> int:
     """Primitives of ``model`` that hold a single constrained point."""
     return int(sum(p.n_points == 1 for p in model.primitives))
-
-
-def _single_pieces(owner: np.ndarray) -> int:
-    """Pieces reached by exactly one point (one primitive either way, not left single by Eq. 4)."""
-    return int(np.sum(np.bincount(owner) == 1))

@@ -10,7 +10,12 @@ import numpy as np
 from .periodic import image_distance
 from .primitives import Primitive
 
-__all__ = ["ConstraintModel", "f_err", "n_combinations", "map_bytes"]
+__all__ = ["ConstraintModel", "f_err", "primitive_errors", "n_combinations", "map_bytes"]
+
+
+def primitive_errors(primitives, beta: float) -> list[float]:
+    """Eq. (3) of each primitive, recomputed from its points: ``sum_i dist(prim_j, x_i) + beta * length / n_j``."""
+    return [float(np.sum(p.distance(p.points))) + beta * p.length / p.n_points for p in primitives]
 
 
 def f_err(primitives, alpha: float, beta: float) -> float:
@@ -19,9 +24,7 @@ def f_err(primitives, alpha: float, beta: float) -> float:
     This is the literal evaluation (every distance of every primitive), used
     by the reference identifier and by tests; ``fsum`` keeps it exactly rounded.
     """
-    errors = [
-        float(np.sum(p.distance(p.points))) + beta * p.length / p.n_points for p in primitives
-    ]
+    errors = primitive_errors(primitives, beta)
     return fsum(errors) + alpha * len(errors)
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["PAPER"]
+__all__ = ["PAPER", "PAPER_MAPS", "paper_map"]
 
 #: The paper's numbers by key. Values are as printed; "max" means "less than".
 PAPER = {
@@ -43,3 +43,19 @@ PAPER = {
     "room3dof_points_3d": {"where": "Section 5.3", "value": 500, "text": "3-D model after 500 points"},
     "room3dof_points_2d": {"where": "Section 5.3", "value": 350, "text": "complete 2-D model after 350 points"},
 }
+
+#: The worlds of the paper's two maps (Figs. 3 and 4) and the prefix of their keys in ``PAPER``.
+PAPER_MAPS = {"aaai1994": "aaai", "nmah": "nmah"}
+
+
+def paper_map(environment: str) -> dict | None:
+    """What the paper states of its map of ``environment``: figure, points, primitives, coverage [%], bytes (max).
+
+    None for a world the paper has no map of.
+    """
+    prefix = PAPER_MAPS.get(environment)
+    if prefix is None:
+        return None
+    return {"figure": PAPER[f"{prefix}_points"]["where"], "points": PAPER[f"{prefix}_points"]["value"],
+            "primitives": PAPER[f"{prefix}_primitives"]["value"], "coverage_percent": PAPER[f"{prefix}_coverage"]["value"],
+            "map_bytes_max": PAPER[f"{prefix}_bytes"]["max"]}

@@ -12,7 +12,7 @@ import shapely
 
 from .sim.car import THETA_SCALE
 
-__all__ = ["plot_world", "plot_constraints", "plot_model", "plot_points", "plot_path", "plot_map",
+__all__ = ["plot_gap_anatomy", "plot_world", "plot_constraints", "plot_model", "plot_points", "plot_path", "plot_map",
            "plot_summary", "plot_polygons", "KIND_COLOURS", "METRIC_LABELS"]
 
 #: Axis labels of the quality numbers.
@@ -169,3 +169,55 @@ def plot_polygons(model, ax=None, axes=(0, 1), period=None, **style):
         ax.set_aspect("auto")  # metres against degrees
     ax.autoscale_view()
     return ax
+
+
+def plot_gap_anatomy(anatomy, ceiling, environment, axes, paper=None):
+    """Greedy (solid) against the ground-truth model (dashed) and the coverage ceiling (dotted), per points per metre.
+
+    Parameters
+    ----------
+    anatomy : DataFrame
+        ``cmaplib.gap_anatomy.anatomy_table`` rows.
+    ceiling : DataFrame
+        ``cmaplib.gap_anatomy.ceiling_curve`` rows, averaged over seeds (``coverage_ceiling_percent``).
+    environment : str
+    axes : three matplotlib Axes
+        Primitives, f_err and coverage.
+    paper : dict, optional
+        ``cmaplib.paper.paper_map`` of the world: its point marked with a star.
+    """
+    part = anatomy[anatomy["environment"] == environment]
+    colours = {}
+    for (contact_model, alpha), group in part.groupby(["contact_model", "alpha"], sort=True):
+        colour = colours.setdefault((contact_model, alpha), f"C{len(colours)}")
+        group = group.sort_values("points_per_metre_mean")
+        x = group["points_per_metre_mean"]
+        for ax, (greedy, truth) in zip(axes, [("primitives", "truth_primitives"), ("f_err", "truth_f_err"),
+                                              ("coverage_percent", "truth_coverage_percent")]):
+            ax.errorbar(x, group[f"{greedy}_mean"], yerr=group[f"{greedy}_std"], color=colour, marker="o",
+                        markersize=3, capsize=2, label=f"greedy, {contact_model}, alpha {alpha:g}")
+            ax.plot(x, group[f"{truth}_mean"], color=colour, linestyle="--", marker="x", markersize=4,
+                    label=f"ground truth, {contact_model}, alpha {alpha:g}")
+    own = ceiling[ceiling["environment"] == environment]
+    for i, (contact_model, group) in enumerate(own.groupby("contact_model", sort=True)):
+        group = group.sort_values("points_per_metre")
+        axes[2].plot(group["points_per_metre"], group["coverage_ceiling_percent"], color="black",
+                     linestyle=[":", "-."][i % 2], label=f"ceiling, {contact_model}")
+    if paper is not None:  # the paper's points over our world's constraint length
+        first = part.iloc[0]
+        x = paper["points"] * first["points_per_metre_mean"] / first["points"]
+        for ax, value in zip(axes, [paper["primitives"], None, paper["coverage_percent"]]):
+            ax.axvline(x, color="tab:red", linestyle=":", linewidth=1)
+            if value is not None:
+                ax.plot([x], [value], "r*", markersize=12, label=f"paper ({paper['figure']})")
+    for ax, label in zip(axes, ["primitives", "f_err (Eq. 4)", "coverage [%]"]):
+        ax.set_xscale("log")
+        ax.set_xlabel("points per metre of constraint")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].set_yscale("log")
+    axes[0].set_title(f"{environment}: primitives")
+    axes[1].set_title(f"{environment}: f_err")
+    axes[2].set_title(f"{environment}: coverage")
+    axes[2].legend(fontsize="x-small")
+    return axes

@@ -12,7 +12,8 @@ REQUIRED_KEYS = {
     "environment", "points", "seed", "controller", "primitive_set", "operation_set", "alpha", "beta", "eps",
     "primitives", "primitives_by_type", "coverage_percent", "precision_percent", "samples", "map_bytes",
     "map_bytes_ours", "grid_bytes_10cm", "forced_splits", "seconds_simulate", "seconds_identify",
-    "points_per_second",
+    "points_per_second", "f_err", "truth_primitives", "truth_f_err", "truth_coverage_percent",
+    "coverage_ceiling_percent",
 }
 
 
@@ -29,6 +30,30 @@ def test_identify_json_has_every_key(capsys):
     assert 0.0 <= result["coverage_percent"] <= 100.0 and 0.0 <= result["precision_percent"] <= 100.0
     assert (result["alpha"], result["beta"], result["eps"]) == (0.002, 0.1, 0.01)
     assert result["primitive_set"] == "lines+arcs+cubics" and result["operation_set"] == "E"
+
+
+def test_identify_json_carries_the_objective_and_the_ground_truth(capsys):
+    from cmaplib.experiment import RunSettings, run_identification
+    from cmaplib.ground_truth import ground_truth_model
+
+    result = _identify(capsys, "--contact-model", "exact")
+    settings = RunSettings("fig1_office", points=150, contact_model="exact")
+    _, identifier, stream = run_identification(settings)
+    assert result["f_err"] == identifier.model_.f_err  # Eq. (4), evaluated literally
+    truth = ground_truth_model(settings.space(), stream.points, stream.directions)
+    assert (result["truth_primitives"], result["truth_f_err"]) == (truth.m, truth.f_err)
+    assert result["truth_coverage_percent"] <= result["coverage_ceiling_percent"]
+
+
+def test_identify_hints_when_most_points_stay_single(capsys):
+    # stepping contacts at the paper's alpha: the model fragments
+    assert main(["identify", "fig1_office", "--points", "150"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("cmap: note: ") and "--alpha 0.01" in err[0]
+    assert "gap_anatomy" in err[0]
+    # at alpha = eps most points join: no hint
+    assert main(["identify", "fig1_office", "--points", "150", "--alpha", "0.01", "--contact-model", "exact"]) == 0
+    assert capsys.readouterr().err == ""
 
 
 def test_same_seed_same_json_but_timings(capsys):

@@ -74,35 +74,41 @@ def test_environment_table(quick):
 def test_map_tables(quick):
     for name, paper in [("fig03_aaai_map", 197), ("fig04_museum_map", 125)]:
         t = table(quick, name)
-        assert list(t["contact_model"]) == QUICK_PARAMETERS[name]["contact_models"]
+        contact_models = QUICK_PARAMETERS[name]["contact_models"]
+        assert list(t["contact_model"]) == contact_models * 2 and list(t["alpha"]) == [0.002] * 2 + [0.01] * 2
         assert t["coverage_percent_mean"].between(0, 100).all()
         assert t["precision_percent_mean"].between(0, 100).all()
         assert (t["paper_primitives"] == paper).all()
         runs = table(quick, f"{name}_runs")
-        assert len(runs) == len(QUICK_PARAMETERS[name]["contact_models"])
+        assert len(runs) == 2 * len(contact_models)
         assert (runs["points"] == QUICK_PARAMETERS[name]["points"]).all()
+        # the ground truth beside every run: a model of the same points, within the ceiling
+        assert (runs["truth_primitives"] <= runs["points"]).all()
+        assert (runs["truth_coverage_percent"] <= runs["coverage_ceiling_percent"] + 1e-9).all()
+        assert (runs["f_err"] > 0).all() and (runs["truth_f_err"] > 0).all()
 
 
 def test_sweep_tables(quick):
     t = table(quick, "fig05_06_primitive_sets")
-    assert len(t) == 2 * 3 * 2 and set(t["points"]) == {200, 400}
+    assert len(t) == 2 * 2 * 3 * 2 and set(t["points"]) == {200, 400} and set(t["alpha"]) == {0.002, 0.01}
     t = table(quick, "fig07_operation_sets")
-    assert list(t["operation_set"]) == list("ABCDE")
+    assert list(t["operation_set"]) == list("ABCDE") * 2 and list(t["alpha"]) == [0.002] * 5 + [0.01] * 5
     assert (t["primitives_mean"] >= 1).all()
     t = table(quick, "fig08_alpha")
     assert len(t) == 2 * 4
     study = table(quick, "fig08_alpha_study")
     assert set(study["knee_alpha"]) <= {0.001, 0.002, 0.01, 0.05}
     assert study["alpha_rule_mean"].between(0.001, 0.01).all()
-    assert list(table(quick, "fig09_beta")["beta"]) == [0.02, 0.1, 0.5]
+    assert list(table(quick, "fig09_beta")["beta"]) == [0.02, 0.1, 0.5] * 2
     fig10 = table(quick, "fig10_wall_following")
-    assert list(fig10["points"]) == [100, 200, 300] * 2 and sorted(set(fig10["wall_spacing"])) == [0.03, 0.25]
+    assert list(fig10["points"]) == [100, 200, 300] * 4 and sorted(set(fig10["wall_spacing"])) == [0.03, 0.25]
+    assert sorted(set(fig10["alpha"])) == [0.002, 0.01]
 
 
 def test_three_dof_tables(quick):
     t = table(quick, "fig11_12_three_dof")
     configurations = list(dict.fromkeys(t["configuration"]))
-    assert len(configurations) == 2 + 4 + 2  # paper alpha x seam, ours x polygon kind x seam, 2-D x contact
+    assert len(configurations) == 2 + 4 + 4  # paper alpha x seam, ours x polygon kind x seam, 2-D x contact x alpha
     assert sum(c.startswith("3-D") and "periodic" in c for c in configurations) == 3
     assert set(t["points"]) == {100, 200, 300}
     assert t["coverage_percent_mean"].between(0, 100).all() and t["precision_percent_mean"].between(0, 100).all()
@@ -112,7 +118,7 @@ def test_three_dof_tables(quick):
     assert list(seam["periodic"]) == [False, True]
     assert seam.loc[0, "polygons_across_the_seam"] == 0  # without the option nothing can cross theta = 0
     summary = table(quick, "summary")
-    assert (summary["where"] == "Section 5.3").sum() == 2 + 6
+    assert (summary["where"] == "Section 5.3").sum() == 2 + 6  # 2-D: one row per contact model, both alphas
 
 
 def test_exploration_tables(quick):
@@ -138,10 +144,31 @@ def test_memory_table(quick):
 
 
 def test_summary_table(quick):
-    t = table(quick, "summary")
-    assert set(t["verdict"]) <= {"reproduced", "differs", "not reproduced"}
+    from cmaplib.verdicts import CAUSES, SUMMARY_COLUMNS
+
+    t = table(quick, "summary").fillna("")
+    assert list(t.columns) == SUMMARY_COLUMNS
+    verdicts = {"reproduced", "differs", "not measured"}
+    assert set(t["verdict_paper_alpha"]) <= verdicts and set(t["verdict_alpha_eps"]) <= verdicts
     assert len(t) >= 25
-    assert t.loc[t["paper says"].str.contains("3.23e11"), "verdict"].item() == "reproduced"
+    assert t.loc[t["paper says"].str.contains("3.23e11"), "verdict_paper_alpha"].item() == "reproduced"
+    differs = t[t["verdict_paper_alpha"] == "differs"]
+    causes = differs["cause"].str.split("; ").explode()
+    assert (differs["cause"] != "").all() and set(causes) <= set(CAUSES)  # every "differs" has a cause
+    assert (t.loc[t["verdict_paper_alpha"] != "differs", "cause"] == "").all()
+
+
+def test_gap_anatomy_tables(quick):
+    t = table(quick, "gap_anatomy")
+    parameters = QUICK_PARAMETERS["gap_anatomy"]
+    assert sorted(set(t["points"])) == parameters["counts"] and set(t["alpha"]) == {0.002, 0.01}
+    assert (t["coverage_ceiling_percent_mean"] >= t["truth_coverage_percent_mean"] - 1e-9).all()
+    # the ceiling rises with the points
+    ceiling = table(quick, "gap_anatomy_ceiling").sort_values("points")
+    assert ceiling["points"].tolist() == parameters["ceiling_counts"]
+    assert ceiling["coverage_ceiling_percent"].is_monotonic_increasing
+    density = table(quick, "gap_anatomy_density")
+    assert list(density["environment"]) == ["aaai1994"] and density["paper_coverage_percent"].item() == 99.3
 
 
 def _books(tmp_path, sources):

@@ -1,0 +1,113 @@
+"""The verdict rules and the cause rules of the summary (cmaplib.verdicts), on hand-made rows."""
+
+import math
+
+import pandas as pd
+import pytest
+
+from cmaplib.verdicts import (CAUSES, SUMMARY_COLUMNS, below_verdict, count_causes, count_verdict, coverage_causes,
+                              describe_causes, fig5_verdict, fig6_verdict, percent_verdict, range_verdict,
+                              summary_table, trend_cause)
+
+
+def test_count_and_percent_tolerances():
+    assert count_verdict(246, 197) == "reproduced"  # 24.9% above
+    assert count_verdict(247, 197) == "differs"  # 25.4% above
+    assert count_verdict(148, 197) == "reproduced" and count_verdict(147, 197) == "differs"
+    assert percent_verdict(97.3, 99.3) == "reproduced" and percent_verdict(97.2, 99.3) == "differs"
+    assert percent_verdict(66.9, 62.0, tolerance=5.0) == "reproduced"
+    assert below_verdict(13999, 14000) == "reproduced" and below_verdict(14000, 14000) == "differs"
+    assert range_verdict(0.05, 0.05, 0.15) == "reproduced" and range_verdict(0.2, 0.05, 0.15) == "differs"
+
+
+def test_trend_rules():
+    assert fig5_verdict(lines=100, lines_arcs=85) == "reproduced"
+    assert fig5_verdict(lines=100, lines_arcs=75) == "differs"  # arcs remove more than 20%
+    assert fig5_verdict(lines=100, lines_arcs=101) == "differs"  # arcs must not add
+    assert fig6_verdict(300, 87, 90) == "reproduced"
+    assert fig6_verdict(300, 280, 280) == "differs"  # arcs remove less than 10%
+    assert fig6_verdict(300, 100, 120) == "differs"  # cubics change it by more than 15%
+
+
+def _row(**values):
+    base = {"f_err": 1.0, "truth_f_err": 1.0, "truth_single_points": 0, "pieces_reached": 100,
+            "constraint_pieces": 100}
+    return {**base, **values}
+
+
+def test_coverage_shares_add_up_to_the_difference_and_come_largest_first():
+    row = _row(coverage_percent=70.0, truth_coverage_percent=88.0, coverage_ceiling_percent=92.0,
+               f_err=1.5, truth_f_err=1.3, truth_single_points=40)
+    causes = coverage_causes(99.3, row)
+    assert [name for name, _ in causes] == ["optimiser", "density", "objective"]
+    assert dict(causes) == pytest.approx({"optimiser": 18.0, "density": 7.3, "objective": 4.0})
+    assert sum(size for _, size in causes) == pytest.approx(99.3 - 70.0)
+
+
+def test_the_optimiser_is_not_blamed_within_two_percent_of_the_ground_truth_f_err():
+    row = _row(coverage_percent=80.0, truth_coverage_percent=90.0, coverage_ceiling_percent=99.5,
+               f_err=1.02, truth_f_err=1.0, truth_single_points=3)
+    causes = coverage_causes(99.3, row)
+    # the truth-greedy share (10 points) is left over, as "not explained"
+    assert [name for name, _ in causes] == ["objective", "not explained"]
+    assert dict(causes)["not explained"] == pytest.approx(10.0 - 0.2)
+
+
+def test_a_small_share_is_not_a_cause():
+    row = _row(coverage_percent=90.0, truth_coverage_percent=90.5, coverage_ceiling_percent=91.0,
+               f_err=2.0, truth_f_err=1.0, truth_single_points=1)
+    # gap 9.3: density 8.3 (a cause), objective 0.5 and optimiser 0.5 (under 10% of the gap)
+    assert coverage_causes(99.3, row) == [("density", pytest.approx(8.3))]
+
+
+def test_count_shares_with_the_world_as_reconstruction():
+    # greedy 492, ground truth 204, pieces reached 116 of 116, paper 197
+    row = _row(primitives=492, truth_primitives=204, pieces_reached=116, constraint_pieces=116,
+               f_err=1.873, truth_f_err=1.305, truth_single_points=88)
+    causes = count_causes(197, row)
+    assert causes[0] == ("optimiser", 288)
+    assert ("objective", 88) in causes
+    # our world has 116 pieces where the paper's map has 197 primitives: against the difference, not a cause
+    assert "reconstruction" not in dict(causes)
+    assert sum(size for _, size in causes) == pytest.approx(492 - 197 - (116 - 197))
+
+
+def test_fewer_primitives_than_the_paper_blames_the_world_and_the_unreached_pieces():
+    row = _row(primitives=14, truth_primitives=12, pieces_reached=10, constraint_pieces=64, f_err=1.0,
+               truth_f_err=1.0, truth_single_points=2)
+    causes = dict(count_causes(42, row))
+    assert causes["density"] == -54 and "reconstruction" not in causes  # 64 pieces: more than the paper's 42
+    assert set(causes) <= set(CAUSES)
+
+
+def test_no_difference_no_cause_and_trends():
+    assert coverage_causes(99.3, _row(coverage_percent=99.3, truth_coverage_percent=99.0,
+                                      coverage_ceiling_percent=99.5)) == []
+    assert trend_cause(True)[0][0] == "optimiser" and trend_cause(False)[0][0] == "objective"
+    names, why = describe_causes([("optimiser", 18.0), ("density", 7.3)], " points")
+    assert names == "optimiser; density" and why == "optimiser +18.0 points, density +7.3 points"
+    assert describe_causes([("not explained", math.nan)]) == ("not explained", "")
+
+
+def test_summary_table_from_hand_made_tables(tmp_path):
+    tables = tmp_path / "tables"
+    tables.mkdir()
+    common = {"contact_model": "exact", "map_kB": 9.0, "f_err": 1.873, "truth_f_err": 1.305,
+              "truth_single_points": 88, "pieces_reached": 116, "constraint_pieces": 116}
+    rows = [{**common, "alpha": 0.002, "primitives": 492, "truth_primitives": 204, "coverage_percent": 68.9,
+             "truth_coverage_percent": 88.3, "coverage_ceiling_percent": 92.3},
+            {**common, "alpha": 0.01, "primitives": 190, "truth_primitives": 180, "coverage_percent": 97.5,
+             "truth_coverage_percent": 97.0, "coverage_ceiling_percent": 97.3, "f_err": 2.0, "truth_f_err": 2.0}]
+    pd.DataFrame([{f"{k}_mean" if k not in ("alpha", "contact_model") else k: v for k, v in r.items()} for r in rows]
+                 ).to_csv(tables / "fig03_aaai_map.csv", index=False)
+    summary = summary_table(tables)
+    assert list(summary.columns) == SUMMARY_COLUMNS
+    fig3 = summary[summary["where"] == "Fig. 3"].set_index("paper says")
+    assert fig3.loc["197 primitives", "verdict_paper_alpha"] == "differs"
+    assert fig3.loc["197 primitives", "verdict_alpha_eps"] == "reproduced"  # 190 within 25% of 197
+    assert fig3.loc["197 primitives", "cause"].startswith("optimiser")
+    assert fig3.loc["99.3% coverage", "verdict_alpha_eps"] == "reproduced"  # 97.5 within 2 points
+    assert fig3.loc["99.3% coverage", "cause"] == "optimiser; density; objective"
+    assert fig3.loc["less than 14 kB", "verdict_paper_alpha"] == "reproduced"
+    assert (summary.loc[summary["verdict_paper_alpha"] == "reproduced", "cause"] == "").all()
+    assert summary.loc[summary["paper says"].str.contains("3.23e11"), "verdict_paper_alpha"].item() == "reproduced"
