@@ -18,7 +18,8 @@ from .ground_truth import assign_points, constraint_pieces, coverage_ceiling_per
 from .quality import constraint_samples
 from .study import summarize
 
-__all__ = ["GAP_METRICS", "anatomy_table", "ceiling_curve", "density_to_reach", "optimiser_excess_percent"]
+__all__ = ["GAP_METRICS", "anatomy_table", "ceiling_curve", "ceiling_curves", "density_to_reach",
+           "optimiser_excess_percent"]
 
 #: The greedy's numbers and the ground-truth model's, side by side (greedy first).
 GAP_METRICS = ("primitives", "truth_primitives", "f_err", "truth_f_err", "coverage_percent",
@@ -63,6 +64,18 @@ def ceiling_curve(settings: RunSettings, counts) -> pd.DataFrame:
                      "coverage_ceiling_percent": coverage_ceiling_percent(space, stream.points[:count], settings.eps,
                                                                           samples, owner[:count])})
     return pd.DataFrame(rows)
+
+
+def ceiling_curves(runs, counts, n_jobs: int = 2) -> pd.DataFrame:
+    """:func:`ceiling_curve` of each settings object of ``runs``, on ``n_jobs`` worker processes, in the order of ``runs``."""
+    from joblib import Parallel, delayed
+
+    runs = list(runs)
+    if n_jobs == 1 or len(runs) == 1:
+        curves = [ceiling_curve(run, counts) for run in runs]
+    else:
+        curves = Parallel(n_jobs=n_jobs)(delayed(ceiling_curve)(run, counts) for run in runs)
+    return pd.concat(curves, ignore_index=True)
 
 
 def density_to_reach(curve: pd.DataFrame, goal: float, x: str = "points_per_metre",

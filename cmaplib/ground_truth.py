@@ -269,12 +269,18 @@ def _piece_class(kind: str, primitives):
     return PRIMITIVE_TYPES[kind if kind in kinds else "line"]
 
 
+def _groups(owner: np.ndarray):
+    """(piece, indices of its points in stream order) for each piece with points, in piece order."""
+    order = np.argsort(owner, kind="stable")
+    pieces, starts = np.unique(owner[order], return_index=True)
+    return zip(pieces.tolist(), np.split(order, starts[1:]))
+
+
 def _piece_primitives(space, points, directions, alpha, beta, primitives, owner):
     """Per piece with points: its indices, and its primitive, or None where its points stay single (Eq. 3-4)."""
     pieces = constraint_pieces(space)
     chosen = []
-    for j in np.unique(owner):
-        index = np.flatnonzero(owner == j)
+    for j, index in _groups(owner):
         primitive = _piece_class(pieces[j].kind, primitives).from_arrays(points[index], directions[index])
         chosen.append((index, primitive if primitive.error(beta) + alpha < len(index) * alpha else None))
     return chosen
@@ -325,18 +331,36 @@ def ground_truth_model(space, points, directions=None, alpha: float = 0.002, bet
     return ConstraintModel(tuple(model), alpha, beta)
 
 
+def _substring(coords: np.ndarray, along: np.ndarray, start: float, stop: float) -> shapely.Geometry:
+    """The polyline ``coords`` (cumulative lengths ``along``) from length ``start`` to ``stop`` (a Point if equal)."""
+    def at(distance):
+        i = min(max(int(np.searchsorted(along, distance, side="right")) - 1, 0), len(along) - 2)
+        span = along[i + 1] - along[i]
+        fraction = 0.0 if span == 0.0 else (distance - along[i]) / span
+        return coords[i] + fraction * (coords[i + 1] - coords[i])
+
+    if stop <= start:
+        return shapely.Point(at(start))
+    inner = coords[(along > start) & (along < stop)]
+    return shapely.LineString(np.vstack([at(start), inner, at(stop)]))
+
+
 def _stretch(piece: ConstraintPiece, points: np.ndarray) -> shapely.Geometry:
     """The part of ``piece`` between its extreme assigned points (a closed piece: less its largest gap)."""
-    along = np.sort(shapely.line_locate_point(piece.line, shapely.points(points)))
-    if piece.closed and len(along) > 1:
+    coords = np.asarray(piece.line.coords)
+    positions = np.sort(shapely.line_locate_point(piece.line, shapely.points(points)))
+    if piece.closed and len(positions) > 1:
         total = piece.line.length
-        gaps = np.diff(np.r_[along, along[0] + total])
+        gaps = np.diff(np.r_[positions, positions[0] + total])
         widest = int(np.argmax(gaps))
-        start = along[(widest + 1) % len(along)]
-        stop = start + total - gaps[widest]
-        doubled = shapely.LineString(np.vstack([np.asarray(piece.line.coords), np.asarray(piece.line.coords)[1:]]))
-        return shapely.ops.substring(doubled, start, stop)
-    return shapely.ops.substring(piece.line, along[0], along[-1])
+        start = positions[(widest + 1) % len(positions)]
+        coords = np.vstack([coords, coords[1:]])  # twice round, so that a stretch may run over the seam
+        return _substring(coords, _cumulative(coords), start, start + total - gaps[widest])
+    return _substring(coords, _cumulative(coords), positions[0], positions[-1])
+
+
+def _cumulative(coords: np.ndarray) -> np.ndarray:
+    return np.r_[0.0, np.cumsum(np.hypot(*np.diff(coords, axis=0).T))]
 
 
 def coverage_ceiling_percent(space, points, eps: float, samples=None, assignment=None) -> float:
@@ -359,17 +383,12 @@ def coverage_ceiling_percent(space, points, eps: float, samples=None, assignment
     if len(points) == 0:
         return 0.0
     owner = assign_points(pieces, points) if assignment is None else assignment
-    stretches = [_stretch(pieces[j], points[owner == j]) for j in np.unique(owner)]
-    found, _ = shapely.STRtree(stretches).query(shapely.points(samples), predicate="dwithin", distance=eps)
-    near = np.zeros(len(samples), dtype=bool)
-    near[found] = True
-    # dwithin is <= eps; Eq. (9) is < eps
-    candidates = np.flatnonzero(near)
+    stretches = np.array([_stretch(pieces[j], points[index]) for j, index in _groups(owner)], dtype=object)
+    sample_points = shapely.points(samples)
+    # the pairs within eps (dwithin is <= eps), then Eq. (9)'s strict < eps on their distance
+    sample, stretch = shapely.STRtree(stretches).query(sample_points, predicate="dwithin", distance=eps)
     covered = np.zeros(len(samples), dtype=bool)
-    if len(candidates):
-        distance = shapely.distance(shapely.points(samples[candidates])[:, None],
-                                    np.array(stretches, dtype=object)[None, :]).min(axis=1)
-        covered[candidates] = distance < eps
+    covered[sample[shapely.distance(sample_points[sample], stretches[stretch]) < eps]] = True
     return 100.0 * float(covered.mean())
 
 

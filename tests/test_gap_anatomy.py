@@ -41,3 +41,12 @@ def test_anatomy_table_averages_runs_and_the_optimiser_excess():
     assert table["optimiser_excess_percent_mean"].item() == pytest.approx(30.0)  # (10% + 50%) / 2
     assert optimiser_excess_percent(1.305 * 1.02, 1.305) == pytest.approx(2.0)
     assert np.isclose(table["primitives_mean"].item(), 15.0)
+
+
+def test_ceiling_curves_in_parallel_are_the_curves_one_by_one():
+    from cmaplib.gap_anatomy import ceiling_curves
+
+    runs = [RunSettings("fig1_office", contact_model="exact", seed=seed) for seed in (0, 1)]
+    together = ceiling_curves(runs, [50, 100], n_jobs=2)
+    alone = pd.concat([ceiling_curve(run, [50, 100]) for run in runs], ignore_index=True)
+    pd.testing.assert_frame_equal(together, alone)

@@ -143,3 +143,19 @@ def test_the_truth_coverage_is_eq_9_of_the_truth_model(square):
     truth = ground_truth_model(square, points, alpha=ALPHA, beta=BETA, primitives="lines")
     assert report["truth_coverage_percent"] == coverage_percent(truth, constraint_samples(square.constraints), EPS)
     assert report["truth_f_err"] == truth.f_err and report["truth_primitives"] == truth.m
+
+
+@pytest.mark.parametrize("first, last", [(0.3, 2.5), (4.0, 2 * np.pi + 1.5)])  # the second runs over the ring's seam
+def test_the_ceiling_of_a_closed_piece_leaves_out_its_largest_gap(first, last):
+    island = shapely.Point(5, 5).buffer(2.0, quad_segs=32)
+    space = _space(shapely.box(0, 0, 10, 10), island)
+    angles = np.linspace(first, last, 30)
+    points = np.array([5, 5]) + 2.5 * np.c_[np.cos(angles), np.sin(angles)]
+    samples = constraint_samples(space.constraints)
+    on_island = np.abs(np.hypot(*(samples - 5).T) - 2.5) < 0.01
+    angle = np.mod(np.arctan2(samples[:, 1] - 5, samples[:, 0] - 5) - first, 2 * np.pi)
+    within = on_island & (angle <= last - first)
+    percent = coverage_ceiling_percent(space, points, EPS, samples)
+    # the samples of the island between the extreme points, give or take the one at each end
+    assert abs(percent * len(samples) / 100 - within.sum()) <= 2
+    assert within.sum() > 10
