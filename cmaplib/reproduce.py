@@ -104,20 +104,26 @@ def default_jobs() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def schedule(names, out_dir) -> list[str]:
+def schedule(names, out_dir, fallback_dir=None) -> list[str]:
     """``names`` in the order to start them: longest first by their last run in ``out_dir``.
 
     Starting the longest first keeps the workers busy to the end (the
-    durations papermill recorded in the executed notebooks; a notebook that
-    never ran comes first, in ``NOTEBOOKS`` order). The notebooks of
+    durations papermill recorded in the executed notebooks). A notebook that
+    never ran in ``out_dir`` takes its duration in ``fallback_dir`` (the
+    committed results, for a first QUICK run: the same notebooks are long
+    there), else comes first, in ``NOTEBOOKS`` order. The notebooks of
     ``RUN_LAST`` are not included: they read the others' tables.
     """
-    def last_duration(name):
+    def duration(directory, name):
         try:
-            book = json.loads((Path(out_dir) / "notebooks" / f"{name}.ipynb").read_text())
+            book = json.loads((Path(directory) / "notebooks" / f"{name}.ipynb").read_text())
             return float(book["metadata"]["papermill"]["duration"])
         except (OSError, ValueError, KeyError, TypeError):
             return math.inf
+
+    def last_duration(name):
+        seconds = duration(out_dir, name)
+        return duration(fallback_dir, name) if math.isinf(seconds) and fallback_dir is not None else seconds
     rest = [n for n in names if n not in RUN_LAST]
     return sorted(rest, key=lambda n: (-last_duration(n), rest.index(n)))
 
@@ -180,7 +186,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        for future in [pool.submit(execute, name) for name in schedule(selected, out_dir)]:
+        for future in [pool.submit(execute, name) for name in schedule(selected, out_dir, NOTEBOOK_DIR.parent / "results")]:
             future.result()  # (an unexpected error is raised here, not lost)
     for name in selected:
         if name in RUN_LAST and not failed.is_set():

@@ -238,6 +238,11 @@ def test_schedule_starts_the_longest_first_and_the_never_run_before_them(tmp_pat
     (tmp_path / "notebooks" / "broken.ipynb").write_text("{not json")
     names = ("short", "broken", "long", "new", "middle", "summary")
     assert schedule(names, tmp_path) == ["broken", "new", "long", "middle", "short"]
+    # a first QUICK run takes the durations of the committed results where it has none of its own
+    committed = tmp_path / "committed"
+    (committed / "notebooks").mkdir(parents=True)
+    (committed / "notebooks" / "new.ipynb").write_text(json.dumps({"metadata": {"papermill": {"duration": 100.0}}}))
+    assert schedule(names, tmp_path, committed) == ["broken", "long", "new", "middle", "short"]
 
 
 def test_output_of_notebooks_running_together_is_prefixed_line_by_line():
