@@ -149,13 +149,16 @@ def main(argv=None) -> int:
 
 
 def fragmentation_hint(result: dict) -> str:
-    """One line for a run whose points mostly stayed single primitives, saying what to try ('' otherwise)."""
-    points, single = result["points"], result.get("single_points") or 0
-    if points == 0 or single <= points / 2:
+    """One line for a run whose map is mostly single points, saying what to try ('' otherwise).
+
+    Mostly: more than half of the primitives hold one point (docs/decisions.md, "The hint").
+    """
+    primitives, single = result["primitives"], result.get("single_points") or 0
+    if primitives == 0 or single <= primitives / 2:
         return ""
-    return (f"cmap: note: {single} of {points} points stayed single primitives: alpha {result['alpha']:g} is "
-            f"below what joining these contacts costs (Eq. 3-4); try --alpha {result['eps']:g} (alpha = eps, "
-            f"the top of Eq. 8) and see notebooks/gap_anatomy.ipynb")
+    return (f"cmap: note: {single} of {primitives} primitives hold a single point ({single} of {result['points']} "
+            f"points): alpha {result['alpha']:g} is below what joining these contacts costs (Eq. 3-4); try "
+            f"--alpha {result['eps']:g} (alpha = eps, the top of Eq. 8) and see notebooks/gap_anatomy.ipynb")
 
 
 if __name__ == "__main__":  # pragma: no cover
