@@ -55,16 +55,25 @@ LENGTH_CHORDS = 20
 def segment_distance(points, start, end):
     """Euclidean distance from each point to the segment ``start``-``end`` [m] (2 or 3 dimensions).
 
-    A zero-length segment is a point.
+    A zero-length segment is a point. One pass over the points (the sums in
+    coordinate order, as ``np.sum`` over a row adds them).
     """
-    delta = end - start
-    length_sq = np.sum(delta * delta)
-    rel = points - start
-    if length_sq == 0.0:
-        return np.sqrt(np.sum(rel * rel, axis=1))
-    t = np.minimum(np.maximum(np.sum(rel * delta, axis=1) / length_sq, 0.0), 1.0)
-    foot = rel - np.outer(t, delta)
-    return np.sqrt(np.sum(foot * foot, axis=1))
+    n, dimension = points.shape
+    length_sq = 0.0
+    for d in range(dimension):
+        length_sq += (end[d] - start[d]) * (end[d] - start[d])
+    out = np.empty(n)
+    for i in range(n):
+        along = 0.0
+        for d in range(dimension):
+            along += (points[i, d] - start[d]) * (end[d] - start[d])
+        t = 0.0 if length_sq == 0.0 else np.minimum(np.maximum(along / length_sq, 0.0), 1.0)
+        squared = 0.0
+        for d in range(dimension):
+            foot = (points[i, d] - start[d]) - t * (end[d] - start[d])
+            squared += foot * foot
+        out[i] = np.sqrt(squared)
+    return out
 
 
 @kernel
@@ -108,19 +117,45 @@ def hull_vertices(points):
 
 @kernel
 def extreme_candidates(points):
-    """Sorted indices of the points that can be a farthest pair: all of them, or the hull's corners past 64."""
+    """Sorted indices of the points that can be in a farthest pair: all of them up to 64.
+
+    Past 64, a point stays only if its farthest possible partner, the far
+    corner of the points' bounding box, is at least as far as the farthest
+    of the four extreme points (first of least and greatest x and y) are
+    from each other: every point of a farthest pair does (rounding is
+    monotone, so the bound holds in floating point too). Past 64 survivors,
+    the convex hull's corners of those: every farthest pair is two corners
+    or points coincident with them.
+    """
     n = points.shape[0]
-    return np.arange(n) if n <= 64 else hull_vertices(points)
+    if n <= 64:
+        return np.arange(n)
+    x, y = points[:, 0], points[:, 1]
+    extremes = np.array([np.argmin(x), np.argmax(x), np.argmin(y), np.argmax(y)])
+    reach = 0.0
+    for a in extremes:
+        for b in extremes:
+            reach = max(reach, (x[a] - x[b]) * (x[a] - x[b]) + (y[a] - y[b]) * (y[a] - y[b]))
+    lo_x, hi_x, lo_y, hi_y = x[extremes[0]], x[extremes[1]], y[extremes[2]], y[extremes[3]]
+    keep = np.empty(n, dtype=np.int64)
+    count = 0
+    for i in range(n):
+        far_x = max((x[i] - lo_x) * (x[i] - lo_x), (x[i] - hi_x) * (x[i] - hi_x))
+        far_y = max((y[i] - lo_y) * (y[i] - lo_y), (y[i] - hi_y) * (y[i] - hi_y))
+        if far_x + far_y >= reach:
+            keep[count] = i
+            count += 1
+    kept = keep[:count]
+    return kept if count <= 64 else kept[hull_vertices(points[kept])]
 
 
 @kernel
 def farthest_pair(points):
     """Indices (i, j), i <= j, of the two points farthest apart.
 
-    Brute force over the candidate pairs (sorted indices: all points, or the
-    convex hull's corners, which hold every farthest pair: the first of
-    coincident points, the only one a tie can pick); ties go to the pair
-    that comes first in row-major order.
+    Brute force over the candidate pairs (``extreme_candidates``, sorted;
+    of coincident points a tie picks the first, as it would among all
+    points); ties go to the pair that comes first in row-major order.
     """
     candidates = extreme_candidates(points)
     x = points[candidates, 0]
@@ -131,6 +166,48 @@ def farthest_pair(points):
     a, b = flat // len(candidates), flat % len(candidates)
     i, j = candidates[a], candidates[b]
     return (i, j) if i <= j else (j, i)
+
+
+@kernel
+def _line_fit(points, directions):
+    """``line_fit``, and each point's distance to the segment."""
+    n = points.shape[0]
+    approach_x, approach_y, sum_x, sum_y = 0.0, 0.0, 0.0, 0.0
+    for i in range(n):
+        approach_x += directions[i, 0]
+        approach_y += directions[i, 1]
+        sum_x += points[i, 0]
+        sum_y += points[i, 1]
+    centroid = np.array([sum_x / n, sum_y / n])
+    sxx, syy, sxy = 0.0, 0.0, 0.0
+    for i in range(n):
+        rx, ry = points[i, 0] - centroid[0], points[i, 1] - centroid[1]
+        sxx += rx * rx
+        syy += ry * ry
+        sxy += rx * ry
+    if sxx + syy == 0.0:
+        # coincident points: the wall runs across the motion direction
+        moving = approach_x != 0.0 or approach_y != 0.0
+        theta = np.arctan2(approach_y, approach_x) + np.pi / 2 if moving else 0.0
+    else:
+        # principal axis of the scatter matrix (total least squares)
+        theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+    frame = np.empty((5, 2))
+    frame[0] = centroid
+    direction = frame[1]
+    direction[0], direction[1] = np.cos(theta), np.sin(theta)
+    normal = frame[2]
+    normal[0], normal[1] = -direction[1], direction[0]
+    if normal[0] * approach_x + normal[1] * approach_y < 0.0:
+        normal[0], normal[1] = -normal[0], -normal[1]
+    t_min, t_max = np.inf, -np.inf
+    for i in range(n):
+        t = (points[i, 0] - centroid[0]) * direction[0] + (points[i, 1] - centroid[1]) * direction[1]
+        t_min, t_max = min(t_min, t), max(t_max, t)
+    frame[3] = centroid + t_min * direction
+    frame[4] = centroid + t_max * direction
+    distances = segment_distance(points, frame[3], frame[4])
+    return frame, (t_max - t_min), np.sum(distances), distances
 
 
 @kernel
@@ -155,32 +232,8 @@ def line_fit(points, directions):
     residual : float
         Sum of the point distances to the segment, first term of Eq. (3) [m].
     """
-    n = points.shape[0]
-    approach = np.array([np.sum(directions[:, 0]), np.sum(directions[:, 1])])
-    centroid = np.array([np.sum(points[:, 0]) / n, np.sum(points[:, 1]) / n])
-    rx = points[:, 0] - centroid[0]
-    ry = points[:, 1] - centroid[1]
-    sxx, syy, sxy = np.sum(rx * rx), np.sum(ry * ry), np.sum(rx * ry)
-    if sxx + syy == 0.0:
-        # coincident points: the wall runs across the motion direction
-        moving = approach[0] != 0.0 or approach[1] != 0.0
-        theta = np.arctan2(approach[1], approach[0]) + np.pi / 2 if moving else 0.0
-    else:
-        # principal axis of the scatter matrix (total least squares)
-        theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
-    frame = np.empty((5, 2))
-    frame[0] = centroid
-    direction = frame[1]
-    direction[0], direction[1] = np.cos(theta), np.sin(theta)
-    normal = frame[2]
-    normal[0], normal[1] = -direction[1], direction[0]
-    if normal[0] * approach[0] + normal[1] * approach[1] < 0.0:
-        normal[0], normal[1] = -normal[0], -normal[1]
-    t = rx * direction[0] + ry * direction[1]
-    frame[3] = centroid + t.min() * direction
-    frame[4] = centroid + t.max() * direction
-    residual = np.sum(segment_distance(points, frame[3], frame[4]))
-    return frame, (t.max() - t.min()), residual
+    frame, length, residual, _ = _line_fit(points, directions)
+    return frame, length, residual
 
 
 @kernel
@@ -200,13 +253,20 @@ def arc_distance(points, center, radius, start_angle, sweep, straight, ends):
     """
     if straight:
         return segment_distance(points, ends[0], ends[1])
-    rx = points[:, 0] - center[0]
-    ry = points[:, 1] - center[1]
-    radial = np.abs(np.hypot(rx, ry) - radius)
-    within = np.mod(np.arctan2(ry, rx) - start_angle, TWO_PI) <= sweep
-    to_ends = np.minimum(np.hypot(points[:, 0] - ends[0, 0], points[:, 1] - ends[0, 1]),
-                         np.hypot(points[:, 0] - ends[1, 0], points[:, 1] - ends[1, 1]))
-    return np.where(within, radial, to_ends)
+    out = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        rx, ry = points[i, 0] - center[0], points[i, 1] - center[1]
+        out[i] = _arc_point_distance(points[i, 0], points[i, 1], np.hypot(rx, ry), np.arctan2(ry, rx),
+                                     radius, start_angle, sweep, ends)
+    return out
+
+
+@kernel
+def _arc_point_distance(px, py, norm, angle, radius, start_angle, sweep, ends):
+    """One point's distance to a curved arc, from its distance ``norm`` to the centre and its ``angle`` there."""
+    if np.mod(angle - start_angle, TWO_PI) <= sweep:
+        return np.abs(norm - radius)
+    return np.minimum(np.hypot(px - ends[0, 0], py - ends[0, 1]), np.hypot(px - ends[1, 0], py - ends[1, 1]))
 
 
 @kernel
@@ -225,6 +285,58 @@ def arc_parameter(points, center, radius, start_angle, straight, ends):
 def line_parameter(points, start, direction):
     """Position of each point's projection along a segment from ``start`` [m]."""
     return (points[:, 0] - start[0]) * direction[0] + (points[:, 1] - start[1]) * direction[1]
+
+
+@kernel
+def _arc_fit(points, directions):
+    """``arc_fit``, each point's distance to the arc and its angle about the centre (0 when straight)."""
+    n = points.shape[0]
+    i, j = farthest_pair(points)
+    p, q = points[i].copy(), points[j].copy()
+    chord = q - p
+    chord_length = np.hypot(chord[0], chord[1])
+    k = 0
+    off = 0.0
+    if chord_length > 0.0:
+        for m in range(n):
+            offset = np.abs(((points[m, 0] - p[0]) * -chord[1] + (points[m, 1] - p[1]) * chord[0]) / chord_length)
+            if offset > off:
+                k, off = m, offset
+    if chord_length == 0.0 or off <= COLLINEAR_TOLERANCE * chord_length:
+        ends = np.empty((2, 2))
+        ends[0], ends[1] = p, q
+        radius = np.inf if chord_length > 0.0 else 0.0
+        distances = segment_distance(points, p, q)
+        return (0.5 * (p + q), radius, 0.0, 0.0, False, True, ends, chord_length, np.sum(distances), distances,
+                np.zeros(n))
+    r = points[k].copy()
+    center = _circumcenter(p, q, r)
+    radius = (np.hypot(p[0] - center[0], p[1] - center[1]) + np.hypot(q[0] - center[0], q[1] - center[1])
+              + np.hypot(r[0] - center[0], r[1] - center[1])) / 3.0
+    raw, norm = np.empty(n), np.empty(n)
+    facing = 0.0
+    for m in range(n):
+        rx, ry = points[m, 0] - center[0], points[m, 1] - center[1]
+        raw[m], norm[m] = np.arctan2(ry, rx), np.hypot(rx, ry)
+        facing += directions[m, 0] * rx / norm[m] + directions[m, 1] * ry / norm[m]
+    angles = np.sort(np.mod(raw, TWO_PI))
+    gaps = np.empty(len(angles))
+    gaps[:-1] = angles[1:] - angles[:-1]
+    gaps[-1] = angles[0] + TWO_PI - angles[-1]
+    widest = np.argmax(gaps)
+    start_angle = angles[(widest + 1) % len(angles)]
+    sweep = TWO_PI - gaps[widest]
+    # moving outwards into the constraint means the robot is inside the circle
+    inside = facing >= 0.0
+    end_angle = start_angle + sweep
+    ends = np.empty((2, 2))
+    ends[0, 0], ends[0, 1] = center[0] + radius * np.cos(start_angle), center[1] + radius * np.sin(start_angle)
+    ends[1, 0], ends[1, 1] = center[0] + radius * np.cos(end_angle), center[1] + radius * np.sin(end_angle)
+    distances = np.empty(n)
+    for m in range(n):
+        distances[m] = _arc_point_distance(points[m, 0], points[m, 1], norm[m], raw[m], radius, start_angle,
+                                           sweep, ends)
+    return center, radius, start_angle, sweep, inside, False, ends, radius * sweep, np.sum(distances), distances, raw
 
 
 @kernel
@@ -251,44 +363,8 @@ def arc_fit(points, directions):
     residual : float
         Sum of the point distances to the arc, first term of Eq. (3) [m].
     """
-    i, j = farthest_pair(points)
-    p, q = points[i].copy(), points[j].copy()
-    chord = q - p
-    chord_length = np.hypot(chord[0], chord[1])
-    k = 0
-    off = 0.0
-    if chord_length > 0.0:
-        offsets = ((points[:, 0] - p[0]) * -chord[1] + (points[:, 1] - p[1]) * chord[0]) / chord_length
-        k = np.argmax(np.abs(offsets))
-        off = abs(offsets[k])
-    if chord_length == 0.0 or off <= COLLINEAR_TOLERANCE * chord_length:
-        ends = np.empty((2, 2))
-        ends[0], ends[1] = p, q
-        radius = np.inf if chord_length > 0.0 else 0.0
-        residual = np.sum(segment_distance(points, p, q))
-        return 0.5 * (p + q), radius, 0.0, 0.0, False, True, ends, chord_length, residual
-    r = points[k].copy()
-    center = _circumcenter(p, q, r)
-    radius = (np.hypot(p[0] - center[0], p[1] - center[1]) + np.hypot(q[0] - center[0], q[1] - center[1])
-              + np.hypot(r[0] - center[0], r[1] - center[1])) / 3.0
-    rx = points[:, 0] - center[0]
-    ry = points[:, 1] - center[1]
-    angles = np.sort(np.mod(np.arctan2(ry, rx), TWO_PI))
-    gaps = np.empty(len(angles))
-    gaps[:-1] = angles[1:] - angles[:-1]
-    gaps[-1] = angles[0] + TWO_PI - angles[-1]
-    widest = np.argmax(gaps)
-    start_angle = angles[(widest + 1) % len(angles)]
-    sweep = TWO_PI - gaps[widest]
-    norm = np.hypot(rx, ry)
-    # moving outwards into the constraint means the robot is inside the circle
-    inside = np.sum(directions[:, 0] * rx / norm + directions[:, 1] * ry / norm) >= 0.0
-    end_angle = start_angle + sweep
-    ends = np.empty((2, 2))
-    ends[0, 0], ends[0, 1] = center[0] + radius * np.cos(start_angle), center[1] + radius * np.sin(start_angle)
-    ends[1, 0], ends[1, 1] = center[0] + radius * np.cos(end_angle), center[1] + radius * np.sin(end_angle)
-    residual = np.sum(arc_distance(points, center, radius, start_angle, sweep, False, ends))
-    return center, radius, start_angle, sweep, inside, False, ends, radius * sweep, residual
+    arc = _arc_fit(points, directions)
+    return arc[0], arc[1], arc[2], arc[3], arc[4], arc[5], arc[6], arc[7], arc[8]
 
 
 @kernel
@@ -372,29 +448,32 @@ def cubic_evaluate(coefficients_u, x0, scale, x):
 
 
 @kernel
-def cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
-    """Least-squares cubic of Eq. (16) in the centred, scaled x, with its extents (4.1.3).
+def _distinct_up_to(values, most):
+    """How many distinct values ``values`` holds, counting no further than ``most``."""
+    seen = np.empty(most)
+    count = 0
+    for value in values:
+        new = True
+        for c in range(count):
+            new = new and seen[c] != value
+        if new:
+            seen[count] = value
+            count += 1
+            if count == most:
+                break
+    return count
 
-    Returns
-    -------
-    coefficients_u : ndarray, shape (4,)
-        (a, b, c, d) in ``u = (x - x0) / scale``.
-    x0, scale, x_min, x_max : float
-        Mean x, largest ``|x - x0|`` (1 when 0), and the x of the farthest pair [m].
-    samples : ndarray, shape (n_samples, 2)
-        Evenly spaced points of the segment (the distance function).
-    length : float
-        Sum of ``n_chords`` chords [m].
-    residual : float
-        Sum of the point distances to the samples, first term of Eq. (3) [m].
-    """
+
+@kernel
+def _cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
+    """``cubic_fit``, and each point's distance to the samples."""
     x, y = points[:, 0], points[:, 1]
     n = points.shape[0]
     x0 = np.sum(x) / n
     scale = np.max(np.abs(x - x0))
     scale = scale if scale > 0.0 else 1.0
     u = (x - x0) / scale
-    degree = min(3, len(np.unique(u)) - 1)
+    degree = _distinct_up_to(u, 4) - 1
     coefficients = np.zeros(4)
     if degree == 0:
         coefficients[3] = np.sum(y) / n
@@ -413,8 +492,29 @@ def cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
     cx = np.linspace(x_min, x_max, n_chords + 1)
     cy = cubic_evaluate(coefficients, x0, scale, cx)
     length = np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
-    residual = np.sum(cubic_distance(points, samples))
-    return coefficients, x0, scale, x_min, x_max, samples, length, residual
+    distances = cubic_distance(points, samples)
+    return coefficients, x0, scale, x_min, x_max, samples, length, np.sum(distances), distances
+
+
+@kernel
+def cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
+    """Least-squares cubic of Eq. (16) in the centred, scaled x, with its extents (4.1.3).
+
+    Returns
+    -------
+    coefficients_u : ndarray, shape (4,)
+        (a, b, c, d) in ``u = (x - x0) / scale``.
+    x0, scale, x_min, x_max : float
+        Mean x, largest ``|x - x0|`` (1 when 0), and the x of the farthest pair [m].
+    samples : ndarray, shape (n_samples, 2)
+        Evenly spaced points of the segment (the distance function).
+    length : float
+        Sum of ``n_chords`` chords [m].
+    residual : float
+        Sum of the point distances to the samples, first term of Eq. (3) [m].
+    """
+    cubic = _cubic_fit(points, n_samples, n_chords)
+    return cubic[0], cubic[1], cubic[2], cubic[3], cubic[4], cubic[5], cubic[6], cubic[7]
 
 
 # -- scoring the candidate operations of one step (Eq. 6-7) -------------------------------
@@ -454,6 +554,10 @@ def central_half(n):
 def split_order(kind, points, directions):
     """Where ``split_at_deviation`` divides the primitive of ``kind`` fitted to the points.
 
+    One fit gives the order along the primitive (a line's or an arc's
+    parameter, a cubic's x) and each point's distance to it; the cut is at
+    the farthest point of the central half.
+
     Returns
     -------
     order : ndarray of int
@@ -462,21 +566,21 @@ def split_order(kind, points, directions):
         Position in ``order`` of the last point of the first part.
     """
     if kind == 0:
-        frame = line_fit(points, directions)[0]
-        order = np.argsort(line_parameter(points, frame[3], frame[1]), kind="mergesort")
-        lo, hi = central_half(points.shape[0])
-        deviation = segment_distance(points[order[lo:hi + 1]], frame[3], frame[4])
+        frame, _, _, distances = _line_fit(points, directions)
+        along = line_parameter(points, frame[3], frame[1])
     elif kind == 1:
-        arc = arc_fit(points, directions)
-        order = np.argsort(arc_parameter(points, arc[0], arc[1], arc[2], arc[5], arc[6]), kind="mergesort")
-        lo, hi = central_half(points.shape[0])
-        deviation = arc_distance(points[order[lo:hi + 1]], arc[0], arc[1], arc[2], arc[3], arc[5], arc[6])
+        arc = _arc_fit(points, directions)
+        distances = arc[9]
+        if arc[5]:
+            along = arc_parameter(points, arc[0], arc[1], arc[2], arc[5], arc[6])
+        else:  # arc_parameter's arithmetic on the angles the fit measured
+            along = arc[1] * np.mod(arc[10] - arc[2], TWO_PI)
     else:
-        cubic = cubic_fit(points)
-        order = np.argsort(points[:, 0], kind="mergesort")
-        lo, hi = central_half(points.shape[0])
-        deviation = cubic_distance(points[order[lo:hi + 1]], cubic[5])
-    return order, lo + np.argmax(deviation)
+        distances = _cubic_fit(points)[8]
+        along = points[:, 0].copy()
+    order = np.argsort(along, kind="mergesort")
+    lo, hi = central_half(points.shape[0])
+    return order, lo + np.argmax(distances[order[lo:hi + 1]])
 
 
 @kernel
