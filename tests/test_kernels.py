@@ -127,3 +127,70 @@ def test_cubic_distance_is_the_minimum_over_every_sample_to_the_bit(samples_of):
     # the literal minimum: every squared distance, the least of them, its root
     d2 = (points[:, :1] - samples[None, :, 0]) ** 2 + (points[:, 1:] - samples[None, :, 1]) ** 2
     assert np.array_equal(kernels.cubic_distance(points, samples), np.sqrt(d2.min(axis=1)))
+
+
+def _shapes(rng, n):
+    """Point sets a primitive meets: a noisy wall, a noisy arc, a whole circle, duplicates, an integer grid."""
+    t = rng.uniform(0.0, 5.0, n)
+    angle = rng.uniform(0.0, 2.5, n)
+    yield "wall", np.c_[t, 0.3 * t] + rng.normal(0.0, 1e-3, (n, 2))
+    yield "arc", np.c_[4.0 * np.cos(angle), 4.0 * np.sin(angle)] + rng.normal(0.0, 1e-3, (n, 2))
+    circle = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    yield "circle", 2.0 * np.c_[np.cos(circle), np.sin(circle)]
+    yield "duplicates", np.repeat(rng.normal(size=(n // 3 + 1, 2)), 3, axis=0)[:n]
+    yield "grid", rng.integers(0, 4, (n, 2)).astype(float)
+
+
+@pytest.mark.parametrize("n", [3, 64, 65, 200, 900])
+def test_farthest_pair_is_the_first_farthest_pair_over_all_points(rng, n):
+    # the literal rule: every ordered pair in row-major order, the first of the largest squared distance
+    for name, points in _shapes(rng, n):
+        dx = points[:, None, 0] - points[None, :, 0]
+        dy = points[:, None, 1] - points[None, :, 1]
+        a, b = divmod(int(np.argmax(dx * dx + dy * dy)), n)
+        assert kernels.farthest_pair(points) == (min(a, b), max(a, b)), name
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 300])
+def test_the_fits_one_pass_distances_are_the_distance_kernels(rng, n):
+    # the per-point loops against the array expressions they replace, and each fit's residual against
+    # the distance function of the primitive it returns, summed in order as the kernels sum
+    def in_order(values):
+        return np.cumsum(values)[-1]
+
+    for name, points in _shapes(rng, n):
+        directions = rng.normal(size=points.shape)
+        start, end = points[0], points[-1] + 0.5
+        rel, delta = points - start, end - start
+        t = np.clip(np.sum(rel * delta, axis=1) / np.sum(delta * delta), 0.0, 1.0)
+        literal = np.sqrt(np.sum((rel - t[:, None] * delta) ** 2, axis=1))
+        assert np.array_equal(kernels.segment_distance(points, start, end), literal), name
+        frame, _, residual = kernels.line_fit(points, directions)
+        assert residual == in_order(kernels.segment_distance(points, frame[3], frame[4])), name
+        center, radius, start_angle, sweep, _, straight, ends, _, residual = kernels.arc_fit(points, directions)
+        assert residual == in_order(kernels.arc_distance(points, center, radius, start_angle, sweep, straight, ends))
+        if not straight:
+            rx, ry = points[:, 0] - center[0], points[:, 1] - center[1]
+            within = np.mod(np.arctan2(ry, rx) - start_angle, 2.0 * np.pi) <= sweep
+            to_ends = np.minimum(np.hypot(*(points - ends[0]).T), np.hypot(*(points - ends[1]).T))
+            literal = np.where(within, np.abs(np.hypot(rx, ry) - radius), to_ends)
+            # (numpy's arctan2 and hypot may differ from the compiled ones in the last bit)
+            assert np.allclose(kernels.arc_distance(points, center, radius, start_angle, sweep, False, ends),
+                               literal, rtol=1e-12, atol=1e-14), name
+        cubic = kernels.cubic_fit(points)
+        assert cubic[7] == in_order(kernels.cubic_distance(points, cubic[5])), name
+
+
+@pytest.mark.parametrize("kind", ["line", "arc", "cubic"])
+def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
+    from cmaplib.primitives import PRIMITIVE_TYPES
+
+    for name, points in _shapes(rng, 120):
+        directions = rng.normal(size=points.shape)
+        order, cut = kernels.split_order(kernels.KIND_CODES[kind], points, directions)
+        primitive = PRIMITIVE_TYPES[kind].from_points(points, directions)
+        along = points[:, 0] if kind == "cubic" else primitive.parameter(points)
+        assert np.array_equal(order, np.argsort(along, kind="stable")), name
+        lo, hi = kernels.central_half(len(points))
+        deviation = primitive.distance(points[order[lo:hi + 1]])
+        assert cut == lo + int(np.argmax(deviation)), name
