@@ -170,6 +170,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints} | {len(stream)})
     owner = assign_points(constraint_pieces(space), stream.points) if settings.dof == 2 and len(stream) else None
     rows, done, seconds_identify = [], 0, 0.0
+    precision_memo, truth_memo = {}, {}  # what later checkpoints of this stream need again
     for checkpoint in checkpoints:
         started = time.perf_counter()
         for i in range(done, checkpoint):
@@ -181,10 +182,10 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             report.update({key: None for key in GAP_KEYS}, f_err=identifier.model_.f_err,
                           single_points=single_points(identifier.model_))
         else:
-            report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing)
+            report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing, precision_memo)
             report.update(gap_report(identifier.model_, space, points[:checkpoint], stream.directions[:checkpoint],
                                      settings.eps, settings.primitives, settings.sample_spacing,
-                                     None if owner is None else owner[:checkpoint]))
+                                     None if owner is None else owner[:checkpoint], truth_memo))
         rows.append({
             "environment": space.world.name,
             "points": checkpoint,

@@ -276,13 +276,23 @@ def _groups(owner: np.ndarray):
     return zip(pieces.tolist(), np.split(order, starts[1:]))
 
 
-def _piece_primitives(space, points, directions, alpha, beta, primitives, owner):
-    """Per piece with points: its indices, and its primitive, or None where its points stay single (Eq. 3-4)."""
+def _piece_primitives(space, points, directions, alpha, beta, primitives, owner, memo=None):
+    """Per piece with points: its indices, and its primitive, or None where its points stay single (Eq. 3-4).
+
+    ``memo`` (one dict per stream, kept across its prefixes) holds each
+    piece's latest primitive with the number of its points: a prefix's piece
+    with as many points has the same points.
+    """
     pieces = constraint_pieces(space)
+    memo = {} if memo is None else memo
     chosen = []
     for j, index in _groups(owner):
-        primitive = _piece_class(pieces[j].kind, primitives).from_arrays(points[index], directions[index])
-        chosen.append((index, primitive if primitive.error(beta) + alpha < len(index) * alpha else None))
+        kept = memo.get(("primitive", j))
+        if kept is None or kept[0] != len(index):
+            primitive = _piece_class(pieces[j].kind, primitives).from_arrays(points[index], directions[index])
+            kept = memo[("primitive", j)] = (len(index), primitive if primitive.error(beta) + alpha < len(index) * alpha
+                                             else None)
+        chosen.append((index, kept[1]))
     return chosen
 
 
@@ -363,7 +373,7 @@ def _cumulative(coords: np.ndarray) -> np.ndarray:
     return np.r_[0.0, np.cumsum(np.hypot(*np.diff(coords, axis=0).T))]
 
 
-def coverage_ceiling_percent(space, points, eps: float, samples=None, assignment=None) -> float:
+def coverage_ceiling_percent(space, points, eps: float, samples=None, assignment=None, memo=None) -> float:
     """The coverage ceiling (see the module docstring): Eq. (9)-(10) against the assigned stretches [%].
 
     Parameters
@@ -376,14 +386,24 @@ def coverage_ceiling_percent(space, points, eps: float, samples=None, assignment
         The coverage samples (``quality.constraint_samples`` by default).
     assignment : ndarray, optional
         :func:`assign_points` of these points.
+    memo : dict, optional
+        One per stream, kept across its prefixes: each piece's stretch by the
+        number of its points.
     """
     pieces = constraint_pieces(space)
+    memo = {} if memo is None else memo
     points = np.reshape(np.asarray(points, dtype=float), (-1, 2))
     samples = constraint_samples(space.constraints) if samples is None else samples
     if len(points) == 0:
         return 0.0
     owner = assign_points(pieces, points) if assignment is None else assignment
-    stretches = np.array([_stretch(pieces[j], points[index]) for j, index in _groups(owner)], dtype=object)
+    stretches = []
+    for j, index in _groups(owner):
+        kept = memo.get(("stretch", j))
+        if kept is None or kept[0] != len(index):
+            kept = memo[("stretch", j)] = (len(index), _stretch(pieces[j], points[index]))
+        stretches.append(kept[1])
+    stretches = np.array(stretches, dtype=object)
     sample_points = shapely.points(samples)
     # the pairs within eps (dwithin is <= eps), then Eq. (9)'s strict < eps on their distance
     sample, stretch = shapely.STRtree(stretches).query(sample_points, predicate="dwithin", distance=eps)
@@ -393,7 +413,7 @@ def coverage_ceiling_percent(space, points, eps: float, samples=None, assignment
 
 
 def gap_report(model: ConstraintModel, space, points, directions, eps: float, primitives,
-               spacing: float = SAMPLE_SPACING, assignment=None) -> dict:
+               spacing: float = SAMPLE_SPACING, assignment=None, memo=None) -> dict:
     """The numbers that split the gap to the paper, by name (``GAP_KEYS``).
 
     The ground-truth model's numbers are those of :func:`ground_truth_model`
@@ -413,6 +433,9 @@ def gap_report(model: ConstraintModel, space, points, directions, eps: float, pr
         Of the coverage samples [m].
     assignment : ndarray, optional
         :func:`assign_points` of ``points`` (a prefix of a whole stream's is the prefix's).
+    memo : dict, optional
+        One per stream, kept across the checkpoints of its run: what a piece
+        with as many points as at an earlier checkpoint needs is not refitted.
 
     Returns
     -------
@@ -434,7 +457,7 @@ def gap_report(model: ConstraintModel, space, points, directions, eps: float, pr
                 "coverage_ceiling_percent": 0.0}
     samples = constraint_samples(space.constraints, spacing)
     owner = assign_points(pieces, points) if assignment is None else assignment
-    chosen = _piece_primitives(space, points, directions, model.alpha, model.beta, primitives, owner)
+    chosen = _piece_primitives(space, points, directions, model.alpha, model.beta, primitives, owner, memo)
     kept = [primitive for _, primitive in chosen if primitive is not None]
     single = np.concatenate([index for index, primitive in chosen if primitive is None] or [np.empty(0, int)])
     errors = primitive_errors(kept, model.beta) + [0.0] * len(single)  # a single point's err_j is 0 (Eq. 3)
@@ -450,7 +473,7 @@ def gap_report(model: ConstraintModel, space, points, directions, eps: float, pr
         "truth_map_bytes": map_bytes(kept)["paper"] + len(single) * LineSegment.paper_nbytes,
         "truth_single_points": len(single) - int(np.sum(np.bincount(owner) == 1)),
         "pieces_reached": len(chosen),
-        "coverage_ceiling_percent": coverage_ceiling_percent(space, points, eps, samples, owner),
+        "coverage_ceiling_percent": coverage_ceiling_percent(space, points, eps, samples, owner, memo),
     }
 
 

@@ -66,10 +66,10 @@ def _distance_to(constraints, points, reach: float) -> np.ndarray:
     return result
 
 
-def _model_samples(model: ConstraintModel, spacing: float):
-    """Samples along every primitive of non-zero length, and which primitive each belongs to."""
+def _model_samples(primitives, spacing: float):
+    """Samples along every primitive of non-zero length, and which primitive (its position) each belongs to."""
     samples, owner = [], []
-    for j, primitive in enumerate(model.primitives):
+    for j, primitive in enumerate(primitives):
         if primitive.length > 0.0:
             geometry = primitive.geometry
             count = max(2, int(np.ceil(geometry.length / spacing)))
@@ -81,24 +81,35 @@ def _model_samples(model: ConstraintModel, spacing: float):
     return np.concatenate(samples), np.concatenate(owner)
 
 
-def _model_distances(model: ConstraintModel, constraints, eps: float, spacing: float):
-    """Distance to the actual constraints of each sample along the model (inf beyond
-    ``FALSE_JOIN_DISTANCE * eps``, all that precision and false joins ask), and the sample's primitive."""
-    samples, owner = _model_samples(model, spacing)
-    return _distance_to(constraints, samples, FALSE_JOIN_DISTANCE * eps), owner
+def _sample_verdicts(model: ConstraintModel, constraints, eps: float, spacing: float, memo=None):
+    """Per primitive of the model: the share of its samples within eps of an actual constraint, and
+    whether one strays beyond ``FALSE_JOIN_DISTANCE * eps`` (all that precision and false joins ask).
+
+    ``memo`` (a dict kept across the checkpoints of one run, for one
+    ``constraints``, ``eps`` and ``spacing``) holds these by primitive, so
+    that only the primitives new since the last call are sampled; it keeps
+    the current model's only.
+    """
+    memo = {} if memo is None else memo
+    fresh = [p for p in model.primitives if id(p) not in memo]
+    samples, owner = _model_samples(fresh, spacing)
+    distance = _distance_to(constraints, samples, FALSE_JOIN_DISTANCE * eps)
+    count = np.bincount(owner, minlength=len(fresh))
+    share = np.bincount(owner, weights=distance <= eps, minlength=len(fresh)) / np.maximum(count, 1)
+    strays = np.bincount(owner, weights=distance > FALSE_JOIN_DISTANCE * eps, minlength=len(fresh)) > 0
+    memo.update((id(p), (p, float(s), bool(x))) for p, s, x in zip(fresh, share, strays))
+    current = {id(p): memo[id(p)] for p in model.primitives}
+    memo.clear()
+    memo.update(current)
+    return (np.array([current[id(p)][1] for p in model.primitives]),
+            np.array([current[id(p)][2] for p in model.primitives], dtype=bool))
 
 
-def _precision(distance, owner, model: ConstraintModel, eps: float) -> float:
-    if len(distance) == 0:
-        return 100.0
+def _precision(share, model: ConstraintModel) -> float:
     lengths = np.array([p.length for p in model.primitives])
-    share = np.bincount(owner, weights=distance <= eps, minlength=len(lengths)) / np.maximum(
-        np.bincount(owner, minlength=len(lengths)), 1)
+    if not np.any(lengths > 0.0):
+        return 100.0
     return 100.0 * float(np.sum(lengths * share) / np.sum(lengths))
-
-
-def _false_joins(distance, owner, eps: float) -> int:
-    return int(len(np.unique(owner[distance > FALSE_JOIN_DISTANCE * eps])))
 
 
 def precision_percent(model: ConstraintModel, constraints, eps: float,
@@ -109,7 +120,7 @@ def precision_percent(model: ConstraintModel, constraints, eps: float,
     weighted by the length they stand for. An empty model (or one of
     zero-length primitives only) has no length and a precision of 100.
     """
-    return _precision(*_model_distances(model, constraints, eps, spacing), model, eps)
+    return _precision(_sample_verdicts(model, constraints, eps, spacing)[0], model)
 
 
 def false_joins(model: ConstraintModel, constraints, eps: float, spacing: float = PRECISION_SPACING) -> int:
@@ -119,7 +130,7 @@ def false_joins(model: ConstraintModel, constraints, eps: float, spacing: float 
     through free space somewhere along it; one that only fits noisy points
     stays within a few eps.
     """
-    return _false_joins(*_model_distances(model, constraints, eps, spacing), eps)
+    return int(np.sum(_sample_verdicts(model, constraints, eps, spacing)[1]))
 
 
 def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> int:
@@ -129,18 +140,23 @@ def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> 
     return cells * bytes_per_cell
 
 
-def quality_report(model: ConstraintModel, space, eps: float, spacing: float = SAMPLE_SPACING) -> dict:
-    """Every quality number of a model in one dictionary."""
+def quality_report(model: ConstraintModel, space, eps: float, spacing: float = SAMPLE_SPACING,
+                   memo: dict | None = None) -> dict:
+    """Every quality number of a model in one dictionary.
+
+    ``memo``: a dict kept across the checkpoints of one run (same space and
+    eps), so that a primitive is sampled for precision once.
+    """
     samples = constraint_samples(space.constraints, spacing)
-    distance, owner = _model_distances(model, space.constraints, eps, PRECISION_SPACING)  # (both below)
+    share, strays = _sample_verdicts(model, space.constraints, eps, PRECISION_SPACING, memo)  # (both below)
     sizes = map_bytes(model.primitives)
     bounds = space.world.bounds
     return {
         "primitives": model.m,
         "primitives_by_type": model.counts_by_kind(),
         "coverage_percent": coverage_percent(model, samples, eps),
-        "precision_percent": _precision(distance, owner, model, eps),
-        "false_joins": _false_joins(distance, owner, eps),
+        "precision_percent": _precision(share, model),
+        "false_joins": int(np.sum(strays)),
         "samples": int(len(samples)),
         "constraint_length": space.constraint_length,
         "map_bytes": sizes["paper"],
