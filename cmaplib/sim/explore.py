@@ -506,7 +506,10 @@ class _Grid:
         length = np.hypot(*(b - a).T)
         counts = np.maximum(1, np.ceil(2.0 * length / self.size).astype(int)) + 1
         which = np.repeat(np.arange(len(a)), counts)
-        t = np.concatenate([np.linspace(0.0, 1.0, c) for c in counts])
+        # np.linspace(0, 1, c) for each segment, in one go: k * (1 / (c - 1)), the last exactly 1
+        ends = np.cumsum(counts)
+        t = (np.arange(ends[-1]) - np.repeat(ends - counts, counts)) * np.repeat(1.0 / (counts - 1), counts)
+        t[ends - 1] = 1.0
         xy = a[which] + t[:, None] * (b - a)[which]
         cells = np.floor((xy - self.origin) / self.size).astype(int)
         mask[cells[:, 0], cells[:, 1]] = True
