@@ -144,6 +144,7 @@ class Explorer:
         self._seg_trace = np.empty(0, dtype=int)
         self._seg_along = np.empty(0)
         self._moves: list[np.ndarray] = [self.position.copy()]
+        self._moves_array = np.empty((0, 2))  # the first rows of _moves, as one array (see _moved)
         self._seek = None
         self._tangent = None
         self._spacing = self.min_spacing
@@ -343,6 +344,12 @@ class Explorer:
         self.position = np.asarray(position, dtype=float).copy()
         self._moves.append(self.position.copy())
 
+    def _moved(self) -> np.ndarray:
+        """Every position the robot has moved to, as one array (extended by the moves since the last call)."""
+        if len(self._moves_array) < len(self._moves):
+            self._moves_array = np.vstack([self._moves_array, np.array(self._moves[len(self._moves_array):])])
+        return self._moves_array
+
     def _replan(self) -> None:
         self._replans += 1
         if self.mode == "travel" and self._replans > MAX_REPLANS:
@@ -398,15 +405,17 @@ class Explorer:
         not, it reaches the grid's margin (1 m beyond everything known), so its
         farthest cell is a frontier. None before the robot has moved.
         """
-        grid = _Grid(np.vstack([self._seg_a, self._seg_b, np.array(self._moves)]), GRID)
+        moves = self._moved()
+        grid = _Grid(np.vstack([self._seg_a, self._seg_b, moves]), GRID)
         wall = grid.mark(self._seg_a, self._seg_b)
         if self._bumps:
             bumps = np.array(self._bumps)
             wall |= grid.mark(bumps[:, 0], bumps[:, 1])
-        path = grid.mark(np.array(self._moves[:-1]), np.array(self._moves[1:]))
+        path = grid.mark(moves[:-1], moves[1:])
         been = wall | path
-        for target in self._given_up:
-            been |= grid.mark(target[None], target[None])
+        if self._given_up:
+            given_up = np.array(self._given_up)
+            been |= grid.mark(given_up, given_up)
         # the free region is the enclosed part holding most of the path (the robot touches the traced
         # constraints, and chords across a concave corner can put its own cell on their far side)
         labels, _ = ndimage.label(~wall)
