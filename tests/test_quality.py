@@ -96,3 +96,29 @@ def test_false_joins_count_primitives_through_free_space():
                               LineSegment.from_points([[0, 0], [1, 0]])), 0.002, 0.1)
     assert false_joins(joined, constraints, 0.01) == 1
     assert false_joins(ConstraintModel((), 0.002, 0.1), constraints, 0.01) == 0
+
+
+def test_a_runs_checkpoints_sharing_a_memo_measure_what_each_would_alone():
+    # the memos keep what earlier checkpoints of the same stream measured; the numbers must be those
+    # of a report computed from nothing, at every checkpoint (primitives come, change and go between them)
+    from cmaplib import ConstraintIdentifier
+    from cmaplib.experiment import RunSettings, simulate
+    from cmaplib.ground_truth import gap_report
+    from cmaplib.quality import quality_report
+
+    settings = RunSettings("fig2_false_join", points=600, seed=3, contact_model="exact")
+    space = settings.space()
+    stream = simulate(settings, space)
+    identifier = ConstraintIdentifier(**settings.identifier_options())
+    precision_memo, truth_memo, done, compared = {}, {}, 0, 0
+    for checkpoint in (40, 80, 150, 151, 300, 450, 600):
+        for i in range(done, checkpoint):
+            identifier.partial_fit(stream.points[i], stream.directions[i], stream.paths[i])
+        done = checkpoint
+        model, points, directions = identifier.model_, stream.points[:checkpoint], stream.directions[:checkpoint]
+        assert quality_report(model, space, 0.01, memo=precision_memo) == quality_report(model, space, 0.01)
+        shared = gap_report(model, space, points, directions, 0.01, settings.primitives, memo=truth_memo)
+        assert shared == gap_report(model, space, points, directions, 0.01, settings.primitives)
+        assert set(precision_memo) == {id(p) for p in model.primitives}  # the memo keeps the current model's only
+        compared += 1
+    assert compared == 7 and 0 < model.m < 600
