@@ -12,6 +12,7 @@ from .errors import InputError
 from .ground_truth import GAP_KEYS, assign_points, constraint_pieces, gap_report, single_points
 from .identify import ConstraintIdentifier
 from .primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
+from .primitives.kernels import central_half
 from .quality3d import quality_report_3d
 from .quality import SAMPLE_SPACING, quality_report
 from .sim import configuration_space, load_world, make_controller
@@ -224,5 +225,16 @@ def warm_up(points: int = 100, seed: int = 99) -> float:
     started = time.perf_counter()
     stream = simulate(RunSettings("aaai1994", points=points, seed=seed))
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
+    # each 2-D primitive through its class, whose arrays are read-only (another signature for numba
+    # than the scoring's), queried with read-only and writable points: whatever a short stream chose
+    writable = np.array(stream.points[:12])
+    readonly = writable.copy()
+    readonly.setflags(write=False)
+    for kind in (k for k, cls in PRIMITIVE_TYPES.items() if cls.dimension == 2):
+        primitive = PRIMITIVE_TYPES[kind].from_points(writable, stream.directions[:12])
+        for query in (writable, readonly):
+            primitive.distance(query)
+            primitive.parameter(query)
+    central_half(len(writable))  # (the built join and split's, from Python)
     simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
     return time.perf_counter() - started

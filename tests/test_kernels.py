@@ -194,3 +194,28 @@ def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
         lo, hi = kernels.central_half(len(points))
         deviation = primitive.distance(points[order[lo:hi + 1]])
         assert cut == lo + int(np.argmax(deviation)), name
+
+
+@pytest.mark.skipif(not kernels.COMPILED, reason="numba compiles nothing")
+def test_warm_up_compiles_every_signature_the_runs_use():
+    # a signature first met in a notebook's worker is compiled there, once per worker (30 s for an arc
+    # fit on a primitive's read-only arrays): warm_up must have met them all
+    from cmaplib import grid_index
+    from cmaplib.experiment import RunSettings, run_identification, warm_up
+    from cmaplib.sim import car, space
+
+    def signatures():
+        return {(module.__name__, name): set(function.signatures)
+                for module in (kernels, grid_index, space, car) for name, function in vars(module).items()
+                if hasattr(function, "signatures")}
+
+    warm_up()
+    before = signatures()
+    for primitives in ("lines", "lines+arcs", "lines+arcs+cubics"):
+        for contact_model in ("exact", "stepping"):
+            run_identification(RunSettings("nmah", points=250, seed=1, primitives=primitives,
+                                           contact_model=contact_model, checkpoints=(120,)))
+    run_identification(RunSettings("aaai1994", points=150, seed=1, controller="explore", contact_model="exact"))
+    run_identification(RunSettings("room3dof", points=60, seed=1, dof=3, primitives="polygons"))
+    new = {key: found - before.get(key, set()) for key, found in signatures().items()}
+    assert not {key: found for key, found in new.items() if found}
