@@ -1,5 +1,5 @@
 # cmaplib: the two commands that set everything up on a fresh machine.
-#   make test       create .venv if needed, install, run the test suite
+#   make test       create .venv if needed, install, lint (ruff), run the test suite
 #   make reproduce  create .venv if needed, install, run every notebook into results/
 
 PYTHON ?= python3
@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: all venv test test-fast bench reproduce clean
+.PHONY: all venv test test-fast lint bench reproduce clean
 
 all: test
 
@@ -21,7 +21,11 @@ $(STAMP): requirements.txt pyproject.toml
 venv: $(STAMP)
 
 test: $(STAMP)
+	$(BIN)/python -m ruff check cmaplib tests benchmarks
 	$(BIN)/python -m pytest
+
+lint: $(STAMP)
+	$(BIN)/python -m ruff check cmaplib tests benchmarks
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -m "not slow"

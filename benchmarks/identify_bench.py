@@ -14,12 +14,10 @@ import argparse
 import platform
 import time
 
-import numpy as np
 import pandas as pd
 import shapely
 
 from cmaplib import ConstraintIdentifier, ReferenceIdentifier
-from cmaplib.operations import OPERATION_SETS
 from cmaplib.primitives import primitive_sets_of_dimension
 from cmaplib.stream import read_stream
 from cmaplib.synthetic import points_on_curves

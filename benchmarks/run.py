@@ -29,7 +29,8 @@ import pandas as pd
 
 from cmaplib import ConstraintIdentifier, ReferenceIdentifier
 from cmaplib.compiled import COMPILED
-from cmaplib.experiment import RunSettings, simulate, warm_up as use_kernels_once
+from cmaplib.experiment import RunSettings, simulate
+from cmaplib.experiment import warm_up as use_kernels_once
 from cmaplib.results import save_table
 from cmaplib.stream import Stream
 
@@ -128,7 +129,8 @@ def scale(quick: bool):
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # kB on Linux -> MiB
     n = len(stream)
     return [
-        {"workload": f"growing world, {n} points ({tiles} tiles of aaai1994): last/first {window} points per-point cost",
+        {"workload": f"growing world, {n} points ({tiles} tiles of aaai1994): "
+                     f"last/first {window} points per-point cost",
          "measured": tail / head, "unit": "ratio", "goal": 1.5, "met": tail / head <= 1.5,
          "detail": f"{1e3 * head:.2f} ms -> {1e3 * tail:.2f} ms per point; {len(identifier.primitives_)} primitives; "
                    f"{n / seconds:.0f} points/s overall"},
@@ -150,8 +152,8 @@ def fixed_world(quick: bool):
                        f"({blocks[0][2]} -> {blocks[-1][2]} primitives)"}]
 
 
-WORKLOADS = {"warm_up": warm_up, "identification": identification, "reference": reference_ratio, "simulation": simulation,
-             "scale": scale, "fixed_world": fixed_world}
+WORKLOADS = {"warm_up": warm_up, "identification": identification, "reference": reference_ratio,
+             "simulation": simulation, "scale": scale, "fixed_world": fixed_world}
 
 
 def main(argv=None) -> pd.DataFrame:
@@ -167,7 +169,8 @@ def main(argv=None) -> pd.DataFrame:
         print(f"benchmark: {name} ...", file=sys.stderr, flush=True)
         rows.extend(workload(args.quick))
     table = pd.DataFrame(rows)
-    machine = f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_implementation()} {platform.python_version()}"
+    machine = (f"{platform.machine()}, {os.cpu_count()} cores, "
+               f"{platform.python_implementation()} {platform.python_version()}")
     table["machine"] = machine
     print(f"machine: {machine}")
     with pd.option_context("display.max_colwidth", 200, "display.width", 250):

@@ -13,8 +13,8 @@ from .ground_truth import GAP_KEYS, assign_points, constraint_pieces, gap_report
 from .identify import ConstraintIdentifier
 from .primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
 from .primitives.kernels import central_half
-from .quality3d import quality_report_3d
 from .quality import SAMPLE_SPACING, quality_report
+from .quality3d import quality_report_3d
 from .sim import configuration_space, load_world, make_controller
 from .sim.car import CAR_CONTACT_MODELS, THETA_PERIOD, CarSpace, RandomCarController, to_identification
 from .sim.cspace3d import constraint_surface_samples

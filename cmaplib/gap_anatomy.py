@@ -67,7 +67,7 @@ def ceiling_curve(settings: RunSettings, counts) -> pd.DataFrame:
 
 
 def ceiling_curves(runs, counts, n_jobs: int = 2) -> pd.DataFrame:
-    """:func:`ceiling_curve` of each settings object of ``runs``, on ``n_jobs`` worker processes, in the order of ``runs``."""
+    """:func:`ceiling_curve` of each settings object of ``runs``, on ``n_jobs`` worker processes, in their order."""
     from joblib import Parallel, delayed
 
     runs = list(runs)

@@ -406,7 +406,7 @@ class GridIndex:
         x0, y0, x1, y1 = (float(b) for b in bounds)
         kind, segment = (_BOX, (x0, y0, x1, y1)) if segment is None else (
             _SEGMENT, tuple(float(c) for c in segment))
-        for attempt in range(2):
+        for _ in range(2):  # (once more after growing the arrays)
             needed = _file(key, x0, y0, x1, y1, segment, kind, self.cell, self._boxes, self._spans,
                            self._segments, self._kinds, self._cell_x, self._cell_y, self._heads,
                            self._entry_key, self._entry_next, self._state)

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from math import fsum
+
 import numpy as np
 import shapely
 import shapely.ops

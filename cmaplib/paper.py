@@ -26,7 +26,8 @@ PAPER = {
     "robot_diameter": {"where": "Section 4.2", "value": 1.0, "text": "robot diameter 1 m"},
     "alpha_range": {"where": "Eq. (8)", "value": (0.1, 1.0), "text": "0.1 eps <= alpha <= eps"},
     "beta_rule": {"where": "Eq. (14)", "value": 50, "text": "beta ~ 50 alpha"},
-    "fig5": {"where": "Fig. 5", "text": "aaai1994: primitive sets make little difference; arcs slightly fewer primitives"},
+    "fig5": {"where": "Fig. 5",
+             "text": "aaai1994: primitive sets make little difference; arcs slightly fewer primitives"},
     "fig6": {"where": "Fig. 6", "text": "nmah: arcs dramatically fewer primitives; cubics make little difference"},
     "fig7_points": {"where": "Fig. 7", "value": 1500, "text": "operation sets A-E, lines only, 1500 points"},
     "fig7_coverage_DE": {"where": "Fig. 7", "value": 93.8, "text": "sets D and E reach 93.8% coverage"},
@@ -57,5 +58,6 @@ def paper_map(environment: str) -> dict | None:
     if prefix is None:
         return None
     return {"figure": PAPER[f"{prefix}_points"]["where"], "points": PAPER[f"{prefix}_points"]["value"],
-            "primitives": PAPER[f"{prefix}_primitives"]["value"], "coverage_percent": PAPER[f"{prefix}_coverage"]["value"],
+            "primitives": PAPER[f"{prefix}_primitives"]["value"],
+            "coverage_percent": PAPER[f"{prefix}_coverage"]["value"],
             "map_bytes_max": PAPER[f"{prefix}_bytes"]["max"]}

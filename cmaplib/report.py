@@ -67,7 +67,8 @@ def build_report(out_dir, names) -> Path:
     index = f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>cmaplib reproduction report</title>
 <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto;line-height:1.4}}
-table.summary{{border-collapse:collapse;font-size:90%}}table.summary td,table.summary th{{border:1px solid #ccc;padding:.2em .5em;vertical-align:top}}</style>
+table.summary{{border-collapse:collapse;font-size:90%}}
+table.summary td,table.summary th{{border:1px solid #ccc;padding:.2em .5em;vertical-align:top}}</style>
 </head><body>
 <h1>cmaplib: reproduction of "Geometric Constraint Identification and Mapping for Mobile Robots"</h1>
 <p>Generated from commit <code>{html.escape(source_commit())}</code> by <code>make reproduce</code>.

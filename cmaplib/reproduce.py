@@ -186,7 +186,8 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        for future in [pool.submit(execute, name) for name in schedule(selected, out_dir, NOTEBOOK_DIR.parent / "results")]:
+        order = schedule(selected, out_dir, NOTEBOOK_DIR.parent / "results")
+        for future in [pool.submit(execute, name) for name in order]:
             future.result()  # (an unexpected error is raised here, not lost)
     for name in selected:
         if name in RUN_LAST and not failed.is_set():

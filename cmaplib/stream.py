@@ -54,7 +54,7 @@ class Stream:
     def __len__(self) -> int:
         return len(self.points)
 
-    def head(self, n: int) -> "Stream":
+    def head(self, n: int) -> Stream:
         """The first ``n`` points."""
         return Stream(self.points[:n], self.directions[:n], self.paths[:n], self.travelled[:n], self.info)
 

@@ -153,7 +153,8 @@ def count_causes(paper: float, row) -> list[tuple[str, float]]:
 
 
 def trend_cause(holds_for_ground_truth: bool) -> list[tuple[str, float]]:
-    """A trend the greedy misses: the optimiser's if the ground-truth models of the same points show it, else the objective's."""
+    """A trend the greedy misses: the optimiser's if the ground-truth models of the same points show it,
+    else the objective's."""
     return [("optimiser" if holds_for_ground_truth else "objective", float("nan"))]
 
 
@@ -206,12 +207,18 @@ def _map_rows(rows: _Rows, table: pd.DataFrame, environment: str, notebook: str)
     paper = paper_map(environment)
     prefix = {"aaai1994": "aaai", "nmah": "nmah"}[environment]
     for contact_model in table["contact_model"].unique():
-        low, high = _one(table, PAPER_ALPHA, contact_model=contact_model), _one(table, ALPHA_EPS, contact_model=contact_model)
+        low = _one(table, PAPER_ALPHA, contact_model=contact_model)
+        high = _one(table, ALPHA_EPS, contact_model=contact_model)
         if low is None:
             continue
         label = f" ({contact_model})"
-        eps_text = (lambda f: f(high) + label if high is not None else "not measured")
-        verdict_eps = (lambda v: v(high) if high is not None else "not measured")
+
+        def eps_text(f, high=high, label=label):
+            return f(high) + label if high is not None else "not measured"
+
+        def verdict_eps(v, high=high):
+            return v(high) if high is not None else "not measured"
+
         count = count_causes(paper["primitives"], low)
         rows.add(f"{prefix}_primitives", _pm(low, "primitives") + label, eps_text(lambda r: _pm(r, "primitives")),
                  notebook, count_verdict(_get(low, "primitives"), paper["primitives"]),
@@ -246,7 +253,8 @@ def _primitive_set_rows(rows: _Rows, table: pd.DataFrame) -> None:
 
     def counts(environment, alpha, column="primitives_mean"):
         part = _at(final, alpha, environment=environment).set_index("primitive_set")
-        return [part.loc[s, column] if s in part.index else np.nan for s in ("lines", "lines+arcs", "lines+arcs+cubics")]
+        return [part.loc[s, column] if s in part.index else np.nan
+                for s in ("lines", "lines+arcs", "lines+arcs+cubics")]
 
     for key, environment, rule in [("fig5", "aaai1994", lambda c: fig5_verdict(c[0], c[1])),
                                    ("fig6", "nmah", lambda c: fig6_verdict(*c))]:
@@ -299,13 +307,14 @@ def _alpha_rows(rows: _Rows, study: pd.DataFrame, sweep: pd.DataFrame | None) ->
             single = float(at["truth_single_points_mean"].iloc[0]) if len(at) else float("nan")
             why = (f"the ground-truth models' coverage turns at alpha = {truth_knee:g}; at 0.002 they leave "
                    f"{single:.0f} points single (mean over seeds)")
-        rows.add("fig8", f"knee at alpha = {r['knee_alpha']:g} ({contact_model}); rule: alpha = {r['alpha_rule_mean']:.4f}, "
-                 f"coverage {r['coverage_with_rule']:.1f}% vs {r['coverage_at_0.002']:.1f}% at 0.002",
+        rows.add("fig8", f"knee at alpha = {r['knee_alpha']:g} ({contact_model}); "
+                 f"rule: alpha = {r['alpha_rule_mean']:.4f}, coverage {r['coverage_with_rule']:.1f}% "
+                 f"vs {r['coverage_at_0.002']:.1f}% at 0.002",
                  f"alpha = eps {'at or above' if eps >= r['knee_alpha'] else 'below'} the knee ({contact_model})",
                  "fig08_alpha", verdict, _verdict(eps >= r["knee_alpha"]), causes, why)
         in_range = _verdict(low_eq8 * eps <= r["knee_alpha"] <= high_eq8 * eps)
-        rows.add("alpha_range", f"knee {r['knee_alpha']:g} ({contact_model})", f"knee {r['knee_alpha']:g} ({contact_model})",
-                 "fig08_alpha", in_range, in_range, causes, why)
+        knee_text = f"knee {r['knee_alpha']:g} ({contact_model})"
+        rows.add("alpha_range", knee_text, knee_text, "fig08_alpha", in_range, in_range, causes, why)
 
 
 def _beta_rows(rows: _Rows, table: pd.DataFrame) -> None:
@@ -318,7 +327,8 @@ def _beta_rows(rows: _Rows, table: pd.DataFrame) -> None:
     low, high, truth = best(PAPER_ALPHA), best(ALPHA_EPS), best(PAPER_ALPHA, "truth_coverage_percent_mean")
     if low is None:
         return
-    rows.add("fig9", f"best coverage at beta = {low:g}", f"best coverage at beta = {high:g}" if high else "not measured",
+    rows.add("fig9", f"best coverage at beta = {low:g}",
+             f"best coverage at beta = {high:g}" if high else "not measured",
              "fig09_beta", range_verdict(low, low_beta, high_beta),
              range_verdict(high, low_beta, high_beta) if high else "not measured",
              trend_cause(low_beta <= truth <= high_beta),
@@ -339,7 +349,9 @@ def _wall_rows(rows: _Rows, table: pd.DataFrame) -> None:
         if low is None:
             continue
         digits = 1 if metric == "coverage_percent" else 0
-        text = lambda r: f"{_pm(r, metric, digits)} at {int(r['points'])} points (contacts every {spacing:g} m)"  # noqa: E731
+
+        def text(r, metric=metric, digits=digits, spacing=spacing):
+            return f"{_pm(r, metric, digits)} at {int(r['points'])} points (contacts every {spacing:g} m)"
         rows.add(key, text(low), text(high) if high else "not measured", "fig10_wall_following", verdict(low),
                  verdict(high) if high else "not measured", causes(low), _ground_truth_text(low), unit)
 
@@ -353,9 +365,13 @@ def _three_dof_rows(rows: _Rows, compare: pd.DataFrame, curves: pd.DataFrame | N
                 for alpha in (PAPER_ALPHA, ALPHA_EPS)}
         if pair[PAPER_ALPHA].empty:
             continue
-        text = lambda r: (f"{r['configuration']}: {'%d points' % r[done_col] if pd.notna(r[done_col]) else 'not complete'}"  # noqa: E731
-                          f" ({done_col[len('ours: points to '):]}); {r['coverage_percent']:.1f}% at {int(r['ours: at points'])}")
-        verdict = lambda r: _verdict(pd.notna(r[done_col]) and r[done_col] <= goal)  # noqa: E731
+        def text(r):
+            done = f"{int(r[done_col])} points" if pd.notna(r[done_col]) else "not complete"
+            return (f"{r['configuration']}: {done} ({done_col[len('ours: points to '):]}); "
+                    f"{r['coverage_percent']:.1f}% at {int(r['ours: at points'])}")
+
+        def verdict(r):
+            return _verdict(pd.notna(r[done_col]) and r[done_col] <= goal)
         low = pair[PAPER_ALPHA].iloc[0]
         high = pair[ALPHA_EPS].iloc[0] if not pair[ALPHA_EPS].empty else None
         causes, why = [("not explained", float("nan"))], ""
@@ -389,7 +405,8 @@ def _exploration_rows(rows: _Rows, table: pd.DataFrame) -> None:
                     f"{r['explore_final_coverage_mean']:.1f}% at {r['explore_points_mean']:.0f} points, random "
                     f"{r['random_final_coverage_mean']:.1f}% at {r['random_points_mean']:.0f}, {int(r['seeds'])} seeds")
         else:
-            ours = (f"{r['world']}: {r['bound']} {r['points_ratio_mean']:.1f}x fewer points (min {r['points_ratio_min']:.1f}), "
+            ours = (f"{r['world']}: {r['bound']} {r['points_ratio_mean']:.1f}x fewer points "
+                    f"(min {r['points_ratio_min']:.1f}), "
                     f"{r['bound']} {r['travelled_ratio_mean']:.1f}x less distance, to {r['goal']:.0f}% coverage, "
                     f"{int(r['seeds'])} seeds")
         rows.add("explore_faster", ours, "not measured", "exploration", _verdict(bool(r["goal_met"])), "not measured",
@@ -426,9 +443,11 @@ def summary_table(tables_dir) -> pd.DataFrame:
         for key, name in [("aaai_samples", "aaai1994"), ("nmah_samples", "nmah")]:
             row = environments[environments["environment"] == name].iloc[0]
             spacing = float(row["constraint_length_m"]) / float(row["coverage_samples"])
-            rows.add(key, int(row["coverage_samples"]), int(row["coverage_samples"]), "environments", "differs", "differs",
+            samples = int(row["coverage_samples"])
+            rows.add(key, samples, samples, "environments", "differs", "differs",
                      [("reconstruction", float(row["coverage_samples"] - PAPER[key]["value"]))],
-                     f"our {name} has {row['constraint_length_m']:.1f} m of constraints, sampled every {spacing:.2f} m; "
+                     f"our {name} has {row['constraint_length_m']:.1f} m of constraints, "
+                     f"sampled every {spacing:.2f} m; "
                      f"the paper's {PAPER[key]['value']} at that spacing would be "
                      f"{PAPER[key]['value'] * spacing:.1f} m", " samples")
     for environment, notebook in [("aaai1994", "fig03_aaai_map"), ("nmah", "fig04_museum_map")]:

@@ -77,10 +77,13 @@ def test_replay_gives_the_same_model_as_simulating(capsys, tmp_path):
     "args, expected",
     [
         (["identify", "atlantis"], "cmap: error: arguments: ENV = 'atlantis': not an environment name"),
-        (["identify", "fig1_office", "--alpha", "-1"], "cmap: error: parameters: alpha = -1.0: must be a finite number > 0"),
+        (["identify", "fig1_office", "--alpha", "-1"],
+         "cmap: error: parameters: alpha = -1.0: must be a finite number > 0"),
         (["identify", "fig1_office", "--points", "0"], "cmap: error: arguments: argument --points: --points = 0"),
-        (["identify", "fig1_office", "--operations", "Q"], "cmap: error: arguments: argument --operations: invalid choice"),
-        (["identify", "fig1_office", "--replay", "nowhere.csv"], "cmap: error: nowhere.csv: file = 'nowhere.csv': cannot read"),
+        (["identify", "fig1_office", "--operations", "Q"],
+         "cmap: error: arguments: argument --operations: invalid choice"),
+        (["identify", "fig1_office", "--replay", "nowhere.csv"],
+         "cmap: error: nowhere.csv: file = 'nowhere.csv': cannot read"),
         (["identify", "fig1_office", "--robot-radius", "5"], "robot_radius = 5.0: the robot fits nowhere"),
     ],
 )

@@ -17,7 +17,8 @@ FUZZ = settings(max_examples=150, deadline=None, derandomize=True, suppress_heal
 numbers = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**12, 10**12))
 json_values = st.recursive(
     st.one_of(st.none(), st.booleans(), numbers, st.text(max_size=8)),
-    lambda children: st.one_of(st.lists(children, max_size=4), st.dictionaries(st.text(max_size=8), children, max_size=4)),
+    lambda children: st.one_of(st.lists(children, max_size=4),
+                               st.dictionaries(st.text(max_size=8), children, max_size=4)),
     max_leaves=20,
 )
 rings = st.lists(st.tuples(numbers, numbers).map(list), min_size=0, max_size=6)

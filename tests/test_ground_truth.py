@@ -5,8 +5,13 @@ import pytest
 import shapely
 
 from cmaplib.experiment import RunSettings, simulate
-from cmaplib.ground_truth import (assign_points, constraint_pieces, coverage_ceiling_percent, gap_report,
-                                  ground_truth_model)
+from cmaplib.ground_truth import (
+    assign_points,
+    constraint_pieces,
+    coverage_ceiling_percent,
+    gap_report,
+    ground_truth_model,
+)
 from cmaplib.model import ConstraintModel
 from cmaplib.primitives import ArcSegment, LineSegment
 from cmaplib.quality import constraint_samples
@@ -16,7 +21,8 @@ from cmaplib.sim.world import World
 ALPHA, BETA, EPS = 0.002, 0.1, 0.01
 
 
-def _space(boundary, obstacles=shapely.GeometryCollection(), start=(1.0, 1.0), radius=0.5):
+def _space(boundary, obstacles=None, start=(1.0, 1.0), radius=0.5):
+    obstacles = shapely.GeometryCollection() if obstacles is None else obstacles
     return configuration_space(World("hand", boundary, obstacles, shapely.Point(start)), radius)
 
 

@@ -118,7 +118,8 @@ def test_compiled_collision_test_is_shapely_covers_near_walls_and_around_small_o
     world = World("pillars", shapely.box(0, 0, 3, 2), obstacles, shapely.Point(0.5, 0.5))
     space = CarSpace(world)
     configurations = list(rng.uniform([0, 0, 0], [3, 2, 2 * np.pi], (3000, 3)))
-    configurations += [(2.22 + dx, 0.52 + dy, t) for dx, dy, t in rng.uniform([-0.05, -0.02, 0], [0.05, 0.02, 7], (300, 3))]
+    near = rng.uniform([-0.05, -0.02, 0], [0.05, 0.02, 7], (300, 3))
+    configurations += [(2.22 + dx, 0.52 + dy, t) for dx, dy, t in near]
     controller = RandomCarController(space, seed=4, contact_model="exact")
     for _ in range(40):  # contacts: within 2^-30 of a step of touching, and around them
         point, _ = controller.next_contact()
@@ -286,8 +287,8 @@ def test_cli_three_dof_json_and_errors(capsys):
 
 
 def test_three_dof_bad_input_is_named(tmp_path, capsys):
-    from cmaplib.experiment import RunSettings, run_identification
     from cmaplib.errors import InputError
+    from cmaplib.experiment import RunSettings, run_identification
 
     with pytest.raises(InputError, match="controller = 'wall': three degrees of freedom support only"):
         RunSettings("room3dof", dof=3, primitives="polygons", controller="wall")
@@ -302,6 +303,7 @@ def test_three_dof_bad_input_is_named(tmp_path, capsys):
     assert main(["identify", "room3dof", "--dof", "3", "--replay", str(tmp_path / "flat.csv")]) == 2
     assert "columns = ['x', 'y']: a 3-degree-of-freedom run needs x, y, theta" in capsys.readouterr().err
     assert main(["identify", "room3dof", "--replay", str(tmp_path / "car.csv")]) == 2
-    assert "columns = ['x', 'y', 'theta']: a 2-degree-of-freedom run needs x, y without theta" in capsys.readouterr().err
+    expected = "columns = ['x', 'y', 'theta']: a 2-degree-of-freedom run needs x, y without theta"
+    assert expected in capsys.readouterr().err
     with pytest.raises(InputError, match="contact_model = 'half_step'"):
         run_identification(RunSettings("room3dof", dof=3, primitives="polygons", contact_model="half_step", points=2))

@@ -5,9 +5,21 @@ import math
 import pandas as pd
 import pytest
 
-from cmaplib.verdicts import (CAUSES, SUMMARY_COLUMNS, below_verdict, count_causes, count_verdict, coverage_causes,
-                              describe_causes, fig5_verdict, fig6_verdict, percent_verdict, range_verdict,
-                              summary_table, trend_cause)
+from cmaplib.verdicts import (
+    CAUSES,
+    SUMMARY_COLUMNS,
+    below_verdict,
+    count_causes,
+    count_verdict,
+    coverage_causes,
+    describe_causes,
+    fig5_verdict,
+    fig6_verdict,
+    percent_verdict,
+    range_verdict,
+    summary_table,
+    trend_cause,
+)
 
 
 def test_count_and_percent_tolerances():

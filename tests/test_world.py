@@ -72,8 +72,9 @@ def test_map_server_world_matches_its_source(tmp_path, make_world_file):
     expected = room.buffer(-0.1, join_style="mitre").area - box.area - 9 * 0.05**2
     assert world.boundary.area == pytest.approx(expected, abs=1e-9)
     space = configuration_space(world, 0.3)
-    exact = configuration_space(load_world(make_world_file(tmp_path / "w.geojson", room.buffer(-0.1, join_style="mitre"),
-                                                         [box], [tuple(space.start)])), 0.3)
+    shrunk = room.buffer(-0.1, join_style="mitre")
+    world_file = make_world_file(tmp_path / "w.geojson", shrunk, [box], [tuple(space.start)])
+    exact = configuration_space(load_world(world_file), 0.3)
     assert space.free.symmetric_difference(exact.free).area < 0.05 * exact.free.area
     # the start is the free cell farthest from anything non-free
     assert space.free.covers(shapely.Point(space.start))

@@ -68,7 +68,7 @@ class World:
         """(min x, min y, max x, max y) of the boundary [m]."""
         return tuple(float(v) for v in self.boundary.bounds)
 
-    def scaled(self, factor: float) -> "World":
+    def scaled(self, factor: float) -> World:
         """The same floor plan ``factor`` times larger about the origin (the robot keeps its size)."""
         if not (np.isfinite(factor) and factor > 0):
             raise InputError(self.source, "scale", factor, "must be a finite number > 0")
