@@ -20,6 +20,7 @@ from functools import lru_cache
 
 import numpy as np
 import shapely
+from scipy.spatial import cKDTree
 
 from .model import ConstraintModel, map_bytes
 from .periodic import image_offsets
@@ -43,17 +44,22 @@ def coverage_percent_3d(model: ConstraintModel, samples: np.ndarray, eps: float)
     """Eq. (9)-(10) on the constraint surface: samples within eps of a polygon, periodic in theta.
 
     A sample is covered when some image of it (theta shifted by 0, -2 pi,
-    +2 pi) is within eps of some polygon (``polygon_distance``). The plane
-    distance is a lower bound of it, so only the samples within eps of a
-    polygon's plane are measured to that polygon.
+    +2 pi) is within eps of some polygon (``polygon_distance``). Only the
+    samples whose image lies within eps of the ball around the polygon's
+    bounding box (a k-d tree query) and within eps of its plane (both lower
+    bounds of the polygon distance) are measured to that polygon.
     """
     if len(samples) == 0:
         raise ValueError("samples: need at least one sample")
     samples = np.reshape(samples, (-1, 3)).astype(float)
     covered = np.zeros(len(samples), dtype=bool)
+    tree = cKDTree(samples)
     for primitive in model.primitives:
+        low, high = primitive.vertices.min(axis=0), primitive.vertices.max(axis=0)
+        reach = (0.5 * float(np.linalg.norm(high - low)) + eps) * (1.0 + 1e-9) + 1e-12  # (rounding to spare)
         for offset in image_offsets(np.asarray(THETA_PERIOD)):
-            rows = np.flatnonzero(~covered)
+            rows = np.array(sorted(tree.query_ball_point(0.5 * (low + high) - offset, reach)), dtype=int)
+            rows = rows[~covered[rows]] if len(rows) else rows
             images = samples[rows] + offset
             near = np.abs(primitive.plane_distance(images)) < eps * (1.0 + 1e-9)
             if near.any():

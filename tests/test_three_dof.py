@@ -307,3 +307,25 @@ def test_three_dof_bad_input_is_named(tmp_path, capsys):
     assert expected in capsys.readouterr().err
     with pytest.raises(InputError, match="contact_model = 'half_step'"):
         run_identification(RunSettings("room3dof", dof=3, primitives="polygons", contact_model="half_step", points=2))
+
+
+def test_3d_coverage_is_the_literal_minimum_over_polygons_and_images(rng):
+    # Eq. (9)-(10) literally: a sample is covered when some image of it is within eps of some polygon;
+    # the fast path skips samples by two lower bounds (the box's ball, the plane), which must lose none
+    polygons = []
+    for _ in range(12):
+        centre = rng.uniform([0.0, 0.0, 0.0], [3.0, 2.0, np.pi])
+        polygons.append(PlanarPolygon.from_points(centre + rng.normal(0.0, 0.2, (6, 3)) * [1.0, 1.0, 0.02]))
+    polygons.append(PlanarPolygon.from_points([[1.0, 1.0, 0.05], [1.2, 1.0, 0.05], [1.0, 1.3, 0.05]]))  # at the seam
+    model = ConstraintModel(tuple(polygons), 0.002, 0.1)
+    samples = np.vstack([p.centroid + rng.normal(0.0, 0.01, (40, 3)) for p in polygons]
+                        + [rng.uniform([0.0, 0.0, 0.0], [3.0, 2.0, np.pi], (300, 3)),
+                           [[1.05, 1.1, 0.05 + float(THETA_PERIOD[2])]]])  # an image away
+    eps = 0.01
+    period = np.asarray(THETA_PERIOD)
+    literal = np.zeros(len(samples), dtype=bool)
+    for p in polygons:
+        for offset in (0.0 * period, -period, period):
+            literal |= p.polygon_distance(samples + offset) < eps
+    assert 0 < literal.sum() < len(samples)
+    assert coverage_percent_3d(model, samples, eps) == 100.0 * literal.mean()
