@@ -530,16 +530,15 @@ class _Grid:
         cells = np.argwhere(region)
         index[region] = np.arange(len(cells))
         rows, cols, weights = [], [], []
+        height, width = self.shape
         for di, dj in ((0, 1), (1, 0), (1, 1), (1, -1)):
-            a = cells
-            b = cells + (di, dj)
-            inside = (b[:, 0] >= 0) & (b[:, 0] < self.shape[0]) & (b[:, 1] >= 0) & (b[:, 1] < self.shape[1])
-            a, b = a[inside], b[inside]
-            keep = index[b[:, 0], b[:, 1]] >= 0
-            a, b = a[keep], b[keep]
-            step = np.hypot(di, dj) * 0.5 * (cost[a[:, 0], a[:, 1]] + cost[b[:, 0], b[:, 1]])
-            rows.append(index[a[:, 0], a[:, 1]])
-            cols.append(index[b[:, 0], b[:, 1]])
+            # each cell a of the region with its neighbour b = a + (di, dj) in the region, a in row-major order
+            a = (slice(0, height - di), slice(max(0, -dj), width - max(0, dj)))
+            b = (slice(di, height), slice(max(0, dj), width + min(0, dj)))
+            both = region[a] & region[b]
+            step = np.hypot(di, dj) * 0.5 * (cost[a][both] + cost[b][both])
+            rows.append(index[a][both])
+            cols.append(index[b][both])
             weights.append(step)
         rows, cols, weights = (np.concatenate(x) for x in (rows, cols, weights))
         graph = coo_matrix((weights, (rows, cols)), shape=(len(cells), len(cells))).tocsr()
