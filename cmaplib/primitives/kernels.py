@@ -84,8 +84,7 @@ def hull_vertices(points):
     is the two extremes.
     """
     n = points.shape[0]
-    by_y = np.argsort(points[:, 1], kind="mergesort")
-    order = by_y[np.argsort(points[by_y, 0], kind="mergesort")]  # by x, then y, then index
+    order = _lexicographic_order(points)  # by x, then y, then index
     unique = np.empty(n, dtype=np.int64)
     count = 0
     for index in order:
@@ -95,7 +94,7 @@ def hull_vertices(points):
         unique[count] = index
         count += 1
     if count <= 2:
-        return np.sort(unique[:count])
+        return _corners(unique[:count], n)
     chain = np.empty(2 * count, dtype=np.int64)
     size = 0
     for sweep in range(2):  # lower hull left to right, then upper hull right to left
@@ -112,7 +111,48 @@ def hull_vertices(points):
             chain[size] = index
             size += 1
         size -= 1  # the last point of each chain starts the other
-    return np.unique(chain[:size])
+    return _corners(chain[:size], n)
+
+
+@kernel
+def _corners(indices, n):
+    """The distinct ``indices`` (each below ``n``) in ascending order."""
+    seen = np.zeros(n, dtype=np.bool_)
+    for index in indices:
+        seen[index] = True
+    return np.flatnonzero(seen)
+
+
+@kernel
+def _lexicographic_order(points):
+    """Indices of the points ordered by x, then y, then index: a bottom-up merge sort, stable on (x, y).
+
+    (The order of two stable ``np.argsort`` passes, by y then by x, in loops
+    numba compiles in a fraction of the time its sorts take.)
+    """
+    n = points.shape[0]
+    order = np.arange(n)
+    spare = np.empty(n, dtype=np.int64)
+    width = 1
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            mid, hi = min(lo + width, n), min(lo + 2 * width, n)
+            i, j, k = lo, mid, lo
+            while i < mid and j < hi:
+                a, b = order[i], order[j]
+                if points[b, 0] < points[a, 0] or (points[b, 0] == points[a, 0] and points[b, 1] < points[a, 1]):
+                    spare[k] = b  # strictly first; equal keys keep the earlier, a
+                    j += 1
+                else:
+                    spare[k] = a
+                    i += 1
+                k += 1
+            spare[k:k + mid - i] = order[i:mid]
+            k += mid - i
+            spare[k:k + hi - j] = order[j:hi]
+        order, spare = spare, order
+        width *= 2
+    return order
 
 
 @kernel
