@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import shapely
 
 from .errors import InputError
+from .grid_index import GridIndex
 from .ground_truth import GAP_KEYS, assign_points, constraint_pieces, gap_report, single_points
 from .identify import ConstraintIdentifier
-from .primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
-from .primitives.kernels import central_half
+from .primitives import PRIMITIVE_TYPES, kernels, primitive_set, primitive_sets_of_dimension
 from .quality import SAMPLE_SPACING, quality_report
 from .quality3d import quality_report_3d
 from .sim import configuration_space, load_world, make_controller
@@ -212,17 +215,48 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     return rows, identifier, stream
 
 
-def warm_up(points: int = 100, seed: int = 99) -> float:
+def _compile_curves() -> None:
+    """Compile the arc's and the cubic's fits (and the hull and farthest pair under both) in this process."""
+    points = np.random.default_rng(0).normal(size=(80, 2))
+    kernels.arc_fit(points, np.ones_like(points))
+    kernels.cubic_fit(points)
+
+
+def _compile_grid() -> None:
+    """Compile the neighbour grid's kernels and the line's fit, which the curves' compile does not touch."""
+    index = GridIndex()
+    index.insert(0, (0.0, 0.0, 1.0, 1.0))
+    index.insert(1, (0.0, 0.0, 1.0, 0.0), segment=(0.0, 0.0, 1.0, 0.0))
+    index.closest(np.array([0.5, 0.2]), 2, lambda key: 0.0)
+    path = np.array([[0.5, -1.0], [0.5, 2.0]])
+    index.crossings(path, 0.01)
+    index.along(path)
+    index.remove(0)
+    points = np.random.default_rng(0).normal(size=(80, 2))
+    kernels.line_fit(points, np.ones_like(points))
+
+
+def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
     """Use the compiled kernels once in this process; return the seconds it took.
 
     Simulates ``points`` random points of aaai1994 and identifies them with
-    every 2-D primitive, and simulates a few contacts of the car (its
-    footprint test is compiled too). After an install numba compiles the kernels here
-    (about a minute) and caches them on disk; later processes load the cache
-    (:mod:`cmaplib.compiled`). Run it before starting parallel workers, which
-    would otherwise each compile the same kernels.
+    every 2-D primitive, puts each 2-D primitive class through its fit and
+    queries, and simulates a few contacts of the car (its footprint test is
+    compiled too). After an install numba compiles the kernels here and
+    caches them on disk; later processes load the cache
+    (:mod:`cmaplib.compiled`). With ``processes`` > 1 a second process
+    compiles the curves' fits while this one compiles the grid's, so that
+    the first compile uses two cores. Run it before starting parallel
+    workers, which would otherwise each compile the same kernels.
     """
     started = time.perf_counter()
+    if processes > 1 and kernels.COMPILED:
+        # a fresh interpreter, not a fork or a spawn of this one (which would rerun a caller's script)
+        curves = subprocess.Popen([sys.executable, "-c", "from cmaplib.experiment import _compile_curves; "
+                                   "_compile_curves()"])
+        _compile_grid()
+        if curves.wait() != 0:  # (then this process compiles them below)
+            warnings.warn("warm_up: compiling the curves' kernels in a second process failed", stacklevel=2)
     stream = simulate(RunSettings("aaai1994", points=points, seed=seed))
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
     # each 2-D primitive through its class, whose arrays are read-only (another signature for numba
@@ -235,6 +269,6 @@ def warm_up(points: int = 100, seed: int = 99) -> float:
         for query in (writable, readonly):
             primitive.distance(query)
             primitive.parameter(query)
-    central_half(len(writable))  # (the built join and split's, from Python)
+    kernels.central_half(len(writable))  # (the built join and split's, from Python)
     simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
     return time.perf_counter() - started

@@ -128,10 +128,23 @@ class FittedPrimitive:
     __slots__ = ("points", "directions", "_residual", "_geometry")
 
     def __init__(self, points, directions=None):
-        object.__setattr__(self, "points", as_points(points, dimension=self.dimension))
-        object.__setattr__(self, "directions",
-                           _as_directions(directions, self.points.shape[0], self.dimension))
+        points = as_points(points, dimension=self.dimension)
+        self._settle(points, _as_directions(directions, points.shape[0], self.dimension))
+
+    def _settle(self, points: np.ndarray, directions: np.ndarray) -> None:
+        """Hold ``points`` and ``directions`` (arrays of the primitive's own), fit, then make them read-only.
+
+        The fit runs on writable arrays: numba compiles a kernel once per
+        array type, and a read-only array is another type than the arrays the
+        compiled scoring builds.
+        """
+        points.setflags(write=True)
+        directions.setflags(write=True)
+        object.__setattr__(self, "points", points)
+        object.__setattr__(self, "directions", directions)
         object.__setattr__(self, "_residual", float(self._fit()))
+        points.setflags(write=False)
+        directions.setflags(write=False)
 
     def __setattr__(self, name, value):
         raise AttributeError(f"{type(self).__name__} is immutable")
@@ -157,13 +170,10 @@ class FittedPrimitive:
         array that owns its memory is kept), and both are made read-only.
         """
         self = object.__new__(cls)
-        points = points.copy() if points.base is not None else points
-        directions = directions.copy() if directions.base is not None else directions
-        points.setflags(write=False)
-        directions.setflags(write=False)
-        object.__setattr__(self, "points", points)
-        object.__setattr__(self, "directions", directions)
-        object.__setattr__(self, "_residual", float(self._fit()))
+        points = points.copy() if points.base is not None or not points.flags.writeable else points
+        directions = directions.copy() if directions.base is not None or not directions.flags.writeable \
+            else directions
+        self._settle(points, directions)
         return self
 
     def with_point(self, point, direction=None):
