@@ -74,19 +74,33 @@ def plot_constraints(space, ax=None, **style):
 
 
 def plot_model(model, ax=None, linewidth=2.0, label_kinds=True):
-    """The identified primitives, coloured by kind."""
+    """The identified primitives, coloured by kind.
+
+    One artist per kind (a line collection, and the one-point primitives as
+    markers): a fragmented model of thousands of primitives draws in a
+    fraction of a second, where an artist per primitive took seconds.
+    """
+    from matplotlib.collections import LineCollection
+
     ax = _axes(ax)
-    seen = set()
+    curves, points = {}, {}
     for primitive in model.primitives:
-        label = primitive.kind if label_kinds and primitive.kind not in seen else None
-        seen.add(primitive.kind)
         geometry = primitive.geometry
-        colour = KIND_COLOURS.get(primitive.kind, "black")
         if geometry.geom_type == "Point":
-            ax.plot(*geometry.coords[0], marker=".", color=colour, markersize=3, label=label)
+            points.setdefault(primitive.kind, []).append(geometry.coords[0])
         else:
-            ax.plot(*np.asarray(geometry.coords).T, color=colour, linewidth=linewidth, label=label)
-    if seen and label_kinds:
+            curves.setdefault(primitive.kind, []).append(np.asarray(geometry.coords))
+    for kind in dict.fromkeys([*curves, *points]):  # (kinds in the order they first appear)
+        colour = KIND_COLOURS.get(kind, "black")
+        label = kind if label_kinds else None
+        if kind in curves:
+            ax.add_collection(LineCollection(curves[kind], colors=colour, linewidths=linewidth, label=label))
+            label = None
+        if kind in points:
+            xy = np.asarray(points[kind])
+            ax.plot(xy[:, 0], xy[:, 1], linestyle="none", marker=".", color=colour, markersize=3, label=label)
+    ax.autoscale_view()
+    if (curves or points) and label_kinds:
         ax.legend(loc="best", fontsize="small")
     return ax
 
