@@ -31,7 +31,7 @@ def test_plot_model_draws_one_artist_per_kind_with_every_primitive():
     assert len(markers) == 1
     np.testing.assert_array_equal(markers[0].get_xydata(), [[5.0, 5.0], [6.0, 5.0]])
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["line", "arc"]  # once each, first seen first
-    assert collections["arc"].get_colors()[0][:3] == matplotlib.colors.to_rgb(KIND_COLOURS["arc"])
+    assert tuple(collections["arc"].get_colors()[0][:3]) == matplotlib.colors.to_rgb(KIND_COLOURS["arc"])
     x0, x1 = ax.get_xlim()
     assert x0 <= 0.0 and x1 >= 6.0  # the view holds every primitive
     plt.close(fig)
