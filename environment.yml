@@ -25,3 +25,4 @@ dependencies:
   - distributed>=2024.1,<2027
   - pytest>=8.0,<10
   - hypothesis>=6.100,<7
+  - ruff>=0.16,<1
