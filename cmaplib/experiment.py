@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import time
@@ -236,6 +237,14 @@ def _compile_grid() -> None:
     kernels.line_fit(points, np.ones_like(points))
 
 
+def _on_disk(dispatcher) -> bool:
+    """Whether numba's on-disk cache has an index for ``dispatcher`` (a second process would only load it)."""
+    try:
+        return os.path.exists(dispatcher._cache._cache_file._index_path)
+    except AttributeError:  # (another numba's layout: compile on two processes, as after an install)
+        return False
+
+
 def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
     """Use the compiled kernels once in this process; return the seconds it took.
 
@@ -244,13 +253,13 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
     queries, and simulates a few contacts of the car (its footprint test is
     compiled too). After an install numba compiles the kernels here and
     caches them on disk; later processes load the cache
-    (:mod:`cmaplib.compiled`). With ``processes`` > 1 a second process
-    compiles the curves' fits while this one compiles the grid's, so that
-    the first compile uses two cores. Run it before starting parallel
+    (:mod:`cmaplib.compiled`). With ``processes`` > 1, and the curves' fits
+    not yet on disk, a second process compiles them while this one compiles
+    the grid's, so that the first compile uses two cores. Run it before starting parallel
     workers, which would otherwise each compile the same kernels.
     """
     started = time.perf_counter()
-    if processes > 1 and kernels.COMPILED:
+    if processes > 1 and kernels.COMPILED and not all(map(_on_disk, (kernels.arc_fit, kernels.cubic_fit))):
         # a fresh interpreter, not a fork or a spawn of this one (which would rerun a caller's script)
         curves = subprocess.Popen([sys.executable, "-c", "from cmaplib.experiment import _compile_curves; "
                                    "_compile_curves()"])
