@@ -17,7 +17,7 @@ from .grid_index import GridIndex
 from .ground_truth import GAP_KEYS, assign_points, constraint_pieces, gap_report, single_points
 from .identify import ConstraintIdentifier
 from .primitives import PRIMITIVE_TYPES, kernels, primitive_set, primitive_sets_of_dimension
-from .quality import SAMPLE_SPACING, quality_report
+from .quality import SAMPLE_SPACING, constraint_samples, quality_report
 from .quality3d import quality_report_3d
 from .sim import configuration_space, load_world, make_controller
 from .sim.car import CAR_CONTACT_MODELS, THETA_PERIOD, CarSpace, RandomCarController, to_identification
@@ -172,6 +172,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     identifier = ConstraintIdentifier(**settings.identifier_options())
     points = to_identification(stream.points) if settings.dof == 3 else stream.points
     surface = constraint_surface_samples(space.world) if settings.dof == 3 else None
+    samples = constraint_samples(space.constraints, settings.sample_spacing) if settings.dof == 2 else None
     checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints} | {len(stream)})
     owner = assign_points(constraint_pieces(space), stream.points) if settings.dof == 2 and len(stream) else None
     rows, done, seconds_identify = [], 0, 0.0
@@ -187,10 +188,11 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             report.update({key: None for key in GAP_KEYS}, f_err=identifier.model_.f_err,
                           single_points=single_points(identifier.model_))
         else:
-            report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing, precision_memo)
+            report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing, precision_memo,
+                                    samples)
             report.update(gap_report(identifier.model_, space, points[:checkpoint], stream.directions[:checkpoint],
                                      settings.eps, settings.primitives, settings.sample_spacing,
-                                     None if owner is None else owner[:checkpoint], truth_memo))
+                                     None if owner is None else owner[:checkpoint], truth_memo, samples))
         rows.append({
             "environment": space.world.name,
             "points": checkpoint,

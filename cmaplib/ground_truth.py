@@ -414,7 +414,7 @@ def coverage_ceiling_percent(space, points, eps: float, samples=None, assignment
 
 
 def gap_report(model: ConstraintModel, space, points, directions, eps: float, primitives,
-               spacing: float = SAMPLE_SPACING, assignment=None, memo=None) -> dict:
+               spacing: float = SAMPLE_SPACING, assignment=None, memo=None, samples=None) -> dict:
     """The numbers that split the gap to the paper, by name (``GAP_KEYS``).
 
     The ground-truth model's numbers are those of :func:`ground_truth_model`
@@ -437,6 +437,9 @@ def gap_report(model: ConstraintModel, space, points, directions, eps: float, pr
     memo : dict, optional
         One per stream, kept across the checkpoints of its run: what a piece
         with as many points as at an earlier checkpoint needs is not refitted.
+    samples : ndarray, optional
+        ``quality.constraint_samples(space.constraints, spacing)``, when the
+        caller has them.
 
     Returns
     -------
@@ -456,7 +459,7 @@ def gap_report(model: ConstraintModel, space, points, directions, eps: float, pr
         return {**report, "truth_primitives": 0, "truth_f_err": 0.0, "truth_coverage_percent": 0.0,
                 "truth_map_bytes": 0, "truth_single_points": 0, "pieces_reached": 0,
                 "coverage_ceiling_percent": 0.0}
-    samples = constraint_samples(space.constraints, spacing)
+    samples = constraint_samples(space.constraints, spacing) if samples is None else samples
     owner = assign_points(pieces, points) if assignment is None else assignment
     chosen = _piece_primitives(space, points, directions, model.alpha, model.beta, primitives, owner, memo)
     kept = [primitive for _, primitive in chosen if primitive is not None]

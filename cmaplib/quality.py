@@ -141,13 +141,15 @@ def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> 
 
 
 def quality_report(model: ConstraintModel, space, eps: float, spacing: float = SAMPLE_SPACING,
-                   memo: dict | None = None) -> dict:
+                   memo: dict | None = None, samples: np.ndarray | None = None) -> dict:
     """Every quality number of a model in one dictionary.
 
     ``memo``: a dict kept across the checkpoints of one run (same space and
-    eps), so that a primitive is sampled for precision once.
+    eps), so that a primitive is sampled for precision once. ``samples``:
+    ``constraint_samples(space.constraints, spacing)``, when the caller has
+    them (a run measures them once for all its checkpoints).
     """
-    samples = constraint_samples(space.constraints, spacing)
+    samples = constraint_samples(space.constraints, spacing) if samples is None else samples
     share, strays = _sample_verdicts(model, space.constraints, eps, PRECISION_SPACING, memo)  # (both below)
     sizes = map_bytes(model.primitives)
     bounds = space.world.bounds

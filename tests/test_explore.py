@@ -118,3 +118,18 @@ def test_first_reaching_takes_the_first_row_at_the_goal_or_the_budget():
     reached = first_reaching(table, "controller", "coverage_percent", 95.0).set_index("controller")
     assert reached.loc["a", "points"] == 200 and reached.loc["a", "travelled"] == 2.0 and reached.loc["a", "reached"]
     assert reached.loc["b", "points"] == 200 and not reached.loc["b", "reached"]
+
+
+def test_the_planning_marks_of_growing_segments_equal_a_marking_from_nothing():
+    # the Explorer marks only the segments added since its last plan, while the grid keeps its origin and shape
+    from cmaplib.sim.explore import GRID, _Grid, _Marks
+
+    rng = np.random.default_rng(3)
+    ends = rng.uniform(0.0, 6.0, size=(60, 2))
+    marks = _Marks()
+    for count in (1, 2, 2, 10, 25, 40, 59):  # a grid that grows with the points, then stays (from 25 on)
+        grid = _Grid(ends if count >= 25 else ends[:count + 1], GRID)
+        mask = marks.of(grid, count, lambda k: (ends[k:count], ends[k + 1:count + 1]))
+        expected = grid.mark(ends[:count], ends[1:count + 1])
+        assert mask.shape == expected.shape and np.array_equal(mask, expected)
+        assert mask.sum() > 0

@@ -156,6 +156,7 @@ class Explorer:
         self._after = "explore"
         self._target = None
         self._bumps: list = []
+        self._marks = {layer: _Marks() for layer in ("traced", "bumps", "path", "given_up")}  # (_map_state)
         self._refined = False
         self._approach = np.array([1.0, 0.0])
         self._stuck = 0
@@ -407,15 +408,12 @@ class Explorer:
         """
         moves = self._moved()
         grid = _Grid(np.vstack([self._seg_a, self._seg_b, moves]), GRID)
-        wall = grid.mark(self._seg_a, self._seg_b)
-        if self._bumps:
-            bumps = np.array(self._bumps)
-            wall |= grid.mark(bumps[:, 0], bumps[:, 1])
-        path = grid.mark(moves[:-1], moves[1:])
-        been = wall | path
-        if self._given_up:
-            given_up = np.array(self._given_up)
-            been |= grid.mark(given_up, given_up)
+        wall = self._marks["traced"].of(grid, len(self._seg_a), lambda k: (self._seg_a[k:], self._seg_b[k:]))
+        wall = wall | self._marks["bumps"].of(grid, len(self._bumps), lambda k: _ends(self._bumps[k:]))
+        path = self._marks["path"].of(grid, len(moves) - 1, lambda k: (moves[k:-1], moves[k + 1:]))
+        given_up = self._marks["given_up"].of(grid, len(self._given_up),
+                                              lambda k: (np.array(self._given_up[k:]),) * 2)
+        been = wall | path | given_up
         # the free region is the enclosed part holding most of the path (the robot touches the traced
         # constraints, and chords across a concave corner can put its own cell on their far side)
         labels, _ = ndimage.label(~wall)
@@ -490,6 +488,35 @@ class Explorer:
             self._stack.append((p, point))
         else:
             self._stack += [(point, q), (p, point)]
+
+
+def _ends(pairs) -> tuple:
+    """The segments ``[(a, b), ...]`` as the arrays of their a and of their b."""
+    pairs = np.array(pairs)
+    return pairs[:, 0], pairs[:, 1]
+
+
+class _Marks:
+    """The cells of a growing list of segments on the planning grid, marking only the segments added since.
+
+    ``of(grid, count, ends)`` equals ``grid.mark(*ends(0))`` for the first
+    ``count`` segments (``ends(k)``: the a and b arrays of segments k
+    onward): a cell is marked by its own segment alone, so the segments
+    marked on an earlier call on a grid of the same origin and shape are
+    not marked again.
+    """
+
+    def __init__(self):
+        self._grid, self._count, self._mask = None, 0, None
+
+    def of(self, grid, count: int, ends) -> np.ndarray:
+        key = (tuple(grid.origin), grid.shape)
+        if key != self._grid:
+            self._grid, self._count, self._mask = key, 0, np.zeros(grid.shape, dtype=bool)
+        if count > self._count:
+            self._mask = self._mask | grid.mark(*ends(self._count))
+            self._count = count
+        return self._mask
 
 
 class _Grid:
