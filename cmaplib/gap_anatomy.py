@@ -17,6 +17,7 @@ from .experiment import RunSettings, simulate
 from .ground_truth import assign_points, constraint_pieces, coverage_ceiling_percent
 from .quality import constraint_samples
 from .study import summarize
+from .sweep import default_workers
 
 __all__ = ["GAP_METRICS", "anatomy_table", "ceiling_curve", "ceiling_curves", "density_to_reach",
            "optimiser_excess_percent"]
@@ -66,11 +67,15 @@ def ceiling_curve(settings: RunSettings, counts) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def ceiling_curves(runs, counts, n_jobs: int = 2) -> pd.DataFrame:
-    """:func:`ceiling_curve` of each settings object of ``runs``, on ``n_jobs`` worker processes, in their order."""
+def ceiling_curves(runs, counts, n_jobs: int | None = None) -> pd.DataFrame:
+    """:func:`ceiling_curve` of each settings object of ``runs``, on ``n_jobs`` worker processes, in their order.
+
+    ``n_jobs``: ``cmaplib.sweep.default_workers()`` by default.
+    """
     from joblib import Parallel, delayed
 
     runs = list(runs)
+    n_jobs = default_workers() if n_jobs is None else n_jobs
     if n_jobs == 1 or len(runs) == 1:
         curves = [ceiling_curve(run, counts) for run in runs]
     else:

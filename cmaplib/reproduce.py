@@ -28,6 +28,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from .report import build_report
+from .sweep import WORKERS_VARIABLE
 
 __all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "main", "run_notebooks", "KERNEL_NAME"]
 
@@ -147,8 +148,10 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
     out_dir = Path(out_dir).resolve()
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("CMAPLIB_BATCH", "1")
-    selected = [n for n in names if not only or n in only]
     jobs = default_jobs() if jobs is None else max(1, int(jobs))
+    if jobs > 1:  # a notebook per core: each sweep on one process (cmaplib.sweep.default_workers), unless set
+        os.environ.setdefault(WORKERS_VARIABLE, "1")
+    selected = [n for n in names if not only or n in only]
     log(f"reproduce: compiled kernels ready in {warm_up():.0f} s")
     failed = threading.Event()
 

@@ -59,13 +59,13 @@ class Stream:
         return Stream(self.points[:n], self.directions[:n], self.paths[:n], self.travelled[:n], self.info)
 
 
-def atomic_write_text(path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename: all or nothing."""
+def atomic_write_text(path, text: str | bytes) -> None:
+    """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename: all or nothing."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(handle, "w", newline="") as out:
+        with os.fdopen(handle, "wb") if isinstance(text, bytes) else os.fdopen(handle, "w", newline="") as out:
             out.write(text)
         os.replace(temporary, path)
     except BaseException:

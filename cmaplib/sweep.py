@@ -3,12 +3,13 @@
 Every distinct stream in the grid is simulated once and recorded as CSV, and
 every run replays its recorded stream, so settings compared in one grid see
 identical points (4.2.5). Each finished run is written at once, atomically,
-as one JSON file named by the hash of its settings; a rerun of the same grid
+as one JSON file named by the hash of its settings, its final model beside it
+(pickled, for :func:`run_result`); a rerun of the same grid
 loads what is there and computes only what is missing, so an interrupted
 sweep resumes without recomputing and the same grid always gives the same
 table (timing columns aside).
 
-Runs go to joblib's process pool (``backend="loky"``, both cores by default)
+Runs go to joblib's process pool (``backend="loky"``, :func:`default_workers` processes)
 or to a Dask cluster (``backend="dask"``, scheduler address from
 ``scheduler`` or the ``CMAPLIB_DASK_SCHEDULER`` environment variable).
 """
@@ -19,20 +20,51 @@ import dataclasses
 import hashlib
 import json
 import os
+import pickle
 from pathlib import Path
 
 import pandas as pd
 
+from .errors import InputError
 from .experiment import RunSettings, run_identification, simulate
 from .stream import atomic_write_text, read_stream, write_stream
 
-__all__ = ["run_sweep", "grid", "TIMING_COLUMNS", "settings_key"]
+__all__ = ["run_sweep", "run_result", "grid", "TIMING_COLUMNS", "settings_key", "default_workers", "WORKERS_VARIABLE"]
 
 #: Version of a run's rows: part of a finished run's file name, so that rows of an older layout are recomputed.
 ROWS_VERSION = 2
 
 #: Columns that measure time and may differ between identical runs.
 TIMING_COLUMNS = ("seconds_simulate", "seconds_identify", "points_per_second")
+
+#: The environment variable that sets a sweep's worker processes when the caller does not.
+WORKERS_VARIABLE = "CMAPLIB_WORKERS"
+#: A sweep's worker processes when neither the caller nor ``WORKERS_VARIABLE`` says.
+DEFAULT_WORKERS = 2
+
+
+def default_workers() -> int:
+    """Worker processes of a sweep by default: ``CMAPLIB_WORKERS`` if set, else ``DEFAULT_WORKERS``.
+
+    ``make reproduce`` runs a notebook per core and sets it to 1: the cores
+    are busy with notebooks, and a worker per notebook and core would only
+    add processes to start and switch between.
+
+    Raises
+    ------
+    InputError
+        If the variable is set to anything but a whole number >= 1.
+    """
+    text = os.environ.get(WORKERS_VARIABLE)
+    if text is None or text == "":
+        return DEFAULT_WORKERS
+    try:
+        workers = int(text)
+    except ValueError:
+        workers = 0
+    if workers < 1:
+        raise InputError("environment", WORKERS_VARIABLE, text, "must be a whole number >= 1")
+    return workers
 
 
 def grid(base: RunSettings | None = None, **axes) -> list[RunSettings]:
@@ -60,10 +92,46 @@ def _record_stream(settings: RunSettings, path: str) -> str:
     return path
 
 
-def _run(settings: RunSettings, stream_path: str) -> list[dict]:
+def _run_path(cache: Path, settings: RunSettings) -> Path:
+    return cache / "runs" / f"{settings_key(settings)}-v{ROWS_VERSION}.json"
+
+
+def _model_path(cache: Path, settings: RunSettings) -> Path:
+    return cache / "runs" / f"{settings_key(settings)}-v{ROWS_VERSION}.model.pickle"
+
+
+def _run(settings: RunSettings, stream_path: str, model_path: str) -> list[dict]:
+    """Identify the recorded stream; keep the final model (pickled) for :func:`run_result`; return the rows."""
     stream = read_stream(stream_path)
-    rows, _, _ = run_identification(settings, stream=stream)
+    rows, identifier, _ = run_identification(settings, stream=stream)
+    atomic_write_text(model_path, pickle.dumps(identifier.model_))
     return rows
+
+
+def run_result(settings: RunSettings, cache_dir):
+    """One run of a sweep cached in ``cache_dir``: its rows, its final model and its stream.
+
+    What a figure of a run of the sweep needs, without identifying again:
+    the rows from the run's file, the model the sweep kept beside it, the
+    stream from its recording. A run not in the cache is computed (as a
+    sweep of one run), and so is the model of a run cached without one.
+
+    Returns
+    -------
+    rows : list of dict
+        As ``run_identification`` returns them (one per checkpoint).
+    model : ConstraintModel
+        The model after the whole stream.
+    stream : Stream
+    """
+    cache = Path(cache_dir)
+    run_sweep([settings], cache, n_jobs=1, progress="none")
+    rows = json.loads(_run_path(cache, settings).read_text())["rows"]
+    stream = read_stream(settings.replay or _stream_path(cache, settings))
+    path = _model_path(cache, settings)
+    if not path.exists():
+        _run(settings, str(settings.replay or _stream_path(cache, settings)), str(path))
+    return rows, pickle.loads(path.read_bytes()), stream
 
 
 def _progress(total: int, description: str, mode: str):
@@ -120,7 +188,7 @@ def _tagged(index, function, task):
     return index, function(*task)
 
 
-def run_sweep(runs, cache_dir, n_jobs: int = 2, backend: str = "loky", scheduler: str | None = None,
+def run_sweep(runs, cache_dir, n_jobs: int | None = None, backend: str = "loky", scheduler: str | None = None,
               progress: str | None = None) -> pd.DataFrame:
     """Run every settings object of ``runs``; return one row per run and checkpoint.
 
@@ -129,8 +197,8 @@ def run_sweep(runs, cache_dir, n_jobs: int = 2, backend: str = "loky", scheduler
     runs : sequence of RunSettings
     cache_dir : path
         Where recorded streams (``streams/``) and finished runs (``runs/``) are kept.
-    n_jobs : int
-        Worker processes for the loky backend.
+    n_jobs : int, optional
+        Worker processes for the loky backend (:func:`default_workers` by default).
     backend : {"loky", "dask"}
     scheduler : str, optional
         Dask scheduler address (or set ``CMAPLIB_DASK_SCHEDULER``).
@@ -144,6 +212,7 @@ def run_sweep(runs, cache_dir, n_jobs: int = 2, backend: str = "loky", scheduler
         ``attrs["computed"]`` counts the runs computed by this call.
     """
     runs = list(runs)
+    n_jobs = default_workers() if n_jobs is None else n_jobs
     cache = Path(cache_dir)
     (cache / "runs").mkdir(parents=True, exist_ok=True)
     progress = progress or ("lines" if os.environ.get("CMAPLIB_BATCH") else "bar")
@@ -157,19 +226,17 @@ def run_sweep(runs, cache_dir, n_jobs: int = 2, backend: str = "loky", scheduler
         update()
     close()
 
-    def run_path(run):
-        return cache / "runs" / f"{settings_key(run)}-v{ROWS_VERSION}.json"
-
-    pending = [(run, run.replay or str(_stream_path(cache, run))) for run in runs if not run_path(run).exists()]
-    unique = list({settings_key(run): (run, path) for run, path in pending}.values())
+    pending = [(run, run.replay or str(_stream_path(cache, run)), str(_model_path(cache, run)))
+               for run in runs if not _run_path(cache, run).exists()]
+    unique = list({settings_key(task[0]): task for task in pending}.values())
     update, close = _progress(len(unique), "runs", progress)
-    for (run, _), rows in _map_unordered(_run, unique, n_jobs, backend, scheduler):
-        atomic_write_text(run_path(run), json.dumps({"settings": dataclasses.asdict(run), "rows": rows}))
+    for (run, _, _), rows in _map_unordered(_run, unique, n_jobs, backend, scheduler):
+        atomic_write_text(_run_path(cache, run), json.dumps({"settings": dataclasses.asdict(run), "rows": rows}))
         update()
     close()
     rows = []
     for run in runs:
-        rows.extend(json.loads(run_path(run).read_text())["rows"])
+        rows.extend(json.loads(_run_path(cache, run).read_text())["rows"])
     table = pd.DataFrame(rows)
     table.attrs["computed"] = len(unique)
     return table

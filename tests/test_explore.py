@@ -129,7 +129,7 @@ def test_the_planning_marks_of_growing_segments_equal_a_marking_from_nothing():
     marks = _Marks()
     for count in (1, 2, 2, 10, 25, 40, 59):  # a grid that grows with the points, then stays (from 25 on)
         grid = _Grid(ends if count >= 25 else ends[:count + 1], GRID)
-        mask = marks.of(grid, count, lambda k: (ends[k:count], ends[k + 1:count + 1]))
+        mask = marks.of(grid, count, lambda k, n=count: (ends[k:n], ends[k + 1:n + 1]))
         expected = grid.mark(ends[:count], ends[1:count + 1])
         assert mask.shape == expected.shape and np.array_equal(mask, expected)
         assert mask.sum() > 0

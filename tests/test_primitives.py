@@ -51,6 +51,25 @@ def test_one_point_is_a_point(kind):
     np.testing.assert_allclose(prim.distance([[4.0, 6.0]]), [5.0])
 
 
+@pytest.mark.parametrize("kind", sorted(PRIMITIVE_TYPES))
+def test_a_pickled_primitive_loads_with_the_same_parameters_to_the_bit(kind, rng):
+    import pickle
+
+    cls = PRIMITIVE_TYPES[kind]
+    angle = np.linspace(0.2, 1.4, 40)
+    points = np.c_[3.0 * np.cos(angle), 3.0 * np.sin(angle), 0.1 * angle][:, :cls.dimension]
+    points = points + rng.normal(scale=0.01, size=points.shape)
+    prim = cls.from_points(points, rng.normal(size=points.shape))
+    loaded = pickle.loads(pickle.dumps(prim))
+    assert type(loaded) is cls and loaded is not prim
+    assert np.array_equal(loaded.params, prim.params, equal_nan=True)
+    assert (loaded.residual, loaded.length, loaded.error(0.1)) == (prim.residual, prim.length, prim.error(0.1))
+    assert np.array_equal(loaded.points, prim.points) and np.array_equal(loaded.directions, prim.directions)
+    assert not loaded.points.flags.writeable
+    query = rng.uniform(-4.0, 4.0, size=(50, cls.dimension))
+    assert np.array_equal(loaded.distance(query), prim.distance(query))
+
+
 @pytest.mark.parametrize("kind", ALL_KINDS)
 def test_primitives_are_immutable(kind):
     prim = PRIMITIVE_TYPES[kind].from_points([[0.0, 0.0], [1.0, 0.0]])

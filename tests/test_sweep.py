@@ -1,11 +1,13 @@
 """Sweeps: grid order, determinism, resume after SIGKILL, and the Dask path."""
 
+import dataclasses
 import json
 import signal
 import subprocess
 import sys
 import time
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -82,3 +84,42 @@ def test_dask_backend_needs_an_address(tmp_path, monkeypatch):
     monkeypatch.delenv("CMAPLIB_DASK_SCHEDULER", raising=False)
     with pytest.raises(ValueError, match="needs a scheduler address"):
         run_sweep(grid(BASE, seed=[0]), tmp_path, backend="dask", progress="none")
+
+
+def test_a_sweeps_workers_come_from_the_environment_or_default_to_two(monkeypatch):
+    from cmaplib.errors import InputError
+    from cmaplib.sweep import WORKERS_VARIABLE, default_workers
+
+    monkeypatch.delenv(WORKERS_VARIABLE, raising=False)
+    assert default_workers() == 2
+    monkeypatch.setenv(WORKERS_VARIABLE, "1")
+    assert default_workers() == 1
+    for bad in ("0", "two", "-3"):
+        monkeypatch.setenv(WORKERS_VARIABLE, bad)
+        with pytest.raises(InputError, match=f"{WORKERS_VARIABLE}.*{bad}"):
+            default_workers()
+
+
+def test_run_result_gives_a_sweeps_rows_and_final_model_without_identifying_again(tmp_path):
+    from cmaplib.experiment import run_identification
+    from cmaplib.sweep import run_result
+
+    runs = grid(BASE, seed=[0, 1])
+    table = run_sweep(runs, tmp_path, n_jobs=1, progress="none")
+    rows, model, stream = run_result(runs[1], tmp_path)
+    expected_rows, identifier, expected_stream = run_identification(runs[1])
+    timing = set(TIMING_COLUMNS)
+    assert [{k: v for k, v in r.items() if k not in timing} for r in rows] == \
+        [{k: v for k, v in r.items() if k not in timing} for r in expected_rows]
+    assert rows[-1]["primitives"] == table[table["seed"] == 1]["primitives"].iloc[-1]
+    assert np.array_equal(stream.points, expected_stream.points)
+    assert model.f_err == identifier.model_.f_err and model.m == identifier.model_.m
+    for kept, fresh in zip(model.primitives, identifier.model_.primitives):
+        assert type(kept) is type(fresh) and np.array_equal(kept.params, fresh.params, equal_nan=True)
+    # a run cached without its model (an older cache) gets one; a run not in the cache is computed
+    for path in tmp_path.glob("runs/*.model.pickle"):
+        path.unlink()
+    assert run_result(runs[1], tmp_path)[1].f_err == identifier.model_.f_err
+    other = dataclasses.replace(BASE, seed=5)
+    assert run_result(other, tmp_path)[0][-1]["seed"] == 5
+    assert len(list(tmp_path.glob("runs/*.model.pickle"))) == 2  # runs[1] again, and the new one

@@ -149,6 +149,11 @@ class FittedPrimitive:
     def __setattr__(self, name, value):
         raise AttributeError(f"{type(self).__name__} is immutable")
 
+    def __reduce__(self):
+        """Pickled as its points and directions, refitted when loaded: the fit is deterministic, so the
+        loaded primitive has the same parameters to the bit (a sweep keeps its runs' models so)."""
+        return type(self).from_arrays, (np.array(self.points), np.array(self.directions))
+
     def _set(self, **fields):
         for name, value in fields.items():
             object.__setattr__(self, name, value)
