@@ -222,7 +222,7 @@ def _compile_curves() -> None:
     """Compile the arc's and the cubic's fits (and the hull and farthest pair under both) in this process."""
     points = np.random.default_rng(0).normal(size=(80, 2))
     kernels.arc_fit(points, np.ones_like(points))
-    kernels.cubic_fit(points)
+    kernels.cubic_fit(points, kernels.DISTANCE_SAMPLES, kernels.LENGTH_CHORDS)  # as CubicSegment calls it
 
 
 def _compile_grid() -> None:
@@ -269,6 +269,7 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
         if curves.wait() != 0:  # (then this process compiles them below)
             warnings.warn("warm_up: compiling the curves' kernels in a second process failed", stacklevel=2)
     stream = simulate(RunSettings("aaai1994", points=points, seed=seed))
+    simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"))  # (its nearest constraint point)
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
     # each 2-D primitive through its class, whose arrays are read-only (another signature for numba
     # than the scoring's), queried with read-only and writable points: whatever a short stream chose

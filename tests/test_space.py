@@ -111,3 +111,35 @@ def test_ray_exit_equals_shapelys_first_crossing(rng):
         hits = shapely.get_coordinates(shapely.intersection(ray, space.constraints))
         expected = np.min(np.hypot(*(hits - origin).T))
         assert space.ray_exit(origin, direction) == pytest.approx(expected, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", ["aaai1994", "nmah", "fig1_office"])
+def test_nearest_constraint_point_is_shapelys_interpolate_of_project_to_the_bit(name, rng):
+    from cmaplib.sim import load_world
+
+    space = configuration_space(load_world(name), 0.5)
+    constraints = space.constraints
+    coords = shapely.get_coordinates(constraints)
+    minx, miny, maxx, maxy = constraints.bounds
+    # near vertices (where the nearest point sits at a part's end), on vertices, and anywhere
+    starts = np.array([part.coords[0] for part in shapely.get_parts(constraints)])
+    points = np.vstack([coords[rng.integers(0, len(coords), 1500)] + rng.normal(scale=0.3, size=(1500, 2)),
+                        coords[:40], starts, starts + [0.05, -0.05], starts - 0.05,
+                        np.c_[rng.uniform(minx, maxx, 500), rng.uniform(miny, maxy, 500)]])
+    for point in points:
+        expected = constraints.interpolate(constraints.project(shapely.Point(*point))).coords[0]
+        got = space.nearest_constraint_point(point)
+        assert (got[0], got[1]) == expected, point
+    assert shapely.distance(shapely.Point(*space.nearest_constraint_point(points[0])), constraints) < 1e-12
+
+
+def test_nearest_constraint_point_at_a_parts_end_is_geos_last_vertex_of_the_part_before():
+    # the nearest point of aaai1994's constraints to this point is the first vertex (25.5, 18) of the second
+    # part; its length measure equals the end of the first part, and GEOS's interpolate gives that part's last
+    # vertex (0.5, 0.5): kept, since the wall follower's streams were made so (docs/decisions.md)
+    from cmaplib.sim import load_world
+
+    space = configuration_space(load_world("aaai1994"), 0.5)
+    point = (24.05942832190226, 18.08013333219064)
+    assert tuple(space.nearest_constraint_point(point)) == (0.5, 0.5)
+    assert space.constraints.interpolate(space.constraints.project(shapely.Point(point))).coords[0] == (0.5, 0.5)

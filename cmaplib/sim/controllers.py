@@ -254,19 +254,11 @@ class WallFollowingController(Controller):
 
     def _wall_normal(self) -> np.ndarray:
         """Unit vector from the robot to the nearest point of the constraints."""
-        constraints = self.space.constraints
-        nearest = np.asarray(constraints.interpolate(constraints.project(_point(self.position))).coords[0])
-        offset = nearest - self.position
+        offset = self.space.nearest_constraint_point(self.position) - self.position
         norm = np.hypot(*offset)
         if norm == 0.0:  # exactly on the constraint: back off along the last approach
             return np.array([1.0, 0.0])
         return offset / norm
-
-
-def _point(xy):
-    import shapely
-
-    return shapely.Point(float(xy[0]), float(xy[1]))
 
 
 def make_controller(name: str, space: ConfigurationSpace, **kwargs) -> Controller:
