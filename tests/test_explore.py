@@ -133,3 +133,31 @@ def test_the_planning_marks_of_growing_segments_equal_a_marking_from_nothing():
         expected = grid.mark(ends[:count], ends[1:count + 1])
         assert mask.shape == expected.shape and np.array_equal(mask, expected)
         assert mask.sum() > 0
+
+
+def test_the_planning_graph_is_the_matrix_coo_to_csr_builds_from_the_grids_edges():
+    from scipy.sparse import coo_matrix
+
+    from cmaplib.sim.explore import grid_graph
+
+    rng = np.random.default_rng(5)
+    for shape in ((1, 1), (1, 7), (6, 1), (23, 31)):
+        region = rng.random(shape) < 0.7
+        cost = 1.0 + 4.0 * rng.random(shape)
+        index, data, indices, indptr = grid_graph(region, cost)
+        # the literal construction: every cell a with its neighbour b = a + (di, dj), then COO -> CSR
+        expected_index = -np.ones(shape, dtype=int)
+        expected_index[region] = np.arange(region.sum())
+        rows, cols, weights = [], [], []
+        for i, j in np.argwhere(region):
+            for di, dj in ((0, 1), (1, 0), (1, 1), (1, -1)):
+                if 0 <= i + di < shape[0] and 0 <= j + dj < shape[1] and region[i + di, j + dj]:
+                    rows.append(expected_index[i, j])
+                    cols.append(expected_index[i + di, j + dj])
+                    weights.append(np.hypot(di, dj) * 0.5 * (cost[i, j] + cost[i + di, j + dj]))
+        n = int(region.sum())
+        expected = coo_matrix((np.array(weights, dtype=float), (np.array(rows, dtype=int), np.array(cols, dtype=int))),
+                              shape=(n, n)).tocsr()
+        assert np.array_equal(index, expected_index)
+        assert np.array_equal(indptr, expected.indptr) and np.array_equal(indices, expected.indices)
+        assert np.array_equal(data, expected.data)  # to the bit

@@ -42,9 +42,10 @@ from __future__ import annotations
 
 import numpy as np
 from scipy import ndimage
-from scipy.sparse import coo_matrix
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
+from ..compiled import kernel
 from ..errors import InputError
 from ..identify import ConstraintIdentifier
 from .controllers import Controller
@@ -422,9 +423,11 @@ class Explorer:
         region = labels == int(np.argmax(counts))
         if not region.any() or counts.max() == 0:
             return None
-        _, (rows, cols) = ndimage.distance_transform_edt(~region, return_indices=True)
         robot = grid.cell(self.position)
-        here = (int(rows[robot]), int(cols[robot]))
+        here = robot
+        if not region[robot]:  # the nearest cell of the region (in it, the robot's own cell is)
+            _, (rows, cols) = ndimage.distance_transform_edt(~region, return_indices=True)
+            here = (int(rows[robot]), int(cols[robot]))
         enclosed = not (region[0, :].any() or region[-1, :].any() or region[:, 0].any() or region[:, -1].any())
         clearance = ndimage.distance_transform_edt(~wall) * GRID
         distance_known = ndimage.distance_transform_edt(~been) * GRID
@@ -553,22 +556,9 @@ class _Grid:
 
     def shortest_paths(self, region, cost, source):
         """Dijkstra over the 8-connected cells of ``region`` (edge cost: length x mean cell cost)."""
-        index = -np.ones(self.shape, dtype=int)
         cells = np.argwhere(region)
-        index[region] = np.arange(len(cells))
-        rows, cols, weights = [], [], []
-        height, width = self.shape
-        for di, dj in ((0, 1), (1, 0), (1, 1), (1, -1)):
-            # each cell a of the region with its neighbour b = a + (di, dj) in the region, a in row-major order
-            a = (slice(0, height - di), slice(max(0, -dj), width - max(0, dj)))
-            b = (slice(di, height), slice(max(0, dj), width + min(0, dj)))
-            both = region[a] & region[b]
-            step = np.hypot(di, dj) * 0.5 * (cost[a][both] + cost[b][both])
-            rows.append(index[a][both])
-            cols.append(index[b][both])
-            weights.append(step)
-        rows, cols, weights = (np.concatenate(x) for x in (rows, cols, weights))
-        graph = coo_matrix((weights, (rows, cols)), shape=(len(cells), len(cells))).tocsr()
+        index, data, indices, indptr = grid_graph(region, cost)
+        graph = csr_matrix((data, indices, indptr), shape=(len(cells), len(cells)))
         distance, predecessor = dijkstra(graph, directed=False, indices=index[source], return_predecessors=True)
         reach = np.full(self.shape, np.inf)
         reach[region] = distance
@@ -587,6 +577,60 @@ class _Grid:
         turn = np.any(np.diff(np.diff(cells, axis=0), axis=0) != 0, axis=1)
         keep = np.concatenate([[True], turn, [True]])
         return [self.centre(c) for c in cells[keep]]
+
+
+#: The edges of a cell to the neighbours after it in row-major order, in the order of their indices
+#: (right; below left, below, below right), and each edge's length in cells (``np.hypot`` of its step).
+_FORWARD = ((0, 1), (1, -1), (1, 0), (1, 1))
+_FORWARD_LENGTH = np.array([np.hypot(di, dj) for di, dj in _FORWARD])
+
+
+def grid_graph(region, cost):
+    """The planning graph of ``region``'s 8-connected cells as CSR arrays, and each cell's node.
+
+    Node k is the k-th cell of ``region`` in row-major order (``index``,
+    -1 outside). Each node holds its edges to the neighbours after it in
+    row-major order, in increasing node order, weighted by the edge's length
+    times the mean cost of its two cells: the matrix ``coo_matrix(...).tocsr()``
+    builds from those edges, in one compiled pass instead of array
+    expressions over the whole grid (``tests/test_explore.py`` compares them).
+
+    Returns
+    -------
+    index : ndarray of int, shape of ``region``
+    data, indices, indptr : ndarray
+        Of ``scipy.sparse.csr_matrix((data, indices, indptr))``.
+    """
+    return _grid_graph(np.ascontiguousarray(region, dtype=np.bool_), np.ascontiguousarray(cost, dtype=np.float64),
+                       np.array(_FORWARD, dtype=np.int64), _FORWARD_LENGTH)
+
+
+@kernel
+def _grid_graph(region, cost, steps, lengths):
+    height, width = region.shape
+    index = -np.ones((height, width), dtype=np.int64)
+    nodes = 0
+    for i in range(height):
+        for j in range(width):
+            if region[i, j]:
+                index[i, j] = nodes
+                nodes += 1
+    indptr = np.zeros(nodes + 1, dtype=np.int64)
+    indices = np.empty(4 * nodes, dtype=np.int64)
+    data = np.empty(4 * nodes)
+    edges = 0
+    for i in range(height):
+        for j in range(width):
+            if not region[i, j]:
+                continue
+            for k in range(steps.shape[0]):
+                ni, nj = i + steps[k, 0], j + steps[k, 1]
+                if 0 <= ni < height and 0 <= nj < width and region[ni, nj]:
+                    indices[edges] = index[ni, nj]
+                    data[edges] = lengths[k] * 0.5 * (cost[i, j] + cost[ni, nj])
+                    edges += 1
+            indptr[index[i, j] + 1] = edges
+    return index, data[:edges], indices[:edges], indptr
 
 
 def _feet(point, a, b) -> np.ndarray:
