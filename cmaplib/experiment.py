@@ -22,6 +22,7 @@ from .quality3d import quality_report_3d
 from .sim import configuration_space, load_world, make_controller
 from .sim.car import CAR_CONTACT_MODELS, THETA_PERIOD, CarSpace, RandomCarController, to_identification
 from .sim.cspace3d import constraint_surface_samples
+from .sim.explore import grid_graph
 from .stream import Stream, read_stream
 
 __all__ = ["RunSettings", "simulate", "run_identification", "warm_up", "PAPER_DEFAULTS"]
@@ -270,6 +271,7 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
             warnings.warn("warm_up: compiling the curves' kernels in a second process failed", stacklevel=2)
     stream = simulate(RunSettings("aaai1994", points=points, seed=seed))
     simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"))  # (its nearest constraint point)
+    grid_graph(np.ones((2, 3), dtype=bool), np.ones((2, 3)))  # (the exploring controller's planning graph)
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
     # each 2-D primitive through its class, whose arrays are read-only (another signature for numba
     # than the scoring's), queried with read-only and writable points: whatever a short stream chose

@@ -202,11 +202,11 @@ def test_warm_up_compiles_every_signature_the_runs_use():
     # fit on a primitive's read-only arrays): warm_up must have met them all
     from cmaplib import grid_index
     from cmaplib.experiment import RunSettings, run_identification, warm_up
-    from cmaplib.sim import car, space
+    from cmaplib.sim import car, explore, space
 
     def signatures():
         return {(module.__name__, name): set(function.signatures)
-                for module in (kernels, grid_index, space, car) for name, function in vars(module).items()
+                for module in (kernels, grid_index, space, car, explore) for name, function in vars(module).items()
                 if hasattr(function, "signatures")}
 
     warm_up()
@@ -216,6 +216,7 @@ def test_warm_up_compiles_every_signature_the_runs_use():
             run_identification(RunSettings("nmah", points=250, seed=1, primitives=primitives,
                                            contact_model=contact_model, checkpoints=(120,)))
     run_identification(RunSettings("aaai1994", points=150, seed=1, controller="explore", contact_model="exact"))
+    run_identification(RunSettings("aaai1994", points=40, seed=1, controller="wall", contact_model="exact"))
     run_identification(RunSettings("room3dof", points=60, seed=1, dof=3, primitives="polygons"))
     new = {key: found - before.get(key, set()) for key, found in signatures().items()}
     assert not {key: found for key, found in new.items() if found}
