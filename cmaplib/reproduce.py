@@ -11,7 +11,8 @@ each with the time it ran. ``--jobs`` notebooks run at once (one per core
 by default), the longest first, and the summary after the others. A failing
 notebook stops the run with exit status 1 and a line naming the notebook and
 cell: no further notebook starts, those running finish, and what was already
-written stays.
+written stays. A notebook of ``SOURCES`` is executed from another source with
+parameters of its own (``map_study`` as ``fig03_aaai_map`` and ``fig04_museum_map``).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from pathlib import Path
 from .report import build_report
 from .sweep import WORKERS_VARIABLE
 
-__all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "main", "run_notebooks", "KERNEL_NAME"]
+__all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME"]
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK_DIR = ROOT / "notebooks"
@@ -57,6 +58,18 @@ NOTEBOOKS = (
 
 #: Notebooks that read the others' tables: they run after all the others.
 RUN_LAST = ("summary",)
+
+#: Notebooks of ``NOTEBOOKS`` executed from another source with parameters of their own (one
+#: parameterised study for both of the paper's maps); every other name is its own source.
+SOURCES = {
+    "fig03_aaai_map": ("map_study", {"name": "fig03_aaai_map", "environment": "aaai1994", "points": 4000}),
+    "fig04_museum_map": ("map_study", {"name": "fig04_museum_map", "environment": "nmah", "points": 3500}),
+}
+
+
+def source(name: str) -> tuple[str, dict]:
+    """The source notebook (in ``notebooks/``) that ``make reproduce`` executes as ``name``, and its parameters."""
+    return SOURCES.get(name, (name, {}))
 
 #: Small parameters for ``--quick`` (CI and a first try); every other parameter keeps its default.
 QUICK_PARAMETERS = {
@@ -159,13 +172,15 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
         if failed.is_set():
             return
         # paths relative to where the notebook runs, and to here: the notebook records them
-        parameters = {"out_dir": os.path.relpath(out_dir, notebook_dir),
+        notebook, own = source(name)
+        shown = notebook if notebook == name else f"{notebook}.ipynb as {name}"
+        parameters = {"out_dir": os.path.relpath(out_dir, notebook_dir), **own,
                       **(QUICK_PARAMETERS.get(name, {}) if quick else {})}
         started = time.perf_counter()
         log(f"reproduce: {name}.ipynb ...")
         try:
             papermill.execute_notebook(
-                os.path.relpath(Path(notebook_dir) / f"{name}.ipynb"),
+                os.path.relpath(Path(notebook_dir) / f"{notebook}.ipynb"),
                 os.path.relpath(out_dir / "notebooks" / f"{name}.ipynb"),
                 # the kernel starts in notebook_dir (nbclient's resources); papermill's cwd= would
                 # chdir this whole process, under the feet of the notebooks running beside
@@ -175,12 +190,12 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             )
         except PapermillExecutionError as error:
             failed.set()
-            log(f"reproduce: notebooks/{name}.ipynb failed in cell {error.exec_count}: "
+            log(f"reproduce: notebooks/{shown}.ipynb failed in cell {error.exec_count}: "
                 f"{error.ename}: {error.evalue}")
             return
         except CellTimeoutError:
             failed.set()
-            log(f"reproduce: notebooks/{name}.ipynb: a cell ran longer than --timeout {timeout} s; "
+            log(f"reproduce: notebooks/{shown}.ipynb: a cell ran longer than --timeout {timeout} s; "
                 f"sweeps resume from their cache when rerun with a longer --timeout")
             return
         except BaseException:

@@ -1,11 +1,11 @@
-"""Summaries of sweep tables: means and spreads over seeds, and the alpha study's knee."""
+"""Summaries of sweep tables: means and spreads over seeds, the alpha study's knee, the exploration rule."""
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
-__all__ = ["summarize", "METRICS", "knee", "first_reaching"]
+__all__ = ["summarize", "METRICS", "knee", "first_reaching", "exploration_ratios", "EXPLORATION_POINTS_RATIO"]
 
 #: The quality numbers a reproduction reports (Section 3.4, plus precision and size).
 METRICS = ("primitives", "coverage_percent", "precision_percent", "map_bytes")
@@ -56,3 +56,73 @@ def first_reaching(table: pd.DataFrame, by, metric: str, goal: float, order: str
         row["reached"] = bool(len(hit))
         rows.append(row)
     return pd.DataFrame(rows, columns=[*table.columns, "reached"])
+
+
+#: The exploring controller's goal (issue 8): the goal coverage with at least this many times fewer
+#: constrained points than the random controller (and less distance travelled).
+EXPLORATION_POINTS_RATIO = 3.0
+
+
+def exploration_ratios(curves: pd.DataFrame, goal: float,
+                       points_ratio: float = EXPLORATION_POINTS_RATIO) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The random controller's points and distance to ``goal`` coverage over the exploring controller's.
+
+    Parameters
+    ----------
+    curves : DataFrame
+        Rows per checkpoint with ``world``, ``controller``, ``seed``,
+        ``points``, ``travelled`` and ``coverage_percent``.
+    goal : float
+        Coverage [%].
+    points_ratio : float
+        The least ratio of points that meets the goal.
+
+    Returns
+    -------
+    per_seed : DataFrame
+        Per world and seed with both controllers: each one's points and
+        distance at the first checkpoint reaching the goal (``first_reaching``:
+        its last checkpoint when it never does, ``*_reached`` False), the
+        ratios random / explore and each one's final coverage.
+    per_world : DataFrame
+        Mean, spread and minimum of the ratios over seeds; ``bound`` is ``=``
+        when both reached the goal in every seed, ``>=`` when a random run did
+        not (its budget bounds the ratio from below), ``unreached`` when an
+        exploring run did not (compare the final coverages); ``goal_met``:
+        every exploring run reached the goal, with a points ratio of at least
+        ``points_ratio`` and a distance ratio above 1 in every seed.
+    """
+    reached = first_reaching(curves, ["world", "controller", "seed"], "coverage_percent", goal)
+    final = curves.sort_values("points", kind="stable").groupby(["world", "controller", "seed"]).tail(1)
+    final = final.set_index(["world", "controller", "seed"])["coverage_percent"]
+    rows = []
+    for world, group in reached.groupby("world", sort=False):
+        by = group.set_index(["controller", "seed"])
+        for seed in sorted(set(group["seed"])):
+            if ("random", seed) not in by.index or ("explore", seed) not in by.index:
+                continue
+            r, e = by.loc[("random", seed)], by.loc[("explore", seed)]
+            rows.append({"world": world, "seed": seed,
+                         "random_points": r["points"], "random_reached": r["reached"],
+                         "explore_points": e["points"], "explore_reached": e["reached"],
+                         "points_ratio": r["points"] / e["points"],
+                         "random_travelled": r["travelled"], "explore_travelled": e["travelled"],
+                         "travelled_ratio": r["travelled"] / e["travelled"],
+                         "random_final_coverage": final[(world, "random", seed)],
+                         "explore_final_coverage": final[(world, "explore", seed)]})
+    per_seed = pd.DataFrame(rows)
+    per_world = per_seed.groupby("world").agg(
+        seeds=("seed", "size"), points_ratio_mean=("points_ratio", "mean"), points_ratio_std=("points_ratio", "std"),
+        points_ratio_min=("points_ratio", "min"), travelled_ratio_mean=("travelled_ratio", "mean"),
+        travelled_ratio_std=("travelled_ratio", "std"), travelled_ratio_min=("travelled_ratio", "min"),
+        random_points_mean=("random_points", "mean"), explore_points_mean=("explore_points", "mean"),
+        random_all_reached=("random_reached", "all"), explore_all_reached=("explore_reached", "all"),
+        random_final_coverage_mean=("random_final_coverage", "mean"),
+        explore_final_coverage_mean=("explore_final_coverage", "mean"),
+    ).reset_index()
+    per_world["bound"] = np.where(~per_world["explore_all_reached"], "unreached",
+                                  np.where(per_world["random_all_reached"], "=", ">="))
+    per_world["goal"] = goal
+    per_world["goal_met"] = (per_world["explore_all_reached"] & (per_world["points_ratio_min"] >= points_ratio)
+                             & (per_world["travelled_ratio_min"] > 1.0))
+    return per_seed, per_world

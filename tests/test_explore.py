@@ -120,6 +120,32 @@ def test_first_reaching_takes_the_first_row_at_the_goal_or_the_budget():
     assert reached.loc["b", "points"] == 200 and not reached.loc["b", "reached"]
 
 
+def test_the_exploration_rule_by_hand():
+    from cmaplib.study import exploration_ratios
+
+    def run(world, controller, seed, points, coverage, travelled):
+        return [{"world": world, "controller": controller, "seed": seed, "points": p, "coverage_percent": c,
+                 "travelled": t} for p, c, t in zip(points, coverage, travelled)]
+
+    rows = (run("w", "random", 0, [100, 200, 300], [50.0, 90.0, 96.0], [10.0, 20.0, 30.0])
+            + run("w", "explore", 0, [50, 100], [80.0, 95.0], [2.0, 5.0])
+            + run("w", "random", 1, [100, 200], [60.0, 70.0], [10.0, 20.0])  # never reaches 95: its budget
+            + run("w", "explore", 1, [40, 80], [95.0, 99.0], [1.0, 2.0])
+            + run("w", "wall", 0, [100], [40.0], [1.0])  # neither random nor explore: not in the ratios
+            + run("v", "random", 0, [100], [96.0], [8.0]) + run("v", "explore", 0, [50], [90.0], [4.0]))
+    per_seed, per_world = exploration_ratios(pd.DataFrame(rows), 95.0)
+    w = per_seed[per_seed["world"] == "w"].set_index("seed")
+    assert w.loc[0, "points_ratio"] == 300 / 100 and w.loc[0, "travelled_ratio"] == 30.0 / 5.0
+    assert w.loc[1, "points_ratio"] == 200 / 40 and not w.loc[1, "random_reached"]
+    assert w.loc[1, "random_final_coverage"] == 70.0 and w.loc[0, "explore_final_coverage"] == 95.0
+    by_world = per_world.set_index("world")
+    assert by_world.loc["w", "bound"] == ">=" and by_world.loc["w", "points_ratio_min"] == 3.0
+    assert by_world.loc["w", "goal_met"]  # 3.0 >= 3 and both distances shorter
+    assert by_world.loc["v", "bound"] == "unreached" and not by_world.loc["v", "goal_met"]
+    _, strict = exploration_ratios(pd.DataFrame(rows), 95.0, points_ratio=3.5)
+    assert not strict.set_index("world").loc["w", "goal_met"]
+
+
 def test_the_planning_marks_of_growing_segments_equal_a_marking_from_nothing():
     # the Explorer marks only the segments added since its last plan, while the grid keeps its origin and shape
     from cmaplib.sim.explore import GRID, _Grid, _Marks

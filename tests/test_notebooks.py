@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 from cmaplib.reproduce import NOTEBOOK_DIR, NOTEBOOKS, QUICK_PARAMETERS, RUN_LAST, run_notebooks, schedule
+from cmaplib.reproduce import source as notebook_source
 
 pytestmark = pytest.mark.slow
 
@@ -28,9 +29,10 @@ def table(out, name):
 
 
 def test_sources_have_no_outputs_and_literal_parameters():
-    assert sorted(p.stem for p in NOTEBOOK_DIR.glob("*.ipynb")) == sorted(NOTEBOOKS)
+    assert sorted(p.stem for p in NOTEBOOK_DIR.glob("*.ipynb")) == sorted({notebook_source(n)[0] for n in NOTEBOOKS})
     for name in NOTEBOOKS:
-        book = json.loads((NOTEBOOK_DIR / f"{name}.ipynb").read_text())
+        notebook, own = notebook_source(name)
+        book = json.loads((NOTEBOOK_DIR / f"{notebook}.ipynb").read_text())
         code = [c for c in book["cells"] if c["cell_type"] == "code"]
         assert all(not c.get("outputs") and c.get("execution_count") is None for c in code), name
         assert book["cells"][0]["cell_type"] == "markdown", name
@@ -40,7 +42,18 @@ def test_sources_have_no_outputs_and_literal_parameters():
             assert isinstance(statement, ast.Assign), name
             ast.literal_eval(statement.value)  # literals only: derived values go in the next cell
         names = {t.id for s in ast.parse("".join(tagged[0]["source"])).body for t in s.targets}
-        assert "out_dir" in names and set(QUICK_PARAMETERS[name]) <= names, name
+        assert "out_dir" in names and set(QUICK_PARAMETERS[name]) | set(own) <= names, name
+
+
+def test_one_map_study_runs_as_both_of_the_papers_maps():
+    # Figs. 3 and 4 are one parameterised notebook; its defaults are Fig. 3's
+    assert notebook_source("fig03_aaai_map")[0] == notebook_source("fig04_museum_map")[0] == "map_study"
+    assert notebook_source("fig04_museum_map")[1] == {"name": "fig04_museum_map", "environment": "nmah", "points": 3500}
+    assert notebook_source("summary") == ("summary", {})
+    book = json.loads((NOTEBOOK_DIR / "map_study.ipynb").read_text())
+    tagged = next(c for c in book["cells"] if "parameters" in c.get("metadata", {}).get("tags", []))
+    defaults = {t.id: ast.literal_eval(s.value) for s in ast.parse("".join(tagged["source"])).body for t in s.targets}
+    assert {k: defaults[k] for k in notebook_source("fig03_aaai_map")[1]} == notebook_source("fig03_aaai_map")[1]
 
 
 def test_every_notebook_executed_and_reported(quick):
