@@ -9,13 +9,14 @@ import numpy as np
 
 from .periodic import image_distance
 from .primitives import Primitive
+from .primitives.kernels import primitive_error
 
 __all__ = ["ConstraintModel", "f_err", "primitive_errors", "n_combinations", "map_bytes"]
 
 
 def primitive_errors(primitives, beta: float) -> list[float]:
     """Eq. (3) of each primitive, recomputed from its points: ``sum_i dist(prim_j, x_i) + beta * length / n_j``."""
-    return [float(np.sum(p.distance(p.points))) + beta * p.length / p.n_points for p in primitives]
+    return [primitive_error(float(np.sum(p.distance(p.points))), p.length, p.n_points, beta) for p in primitives]
 
 
 def f_err(primitives, alpha: float, beta: float) -> float:

@@ -12,7 +12,7 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 import shapely
 
-from .kernels import farthest_pair, segment_distance
+from .kernels import farthest_pair, primitive_error, segment_distance
 
 __all__ = [
     "Primitive",
@@ -202,8 +202,8 @@ class FittedPrimitive:
         return self._residual
 
     def error(self, beta: float) -> float:
-        """Eq. (3): sum of point distances plus ``beta * length / n_j``."""
-        return self._residual + beta * self.length / self.n_points
+        """Eq. (3): sum of point distances plus ``beta * length / n_j`` (``kernels.primitive_error``)."""
+        return primitive_error(self._residual, self.length, self.n_points, beta)
 
     @property
     def geometry(self) -> shapely.Geometry:

@@ -33,6 +33,7 @@ __all__ = [
     "arc_parameter",
     "cubic_normal_equations",
     "cubic_fit",
+    "primitive_error",
     "cubic_distance",
     "cubic_evaluate",
     "fit_error",
@@ -566,21 +567,30 @@ ACTION_CODES = {"add": 0, "join": 1, "merge": 2, "join_split": 3}
 
 
 @kernel
+def primitive_error(residual, length, n, beta):
+    """Eq. (3): err_j = residual + beta * length / n_j, with the residual the sum of the points' distances.
+
+    The one evaluation of Eq. (3): ``FittedPrimitive.error``, the compiled
+    scoring (``fit_error``) and the literal ``model.primitive_errors`` all call it.
+    """
+    return residual + beta * length / n
+
+
+@kernel
 def fit_error(kind, points, directions, beta):
     """err_j of Eq. (3) of a primitive of ``kind`` (a ``KIND_CODES`` value) fitted to the points.
 
-    The same floating-point operations as ``FittedPrimitive.error`` on the
-    primitive the class fits: residual + beta * length / n_j.
+    ``primitive_error`` of the fit the class makes, as ``FittedPrimitive.error`` computes it.
     """
     n = points.shape[0]
     if kind == 0:
         line = line_fit(points, directions)
-        return line[2] + beta * line[1] / n
+        return primitive_error(line[2], line[1], n, beta)
     if kind == 1:
         arc = arc_fit(points, directions)
-        return arc[8] + beta * arc[7] / n
+        return primitive_error(arc[8], arc[7], n, beta)
     cubic = cubic_fit(points)
-    return cubic[7] + beta * cubic[6] / n
+    return primitive_error(cubic[7], cubic[6], n, beta)
 
 
 @kernel
