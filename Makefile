@@ -16,6 +16,10 @@ $(STAMP): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet --no-compile -r requirements.txt
 	$(BIN)/python -m pip install --quiet --no-deps -e .
+	@# bytecode once, on every core: with PYTHONDONTWRITEBYTECODE set, each process (notebook kernels,
+	@# sweep workers, the tests' subprocesses) would otherwise compile what it imports again (7 s -> 2 s);
+	@# a file that does not compile only goes without bytecode
+	$(BIN)/python -m compileall -q -j 0 $(VENV)/lib cmaplib > /dev/null || true
 	touch $(STAMP)
 
 venv: $(STAMP)
