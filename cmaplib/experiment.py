@@ -269,8 +269,9 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
         _compile_grid()
         if curves.wait() != 0:  # (then this process compiles them below)
             warnings.warn("warm_up: compiling the curves' kernels in a second process failed", stacklevel=2)
-    stream = simulate(RunSettings("aaai1994", points=points, seed=seed))
-    simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"))  # (its nearest constraint point)
+    space = RunSettings("aaai1994").space()
+    stream = simulate(RunSettings("aaai1994", points=points, seed=seed), space)
+    simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"), space)  # (its nearest constraint point)
     grid_graph(np.ones((2, 3), dtype=bool), np.ones((2, 3)))  # (the exploring controller's planning graph)
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
     # each 2-D primitive through its class, whose arrays are read-only (another signature for numba

@@ -66,11 +66,6 @@ SOURCES = {
     "fig04_museum_map": ("map_study", {"name": "fig04_museum_map", "environment": "nmah", "points": 3500}),
 }
 
-
-def source(name: str) -> tuple[str, dict]:
-    """The source notebook (in ``notebooks/``) that ``make reproduce`` executes as ``name``, and its parameters."""
-    return SOURCES.get(name, (name, {}))
-
 #: Small parameters for ``--quick`` (CI and a first try); every other parameter keeps its default.
 QUICK_PARAMETERS = {
     "environments": {},
@@ -93,6 +88,11 @@ QUICK_PARAMETERS = {
     "interactive": {"points": 60},
     "summary": {},
 }
+
+
+def source(name: str) -> tuple[str, dict]:
+    """The source notebook (in ``notebooks/``) that ``make reproduce`` executes as ``name``, and its parameters."""
+    return SOURCES.get(name, (name, {}))
 
 
 def ensure_kernel() -> None:

@@ -92,12 +92,13 @@ def _record_stream(settings: RunSettings, path: str) -> str:
     return path
 
 
-def _run_path(cache: Path, settings: RunSettings) -> Path:
-    return cache / "runs" / f"{settings_key(settings)}-v{ROWS_VERSION}.json"
+def _run_path(cache: Path, settings: RunSettings, suffix: str = ".json") -> Path:
+    """A finished run's rows (``.json``) or final model (``.model.pickle``) in ``cache``."""
+    return cache / "runs" / f"{settings_key(settings)}-v{ROWS_VERSION}{suffix}"
 
 
 def _model_path(cache: Path, settings: RunSettings) -> Path:
-    return cache / "runs" / f"{settings_key(settings)}-v{ROWS_VERSION}.model.pickle"
+    return _run_path(cache, settings, ".model.pickle")
 
 
 def _run(settings: RunSettings, stream_path: str, model_path: str) -> list[dict]:
@@ -127,11 +128,11 @@ def run_result(settings: RunSettings, cache_dir):
     cache = Path(cache_dir)
     run_sweep([settings], cache, n_jobs=1, progress="none")
     rows = json.loads(_run_path(cache, settings).read_text())["rows"]
-    stream = read_stream(settings.replay or _stream_path(cache, settings))
+    stream_path = str(settings.replay or _stream_path(cache, settings))
     path = _model_path(cache, settings)
     if not path.exists():
-        _run(settings, str(settings.replay or _stream_path(cache, settings)), str(path))
-    return rows, pickle.loads(path.read_bytes()), stream
+        _run(settings, stream_path, str(path))
+    return rows, pickle.loads(path.read_bytes()), read_stream(stream_path)
 
 
 def _progress(total: int, description: str, mode: str):

@@ -91,7 +91,7 @@ class ConfigurationSpace:
         (``tests/test_space.py`` checks a sample), without walking the
         constraints twice in Python per call.
         """
-        coords, ends = self._lines if self._lines is not None else line_vertices(self.constraints)
+        coords, ends = self._lines
         return np.array(_nearest_on_lines(coords, ends, float(xy[0]), float(xy[1])))
 
     @property
