@@ -17,7 +17,7 @@ import time
 import pandas as pd
 import shapely
 
-from cmaplib import ConstraintIdentifier, ReferenceIdentifier
+from cmaplib import ConstraintIdentifier, reference_identifier
 from cmaplib.primitives import primitive_sets_of_dimension
 from cmaplib.stream import read_stream
 from cmaplib.synthetic import points_on_curves
@@ -63,7 +63,7 @@ def main(argv=None) -> pd.DataFrame:
     k = args.reference_points
     sub = (points[:k], None if directions is None else directions[:k], None if paths is None else paths[:k])
     fast, t_fast = timed_fit(ConstraintIdentifier, *sub, record=True)
-    ref, t_ref = timed_fit(ReferenceIdentifier, *sub, record=True)
+    ref, t_ref = timed_fit(reference_identifier, *sub, record=True)
     same = [s.operation for s in fast.history_] == [s.operation for s in ref.history_]
     print(f"machine: {platform.machine()}, {platform.python_implementation()} {platform.python_version()}")
     print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))

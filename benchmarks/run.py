@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from cmaplib import ConstraintIdentifier, ReferenceIdentifier
+from cmaplib import ConstraintIdentifier, reference_identifier
 from cmaplib.compiled import COMPILED
 from cmaplib.experiment import RunSettings, simulate
 from cmaplib.experiment import warm_up as use_kernels_once
@@ -83,7 +83,7 @@ def reference_ratio(quick: bool):
     n = 200 if quick else 500
     stream = _stream(n)
     fast, t_fast, _ = _identify(stream, record=True)
-    reference, t_reference, _ = _identify(stream, cls=ReferenceIdentifier, record=True)
+    reference, t_reference, _ = _identify(stream, cls=reference_identifier, record=True)
     same = [s.operation for s in fast.history_] == [s.operation for s in reference.history_]
     ratio = t_reference / t_fast
     return [{"workload": f"fast vs reference, aaai1994, first {n} random points, all primitives, set E",

@@ -5,7 +5,7 @@ Mapping for Mobile Robots": constrained points in, a compact geometric model
 of the constraints on the robot out (Eq. 1-16).
 """
 
-from .identify import ConstraintIdentifier, ReferenceIdentifier, StepRecord
+from .identify import ConstraintIdentifier, StepRecord, reference_identifier
 from .model import ConstraintModel, f_err, map_bytes, n_combinations
 from .operations import OPERATION_SETS, OPERATIONS, Operation, expand
 from .primitives import (
@@ -19,7 +19,7 @@ from .primitives import (
 
 __all__ = [
     "ConstraintIdentifier",
-    "ReferenceIdentifier",
+    "reference_identifier",
     "StepRecord",
     "ConstraintModel",
     "f_err",

@@ -284,6 +284,7 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
         for query in (writable, readonly):
             primitive.distance(query)
             primitive.parameter(query)
-    kernels.central_half(len(writable))  # (the built join and split's, from Python)
-    simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
+        primitive.split_order()  # (the built join and split's, from Python)
+    stream = simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
+    PRIMITIVE_TYPES["polygon"].from_points(stream.points, stream.directions).split_order()
     return time.perf_counter() - started

@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from math import fsum
 
 import numpy as np
 
+from .operations import replace_in_place
 from .periodic import image_distance
 from .primitives import Primitive
 from .primitives.kernels import primitive_error
 
-__all__ = ["ConstraintModel", "f_err", "primitive_errors", "n_combinations", "map_bytes"]
+__all__ = ["ConstraintModel", "ModelState", "f_err", "primitive_errors", "n_combinations", "map_bytes"]
 
 
 def primitive_errors(primitives, beta: float) -> list[float]:
@@ -111,3 +113,56 @@ class ConstraintModel:
     def map_bytes(self) -> dict[str, int]:
         """See :func:`map_bytes`."""
         return map_bytes(self.primitives)
+
+
+class ModelState:
+    """G(n) as the identifier changes it: the primitives, their err_j, order keys, and a neighbour index.
+
+    One :meth:`apply` makes a change (:class:`cmaplib.operations.Change`) to
+    all of them, so they stay in step.
+
+    Parameters
+    ----------
+    beta : float
+        Eq. (3)'s length penalty, for the cached err_j.
+    neighbours : object
+        A neighbour index (:mod:`cmaplib.neighbours`), told of every change.
+
+    Attributes
+    ----------
+    primitives : list of Primitive
+    errors : list of float
+        err_j of each primitive (Eq. 3).
+    keys : list of int
+        Order keys: increasing along ``primitives``, kept by a primitive
+        while it keeps its place (the neighbour index files primitives by key).
+    """
+
+    def __init__(self, beta: float, neighbours):
+        self.beta = beta
+        self.neighbours = neighbours
+        self.primitives: list = []
+        self.errors: list[float] = []
+        self.keys: list[int] = []
+        self._next_key = 0
+
+    def apply(self, change) -> None:
+        """Make ``change``: the first added primitive takes the place, and so the key, of the lowest removed one."""
+        removed, added = change.removed, change.added
+        keys = [self.keys[min(removed)]] if removed and added else []
+        fresh = len(added) - len(keys)
+        keys.extend(range(self._next_key, self._next_key + fresh))
+        self._next_key += fresh
+        old = [(self.keys[i], self.primitives[i]) for i in removed]
+        replace_in_place(self.errors, removed, [p.error(self.beta) for p in added])
+        replace_in_place(self.keys, removed, keys)
+        replace_in_place(self.primitives, removed, added)
+        self.neighbours.changed(removed, old, list(zip(keys, added)))
+
+    def position(self, key: int) -> int:
+        """Index in ``primitives`` of the primitive with order key ``key``."""
+        return bisect.bisect_left(self.keys, key)
+
+    def f_err(self, alpha: float) -> float:
+        """Eq. (4) from the cached err_j."""
+        return fsum(self.errors) + alpha * len(self.errors)

@@ -5,6 +5,10 @@ primitives it uses (rank 0 is the closest) and, for the actions that build a
 primitive, the kind it builds. Each operation proposes a :class:`Change` to
 the model; the identifier keeps the change that minimises Eq. (7).
 
+``ACTIONS`` is the one table of the actions: what each adds and builds, and
+its code in the compiled scoring (:mod:`cmaplib.scoring`), which fits what
+:func:`propose` builds without building it (tested equal, to the bit).
+
 ``OPERATIONS`` lists the operations of Table 1 and Table 2 by name and
 ``OPERATION_SETS`` names the sets A-E of Table 1 and the eight operations of
 Table 2. :func:`expand` turns a set into its variants for a primitive set
@@ -20,9 +24,10 @@ import numpy as np
 from . import periodic
 from .errors import InputError
 from .primitives import PRIMITIVE_TYPES, Primitive, primitive_set
-from .primitives.kernels import central_half
 
 __all__ = [
+    "Action",
+    "ACTIONS",
     "Operation",
     "Change",
     "OPERATIONS",
@@ -70,6 +75,35 @@ class Change:
     added: tuple[Primitive, ...]
 
 
+@dataclass(frozen=True)
+class Action:
+    """What an operation does to the model, once for both scorings (:func:`propose` and the compiled one).
+
+    Attributes
+    ----------
+    code : int
+        The action's code in the compiled scoring (:mod:`cmaplib.scoring`).
+    adds : int
+        Primitives it adds (it removes those it uses).
+    builds : bool
+        Whether it builds a primitive of each enabled kind (one operation
+        variant per kind, :func:`expand`); a join refits the primitive it
+        joins with that primitive's own kind.
+    """
+
+    code: int
+    adds: int
+    builds: bool
+
+
+#: The actions of Section 4.2: add (4.2.1), join (4.2.2), merge (4.2.3), join and split (4.2.4).
+ACTIONS = {
+    "add": Action(0, 1, True),
+    "join": Action(1, 1, False),
+    "merge": Action(2, 1, True),
+    "join_split": Action(3, 2, True),
+}
+
 #: The operations of Tables 1 and 2: name -> (action, ranks of the closest primitives used).
 OPERATIONS = {
     "add": ("add", ()),
@@ -95,8 +129,6 @@ OPERATION_SETS = {
     "table2": ("add", "join_closest", "join_second_closest", "join_third_closest",
                "merge_closest_two", "merge_second_third", "merge_closest_three", "join_and_split"),
 }
-
-_BUILDS_A_PRIMITIVE = {"add", "merge", "join_split"}
 
 
 def expand(operation_set, primitives) -> tuple[Operation, ...]:
@@ -129,7 +161,7 @@ def expand(operation_set, primitives) -> tuple[Operation, ...]:
     expanded = []
     for name in names:
         action, ranks = OPERATIONS[name]
-        if action in _BUILDS_A_PRIMITIVE:
+        if ACTIONS[action].builds:
             expanded.extend(Operation(f"{name}:{kind}", action, ranks, kind) for kind in kinds)
         else:
             expanded.append(Operation(name, action, ranks, None))
@@ -208,22 +240,18 @@ def split_at_deviation(primitive) -> tuple[np.ndarray, np.ndarray] | None:
 
     The points are ordered along the primitive (its ``parameter``); "toward the
     middle" is the central half of that order, and the split point is the one
-    there with the largest distance to the primitive. It ends the first part.
+    there with the largest distance to the primitive. It ends the first part
+    (``primitive.split_order``, the compiled scoring's split).
 
     Returns
     -------
     (first, second) : two index arrays into ``primitive.points``, both non-empty,
         or None when the primitive has fewer than two points.
     """
-    n = primitive.n_points
-    if n < 2:
+    if primitive.n_points < 2:
         return None
-    order = np.argsort(primitive.parameter(primitive.points), kind="stable")
-    lo, hi = central_half(n)
-    central = order[lo: hi + 1]
-    deviation = primitive.distance(primitive.points[central])
-    cut = lo + int(np.argmax(deviation))
-    return order[: cut + 1], order[cut + 1:]
+    order, cut = primitive.split_order()
+    return order[: int(cut) + 1], order[int(cut) + 1:]
 
 
 def split_at_parameter(primitive, t: float) -> tuple[np.ndarray, np.ndarray] | None:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import shapely
 
-from cmaplib import ConstraintIdentifier, ReferenceIdentifier, f_err
+from cmaplib import ConstraintIdentifier, f_err, reference_identifier
 from cmaplib.synthetic import points_on_curves
 
 
@@ -16,7 +16,7 @@ def test_fast_path_makes_the_reference_choice_at_every_step(pillar_stream, opera
     assert len(points) >= 500
     kwargs = dict(primitives=primitives, operations=operations, record=True)
     fast = ConstraintIdentifier(**kwargs).fit(points, paths=paths)
-    reference = ReferenceIdentifier(**kwargs).fit(points, paths=paths)
+    reference = reference_identifier(**kwargs).fit(points, paths=paths)
     assert [s.operation for s in fast.history_] == [s.operation for s in reference.history_]
     assert [s.forced_splits for s in fast.history_] == [s.forced_splits for s in reference.history_]
     assert [s.m for s in fast.history_] == [s.m for s in reference.history_]

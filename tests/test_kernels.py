@@ -10,16 +10,15 @@ import numpy as np
 import pytest
 import shapely
 
-from cmaplib import ConstraintIdentifier, ReferenceIdentifier
+from cmaplib import ConstraintIdentifier, reference_identifier, scoring
 from cmaplib.primitives import kernels
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-class ProposingIdentifier(ConstraintIdentifier):
+def proposing_identifier(**parameters):
     """The fast identifier scoring every candidate by building it (``propose``), not by the kernel."""
-
-    _compiled_scoring = False
+    return ConstraintIdentifier(**parameters, scoring="building")
 
 
 def _shapely_hull(points):
@@ -46,8 +45,8 @@ def test_compiled_scores_equal_the_built_candidates_bit_for_bit(pillar_stream):
     for primitives in ("lines", "lines+arcs+cubics"):
         kwargs = dict(primitives=primitives, operations="E", record="candidates")
         compiled = ConstraintIdentifier(**kwargs).fit(points[:300], paths=paths[:300])
-        proposed = ProposingIdentifier(**kwargs).fit(points[:300], paths=paths[:300])
-        assert compiled._compiled and not proposed._compiled
+        proposed = proposing_identifier(**kwargs).fit(points[:300], paths=paths[:300])
+        assert (compiled.scoring_, proposed.scoring_) == ("compiled", "building")
         assert [s.candidates for s in compiled.history_] == [s.candidates for s in proposed.history_]
         assert compiled.f_err_ == proposed.f_err_
         # the kernel scored joins, merges and splits, not only adds
@@ -57,7 +56,7 @@ def test_compiled_scores_equal_the_built_candidates_bit_for_bit(pillar_stream):
 def test_pruned_scoring_makes_the_same_choices(pillar_stream):
     points, paths = pillar_stream
     pruned = ConstraintIdentifier(record=True).fit(points[:400], paths=paths[:400])
-    proposed = ProposingIdentifier(record=True).fit(points[:400], paths=paths[:400])
+    proposed = proposing_identifier(record=True).fit(points[:400], paths=paths[:400])
     assert [s.operation for s in pruned.history_] == [s.operation for s in proposed.history_]
     assert pruned.f_err_ == proposed.f_err_
 
@@ -68,11 +67,11 @@ def test_error_lower_bound_is_below_every_fit(rng):
             for _ in range(20):
                 points = rng.normal(size=(n, 2)) * scale * rng.uniform(0.1, 1.0, 2)
                 directions = rng.normal(size=(n, 2))
-                for code in kernels.KIND_CODES.values():
-                    bound = kernels.error_lower_bound(code, points, 0.1)
-                    assert bound <= kernels.fit_error(code, points, directions, 0.1)
+                for code in scoring.KIND_CODES.values():
+                    bound = scoring.error_lower_bound(code, points, 0.1)
+                    assert bound <= scoring.fit_error(code, points, directions, 0.1)
     # and it is not trivial: two points 1 m apart cost at least beta / 2 * 1 m
-    assert kernels.error_lower_bound(0, np.array([[0.0, 0.0], [1.0, 0.0]]), 0.1) == pytest.approx(0.05)
+    assert scoring.error_lower_bound(0, np.array([[0.0, 0.0], [1.0, 0.0]]), 0.1) == pytest.approx(0.05)
 
 
 def test_fit_error_is_the_primitives_eq3(rng):
@@ -80,9 +79,9 @@ def test_fit_error_is_the_primitives_eq3(rng):
 
     for n in (1, 2, 3, 7, 80):
         points, directions = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
-        for kind, code in kernels.KIND_CODES.items():
+        for kind, code in scoring.KIND_CODES.items():
             primitive = PRIMITIVE_TYPES[kind].from_points(points, directions)
-            assert kernels.fit_error(code, points, directions, 0.1) == primitive.error(0.1)
+            assert scoring.fit_error(code, points, directions, 0.1) == primitive.error(0.1)
 
 
 _FALLBACK = """
@@ -109,7 +108,7 @@ def test_the_numpy_fallback_makes_the_same_choices(pillar_stream, tmp_path):
     fallback = json.loads(run.stdout)
     assert fallback["compiled"] is False
     compiled = ConstraintIdentifier(record=True).fit(points[:150], paths=list(paths))
-    reference = ReferenceIdentifier(record=True).fit(points[:150], paths=list(paths))
+    reference = reference_identifier(record=True).fit(points[:150], paths=list(paths))
     assert fallback["operations"] == [s.operation for s in compiled.history_] == \
         [s.operation for s in reference.history_]
     assert fallback["f_err"] == pytest.approx(compiled.f_err_, rel=1e-12)
@@ -187,7 +186,7 @@ def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
 
     for name, points in _shapes(rng, 120):
         directions = rng.normal(size=points.shape)
-        order, cut = kernels.split_order(kernels.KIND_CODES[kind], points, directions)
+        order, cut = kernels.split_order(scoring.KIND_CODES[kind], points, directions)
         primitive = PRIMITIVE_TYPES[kind].from_points(points, directions)
         along = points[:, 0] if kind == "cubic" else primitive.parameter(points)
         assert np.array_equal(order, np.argsort(along, kind="stable")), name
@@ -206,7 +205,8 @@ def test_warm_up_compiles_every_signature_the_runs_use():
 
     def signatures():
         return {(module.__name__, name): set(function.signatures)
-                for module in (kernels, grid_index, space, car, explore) for name, function in vars(module).items()
+                for module in (kernels, scoring, grid_index, space, car, explore)
+                for name, function in vars(module).items()
                 if hasattr(function, "signatures")}
 
     warm_up()

@@ -8,7 +8,7 @@ import shapely
 from shapely import affinity
 
 from cmaplib.cli import main
-from cmaplib.identify import ConstraintIdentifier, ReferenceIdentifier
+from cmaplib.identify import ConstraintIdentifier, reference_identifier
 from cmaplib.model import ConstraintModel
 from cmaplib.operations import OPERATION_SETS, expand
 from cmaplib.periodic import align, as_period, canonical, image_distance, nearest_image
@@ -241,7 +241,7 @@ def test_fast_identifier_matches_the_reference_in_3d(primitives, period):
     points = to_identification(stream.points)
     kwargs = dict(alpha=0.01, primitives=primitives, operations="table2", period=period, record=True)
     fast = ConstraintIdentifier(**kwargs).fit(points, stream.directions)
-    reference = ReferenceIdentifier(**kwargs).fit(points, stream.directions)
+    reference = reference_identifier(**kwargs).fit(points, stream.directions)
     assert [h.operation for h in fast.history_] == [h.operation for h in reference.history_]
     assert fast.f_err_ == pytest.approx(reference.model_.f_err, rel=1e-12)
 

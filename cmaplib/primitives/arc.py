@@ -46,17 +46,18 @@ class ArcSegment(FittedPrimitive):
     """
 
     kind = "arc"
+    code = kernels.ARC
     paper_nbytes = 56
 
     __slots__ = ("center", "radius", "start_angle", "sweep", "inside", "is_straight",
                  "_ends", "_length")
 
     def _fit(self) -> float:
-        center, radius, start_angle, sweep, inside, straight, ends, length, residual = kernels.arc_fit(
-            self.points, self.directions)
-        self._set(center=center, radius=float(radius), start_angle=float(start_angle), sweep=float(sweep),
-                  inside=bool(inside), is_straight=bool(straight), _ends=ends, _length=float(length))
-        return residual
+        arc = kernels.arc_fit(self.points, self.directions)
+        self._set(center=arc.center, radius=float(arc.radius), start_angle=float(arc.start_angle),
+                  sweep=float(arc.sweep), inside=bool(arc.inside), is_straight=bool(arc.straight), _ends=arc.ends,
+                  _length=float(arc.length))
+        return arc.residual
 
     def distance(self, points) -> np.ndarray:
         """Distance from each point to the arc [m] (radial within the extents)."""

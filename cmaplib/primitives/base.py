@@ -12,6 +12,7 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 import shapely
 
+from . import kernels
 from .kernels import farthest_pair, primitive_error, segment_distance
 
 __all__ = [
@@ -124,6 +125,8 @@ class FittedPrimitive:
     kind: ClassVar[str] = ""
     paper_nbytes: ClassVar[int] = 0
     dimension: ClassVar[int] = 2
+    #: The kind's code in the compiled kernels (``kernels.LINE``, ...); None for a kind they do not fit.
+    code: ClassVar[int | None] = None
 
     __slots__ = ("points", "directions", "_residual", "_geometry")
 
@@ -200,6 +203,18 @@ class FittedPrimitive:
     def residual(self) -> float:
         """Sum of the distances of the assigned points, first term of Eq. (3) [m]."""
         return self._residual
+
+    def split_order(self) -> tuple[np.ndarray, int]:
+        """Where the primitive divides at its largest deviation (4.2.4): ``kernels.split_order``'s answer.
+
+        Returns the points' order along the primitive and the position in it
+        of the last point of the first part. The 2-D kinds ask the kernel (the
+        same answer the compiled scoring computes); the others order by
+        ``parameter`` and measure by ``distance``.
+        """
+        if self.code is not None:  # (writable copies: a read-only array is another signature for numba)
+            return kernels.split_order(self.code, np.array(self.points), np.array(self.directions))
+        return kernels.deviation_cut(self.parameter(self.points), self.distance(self.points))
 
     def error(self, beta: float) -> float:
         """Eq. (3): sum of point distances plus ``beta * length / n_j`` (``kernels.primitive_error``)."""

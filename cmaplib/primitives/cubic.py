@@ -40,17 +40,18 @@ class CubicSegment(FittedPrimitive):
     """
 
     kind = "cubic"
+    code = kernels.CUBIC
     paper_nbytes = 72
 
     __slots__ = ("coefficients_u", "x0", "scale", "x_min", "x_max", "_samples", "_length")
 
     def _fit(self) -> float:
         # every argument given: numba's dispatcher takes a call with an omitted default by its slow path (~90 us)
-        coefficients, x0, scale, x_min, x_max, samples, length, residual = kernels.cubic_fit(
-            self.points, kernels.DISTANCE_SAMPLES, kernels.LENGTH_CHORDS)
-        self._set(coefficients_u=coefficients, x0=float(x0), scale=float(scale), x_min=float(x_min),
-                  x_max=float(x_max), _samples=samples, _length=float(length))
-        return residual
+        cubic = kernels.cubic_fit(self.points, kernels.DISTANCE_SAMPLES, kernels.LENGTH_CHORDS)
+        self._set(coefficients_u=cubic.coefficients_u, x0=float(cubic.x0), scale=float(cubic.scale),
+                  x_min=float(cubic.x_min), x_max=float(cubic.x_max), _samples=cubic.samples,
+                  _length=float(cubic.length))
+        return cubic.residual
 
     @property
     def coefficients(self) -> np.ndarray:

@@ -8,11 +8,14 @@ operation. The compiled and the numpy runs may differ in the last bits
 (numba sums in order, numpy pairwise; docs/decisions.md).
 
 Arrays are float64, points of shape (n, 2) (``segment_distance`` also takes
-(n, 3)). Fits return flat tuples of floats and arrays, unpacked by the
-primitive classes.
+(n, 3)). A fit returns a named tuple (``LineFit``, ``ArcFit``, ``CubicFit``),
+read by field. The identifier's scoring of candidates, which calls these
+fits, is :mod:`cmaplib.scoring`.
 """
 
 from __future__ import annotations
+
+from collections import namedtuple
 
 import numpy as np
 
@@ -20,8 +23,12 @@ from ..compiled import COMPILED, kernel
 
 __all__ = [
     "COMPILED",
-    "KIND_CODES",
-    "ACTION_CODES",
+    "LINE",
+    "ARC",
+    "CUBIC",
+    "LineFit",
+    "ArcFit",
+    "CubicFit",
     "segment_distance",
     "hull_vertices",
     "extreme_candidates",
@@ -36,11 +43,9 @@ __all__ = [
     "primitive_error",
     "cubic_distance",
     "cubic_evaluate",
-    "fit_error",
     "central_half",
     "split_order",
-    "error_lower_bound",
-    "candidate_scores",
+    "deviation_cut",
 ]
 
 TWO_PI = 2.0 * np.pi
@@ -50,6 +55,19 @@ COLLINEAR_TOLERANCE = 1e-9
 DISTANCE_SAMPLES = 100
 #: Chords used by a cubic's length function (4.1.3).
 LENGTH_CHORDS = 20
+
+#: Codes of the 2-D primitive kinds in the kernels (each class's ``code``).
+LINE, ARC, CUBIC = 0, 1, 2
+#: Rows of a ``LineFit``'s frame.
+CENTROID, DIRECTION, NORMAL, START, END = range(5)
+
+LineFit = namedtuple("LineFit", "frame length residual")
+LineFit.__doc__ = """A line's fit (4.1.1): ``frame`` (5, 2) rows centroid, direction, normal, start, end (one
+array: each array a kernel returns costs a conversion); length and residual (first term of Eq. 3) [m]."""
+ArcFit = namedtuple("ArcFit", "center radius start_angle sweep inside straight ends length residual")
+ArcFit.__doc__ = """An arc's fit (4.1.2); see :func:`arc_fit` for the fields."""
+CubicFit = namedtuple("CubicFit", "coefficients_u x0 scale x_min x_max samples length residual")
+CubicFit.__doc__ = """A cubic's fit (4.1.3); see :func:`cubic_fit` for the fields."""
 
 
 @kernel
@@ -245,10 +263,10 @@ def _line_fit(points, directions):
     for i in range(n):
         t = (points[i, 0] - centroid[0]) * direction[0] + (points[i, 1] - centroid[1]) * direction[1]
         t_min, t_max = min(t_min, t), max(t_max, t)
-    frame[3] = centroid + t_min * direction
-    frame[4] = centroid + t_max * direction
-    distances = segment_distance(points, frame[3], frame[4])
-    return frame, (t_max - t_min), np.sum(distances), distances
+    frame[START] = centroid + t_min * direction
+    frame[END] = centroid + t_max * direction
+    distances = segment_distance(points, frame[START], frame[END])
+    return LineFit(frame, t_max - t_min, np.sum(distances)), distances
 
 
 @kernel
@@ -265,16 +283,13 @@ def line_fit(points, directions):
 
     Returns
     -------
-    frame : ndarray, shape (5, 2)
-        Rows: centroid, direction, normal, start, end (one array: each array a
-        kernel returns costs a conversion).
-    length : float
-        Segment length [m].
-    residual : float
-        Sum of the point distances to the segment, first term of Eq. (3) [m].
+    LineFit
+        ``frame`` (5, 2): rows ``CENTROID``, ``DIRECTION``, ``NORMAL``,
+        ``START``, ``END`` (one array: each array a kernel returns costs a
+        conversion); ``length``, the segment's [m]; ``residual``, the sum of
+        the point distances to the segment, first term of Eq. (3) [m].
     """
-    frame, length, residual, _ = _line_fit(points, directions)
-    return frame, length, residual
+    return _line_fit(points, directions)[0]
 
 
 @kernel
@@ -348,8 +363,8 @@ def _arc_fit(points, directions):
         ends[0], ends[1] = p, q
         radius = np.inf if chord_length > 0.0 else 0.0
         distances = segment_distance(points, p, q)
-        return (0.5 * (p + q), radius, 0.0, 0.0, False, True, ends, chord_length, np.sum(distances), distances,
-                np.zeros(n))
+        return (ArcFit(0.5 * (p + q), radius, 0.0, 0.0, False, True, ends, chord_length, np.sum(distances)),
+                distances, np.zeros(n))
     r = points[k].copy()
     center = _circumcenter(p, q, r)
     radius = (np.hypot(p[0] - center[0], p[1] - center[1]) + np.hypot(q[0] - center[0], q[1] - center[1])
@@ -377,7 +392,8 @@ def _arc_fit(points, directions):
     for m in range(n):
         distances[m] = _arc_point_distance(points[m, 0], points[m, 1], norm[m], raw[m], radius, start_angle,
                                            sweep, ends)
-    return center, radius, start_angle, sweep, inside, False, ends, radius * sweep, np.sum(distances), distances, raw
+    return (ArcFit(center, radius, start_angle, sweep, inside, False, ends, radius * sweep, np.sum(distances)),
+            distances, raw)
 
 
 @kernel
@@ -392,20 +408,15 @@ def arc_fit(points, directions):
 
     Returns
     -------
-    center : ndarray, shape (2,)
-        Centre (the chord's mid-point when straight) [m].
-    radius, start_angle, sweep : float
-        ``inf`` (0 for a point), 0, 0 when straight.
-    inside, straight : bool
-    ends : ndarray, shape (2, 2)
-        End-points [m].
-    length : float
-        ``radius * sweep``, the chord's length when straight [m].
-    residual : float
-        Sum of the point distances to the arc, first term of Eq. (3) [m].
+    ArcFit
+        ``center`` (2,), the chord's mid-point when straight [m];
+        ``radius``, ``start_angle``, ``sweep``: ``inf`` (0 for a point), 0, 0
+        when straight; ``inside``, ``straight`` (bool); ``ends`` (2, 2), the
+        end-points [m]; ``length``, ``radius * sweep`` (the chord's length when
+        straight) [m]; ``residual``, the sum of the point distances to the
+        arc, first term of Eq. (3) [m].
     """
-    arc = _arc_fit(points, directions)
-    return arc[0], arc[1], arc[2], arc[3], arc[4], arc[5], arc[6], arc[7], arc[8]
+    return _arc_fit(points, directions)[0]
 
 
 @kernel
@@ -534,7 +545,7 @@ def _cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
     cy = cubic_evaluate(coefficients, x0, scale, cx)
     length = np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
     distances = cubic_distance(points, samples)
-    return coefficients, x0, scale, x_min, x_max, samples, length, np.sum(distances), distances
+    return CubicFit(coefficients, x0, scale, x_min, x_max, samples, length, np.sum(distances)), distances
 
 
 @kernel
@@ -543,27 +554,16 @@ def cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
 
     Returns
     -------
-    coefficients_u : ndarray, shape (4,)
-        (a, b, c, d) in ``u = (x - x0) / scale``.
-    x0, scale, x_min, x_max : float
-        Mean x, largest ``|x - x0|`` (1 when 0), and the x of the farthest pair [m].
-    samples : ndarray, shape (n_samples, 2)
-        Evenly spaced points of the segment (the distance function).
-    length : float
-        Sum of ``n_chords`` chords [m].
-    residual : float
-        Sum of the point distances to the samples, first term of Eq. (3) [m].
+    CubicFit
+        ``coefficients_u`` (4,), (a, b, c, d) in ``u = (x - x0) / scale``;
+        ``x0``, ``scale``, ``x_min``, ``x_max``: the mean x, the largest
+        ``|x - x0|`` (1 when 0), and the x of the farthest pair [m];
+        ``samples`` (n_samples, 2), evenly spaced points of the segment (the
+        distance function); ``length``, the sum of ``n_chords`` chords [m];
+        ``residual``, the sum of the point distances to the samples, first
+        term of Eq. (3) [m].
     """
-    cubic = _cubic_fit(points, n_samples, n_chords)
-    return cubic[0], cubic[1], cubic[2], cubic[3], cubic[4], cubic[5], cubic[6], cubic[7]
-
-
-# -- scoring the candidate operations of one step (Eq. 6-7) -------------------------------
-
-#: Codes of the 2-D primitive kinds in the kernels.
-KIND_CODES = {"line": 0, "arc": 1, "cubic": 2}
-#: Codes of the operations' actions (cmaplib.operations) in the kernels.
-ACTION_CODES = {"add": 0, "join": 1, "merge": 2, "join_split": 3}
+    return _cubic_fit(points, n_samples, n_chords)[0]
 
 
 @kernel
@@ -571,26 +571,9 @@ def primitive_error(residual, length, n, beta):
     """Eq. (3): err_j = residual + beta * length / n_j, with the residual the sum of the points' distances.
 
     The one evaluation of Eq. (3): ``FittedPrimitive.error``, the compiled
-    scoring (``fit_error``) and the literal ``model.primitive_errors`` all call it.
+    scoring (``scoring.fit_error``) and the literal ``model.primitive_errors`` all call it.
     """
     return residual + beta * length / n
-
-
-@kernel
-def fit_error(kind, points, directions, beta):
-    """err_j of Eq. (3) of a primitive of ``kind`` (a ``KIND_CODES`` value) fitted to the points.
-
-    ``primitive_error`` of the fit the class makes, as ``FittedPrimitive.error`` computes it.
-    """
-    n = points.shape[0]
-    if kind == 0:
-        line = line_fit(points, directions)
-        return primitive_error(line[2], line[1], n, beta)
-    if kind == 1:
-        arc = arc_fit(points, directions)
-        return primitive_error(arc[8], arc[7], n, beta)
-    cubic = cubic_fit(points)
-    return primitive_error(cubic[7], cubic[6], n, beta)
 
 
 @kernel
@@ -602,11 +585,13 @@ def central_half(n):
 
 @kernel
 def split_order(kind, points, directions):
-    """Where ``split_at_deviation`` divides the primitive of ``kind`` fitted to the points.
+    """Where the primitive of ``kind`` fitted to the points divides at its largest deviation (4.2.4).
 
     One fit gives the order along the primitive (a line's or an arc's
     parameter, a cubic's x) and each point's distance to it; the cut is at
-    the farthest point of the central half.
+    the farthest point of the central half. The one definition of the split
+    for the 2-D kinds: their ``split_order`` method (which
+    ``operations.split_at_deviation`` calls) and the compiled scoring use it.
 
     Returns
     -------
@@ -615,134 +600,28 @@ def split_order(kind, points, directions):
     cut : int
         Position in ``order`` of the last point of the first part.
     """
-    if kind == 0:
-        frame, _, _, distances = _line_fit(points, directions)
-        along = line_parameter(points, frame[3], frame[1])
-    elif kind == 1:
-        arc = _arc_fit(points, directions)
-        distances = arc[9]
-        if arc[5]:
-            along = arc_parameter(points, arc[0], arc[1], arc[2], arc[5], arc[6])
+    if kind == LINE:
+        line, distances = _line_fit(points, directions)
+        along = line_parameter(points, line.frame[START], line.frame[DIRECTION])
+    elif kind == ARC:
+        arc, distances, angles = _arc_fit(points, directions)
+        if arc.straight:
+            along = arc_parameter(points, arc.center, arc.radius, arc.start_angle, arc.straight, arc.ends)
         else:  # arc_parameter's arithmetic on the angles the fit measured
-            along = arc[1] * np.mod(arc[10] - arc[2], TWO_PI)
+            along = arc.radius * np.mod(angles - arc.start_angle, TWO_PI)
     else:
-        distances = _cubic_fit(points)[8]
+        distances = _cubic_fit(points, DISTANCE_SAMPLES, LENGTH_CHORDS)[1]
         along = points[:, 0].copy()
+    return deviation_cut(along, distances)
+
+
+@kernel
+def deviation_cut(along, distances):
+    """The points' order by ``along`` (stable) and the position in it of the farthest point of the central half.
+
+    The split of 4.2.4 from each point's position along a primitive and its
+    distance to it: the farthest point toward the middle ends the first part.
+    """
     order = np.argsort(along, kind="mergesort")
-    lo, hi = central_half(points.shape[0])
+    lo, hi = central_half(along.shape[0])
     return order, lo + np.argmax(distances[order[lo:hi + 1]])
-
-
-@kernel
-def _gathered(points, offsets, ranks, point):
-    """The points of the neighbours of ``ranks`` (in that order), then ``point``."""
-    total = 1
-    for rank in ranks:
-        total += offsets[rank + 1] - offsets[rank]
-    out = np.empty((total, points.shape[1]))
-    at = 0
-    for rank in ranks:
-        size = offsets[rank + 1] - offsets[rank]
-        out[at:at + size] = points[offsets[rank]:offsets[rank + 1]]
-        at += size
-    out[at] = point
-    return out
-
-
-@kernel
-def error_lower_bound(kind, points, beta):
-    """A lower bound of the err_j (Eq. 3) of any primitive of ``kind`` fitted to the points.
-
-    For two of the points a, b: |a - b| <= d(a) + d(b) + (length between
-    their nearest points on the primitive), so residual + length >= |a - b|
-    for a line or an arc (their distance is the Euclidean distance to the
-    curve, their length the curve's), hence >= the larger coordinate range;
-    for a cubic (distance to samples on the curve, a chord polyline spanning
-    its x extent) it is >= the range in x. And err = residual +
-    beta * length / n >= min(1, beta / n) (residual + length).
-    """
-    n = points.shape[0]
-    spread = points[:, 0].max() - points[:, 0].min()
-    if kind != 2:
-        spread = max(spread, points[:, 1].max() - points[:, 1].min())
-    return min(1.0, beta / n) * spread
-
-
-@kernel
-def candidate_scores(actions, ranks, kinds, points, directions, offsets, neighbour_kinds, neighbours, held,
-                     point, direction, alpha, beta, prune_above):
-    """The change of Eq. (4) each candidate operation makes (inf where it cannot apply), without building it.
-
-    The primitives are fitted as ``cmaplib.operations.propose`` builds them:
-    a join refits the neighbour (its own kind) with the new point; a merge
-    fits ``kinds[k]`` to the neighbours' points in rank order and the new
-    point; a join and split divides the joined closest (``split_order``)
-    and fits ``kinds[k]`` to each part. The score is what
-    ``ConstraintIdentifier._scores`` computes for that change, in the same
-    order of operations: the added err_j summed, minus the removed err_j
-    summed in the order the change lists them (a merge's by index), plus
-    alpha times the change in the number of primitives; alpha for an add.
-
-    Parameters
-    ----------
-    actions, kinds : ndarray of int, shape (k,)
-        ``ACTION_CODES`` and ``KIND_CODES`` (-1 where the action takes none).
-    ranks : ndarray of int, shape (k, 3)
-        Ranks of the neighbours each operation uses, -1 padded.
-    points, directions : ndarray, shape (total, 2)
-        The neighbours' points and directions, closest first;
-        ``offsets[r]:offsets[r + 1]`` are those of rank r.
-    neighbour_kinds, neighbours : ndarray of int
-        Their ``KIND_CODES`` and their indices in the model.
-    held : ndarray
-        Their err_j.
-    point, direction : ndarray, shape (2,)
-    alpha, beta : float
-        Eq. (4) and Eq. (3).
-    prune_above : float
-        A merge or a split whose score cannot come within this of the least
-        so far (by ``error_lower_bound``, with 1e-9 to spare for rounding)
-        is not fitted, and scores inf: it cannot be chosen. ``inf`` fits
-        every candidate.
-    """
-    count = actions.shape[0]
-    scores = np.full(count, np.inf)
-    available = len(neighbour_kinds)
-    best = np.inf
-    order, cut = np.empty(0, dtype=np.int64), -1  # the split of the joined closest, once per step
-    for k in range(count):
-        used = ranks[k][ranks[k] >= 0]
-        action = actions[k]
-        if len(used) and used.max() >= available:
-            continue
-        if action == 0:
-            scores[k] = alpha
-            best = min(best, alpha)
-            continue
-        removed_ranks = used[np.argsort(neighbours[used])] if action == 2 else used  # as the change lists them
-        removed = 0.0
-        for rank in removed_ranks:
-            removed += held[rank]
-        added_count = 2 if action == 3 else 1
-        penalty = alpha * (added_count - len(used))
-        gathered = _gathered(points, offsets, used, point)
-        gathered_directions = _gathered(directions, offsets, used, direction)
-        if action == 1:
-            added = 0.0 + fit_error(neighbour_kinds[used[0]], gathered, gathered_directions, beta)
-        elif action == 2:
-            if error_lower_bound(kinds[k], gathered, beta) - removed + penalty > best + prune_above + 1e-9:
-                continue
-            added = 0.0 + fit_error(kinds[k], gathered, gathered_directions, beta)
-        else:
-            if cut < 0:
-                order, cut = split_order(neighbour_kinds[used[0]], gathered, gathered_directions)
-            first, second = order[:cut + 1], order[cut + 1:]
-            bound = (error_lower_bound(kinds[k], gathered[first], beta)
-                     + error_lower_bound(kinds[k], gathered[second], beta))
-            if bound - removed + penalty > best + prune_above + 1e-9:
-                continue
-            added = 0.0 + fit_error(kinds[k], gathered[first], gathered_directions[first], beta)
-            added += fit_error(kinds[k], gathered[second], gathered_directions[second], beta)
-        scores[k] = added - removed + penalty
-        best = min(best, scores[k])
-    return scores

@@ -34,16 +34,17 @@ class LineSegment(FittedPrimitive):
     """
 
     kind = "line"
+    code = kernels.LINE
     paper_nbytes = 48
 
     __slots__ = ("start", "end", "direction", "normal", "_centroid", "_length")
 
     def _fit(self) -> float:
-        frame, length, residual = kernels.line_fit(self.points, self.directions)
-        centroid, direction, normal, start, end = frame
+        line = kernels.line_fit(self.points, self.directions)
+        centroid, direction, normal, start, end = line.frame
         self._set(_centroid=centroid, direction=direction, normal=normal, start=start, end=end,
-                  _length=float(length))
-        return residual
+                  _length=float(line.length))
+        return line.residual
 
     def distance(self, points) -> np.ndarray:
         """Euclidean distance from each point to the segment [m]."""

@@ -1,0 +1,164 @@
+"""Finding the primitives an operation uses: the closest ones, and those a path passes through.
+
+The identifier (:mod:`cmaplib.identify`) takes one of three neighbour
+indexes; each follows the model through :meth:`changed` (called by
+:meth:`cmaplib.model.ModelState.apply`) and answers by position in the
+model's list:
+
+- :class:`GridNeighbours` (2-D without a periodic axis): a grid of the
+  primitives' bounding boxes (:mod:`cmaplib.grid_index`), which also decides
+  the crossings of line primitives;
+- :class:`ScanNeighbours` (3-D, periodic axes): a scan of the boxes, exact
+  by their lower bounds, on the nearest image of the point;
+- :class:`BruteNeighbours` (the reference): the distance to every primitive,
+  and every primitive left for shapely to test for crossings.
+
+All three return the same primitives, ordered by (distance, index).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .grid_index import GridIndex
+from .periodic import image_distance, image_offsets
+
+__all__ = ["N_NEIGHBOURS", "FIRST_VISITS", "GridNeighbours", "ScanNeighbours", "BruteNeighbours"]
+
+#: Neighbours any operation of Tables 1-2 needs (up to the third closest).
+N_NEIGHBOURS = 3
+#: Primitives whose exact distance the box scan computes before it checks the bound.
+FIRST_VISITS = 8
+
+
+class GridNeighbours:
+    """The closest primitives and the path crossings from grids of the primitives' boxes (2-D, no period).
+
+    Two grids: of every primitive, and of those of two points or more (the
+    ones a forced split can divide, 4.2.4). Primitives are filed by their
+    order keys (:class:`cmaplib.model.ModelState`).
+    """
+
+    name = "grid"
+
+    def __init__(self, dimension: int = 2, period=None):
+        if dimension != 2 or period is not None:
+            raise ValueError("GridNeighbours: 2-D primitives without a periodic axis only")
+        self._index = GridIndex()
+        self._divisible = GridIndex()
+
+    def changed(self, removed, old, added) -> None:
+        """Follow a change: ``old`` and ``added`` are the (key, primitive) pairs it removed and added."""
+        for key, primitive in old:
+            self._index.remove(key)
+            if primitive.n_points > 1:
+                self._divisible.remove(key)
+        for key, primitive in added:
+            bounds, segment = primitive.bounds, _segment(primitive)
+            self._index.insert(key, bounds, segment)
+            if primitive.n_points > 1:
+                self._divisible.insert(key, bounds, segment)
+
+    def closest(self, state, point) -> list[int]:
+        """Positions of the ``N_NEIGHBOURS`` closest primitives, by (distance, index) (:meth:`GridIndex.closest`)."""
+        found = self._index.closest(point, N_NEIGHBOURS, lambda key: float(
+            state.primitives[state.position(key)].distance(point)[0]))
+        return [state.position(key) for _, key in found]
+
+    def crossings(self, state, path, eps) -> tuple[list[int], list[int]]:
+        """Positions of the primitives the path passes through, and of those still to test (both sorted).
+
+        The grid decides for the line primitives (:meth:`GridIndex.crossings`)
+        and leaves the others, and any too near to call, to the caller.
+        """
+        passed, undecided = self._divisible.crossings(path, eps)
+        return [state.position(key) for key in passed], [state.position(key) for key in undecided]
+
+
+class ScanNeighbours:
+    """The closest primitives by a scan of their bounding boxes (any dimension, periodic axes).
+
+    Exact: a primitive's distance is at least its bounding box's, so after
+    the ``FIRST_VISITS`` smallest lower bounds only the boxes whose lower
+    bound does not exceed the third-best exact distance can be closer, and
+    those are visited too. On a periodic axis the nearest image of the point
+    is used.
+    """
+
+    name = "scan"
+
+    def __init__(self, dimension: int = 2, period=None):
+        self._dimension, self._period = dimension, period
+        self._bounds = np.empty((0, 2 * dimension))
+
+    def changed(self, removed, old, added) -> None:
+        self._bounds = _apply_rows(self._bounds, removed, [primitive.bounds for _, primitive in added])
+
+    def closest(self, state, point) -> list[int]:
+        if not state.primitives:
+            return []
+        d = self._dimension
+        lo, hi = self._bounds[:, :d], self._bounds[:, d:]
+        images = point[None, :] if self._period is None else point + image_offsets(self._period)
+        gap = np.maximum(np.maximum(lo[None] - images[:, None], images[:, None] - hi[None]), 0.0)
+        lower = np.sqrt(np.sum(gap * gap, axis=-1)).min(axis=0)
+        found: dict[int, float] = {}
+
+        def visit(indices):
+            for index in indices:
+                found[int(index)] = float(image_distance(state.primitives[index].distance, point, self._period)[0])
+
+        # the few smallest lower bounds first; then every box that could still beat the third best
+        first = min(len(lower), FIRST_VISITS)
+        visit(np.argpartition(lower, first - 1)[:first] if first < len(lower) else range(len(lower)))
+        best = sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]
+        if len(best) == N_NEIGHBOURS:  # (with fewer primitives every one was visited)
+            visit(i for i in np.flatnonzero(lower <= best[-1][0]) if int(i) not in found)
+        return [i for _, i in sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]]
+
+    def crossings(self, state, path, eps) -> tuple[list[int], list[int]]:
+        """Every primitive of two points or more whose box meets the path's, left for the caller to test."""
+        lo, hi = path.min(axis=0), path.max(axis=0)
+        overlap = np.all(self._bounds[:, :2] <= hi, axis=1) & np.all(self._bounds[:, 2:] >= lo, axis=1)
+        return [], [i for i in np.flatnonzero(overlap).tolist() if state.primitives[i].n_points > 1]
+
+
+class BruteNeighbours:
+    """The reference: the distance to every primitive, and every primitive left to test for crossings."""
+
+    name = "brute"
+
+    def __init__(self, dimension: int = 2, period=None):
+        self._period = period
+
+    def changed(self, removed, old, added) -> None:
+        """(Nothing to follow.)"""
+
+    def closest(self, state, point) -> list[int]:
+        distances = np.array([float(image_distance(p.distance, point, self._period)[0]) for p in state.primitives])
+        return [int(i) for i in np.argsort(distances, kind="stable")[:N_NEIGHBOURS]]
+
+    def crossings(self, state, path, eps) -> tuple[list[int], list[int]]:
+        return [], list(range(len(state.primitives)))
+
+
+#: The neighbour indexes by name (``ConstraintIdentifier(neighbours=...)``).
+NEIGHBOURS = {index.name: index for index in (GridNeighbours, ScanNeighbours, BruteNeighbours)}
+
+
+def _segment(primitive):
+    """A line primitive's end-points, which the grid index measures itself; None for the other kinds."""
+    return (*primitive.start.tolist(), *primitive.end.tolist()) if primitive.kind == "line" else None
+
+
+def _apply_rows(array: np.ndarray, removed, rows) -> np.ndarray:
+    """:func:`cmaplib.operations.apply_change` on the rows of an array (one row per primitive)."""
+    rows = np.reshape(np.asarray(rows, dtype=float), (-1, array.shape[1]))
+    if not removed:
+        return np.vstack([array, rows])
+    first = min(removed)
+    kept = np.delete(array, sorted(set(removed) - {first}), axis=0)
+    if not len(rows):
+        return np.delete(kept, first, axis=0)
+    kept[first] = rows[0]
+    return np.vstack([kept, rows[1:]])
