@@ -19,16 +19,17 @@ from .identify import ConstraintIdentifier
 from .primitives import PRIMITIVE_TYPES, kernels, primitive_set, primitive_sets_of_dimension
 from .quality import SAMPLE_SPACING, constraint_samples, quality_report
 from .quality3d import quality_report_3d
-from .sim import configuration_space, load_world, make_controller
-from .sim.car import CAR_CONTACT_MODELS, THETA_PERIOD, CarSpace, RandomCarController, to_identification
+from .sim import CarSpace, ConfigurationSpace, controller_class, load_world, make_controller, robot_space
 from .sim.cspace3d import constraint_surface_samples
-from .sim.explore import grid_graph
+from .sim.explore import grid_graph, least_segment_distance
 from .stream import Stream, read_stream
 
 __all__ = ["RunSettings", "simulate", "run_identification", "warm_up", "PAPER_DEFAULTS"]
 
 #: The paper's settings (Section 4.2): alpha, beta, eps, robot radius, step.
 PAPER_DEFAULTS = {"alpha": 0.002, "beta": 0.1, "eps": 0.01, "robot_radius": 0.5, "step": 0.01}
+#: The periodic axes of each robot's space (``RunSettings.dof`` -> ``period``), for ``periodic``.
+_SPACE_PERIODS = {2: ConfigurationSpace.period, 3: CarSpace.period}
 
 
 @dataclass(frozen=True)
@@ -66,17 +67,14 @@ class RunSettings:
     def __post_init__(self):
         if self.dof not in (2, 3):
             raise InputError("parameters", "dof", self.dof, "must be 2 (circular robot) or 3 (rectangular robot)")
-        if self.dof == 3:
-            kinds = primitive_set(self.primitives)
-            if any(PRIMITIVE_TYPES[k].dimension != 3 for k in kinds):
-                raise InputError("parameters", "primitives", self.primitives,
-                                 f"three degrees of freedom need {primitive_sets_of_dimension(3)}")
-            if self.controller != "random":
-                raise InputError("parameters", "controller", self.controller,
-                                 "three degrees of freedom support only the random controller")
-            if self.contact_model not in CAR_CONTACT_MODELS:
-                raise InputError("parameters", "contact_model", self.contact_model,
-                                 "the rectangular robot supports 'stepping' or 'exact'")
+        if any(PRIMITIVE_TYPES[k].dimension != self.dof for k in primitive_set(self.primitives)):
+            raise InputError("parameters", "primitives", self.primitives,
+                             f"{self.dof} degrees of freedom need {primitive_sets_of_dimension(self.dof)}")
+        contact_models = controller_class(self.controller, self.dof).contact_models
+        if self.contact_model not in contact_models:
+            raise InputError("parameters", "contact_model", self.contact_model,
+                             f"the {self.controller} controller of {self.dof} degrees of freedom supports "
+                             f"{list(contact_models)}")
 
     def world(self):
         """The settings' world (scaled when ``scale`` is not 1)."""
@@ -84,10 +82,8 @@ class RunSettings:
         return world if self.scale == 1 else world.scaled(self.scale)
 
     def space(self):
-        """The settings' configuration space (the car's free space for ``dof=3``)."""
-        if self.dof == 3:
-            return CarSpace(self.world(), None if self.start is None else (*self.start[:2], 0.0))
-        return configuration_space(self.world(), self.robot_radius)
+        """The settings' configuration space (:func:`cmaplib.sim.robot_space`: the car's for ``dof=3``)."""
+        return robot_space(self.world(), self.dof, self.robot_radius)
 
     def identifier_options(self) -> dict:
         """Keyword arguments of the run's :class:`ConstraintIdentifier`."""
@@ -96,8 +92,8 @@ class RunSettings:
 
     @property
     def period(self):
-        """The identifier's period vector: theta / 2 periodic when ``periodic``, else None."""
-        return THETA_PERIOD if self.dof == 3 and self.periodic else None
+        """The identifier's period vector: the space's periodic axis (theta / 2) when ``periodic``, else None."""
+        return _SPACE_PERIODS[self.dof] if self.periodic else None
 
     def stream_key(self) -> tuple:
         """What the stream depends on: runs with equal keys see identical points."""
@@ -112,16 +108,14 @@ def simulate(settings: RunSettings, space=None) -> Stream:
     """The stream of constrained points a controller observes in the settings' world."""
     if space is None:
         space = settings.space()
-    if settings.dof == 3:
-        return RandomCarController(space, seed=settings.seed, step=settings.step,
-                                   contact_model=settings.contact_model).run(settings.points)
     options = {} if settings.heading is None else {"heading": settings.heading}
     if settings.controller == "wall":
         options["spacing"] = settings.wall_spacing
     if settings.controller == "explore":  # it maps as it goes, with the settings the stream is identified with
         options["identifier"] = settings.identifier_options()
+    # (the start is the space's: the settings' world holds it)
     controller = make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
-                                 contact_model=settings.contact_model, start=settings.start, **options)
+                                 contact_model=settings.contact_model, **options)
     return controller.run(settings.points)
 
 
@@ -163,51 +157,40 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     if stream is None and settings.replay:
         stream = read_stream(settings.replay).head(settings.points)
         if stream.points.shape[1] != settings.dof:
-            raise InputError(settings.replay, "columns", ["x", "y", "theta"][:stream.points.shape[1]],
-                             f"a {settings.dof}-degree-of-freedom run needs "
-                             f"{'x, y, theta' if settings.dof == 3 else 'x, y without theta'}")
+            names = ["x", "y", "theta"]
+            raise InputError(settings.replay, "columns", names[:stream.points.shape[1]],
+                             f"a {settings.dof}-degree-of-freedom run needs {', '.join(names[:settings.dof])}"
+                             f"{'' if settings.dof == 3 else ' without theta'}")
         _check_inside(stream, space, settings.replay, settings.eps)
     elif stream is None:
         stream = simulate(settings, space)
     seconds_simulate = time.perf_counter() - started
     identifier = ConstraintIdentifier(**settings.identifier_options())
-    points = to_identification(stream.points) if settings.dof == 3 else stream.points
-    surface = constraint_surface_samples(space.world) if settings.dof == 3 else None
-    samples = constraint_samples(space.constraints, settings.sample_spacing) if settings.dof == 2 else None
+    points = space.to_identification(stream.points)
+    measure = _MEASURES[space.dimension](settings, space, stream, points)
     checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints} | {len(stream)})
-    owner = assign_points(constraint_pieces(space), stream.points) if settings.dof == 2 and len(stream) else None
     rows, done, seconds_identify = [], 0, 0.0
-    precision_memo, truth_memo = {}, {}  # what later checkpoints of this stream need again
     for checkpoint in checkpoints:
         started = time.perf_counter()
         for i in range(done, checkpoint):
             identifier.partial_fit(points[i], stream.directions[i], stream.paths[i])
         seconds_identify += time.perf_counter() - started
         done = checkpoint
-        if settings.dof == 3:
-            report = quality_report_3d(identifier.model_, space.world, settings.eps, surface)
-            report.update({key: None for key in GAP_KEYS}, f_err=identifier.model_.f_err,
-                          single_points=single_points(identifier.model_))
-        else:
-            report = quality_report(identifier.model_, space, settings.eps, settings.sample_spacing, precision_memo,
-                                    samples)
-            report.update(gap_report(identifier.model_, space, points[:checkpoint], stream.directions[:checkpoint],
-                                     settings.eps, settings.primitives, settings.sample_spacing,
-                                     None if owner is None else owner[:checkpoint], truth_memo, samples))
+        report = measure.report(identifier.model_, checkpoint)
         rows.append({
             "environment": space.world.name,
             "points": checkpoint,
             "seed": settings.seed,
             "controller": settings.controller if not settings.replay else f"replay:{settings.replay}",
             "contact_model": settings.contact_model,
-            "robot_radius": settings.robot_radius if settings.dof == 2 else None,
+            "robot_radius": None if space.robot_radius is None else settings.robot_radius,
             "primitive_set": settings.primitives,
             "operation_set": settings.operations,
             "alpha": settings.alpha,
             "beta": settings.beta,
             "eps": settings.eps,
             "forced_split": settings.forced_split,
-            **({"dof": 3, "periodic": settings.periodic} if settings.dof == 3 else {}),
+            **measure.columns,
             **report,
             "sample_spacing": settings.sample_spacing,
             "forced_splits": identifier.n_forced_splits_,
@@ -217,6 +200,53 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             "points_per_second": checkpoint / seconds_identify if seconds_identify > 0 else float("inf"),
         })
     return rows, identifier, stream
+
+
+class _DiscMeasures:
+    """What a run of the disc measures at a checkpoint: Eq. (9)-(11), bytes, and the ground truth beside them.
+
+    The coverage samples along the constraints and each point's piece of
+    constraint are computed once for the run; the memos hold what later
+    checkpoints of the stream need again.
+    """
+
+    #: Columns of the 2-D runs beyond the shared ones (none).
+    columns: dict = {}
+
+    def __init__(self, settings: RunSettings, space, stream: Stream, points: np.ndarray):
+        self.settings, self.space, self.stream, self.points = settings, space, stream, points
+        self.samples = constraint_samples(space.constraints, settings.sample_spacing)
+        self.owner = assign_points(constraint_pieces(space), stream.points) if len(stream) else None
+        self.precision_memo, self.truth_memo = {}, {}
+
+    def report(self, model, checkpoint: int) -> dict:
+        settings, space = self.settings, self.space
+        report = quality_report(model, space, settings.eps, settings.sample_spacing, self.precision_memo,
+                                self.samples)
+        report.update(gap_report(model, space, self.points[:checkpoint], self.stream.directions[:checkpoint],
+                                 settings.eps, settings.primitives, settings.sample_spacing,
+                                 None if self.owner is None else self.owner[:checkpoint], self.truth_memo,
+                                 self.samples))
+        return report
+
+
+class _CarMeasures:
+    """What a run of the car measures at a checkpoint: the 3-D quality report (no ground truth, None)."""
+
+    def __init__(self, settings: RunSettings, space, stream: Stream, points: np.ndarray):
+        self.settings = settings
+        self.columns = {"dof": 3, "periodic": settings.periodic}
+        self.surface = constraint_surface_samples(space.world)
+        self.world = space.world
+
+    def report(self, model, checkpoint: int) -> dict:
+        report = quality_report_3d(model, self.world, self.settings.eps, self.surface)
+        report.update({key: None for key in GAP_KEYS}, f_err=model.f_err, single_points=single_points(model))
+        return report
+
+
+#: What a run measures, by the dimension of its configuration space.
+_MEASURES = {2: _DiscMeasures, 3: _CarMeasures}
 
 
 def _compile_curves() -> None:
@@ -273,6 +303,7 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
     stream = simulate(RunSettings("aaai1994", points=points, seed=seed), space)
     simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"), space)  # (its nearest constraint point)
     grid_graph(np.ones((2, 3), dtype=bool), np.ones((2, 3)))  # (the exploring controller's planning graph)
+    least_segment_distance(0.0, 0.0, np.zeros((1, 2)), np.ones((1, 2)))  # (and its test of the traced segments)
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
     # each 2-D primitive through its class, whose arrays are read-only (another signature for numba
     # than the scoring's), queried with read-only and writable points: whatever a short stream chose

@@ -220,3 +220,20 @@ def test_warm_up_compiles_every_signature_the_runs_use():
     run_identification(RunSettings("room3dof", points=60, seed=1, dof=3, primitives="polygons"))
     new = {key: found - before.get(key, set()) for key, found in signatures().items()}
     assert not {key: found for key, found in new.items() if found}
+
+
+def test_the_one_point_to_segment_distance_is_shapelys(rng):
+    from cmaplib.sim.explore import least_segment_distance
+
+    a, b = rng.normal(size=(60, 2)), rng.normal(size=(60, 2))
+    b[:5] = a[:5]  # zero-length segments are points
+    points = rng.normal(scale=2.0, size=(40, 2))
+    segments = shapely.linestrings(np.stack([a, b], axis=1))
+    expected = shapely.distance(segments[None, :], shapely.points(points)[:, None])
+    for i, p in enumerate(points):
+        found = [kernels.point_segment_distance(tuple(p), tuple(a[j]), tuple(b[j] - a[j])) for j in range(60)]
+        np.testing.assert_allclose(found, expected[i], rtol=0, atol=1e-12)
+        assert least_segment_distance(p[0], p[1], a, b) == min(found)
+    # 3-D, by hand: (1, 1, 1) to the x axis from 0 to 2 is sqrt(2); beyond its end, to the end
+    assert kernels.point_segment_distance((1.0, 1.0, 1.0), (0.0, 0.0, 0.0), (2.0, 0.0, 0.0)) == np.sqrt(2.0)
+    assert kernels.point_segment_distance((3.0, 0.0, 0.0), (0.0, 0.0, 0.0), (2.0, 0.0, 0.0)) == 1.0

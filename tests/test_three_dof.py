@@ -104,10 +104,10 @@ def test_collision_test_agrees_with_shapely(rng):
         corners = np.array([[0.2, 0.1], [-0.2, 0.1], [-0.2, -0.1], [0.2, -0.1]])
         c, s = np.cos(theta), np.sin(theta)
         rectangle = shapely.Polygon(corners @ np.array([[c, s], [-s, c]]) + [x, y])
-        assert space.is_free(x, y, theta) == world.boundary.covers(rectangle)
+        assert space.is_free_pose(x, y, theta) == world.boundary.covers(rectangle)
     # by hand, against the west wall of the 2 m square: half length 0.2 at theta 0, half width 0.1 at pi / 2
-    assert space.is_free(0.2 + 1e-9, 1.0, 0.0) and not space.is_free(0.2 - 1e-6, 1.0, 0.0)
-    assert space.is_free(0.1 + 1e-9, 1.0, np.pi / 2) and not space.is_free(0.1 - 1e-6, 1.0, np.pi / 2)
+    assert space.is_free_pose(0.2 + 1e-9, 1.0, 0.0) and not space.is_free_pose(0.2 - 1e-6, 1.0, 0.0)
+    assert space.is_free_pose(0.1 + 1e-9, 1.0, np.pi / 2) and not space.is_free_pose(0.1 - 1e-6, 1.0, np.pi / 2)
 
 
 def test_compiled_collision_test_is_shapely_covers_near_walls_and_around_small_obstacles(rng):
@@ -122,17 +122,17 @@ def test_compiled_collision_test_is_shapely_covers_near_walls_and_around_small_o
     configurations += [(2.22 + dx, 0.52 + dy, t) for dx, dy, t in near]
     controller = RandomCarController(space, seed=4, contact_model="exact")
     for _ in range(40):  # contacts: within 2^-30 of a step of touching, and around them
-        point, _ = controller.next_contact()
+        point, _, _ = controller.next_contact()
         configurations += [point + rng.normal(0, scale, 3) for scale in (0.0, 1e-12, 1e-9, 1e-6, 1e-3)]
     answers = set()
     for x, y, theta in configurations:
         corners = _corners(x, y, theta, space.length, space.width)
         answers.add(int(_covered(space._segments, corners, BORDER)))
-        assert space.is_free(x, y, theta) == space.region.covers(footprint(x, y, theta)), (x, y, theta)
+        assert space.is_free_pose(x, y, theta) == space.region.covers(footprint(x, y, theta)), (x, y, theta)
     assert answers == {-1, 0, 1}  # every branch was taken: covered, not covered, left to shapely
     # the speck inside the footprint: every corner free, no edge crossed, yet not covered
-    assert not space.is_free(2.22, 0.52, 0.0)
-    assert space.is_free(2.22, 0.3, 0.0)
+    assert not space.is_free_pose(2.22, 0.52, 0.0)
+    assert space.is_free_pose(2.22, 0.3, 0.0)
 
 
 def test_free_slice_of_a_square_room_is_the_room_shrunk_by_half_the_sides():
@@ -283,14 +283,14 @@ def test_cli_three_dof_json_and_errors(capsys):
     assert first["points"] == 40 and first["dof"] == 3 and 1 <= first["primitives"] <= 40
     assert set(first["primitives_by_type"]) == {"polygon"} and first["grid_bytes_10cm"] == 30 * 20 * 36
     assert main(["identify", "room3dof", "--dof", "3", "--primitives", "lines"]) == 2
-    assert "primitives = 'lines': three degrees of freedom need" in capsys.readouterr().err
+    assert "primitives = 'lines': 3 degrees of freedom need" in capsys.readouterr().err
 
 
 def test_three_dof_bad_input_is_named(tmp_path, capsys):
     from cmaplib.errors import InputError
     from cmaplib.experiment import RunSettings, run_identification
 
-    with pytest.raises(InputError, match="controller = 'wall': three degrees of freedom support only"):
+    with pytest.raises(InputError, match="controller = 'wall': a 3-coordinate configuration space supports only"):
         RunSettings("room3dof", dof=3, primitives="polygons", controller="wall")
     with pytest.raises(InputError, match="dof = 4: must be 2"):
         RunSettings("room3dof", dof=4)
@@ -329,3 +329,19 @@ def test_3d_coverage_is_the_literal_minimum_over_polygons_and_images(rng):
             literal |= p.polygon_distance(samples + offset) < eps
     assert 0 < literal.sum() < len(samples)
     assert coverage_percent_3d(model, samples, eps) == 100.0 * literal.mean()
+
+
+def test_the_car_is_on_the_controller_and_space_protocols():
+    from cmaplib.sim import Controller, make_controller
+
+    space = CarSpace(load_world("room3dof"))
+    controller = make_controller("random", space, seed=5)
+    assert isinstance(controller, RandomCarController) and isinstance(controller, Controller)
+    configurations = np.array([[1.0, 1.0, 0.0], [0.05, 1.0, 0.0], [1.5, 1.5, 1.0]])
+    assert space.is_free(configurations).tolist() == [space.is_free_pose(*c) for c in configurations]
+    assert space.is_free(configurations).tolist() == [True, False, True]
+    point, direction, path = controller.next_contact()
+    assert point.shape == direction.shape == (3,) and path is None
+    np.testing.assert_array_equal(space.to_identification(point), to_identification(point))
+    stream = make_controller("random", space, seed=5).run(4)
+    assert stream.points.shape == (4, 3) and stream.points[0].tolist() == point.tolist()

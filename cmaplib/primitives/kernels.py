@@ -29,6 +29,7 @@ __all__ = [
     "LineFit",
     "ArcFit",
     "CubicFit",
+    "point_segment_distance",
     "segment_distance",
     "hull_vertices",
     "extreme_candidates",
@@ -71,27 +72,41 @@ CubicFit.__doc__ = """A cubic's fit (4.1.3); see :func:`cubic_fit` for the field
 
 
 @kernel
-def segment_distance(points, start, end):
-    """Euclidean distance from each point to the segment ``start``-``end`` [m] (2 or 3 dimensions).
+def point_segment_distance(p, a, e):
+    """Euclidean distance from the point ``p`` to the segment ``a + s e``, 0 <= s <= 1 [m].
 
-    A zero-length segment is a point. One pass over the points (the sums in
-    coordinate order, as ``np.sum`` over a row adds them).
+    The one point-to-segment distance: the primitives (``segment_distance``),
+    the grid index, the configuration spaces' membership tests and the
+    exploring controller all call it. ``p``, ``a``, ``e`` are tuples of 2 or 3
+    coordinates; a zero-length segment is a point. The sums run in
+    coordinate order, as ``np.sum`` over a row adds them.
     """
-    n, dimension = points.shape
     length_sq = 0.0
-    for d in range(dimension):
-        length_sq += (end[d] - start[d]) * (end[d] - start[d])
+    along = 0.0
+    for d in range(len(p)):
+        length_sq += e[d] * e[d]
+        along += (p[d] - a[d]) * e[d]
+    t = 0.0 if length_sq == 0.0 else min(max(along / length_sq, 0.0), 1.0)
+    squared = 0.0
+    for d in range(len(p)):
+        foot = (p[d] - a[d]) - t * e[d]
+        squared += foot * foot
+    return np.sqrt(squared)
+
+
+@kernel
+def segment_distance(points, start, end):
+    """Distance from each point to the segment ``start``-``end`` [m] (2 or 3 dimensions): ``point_segment_distance``."""
+    n, dimension = points.shape
     out = np.empty(n)
-    for i in range(n):
-        along = 0.0
-        for d in range(dimension):
-            along += (points[i, d] - start[d]) * (end[d] - start[d])
-        t = 0.0 if length_sq == 0.0 else np.minimum(np.maximum(along / length_sq, 0.0), 1.0)
-        squared = 0.0
-        for d in range(dimension):
-            foot = (points[i, d] - start[d]) - t * (end[d] - start[d])
-            squared += foot * foot
-        out[i] = np.sqrt(squared)
+    if dimension == 2:
+        a, e = (start[0], start[1]), (end[0] - start[0], end[1] - start[1])
+        for i in range(n):
+            out[i] = point_segment_distance((points[i, 0], points[i, 1]), a, e)
+    else:
+        a3, e3 = (start[0], start[1], start[2]), (end[0] - start[0], end[1] - start[1], end[2] - start[2])
+        for i in range(n):
+            out[i] = point_segment_distance((points[i, 0], points[i, 1], points[i, 2]), a3, e3)
     return out
 
 

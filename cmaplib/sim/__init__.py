@@ -1,16 +1,31 @@
 """The simulator: worlds, their configuration spaces, and the controllers that explore them."""
 
+from .car import CarSpace, RandomCarController
 from .controllers import (
     CONTACT_MODELS,
     CONTROLLERS,
     Controller,
     RandomController,
     WallFollowingController,
+    controller_class,
     make_controller,
 )
 from .explore import Explorer, ExploringController
 from .space import ConfigurationSpace, configuration_space
 from .world import World, load_world, world_from_grid
+
+
+def robot_space(world: World, dof: int = 2, robot_radius: float = 0.5):
+    """The configuration space of the paper's robots in ``world``, from the start the world holds.
+
+    ``dof=2``: the disc of ``robot_radius`` (Sections 2-4,
+    :func:`configuration_space`); ``dof=3``: the rectangular car of Section 5
+    (:class:`CarSpace`, theta = 0 at the start). Both spaces follow one
+    protocol (``world``, ``start``, ``dimension``, ``period``,
+    ``is_free(configurations)``, ``to_identification``), and
+    :func:`make_controller` builds a controller for either.
+    """
+    return CarSpace(world) if dof == 3 else configuration_space(world, robot_radius)
 
 __all__ = [
     "World",
@@ -18,6 +33,9 @@ __all__ = [
     "world_from_grid",
     "ConfigurationSpace",
     "configuration_space",
+    "CarSpace",
+    "robot_space",
+    "RandomCarController",
     "Controller",
     "RandomController",
     "WallFollowingController",
@@ -25,5 +43,6 @@ __all__ = [
     "ExploringController",
     "CONTROLLERS",
     "CONTACT_MODELS",
+    "controller_class",
     "make_controller",
 ]

@@ -14,8 +14,9 @@ import shapely
 
 from ..compiled import kernel
 from ..errors import InputError
-from ..stream import Stream
-from .space import BORDER, _inside, point_segment_distance, ring_segments
+from ..primitives.kernels import point_segment_distance
+from .controllers import Controller
+from .space import BORDER, _inside, ring_segments
 from .world import World
 
 __all__ = ["ROBOT_LENGTH", "ROBOT_WIDTH", "WHEELBASE", "MAX_STEERING", "footprint", "CarSpace",
@@ -62,10 +63,9 @@ def _covered(segments, corners, border):
             qx, qy = corners[(j + 1) % k, 0] - px, corners[(j + 1) % k, 1] - py
             # the least of the four end-to-segment distances; the edges cross where it is not 0 and
             # each edge's ends lie on either side of the other
-            near = min(point_segment_distance(px, py, ax[i], ay[i], ex[i], ey[i]),
-                       point_segment_distance(px + qx, py + qy, ax[i], ay[i], ex[i], ey[i]),
-                       point_segment_distance(ax[i], ay[i], px, py, qx, qy),
-                       point_segment_distance(ax[i] + ex[i], ay[i] + ey[i], px, py, qx, qy))
+            a, e, p, q = (ax[i], ay[i]), (ex[i], ey[i]), (px, py), (qx, qy)
+            near = min(point_segment_distance(p, a, e), point_segment_distance((px + qx, py + qy), a, e),
+                       point_segment_distance(a, p, q), point_segment_distance((ax[i] + ex[i], ay[i] + ey[i]), p, q))
             if near <= border:
                 return -1
             side_p = ex[i] * (py - ay[i]) - ey[i] * (px - ax[i])
@@ -97,12 +97,24 @@ def to_identification(configurations) -> np.ndarray:
 class CarSpace:
     """Where the rectangle may be: inside the boundary and clear of the obstacles (closed sets).
 
+    The car's configuration space, on the protocol of the disc's
+    (:class:`~cmaplib.sim.space.ConfigurationSpace`): ``world``, ``start``,
+    ``dimension``, ``period``, ``is_free(configurations)`` and
+    ``to_identification``.
+
     Parameters
     ----------
     world : World
     start : (x, y, theta), optional
         Start configuration; the world's start point with theta = 0 by default.
     """
+
+    #: Coordinates of a configuration: (x, y, theta).
+    dimension = 3
+    #: Periods of the identifier's (x, y, theta / 2) for the periodic-theta option.
+    period = THETA_PERIOD
+    #: A rectangle, not a disc: no radius.
+    robot_radius = None
 
     def __init__(self, world: World, start=None, length=ROBOT_LENGTH, width=ROBOT_WIDTH):
         self.world = world
@@ -114,12 +126,20 @@ class CarSpace:
         if start is None:
             start = (*world.start.coords[0], 0.0)
         self.start = np.array(start, dtype=float)
-        if not self.is_free(*self.start):
+        if not self.is_free_pose(*self.start):
             raise InputError(world.source, "start", self.start.tolist(),
                              f"a {length} m x {width} m robot does not fit there")
 
-    def is_free(self, x, y, theta) -> bool:
-        """True when the rectangle at (x, y, theta) lies in the closed free region.
+    def is_free(self, configurations) -> np.ndarray:
+        """True for each configuration (x, y, theta) where the rectangle lies in the closed free region."""
+        return np.array([self.is_free_pose(*c) for c in np.reshape(configurations, (-1, 3)).tolist()], dtype=bool)
+
+    def to_identification(self, configurations) -> np.ndarray:
+        """The coordinates the identifier sees: (x, y, theta / 2) (:func:`to_identification`)."""
+        return to_identification(configurations)
+
+    def is_free_pose(self, x, y, theta) -> bool:
+        """True when the rectangle at (x, y, theta) lies in the closed free region (the simulator's hot path).
 
         Decided by :func:`_covered` (crossings of the region's edges); within
         ``BORDER`` of the region's boundary, by shapely's ``covers`` (the definition).
@@ -129,7 +149,7 @@ class CarSpace:
         return bool(self.region.covers(shapely.Polygon(corners))) if covered < 0 else bool(covered)
 
 
-class RandomCarController:
+class RandomCarController(Controller):
     """Random driving (Section 5.3): random speed sign and steering, changed at random and on contact.
 
     The robot moves in steps of ``step`` metres along its heading; the
@@ -140,33 +160,35 @@ class RandomCarController:
     configuration is a constrained point (theta wrapped to [0, 2 pi)) and
     new controls are drawn until the next step is free.
 
+    A :class:`~cmaplib.sim.controllers.Controller` of the 3-coordinate
+    space: ``make_controller("random", car_space)`` builds it; its
+    ``position`` is the configuration (x, y, theta).
+
     Parameters
     ----------
     space : CarSpace
     seed : int
     step : float [m]
-    mean_run : float [m]
     contact_model : {"stepping", "exact"}
         ``"stepping"`` (the paper's reading, as in 2-D): the constrained point
         is the last free configuration, up to one step from the surface.
         ``"exact"``: the blocked step is bisected (``BISECTIONS`` times) to
         the configuration where the rectangle touches the wall.
+    start : (x, y, theta), optional
+        The space's start by default.
+    mean_run : float [m]
     """
 
-    name = "car_random"
+    name = "random"
+    dimension = 3
+    contact_models = CAR_CONTACT_MODELS
     #: Bisections of the blocked step for the exact contact: 2^-30 of a step.
     BISECTIONS = 30
 
-    def __init__(self, space: CarSpace, seed: int = 0, step: float = 0.01, mean_run: float = 1.0,
-                 contact_model: str = "stepping"):
-        if contact_model not in CAR_CONTACT_MODELS:
-            raise InputError("parameters", "contact_model", contact_model,
-                             "the car supports 'stepping' or 'exact'")
-        self.contact_model = contact_model
-        self.space, self.seed, self.step, self.mean_run = space, seed, float(step), float(mean_run)
-        self.rng = np.random.default_rng(seed)
-        self.state = space.start.copy()
-        self.travelled = 0.0
+    def __init__(self, space: CarSpace, seed: int = 0, step: float = 0.01, contact_model: str = "stepping",
+                 start=None, mean_run: float = 1.0):
+        super().__init__(space, seed, step, contact_model, start)
+        self.mean_run = float(mean_run)
         self._draw_controls()
 
     def _draw_controls(self):
@@ -181,22 +203,25 @@ class RandomCarController:
                          theta + ds * np.tan(self.steering) / WHEELBASE])
 
     def next_contact(self):
-        """Drive until the next step would collide; return (configuration, direction)."""
+        """Drive until the next step would collide; return (configuration, direction, None): no path.
+
+        The path is left out: forced splits use paths in 2-D only (docs/decisions.md).
+        """
         while True:
-            candidate = self._next(self.state)
-            if not self.space.is_free(*candidate):
-                contact = self._contact(candidate) if self.contact_model == "exact" else self.state
+            candidate = self._next(self.position)
+            if not self.space.is_free_pose(*candidate):
+                contact = self._contact(candidate) if self.contact_model == "exact" else self.position
                 point = np.array([*contact[:2], np.mod(contact[2], 2 * np.pi)])
-                motion = to_identification(candidate - self.state)[0]
+                motion = to_identification(candidate - self.position)[0]
                 direction = motion / np.linalg.norm(motion)
                 for _ in range(1000):
                     self._draw_controls()
-                    if self.space.is_free(*self._next(self.state)):
+                    if self.space.is_free_pose(*self._next(self.position)):
                         break
                 else:
-                    raise RuntimeError(f"the car is stuck at {self.state.tolist()}")
-                return point, direction
-            self.state = candidate
+                    raise RuntimeError(f"the car is stuck at {self.position.tolist()}")
+                return point, direction, None
+            self.position = candidate
             self.travelled += self.step
             self.steps_left -= 1
             if self.steps_left <= 0:
@@ -205,25 +230,11 @@ class RandomCarController:
     def _contact(self, blocked):
         """The last free configuration on the straight blend from the state to ``blocked``."""
         free, hit = 0.0, 1.0
-        delta = blocked - self.state
+        delta = blocked - self.position
         for _ in range(self.BISECTIONS):
             middle = 0.5 * (free + hit)
-            if self.space.is_free(*(self.state + middle * delta)):
+            if self.space.is_free_pose(*(self.position + middle * delta)):
                 free = middle
             else:
                 hit = middle
-        return self.state + free * delta
-
-    def run(self, n_points: int) -> Stream:
-        """Collect ``n_points`` constrained configurations (x, y, theta)."""
-        if not (isinstance(n_points, (int, np.integer)) and n_points > 0):
-            raise InputError("parameters", "points", n_points, "must be a whole number > 0")
-        points, directions, travelled = [], [], []
-        for _ in range(n_points):
-            point, direction = self.next_contact()
-            points.append(point)
-            directions.append(direction)
-            travelled.append(self.travelled)
-        info = {"controller": self.name, "seed": self.seed, "step": self.step, "environment": self.space.world.name,
-                "contact_model": self.contact_model}
-        return Stream(np.array(points), np.array(directions), tuple(None for _ in points), np.array(travelled), info)
+        return self.position + free * delta

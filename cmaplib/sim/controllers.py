@@ -25,11 +25,11 @@ from ..stream import Stream
 from .space import ConfigurationSpace
 
 __all__ = ["Controller", "RandomController", "WallFollowingController", "CONTROLLERS", "CONTACT_MODELS",
-           "make_controller"]
+           "controller_class", "make_controller"]
 
 CONTACT_MODELS = ("stepping", "exact", "half_step")
-#: Registry of controllers by name.
-CONTROLLERS: dict[str, type] = {}
+#: Registry of controllers: name -> {dimension of the configuration space: class}.
+CONTROLLERS: dict[str, dict[int, type]] = {}
 _MAX_DIRECTION_TRIES = 10_000
 _MAX_APPROACH_LEGS = 100
 
@@ -39,34 +39,44 @@ class Controller:
 
     Parameters
     ----------
-    space : ConfigurationSpace
+    space : ConfigurationSpace or CarSpace
+        Anything with ``world``, ``start``, ``dimension``, ``robot_radius``
+        and ``is_free(configurations)``: the disc's space or the car's
+        (:mod:`cmaplib.sim.car`).
     seed : int
         Seed of the controller's own ``np.random.Generator``.
     step : float
         Motion step [m].
     contact_model : {"stepping", "exact", "half_step"}
-    start : (float, float), optional
-        Start position; the space's start by default.
+        One of the class's ``contact_models``.
+    start : array_like, optional
+        Start configuration; the space's start by default.
     stepping : {"raycast", "literal"}
         How the free steps of a straight move are found: by ray casting
         (fast) or by testing every step (the reference; same result).
     """
 
     name: ClassVar[str] = ""
+    #: Coordinates of the configuration space the controller drives in.
+    dimension: ClassVar[int] = 2
+    #: The contact models it supports.
+    contact_models: ClassVar[tuple[str, ...]] = CONTACT_MODELS
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
         if not cls.name:
             raise TypeError(f"{cls.__name__} must set a controller name")
-        if cls.name in CONTROLLERS:
+        registered = CONTROLLERS.setdefault(cls.name, {})
+        if cls.dimension in registered:
             raise ValueError(f"controller name {cls.name!r} is already registered by "
-                             f"{CONTROLLERS[cls.name].__name__}")
-        CONTROLLERS[cls.name] = cls
+                             f"{registered[cls.dimension].__name__} in {cls.dimension} dimensions")
+        registered[cls.dimension] = cls
 
     def __init__(self, space: ConfigurationSpace, seed: int = 0, step: float = 0.01,
                  contact_model: str = "stepping", start=None, stepping: str = "raycast"):
-        if contact_model not in CONTACT_MODELS:
-            raise InputError("parameters", "contact_model", contact_model, f"must be one of {list(CONTACT_MODELS)}")
+        if contact_model not in self.contact_models:
+            raise InputError("parameters", "contact_model", contact_model,
+                             f"must be one of {list(self.contact_models)}")
         if not (np.isfinite(step) and step > 0):
             raise InputError("parameters", "step", step, "must be a finite number > 0")
         self.space = space
@@ -111,7 +121,8 @@ class Controller:
         info = {"controller": self.name, "seed": self.seed, "step": self.step,
                 "contact_model": self.contact_model, "robot_radius": self.space.robot_radius,
                 "environment": self.space.world.name, "finished": finished}
-        return Stream(np.array(points).reshape(-1, 2), np.array(directions).reshape(-1, 2), tuple(paths),
+        d = self.space.dimension
+        return Stream(np.array(points).reshape(-1, d), np.array(directions).reshape(-1, d), tuple(paths),
                       np.array(travelled), info)
 
     def _at(self, origin, direction, k):
@@ -261,14 +272,23 @@ class WallFollowingController(Controller):
         return offset / norm
 
 
-def make_controller(name: str, space: ConfigurationSpace, **kwargs) -> Controller:
-    """Build a registered controller by name.
+def controller_class(name: str, dimension: int = 2) -> type:
+    """The registered controller ``name`` for a configuration space of ``dimension`` coordinates.
 
     Raises
     ------
     InputError
-        For an unknown controller name.
+        For an unknown controller name, or one not written for that dimension.
     """
     if name not in CONTROLLERS:
         raise InputError("parameters", "controller", name, f"must be one of {sorted(CONTROLLERS)}")
-    return CONTROLLERS[name](space, **kwargs)
+    if dimension not in CONTROLLERS[name]:
+        offered = sorted(n for n, by_dimension in CONTROLLERS.items() if dimension in by_dimension)
+        raise InputError("parameters", "controller", name,
+                         f"a {dimension}-coordinate configuration space supports only {offered}")
+    return CONTROLLERS[name][dimension]
+
+
+def make_controller(name: str, space: ConfigurationSpace, **kwargs) -> Controller:
+    """Build the registered controller ``name`` for the space's dimension (:func:`controller_class`)."""
+    return controller_class(name, space.dimension)(space, **kwargs)

@@ -48,6 +48,7 @@ from scipy.sparse.csgraph import dijkstra
 from ..compiled import kernel
 from ..errors import InputError
 from ..identify import ConstraintIdentifier
+from ..primitives.kernels import point_segment_distance
 from .controllers import Controller
 
 __all__ = ["Explorer", "ExploringController", "SPACING_SAFETY", "GRID"]
@@ -338,7 +339,7 @@ class Explorer:
     def _on_traced(self, point) -> bool:
         if not len(self._seg_a):
             return False
-        return float(np.min(_segments_distance(point, self._seg_a, self._seg_b))) <= KNOWN_DISTANCE
+        return least_segment_distance(float(point[0]), float(point[1]), self._seg_a, self._seg_b) <= KNOWN_DISTANCE
 
     # -- travel -------------------------------------------------------------------
 
@@ -641,10 +642,13 @@ def _feet(point, a, b) -> np.ndarray:
     return a + t[:, None] * delta
 
 
-def _segments_distance(point, a, b) -> np.ndarray:
-    """Distance from one point to each segment a_i-b_i."""
-    offset = _feet(point, a, b) - point
-    return np.hypot(offset[:, 0], offset[:, 1])
+@kernel
+def least_segment_distance(px, py, a, b):
+    """The least distance from (px, py) to the segments a_i-b_i (``kernels.point_segment_distance``)."""
+    least = np.inf
+    for i in range(a.shape[0]):
+        least = min(least, point_segment_distance((px, py), (a[i, 0], a[i, 1]), (b[i, 0] - a[i, 0], b[i, 1] - a[i, 1])))
+    return least
 
 
 class ExploringController(Controller):

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import shapely
 
 from ..compiled import kernel
 from ..errors import InputError
+from ..primitives.kernels import point_segment_distance
 from .world import World
 
 __all__ = ["ConfigurationSpace", "configuration_space", "quad_segments"]
@@ -44,7 +46,14 @@ class ConfigurationSpace:
     start : ndarray, shape (2,)
     constraints : shapely MultiLineString
         The actual constraints: the boundary of ``free`` [m].
+    dimension : int
+        Coordinates of a configuration: 2, (x, y).
+    period : None
+        No periodic axis (the car's space has theta).
     """
+
+    dimension: ClassVar[int] = 2
+    period: ClassVar[tuple | None] = None
 
     world: World
     robot_radius: float
@@ -60,6 +69,10 @@ class ConfigurationSpace:
         """True for each point in the closed free region."""
         points = np.reshape(points, (-1, 2))
         return shapely.intersects_xy(self.free, points[:, 0], points[:, 1])
+
+    def to_identification(self, configurations) -> np.ndarray:
+        """The coordinates the identifier sees: (x, y) themselves."""
+        return np.asarray(configurations, dtype=float).reshape(-1, 2)
 
     def is_free_xy(self, x: float, y: float) -> bool:
         """``is_free`` for one point given by its coordinates (the simulator's hot path).
@@ -235,15 +248,6 @@ def _nearest_on_lines(coords, ends, px, py):
 
 
 @kernel
-def point_segment_distance(px, py, ax, ay, ex, ey):
-    """Distance from (px, py) to the segment a + s e, 0 <= s <= 1."""
-    rx, ry = px - ax, py - ay
-    length_sq = ex * ex + ey * ey
-    s = 0.0 if length_sq == 0.0 else min(max((rx * ex + ry * ey) / length_sq, 0.0), 1.0)
-    return np.hypot(rx - s * ex, ry - s * ey)
-
-
-@kernel
 def _inside(segments, px, py, border):
     """1 if (px, py) is inside the rings of segments (even-odd), 0 if outside, -1 within ``border`` of one.
 
@@ -257,7 +261,7 @@ def _inside(segments, px, py, border):
         rx, ry = px - ax[i], py - ay[i]
         if min(0.0, ex[i]) - reach <= rx <= max(0.0, ex[i]) + reach and \
                 min(0.0, ey[i]) - reach <= ry <= max(0.0, ey[i]) + reach:  # near the segment's box
-            if point_segment_distance(px, py, ax[i], ay[i], ex[i], ey[i]) <= border:
+            if point_segment_distance((px, py), (ax[i], ay[i]), (ex[i], ey[i])) <= border:
                 return -1
         if (ay[i] > py) != (by[i] > py):  # the edge straddles the horizontal through p: crossing to its right?
             x = ax[i] + (py - ay[i]) / ey[i] * ex[i]
