@@ -103,6 +103,13 @@ def _right(tangent) -> np.ndarray:
 class Explorer:
     """Where the exploring robot goes next, from what it knows only.
 
+    The Explorer holds what the robot knows (the traced constraints, the
+    planning map of where it has been) and its current phase, one small
+    object per step of the strategy above that owns its own state: a
+    :class:`_Seek`, :class:`_Trace`, :class:`_Travel`, :class:`_Refine` or
+    :class:`_Done`. The phases answer ``next_move``, ``moved`` and
+    ``contact`` and hand over to one another.
+
     Parameters
     ----------
     start : array_like, shape (2,)
@@ -113,7 +120,7 @@ class Explorer:
         The identifier it builds its map with (its alpha and beta set the
         trace's spacing); it is fed every constrained point.
     seed : int
-        Seed of the random directions of the seek mode.
+        Seed of the random directions of the seek phase.
     max_spacing : float, optional
         Largest spacing of contacts along a trace [m]; the robot radius (or the
         minimum spacing, if larger) by default.
@@ -121,6 +128,7 @@ class Explorer:
     Attributes
     ----------
     mode : {"seek", "trace", "travel", "refine", "done"}
+        The current phase's name.
     traces : list of ndarray
         The contacts of each trace, in order.
     """
@@ -136,97 +144,34 @@ class Explorer:
         if not self.min_spacing <= self.max_spacing:
             raise InputError("parameters", "max_spacing", self.max_spacing,
                              f"must be at least alpha / beta = {self.min_spacing}")
-        self.mode = "seek"
-        self.traces: list[np.ndarray] = []
-        self._trace: list[np.ndarray] = []
-        self._trace_length = 0.0
-        # traced constraint: segment ends, direction, trace number, trace length at the segment
-        self._seg_a = np.empty((0, 2))
-        self._seg_b = np.empty((0, 2))
-        self._seg_trace = np.empty(0, dtype=int)
-        self._seg_along = np.empty(0)
-        self._moves: list[np.ndarray] = [self.position.copy()]
-        self._moves_array = np.empty((0, 2))  # the first rows of _moves, as one array (see _moved)
-        self._seek = None
-        self._tangent = None
-        self._spacing = self.min_spacing
-        self._phase = 0
-        self._leg = None
-        self._waypoints: list[np.ndarray] = []
-        self._replans = 0
-        self._given_up: list[np.ndarray] = []
-        self._after = "explore"
-        self._target = None
-        self._bumps: list = []
-        self._marks = {layer: _Marks() for layer in ("traced", "bumps", "path", "given_up")}  # (_map_state)
-        self._refined = False
-        self._approach = np.array([1.0, 0.0])
-        self._stuck = 0
-        self._gaps: list = []
-        self._stack: list = []
-        self._queue: list = []
-        self._probes = 0
-        self._curvature = 0.0
+        self.phase = _Seek()
+        self.traced = _TracedConstraints()
+        self.known = _KnownMap(self.position)
+        self.replans = 0  # replans toward the current target
+        self.refined = False  # whether the refine phase has begun (it runs once)
+        self.approach = np.array([1.0, 0.0])  # the motion into the last contact
+        self.stuck = 0  # contacts in a row after less than STUCK_DISTANCE of motion
+
+    @property
+    def mode(self) -> str:
+        """The current phase's name."""
+        return self.phase.name
+
+    @property
+    def traces(self) -> list[np.ndarray]:
+        """The contacts of each finished trace, in order."""
+        return self.traced.traces
 
     # -- the body asks, the Explorer answers -------------------------------------
 
     def next_move(self):
         """The next straight move: (unit direction, distance or None for 'until constrained'), or None when done."""
-        if self.mode == "seek":
-            if self._seek is None:
-                angle = self.rng.uniform(0.0, 2.0 * np.pi)
-                self._seek = np.array([np.cos(angle), np.sin(angle)])
-            return self._seek, None
-        if self.mode == "trace":
-            normal = _right(self._tangent)
-            if self._phase == 0:  # back off at 45 degrees
-                return _unit(self._tangent - normal), self._spacing / np.sqrt(2.0)
-            return self._leg, (self._spacing if self._phase == 1 else 0.5 * self._spacing)
-        if self.mode == "travel":
-            return self._toward(self._waypoints[0])
-        if self.mode == "refine":
-            if not self._queue:
-                self._next_probe()
-                return self.next_move()
-            kind, value, distance = self._queue[0]
-            return (value, distance) if kind == "ray" else self._toward(value)
-        return None
-
-    def _toward(self, xy):
-        """The straight move to the point ``xy``; where the robot already is, the move after it."""
-        offset = xy - self.position
-        distance = float(np.hypot(offset[0], offset[1]))
-        if distance > 1e-9:
-            return offset / distance, distance
-        self.moved(self.position)  # already there
-        return self.next_move()
+        return self.phase.next_move(self)
 
     def moved(self, position) -> None:
         """The move ended unconstrained at ``position``."""
         self._record_move(position)
-        if self.mode == "seek":
-            return
-        if self.mode == "trace":
-            if self._phase == 0:
-                self._phase, self._leg = 1, _unit(self._tangent + _right(self._tangent))
-            elif self._phase < APPROACH_LEGS:
-                self._phase += 1
-                self._leg = _rotate(self._leg, -np.pi / 4)
-            else:  # lost the constraint: look for it again
-                self._end_trace()
-                self.mode, self._seek = "seek", None
-            return
-        if self.mode == "refine":
-            kind, _, _ = self._queue.pop(0)
-            if kind == "ray":  # the probe met nothing: leave this gap
-                self._stack.pop()
-            return
-        self._waypoints.pop(0)
-        if not self._waypoints:
-            if self._after == "refine":
-                self.mode = "refine"
-            else:
-                self._plan()
+        self.phase.moved(self)
 
     def contact(self, position, point, direction, path) -> None:
         """The move was constrained: the robot is at ``position`` and reports ``point``.
@@ -238,183 +183,422 @@ class Explorer:
         point = np.asarray(point, dtype=float)
         direction = np.asarray(direction, dtype=float)
         self.identifier.partial_fit(point, direction, path)
-        self._approach = direction
+        self.approach = direction
         # what blocked the robot is a constraint across its motion: the planner must go around it
         # (a trace records what it follows as traced segments instead)
-        if self.mode != "trace":
+        if not isinstance(self.phase, _Trace):
             across = BUMP_HALF_WIDTH * np.array([-direction[1], direction[0]])
-            self._bumps.append((point - across, point + across))
+            self.known.bumps.append((point - across, point + across))
         path = np.asarray(path, dtype=float)
-        self._stuck = self._stuck + 1 if np.sum(np.hypot(*np.diff(path, axis=0).T)) < STUCK_DISTANCE else 0
-        if self._stuck >= STUCK_CONTACTS and self.mode not in ("trace", "refine"):
-            self._stuck, self._seek, self.mode, self._after = 0, None, "seek", "explore"
-            self._stack, self._queue = [], []
+        self.stuck = self.stuck + 1 if np.sum(np.hypot(*np.diff(path, axis=0).T)) < STUCK_DISTANCE else 0
+        if self.stuck >= STUCK_CONTACTS and not isinstance(self.phase, (_Trace, _Refine)):
+            self.stuck, self.phase = 0, _Seek()
             return
-        if self.mode == "trace":
-            self._trace_contact(point)
-        elif self.mode == "refine" and self._queue and self._queue[0][0] != "ray":
-            self._queue = self._queue[-1:]  # blocked while getting into place: probe from here
-        elif self.mode == "refine":
-            self._probe_contact(point)
-        elif self._after == "refine":  # bumped on the way to a gap
-            self._replans += 1
-            if self._replans > MAX_REPLANS or not self._travel_to(self._target, "refine"):
-                self._queue, self.mode = [], "refine"
-                self._stack.pop()
-        elif self._on_traced(point):
+        self.phase.contact(self, point, direction)
+
+    # -- what the phases share -------------------------------------------------------
+
+    def _record_move(self, position) -> None:
+        self.position = np.asarray(position, dtype=float).copy()
+        self.known.record(self.position)
+
+    def _toward(self, xy):
+        """The straight move to the point ``xy``; where the robot already is, the move after it."""
+        offset = xy - self.position
+        distance = float(np.hypot(offset[0], offset[1]))
+        if distance > 1e-9:
+            return offset / distance, distance
+        self.moved(self.position)  # already there
+        return self.next_move()
+
+    def _explore_contact(self, point, direction) -> None:
+        """A contact while exploring: on a traced constraint, plan again; elsewhere, trace what was met."""
+        if self.traced.on(point):
             self._replan()
         else:
-            self._start_trace(point, direction)
+            trace = _Trace(point, direction)
+            trace.spacing = self._model_spacing(point)
+            self.phase = trace
 
-    # -- trace --------------------------------------------------------------------
-
-    def _start_trace(self, point, direction) -> None:
-        self.mode = "trace"
-        self._trace = [point]
-        self._trace_length = 0.0
-        # the approach direction is the best guess of the normal; the tangent keeps it on the right
-        self._tangent = np.array([-direction[1], direction[0]])
-        self._phase = 0
-        self._curvature = 0.0
-        self._spacing = self._model_spacing(point)
-
-    def _trace_contact(self, point) -> None:
-        previous = self._trace[-1]
-        offset = point - previous
-        advance = float(np.hypot(offset[0], offset[1]))
-        if advance < 0.5 * self.min_spacing:  # no progress: a corner ahead, turn along it
-            self._tangent = _rotate(self._tangent, np.pi / 4)
-        else:
-            tangent = offset / advance
-            turn = abs(float(np.arctan2(self._tangent[0] * tangent[1] - self._tangent[1] * tangent[0],
-                                        self._tangent @ tangent)))
-            self._curvature = turn / advance
-            self._tangent = tangent
-            closing = self._closing(point, self._tangent)
-            self._add_segment(previous, point)
-            self._trace.append(point)
-            if closing is not None:
-                self._add_segment(point, closing)
-                self._end_trace()
-                self._plan()
-                return
-        self._phase = 0
-        self._spacing = self._model_spacing(point)
-
-    def _model_spacing(self, point) -> float:
+    def _model_spacing(self, point, curvature: float = 0.0) -> float:
         """Half the largest spacing at which the next point still joins this point's primitive (Eq. 3)."""
         index = self.identifier.primitive_of(point)
         n = 1 if index is None else self.identifier.primitives_[index].n_points
         largest = SPACING_SAFETY * self.identifier.alpha * n * (n + 1) / self.identifier.beta
-        if self._curvature > 0.0:  # where the constraint turns, at most TURN_STEP per contact
-            largest = min(largest, TURN_STEP / self._curvature)
+        if curvature > 0.0:  # where the constraint turns, at most TURN_STEP per contact
+            largest = min(largest, TURN_STEP / curvature)
         return float(np.clip(largest, self.min_spacing, self.max_spacing))
 
-    def _closing(self, point, tangent):
-        """The nearest point of an earlier traced constraint that ``point`` lies on, going the same way, or None."""
-        if not len(self._seg_a):
-            return None
-        current = len(self.traces)
-        old = (self._seg_trace != current) | (self._seg_along < self._trace_length - RECENT_LENGTH)
-        old &= np.einsum("ij,j->i", self._seg_b - self._seg_a, tangent) > 0.0
-        if not old.any():
-            return None
-        a, b = self._seg_a[old], self._seg_b[old]
-        feet = _feet(point, a, b)
-        distance = np.hypot(*(feet - point).T)
-        nearest = int(np.argmin(distance))
-        return None if distance[nearest] > KNOWN_DISTANCE else feet[nearest]
-
-    def _add_segment(self, a, b) -> None:
-        self._seg_a = np.vstack([self._seg_a, a])
-        self._seg_b = np.vstack([self._seg_b, b])
-        self._seg_trace = np.append(self._seg_trace, len(self.traces))
-        self._seg_along = np.append(self._seg_along, self._trace_length)
-        self._trace_length += float(np.hypot(*(b - a)))
-
-    def _end_trace(self) -> None:
-        self.traces.append(np.array(self._trace))
-        self._trace = []
-
-    def _on_traced(self, point) -> bool:
-        if not len(self._seg_a):
-            return False
-        return least_segment_distance(float(point[0]), float(point[1]), self._seg_a, self._seg_b) <= KNOWN_DISTANCE
-
-    # -- travel -------------------------------------------------------------------
-
-    def _record_move(self, position) -> None:
-        self.position = np.asarray(position, dtype=float).copy()
-        self._moves.append(self.position.copy())
-
-    def _moved(self) -> np.ndarray:
-        """Every position the robot has moved to, as one array (extended by the moves since the last call)."""
-        if len(self._moves_array) < len(self._moves):
-            self._moves_array = np.vstack([self._moves_array, np.array(self._moves[len(self._moves_array):])])
-        return self._moves_array
-
     def _replan(self) -> None:
-        self._replans += 1
-        if self.mode == "travel" and self._replans > MAX_REPLANS:
-            self._given_up.append(self._waypoints[-1])
-        self._plan(keep_target=self.mode == "travel" and self._replans <= MAX_REPLANS)
+        self.replans += 1
+        travel = self.phase if isinstance(self.phase, _Travel) else None
+        if travel is not None and self.replans > MAX_REPLANS:
+            self.known.given_up.append(travel.waypoints[-1])
+        self._plan(keep_target=travel is not None and self.replans <= MAX_REPLANS)
 
     def _plan(self, keep_target: bool = False) -> None:
         """Choose the enclosed cell farthest from everywhere the robot has been, and a path to it."""
         if not keep_target:
-            self._replans = 0
-        self._after = "explore"
-        state = self._map_state()
+            self.replans = 0
+        state = self.known.state(self.position, self.traced)
         if state is None:  # no path yet
-            self.mode, self._seek = "seek", None
+            self.phase = _Seek()
             return
         grid, here, reach, predecessor, distance_known, enclosed = state
         candidate = np.where(np.isfinite(reach), distance_known, -1.0)
-        if keep_target and self._waypoints:
-            goal = grid.cell(self._waypoints[-1])
+        if keep_target and self.phase.waypoints:
+            goal = grid.cell(self.phase.waypoints[-1])
             if not np.isfinite(reach[goal]):
                 keep_target = False
         if not keep_target:
             goal = np.unravel_index(int(np.argmax(candidate)), candidate.shape)
             if candidate[goal] < self.robot_radius and not enclosed:  # nowhere new in reach: look around
-                self.mode, self._seek = "seek", None
+                self.phase = _Seek()
                 return
             if candidate[goal] < self.robot_radius:
-                if self._refined:
-                    self.mode = "done"
+                if self.refined:
+                    self.phase = _Done()
                 else:
                     self._start_refine()
                 return
-        self._waypoints = grid.path(predecessor, here, goal)
-        self.mode = "travel"
+        self.phase = _Travel(grid.path(predecessor, here, goal))
 
-    def _travel_to(self, xy, after: str) -> bool:
-        """Plan a path to the point ``xy``; False if it is not reachable on the grid."""
-        state = self._map_state()
+    def _travel_to(self, xy, then) -> bool:
+        """Plan a path to the point ``xy``, to resume the phase ``then`` there; False if it is not reachable."""
+        state = self.known.state(self.position, self.traced)
         if state is None:
             return False
         grid, here, reach, predecessor, _, _ = state
         goal = grid.cell(xy)
         if not (0 <= goal[0] < grid.shape[0] and 0 <= goal[1] < grid.shape[1]) or not np.isfinite(reach[goal]):
             return False
-        self._waypoints = grid.path(predecessor, here, goal) + [np.asarray(xy, dtype=float)]
-        self._target, self._after, self.mode = np.asarray(xy, dtype=float), after, "travel"
+        target = np.asarray(xy, dtype=float)
+        self.phase = _Travel(grid.path(predecessor, here, goal) + [target], then, target)
         return True
 
-    def _map_state(self):
+    def _start_refine(self) -> None:
+        """List every gap: consecutive contacts of a trace held by different primitives, farther apart than GAP."""
+        gap = GAP_SPACINGS * self.min_spacing
+        gaps = []
+        for trace in self.traced.traces:
+            owners = [self.identifier.primitive_of(c) for c in trace]
+            for i in range(len(trace) - 1):
+                if owners[i] != owners[i + 1] and np.hypot(*(trace[i + 1] - trace[i])) > gap:
+                    gaps.append((trace[i], trace[i + 1]))
+        self.phase, self.refined = _Refine(gaps), True
+
+
+class _Phase:
+    """A phase of the Explorer's strategy: by default it explores on contact and does nothing on a free move."""
+
+    name = ""
+
+    def next_move(self, explorer):
+        return None
+
+    def moved(self, explorer) -> None:
+        """(A free move changes nothing.)"""
+
+    def contact(self, explorer, point, direction) -> None:
+        explorer._explore_contact(point, direction)
+
+
+class _Seek(_Phase):
+    """Drive straight in a random direction (drawn when first asked) until constrained."""
+
+    name = "seek"
+
+    def __init__(self):
+        self.direction = None
+
+    def next_move(self, explorer):
+        if self.direction is None:
+            angle = explorer.rng.uniform(0.0, 2.0 * np.pi)
+            self.direction = np.array([np.cos(angle), np.sin(angle)])
+        return self.direction, None
+
+
+class _Trace(_Phase):
+    """Follow a constraint, keeping it on the right: back off at 45 degrees, approach in legs turning toward it.
+
+    Attributes
+    ----------
+    contacts : list of ndarray
+        The trace's contacts so far.
+    length : float
+        The traced length so far [m].
+    tangent : ndarray
+        The constraint's direction at the last contact.
+    leg : int
+        0 while backing off, then the number of the approach leg.
+    heading : ndarray or None
+        The approach leg's direction (each turned a further 45 degrees toward the constraint).
+    spacing : float
+        The distance to the next contact (``Explorer._model_spacing``) [m].
+    curvature : float
+        The turn per metre between the last two contacts [rad / m].
+    """
+
+    name = "trace"
+
+    def __init__(self, point, direction):
+        self.contacts = [point]
+        self.length = 0.0
+        # the approach direction is the best guess of the normal; the tangent keeps it on the right
+        self.tangent = np.array([-direction[1], direction[0]])
+        self.leg = 0
+        self.heading = None
+        self.curvature = 0.0
+        self.spacing = 0.0
+
+    def next_move(self, explorer):
+        normal = _right(self.tangent)
+        if self.leg == 0:  # back off at 45 degrees
+            return _unit(self.tangent - normal), self.spacing / np.sqrt(2.0)
+        return self.heading, (self.spacing if self.leg == 1 else 0.5 * self.spacing)
+
+    def moved(self, explorer) -> None:
+        if self.leg == 0:
+            self.leg, self.heading = 1, _unit(self.tangent + _right(self.tangent))
+        elif self.leg < APPROACH_LEGS:
+            self.leg += 1
+            self.heading = _rotate(self.heading, -np.pi / 4)
+        else:  # lost the constraint: look for it again
+            explorer.traced.end(self.contacts)
+            explorer.phase = _Seek()
+
+    def contact(self, explorer, point, direction) -> None:
+        previous = self.contacts[-1]
+        offset = point - previous
+        advance = float(np.hypot(offset[0], offset[1]))
+        if advance < 0.5 * explorer.min_spacing:  # no progress: a corner ahead, turn along it
+            self.tangent = _rotate(self.tangent, np.pi / 4)
+        else:
+            tangent = offset / advance
+            turn = abs(float(np.arctan2(self.tangent[0] * tangent[1] - self.tangent[1] * tangent[0],
+                                        self.tangent @ tangent)))
+            self.curvature = turn / advance
+            self.tangent = tangent
+            closing = explorer.traced.closing(point, self.tangent, self.length)
+            self.length = explorer.traced.add(previous, point, self.length)
+            self.contacts.append(point)
+            if closing is not None:
+                self.length = explorer.traced.add(point, closing, self.length)
+                explorer.traced.end(self.contacts)
+                explorer._plan()
+                return
+        self.leg = 0
+        self.spacing = explorer._model_spacing(point, self.curvature)
+
+
+class _Travel(_Phase):
+    """Follow waypoints on the planning grid; at the last, plan again, or resume the phase ``then``.
+
+    Attributes
+    ----------
+    waypoints : list of ndarray
+    then : _Refine or None
+        The phase the travel serves (a probe's start), or None (exploring).
+    target : ndarray or None
+        Where the travel for ``then`` goes.
+    """
+
+    name = "travel"
+
+    def __init__(self, waypoints, then=None, target=None):
+        self.waypoints, self.then, self.target = waypoints, then, target
+
+    def next_move(self, explorer):
+        return explorer._toward(self.waypoints[0])
+
+    def moved(self, explorer) -> None:
+        self.waypoints.pop(0)
+        if not self.waypoints:
+            if self.then is not None:
+                explorer.phase = self.then
+            else:
+                explorer._plan()
+
+    def contact(self, explorer, point, direction) -> None:
+        if self.then is None:
+            explorer._explore_contact(point, direction)
+            return
+        # bumped on the way to a gap: plan again, or leave the gap
+        explorer.replans += 1
+        if explorer.replans > MAX_REPLANS or not explorer._travel_to(self.target, self.then):
+            self.then.queue = []
+            explorer.phase = self.then
+            self.then.stack.pop()
+
+
+class _Refine(_Phase):
+    """Probe the gaps between primitives along the traces by bisection.
+
+    Attributes
+    ----------
+    gaps : list of (ndarray, ndarray)
+        The gaps not yet probed.
+    stack : list of (ndarray, ndarray)
+        The parts of the current gap still to bisect.
+    queue : list of (kind, value, distance)
+        The moves of the current probe: ``("point", xy, None)`` to get into
+        place, ``("ray", direction, distance)`` the probe itself.
+    probes : int
+        Probes of the current gap.
+    """
+
+    name = "refine"
+
+    def __init__(self, gaps):
+        self.gaps, self.stack, self.queue, self.probes = gaps, [], [], 0
+
+    def next_move(self, explorer):
+        if not self.queue:
+            self._next_probe(explorer)
+            return explorer.next_move()
+        kind, value, distance = self.queue[0]
+        return (value, distance) if kind == "ray" else explorer._toward(value)
+
+    def moved(self, explorer) -> None:
+        kind, _, _ = self.queue.pop(0)
+        if kind == "ray":  # the probe met nothing: leave this gap
+            self.stack.pop()
+
+    def contact(self, explorer, point, direction) -> None:
+        if self.queue and self.queue[0][0] != "ray":
+            self.queue = self.queue[-1:]  # blocked while getting into place: probe from here
+            return
+        # bisect the gap: keep the half whose ends are still held by different primitives
+        self.queue = []
+        p, q = self.stack.pop()
+        if np.hypot(*(point - 0.5 * (p + q))) > np.hypot(*(q - p)):  # met something else on the way
+            self.stack.append((p, q))
+            return
+        owner = explorer.identifier.primitive_of(point)
+        if owner == explorer.identifier.primitive_of(p):
+            self.stack.append((point, q))
+        elif owner == explorer.identifier.primitive_of(q):
+            self.stack.append((p, point))
+        else:
+            self.stack += [(point, q), (p, point)]
+
+    def _next_probe(self, explorer) -> None:
+        """Queue the moves that probe the middle of the current gap (bisection), or pick the nearest gap."""
+        gap = GAP_SPACINGS * explorer.min_spacing
+        while True:
+            if not self.stack:
+                if not self.gaps:
+                    explorer.phase = _Done()
+                    return
+                middles = np.array([0.5 * (p + q) for p, q in self.gaps])
+                nearest = int(np.argmin(np.hypot(*(middles - explorer.position).T)))
+                self.stack, self.probes = [self.gaps.pop(nearest)], 0
+            p, q = self.stack[-1]
+            if np.hypot(*(q - p)) > gap and self.probes < MAX_PROBES:
+                break
+            self.stack.pop()
+        self.probes += 1
+        middle = 0.5 * (p + q)
+        normal = _right(_unit(q - p))
+        start = middle - PROBE_OFFSET * normal
+        probe = ("ray", normal, 3.0 * PROBE_OFFSET)
+        if np.hypot(*(start - explorer.position)) <= LOCAL_REACH:
+            # back off the way the robot came to its last contact, then into place
+            back = explorer.position - PROBE_OFFSET * explorer.approach
+            self.queue = [("point", back, None), ("point", start, None), probe]
+        elif explorer._travel_to(start, self):
+            explorer.replans, self.queue = 0, [probe]
+        else:
+            self.stack.pop()
+
+
+class _Done(_Phase):
+    """Nothing is left to explore: no more moves."""
+
+    name = "done"
+
+
+class _TracedConstraints:
+    """The constraints the traces followed: a segment between consecutive contacts, and each finished trace.
+
+    Each segment keeps its trace's number and the trace's length at its
+    start, so that a trace is not closed by the constraint it has just traced.
+    """
+
+    def __init__(self):
+        self.a = np.empty((0, 2))
+        self.b = np.empty((0, 2))
+        self.trace = np.empty(0, dtype=int)
+        self.along = np.empty(0)
+        self.traces: list[np.ndarray] = []
+
+    def add(self, a, b, along: float) -> float:
+        """Add the segment a-b of the current trace, at its length ``along``; return the length after it."""
+        self.a = np.vstack([self.a, a])
+        self.b = np.vstack([self.b, b])
+        self.trace = np.append(self.trace, len(self.traces))
+        self.along = np.append(self.along, along)
+        return along + float(np.hypot(*(b - a)))
+
+    def end(self, contacts) -> None:
+        """The current trace is finished with these contacts."""
+        self.traces.append(np.array(contacts))
+
+    def on(self, point) -> bool:
+        """Whether ``point`` lies on a traced constraint (within ``KNOWN_DISTANCE``)."""
+        if not len(self.a):
+            return False
+        return least_segment_distance(float(point[0]), float(point[1]), self.a, self.b) <= KNOWN_DISTANCE
+
+    def closing(self, point, tangent, along: float):
+        """The nearest point of an earlier traced constraint that ``point`` lies on, going the same way, or None."""
+        if not len(self.a):
+            return None
+        current = len(self.traces)
+        old = (self.trace != current) | (self.along < along - RECENT_LENGTH)
+        old &= np.einsum("ij,j->i", self.b - self.a, tangent) > 0.0
+        if not old.any():
+            return None
+        a, b = self.a[old], self.b[old]
+        feet = _feet(point, a, b)
+        distance = np.hypot(*(feet - point).T)
+        nearest = int(np.argmin(distance))
+        return None if distance[nearest] > KNOWN_DISTANCE else feet[nearest]
+
+
+class _KnownMap:
+    """What the robot knows for planning: where it has moved, what it bumped into, targets it gave up."""
+
+    def __init__(self, start):
+        self.moves: list[np.ndarray] = [np.array(start, dtype=float)]
+        self._moves_array = np.empty((0, 2))  # the first rows of moves, as one array (see moved)
+        self.bumps: list = []
+        self.given_up: list[np.ndarray] = []
+        self._marks = {layer: _Marks() for layer in ("traced", "bumps", "path", "given_up")}
+
+    def record(self, position) -> None:
+        self.moves.append(position.copy())
+
+    def moved(self) -> np.ndarray:
+        """Every position the robot has moved to, as one array (extended by the moves since the last call)."""
+        if len(self._moves_array) < len(self.moves):
+            self._moves_array = np.vstack([self._moves_array, np.array(self.moves[len(self._moves_array):])])
+        return self._moves_array
+
+    def state(self, position, traced: _TracedConstraints):
         """The planning grid, the robot's cell, costs and predecessors from it, and distance to where it has been.
 
         Also whether that region is enclosed by traced constraints; when it is
         not, it reaches the grid's margin (1 m beyond everything known), so its
         farthest cell is a frontier. None before the robot has moved.
         """
-        moves = self._moved()
-        grid = _Grid(np.vstack([self._seg_a, self._seg_b, moves]), GRID)
-        wall = self._marks["traced"].of(grid, len(self._seg_a), lambda k: (self._seg_a[k:], self._seg_b[k:]))
-        wall = wall | self._marks["bumps"].of(grid, len(self._bumps), lambda k: _ends(self._bumps[k:]))
-        path = self._marks["path"].of(grid, len(moves) - 1, lambda k: (moves[k:-1], moves[k + 1:]))
-        given_up = self._marks["given_up"].of(grid, len(self._given_up),
-                                              lambda k: (np.array(self._given_up[k:]),) * 2)
+        moves = self.moved()
+        grid = _Grid(np.vstack([traced.a, traced.b, moves]), GRID)
+        marks = self._marks
+        wall = marks["traced"].of(grid, len(traced.a), lambda k: (traced.a[k:], traced.b[k:]))
+        wall = wall | marks["bumps"].of(grid, len(self.bumps), lambda k: _ends(self.bumps[k:]))
+        path = marks["path"].of(grid, len(moves) - 1, lambda k: (moves[k:-1], moves[k + 1:]))
+        given_up = marks["given_up"].of(grid, len(self.given_up), lambda k: (np.array(self.given_up[k:]),) * 2)
         been = wall | path | given_up
         # the free region is the enclosed part holding most of the path (the robot touches the traced
         # constraints, and chords across a concave corner can put its own cell on their far side)
@@ -424,7 +608,7 @@ class Explorer:
         region = labels == int(np.argmax(counts))
         if not region.any() or counts.max() == 0:
             return None
-        robot = grid.cell(self.position)
+        robot = grid.cell(position)
         here = robot
         if not region[robot]:  # the nearest cell of the region (in it, the robot's own cell is)
             _, (rows, cols) = ndimage.distance_transform_edt(~region, return_indices=True)
@@ -435,63 +619,6 @@ class Explorer:
         cost = 1.0 + CLEARANCE_COST * np.clip(1.0 - clearance / CLEARANCE, 0.0, 1.0)
         reach, predecessor = grid.shortest_paths(region, cost, here)
         return grid, here, reach, predecessor, distance_known, enclosed
-
-    # -- refine: fill the gaps between primitives along the traces ---------------------
-
-    def _start_refine(self) -> None:
-        """List every gap: consecutive contacts of a trace held by different primitives, farther apart than GAP."""
-        gap = GAP_SPACINGS * self.min_spacing
-        self._gaps = []
-        for trace in self.traces:
-            owners = [self.identifier.primitive_of(c) for c in trace]
-            for i in range(len(trace) - 1):
-                if owners[i] != owners[i + 1] and np.hypot(*(trace[i + 1] - trace[i])) > gap:
-                    self._gaps.append((trace[i], trace[i + 1]))
-        self._stack, self._queue, self.mode, self._refined = [], [], "refine", True
-
-    def _next_probe(self) -> None:
-        """Queue the moves that probe the middle of the current gap (bisection), or pick the nearest gap."""
-        gap = GAP_SPACINGS * self.min_spacing
-        while True:
-            if not self._stack:
-                if not self._gaps:
-                    self.mode = "done"
-                    return
-                middles = np.array([0.5 * (p + q) for p, q in self._gaps])
-                nearest = int(np.argmin(np.hypot(*(middles - self.position).T)))
-                self._stack, self._probes = [self._gaps.pop(nearest)], 0
-            p, q = self._stack[-1]
-            if np.hypot(*(q - p)) > gap and self._probes < MAX_PROBES:
-                break
-            self._stack.pop()
-        self._probes += 1
-        middle = 0.5 * (p + q)
-        normal = _right(_unit(q - p))
-        start = middle - PROBE_OFFSET * normal
-        probe = ("ray", normal, 3.0 * PROBE_OFFSET)
-        if np.hypot(*(start - self.position)) <= LOCAL_REACH:
-            # back off the way the robot came to its last contact, then into place
-            back = self.position - PROBE_OFFSET * self._approach
-            self._queue = [("point", back, None), ("point", start, None), probe]
-        elif self._travel_to(start, "refine"):
-            self._replans, self._queue = 0, [probe]
-        else:
-            self._stack.pop()
-
-    def _probe_contact(self, point) -> None:
-        """Bisect the gap: keep the half whose ends are still held by different primitives."""
-        self._queue = []
-        p, q = self._stack.pop()
-        if np.hypot(*(point - 0.5 * (p + q))) > np.hypot(*(q - p)):  # met something else on the way
-            self._stack.append((p, q))
-            return
-        owner = self.identifier.primitive_of(point)
-        if owner == self.identifier.primitive_of(p):
-            self._stack.append((point, q))
-        elif owner == self.identifier.primitive_of(q):
-            self._stack.append((p, point))
-        else:
-            self._stack += [(point, q), (p, point)]
 
 
 def _ends(pairs) -> tuple:
