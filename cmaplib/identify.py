@@ -172,7 +172,7 @@ class ConstraintIdentifier:
             Path travelled since the previous constrained point; every
             primitive it passes through is split first (forced split, 4.2.4).
         """
-        if not hasattr(self, "primitives_"):
+        if not hasattr(self, "_state"):
             self._reset()
         d = self._dimension
         point = np.array(point, dtype=float)  # a copy: the model keeps it
@@ -277,7 +277,8 @@ class ConstraintIdentifier:
         Eq. (4); the best is kept.
         """
         path = np.asarray(path, dtype=float).reshape(-1, 2)
-        if len(path) < 2 or not self.primitives_:
+        primitives = self._state.primitives
+        if len(path) < 2 or not primitives:
             return 0
         vertices = path.tolist()  # (Python's checks are quicker than numpy's on a few vertices)
         if not all(math.isfinite(c) for vertex in vertices for c in vertex) or all(
@@ -289,12 +290,12 @@ class ConstraintIdentifier:
         ends = path[::len(path) - 1]  # the first and the last point
         travelled = shapely.linestrings(path)
         if undecided:
-            meets = shapely.intersects([self.primitives_[i].geometry for i in undecided], travelled)
+            meets = shapely.intersects([primitives[i].geometry for i in undecided], travelled)
             passed = sorted(passed + [i for i, meet in zip(undecided, meets.tolist())
-                                      if meet and not np.any(self.primitives_[i].distance(ends) <= self.eps)])
+                                      if meet and not np.any(primitives[i].distance(ends) <= self.eps)])
         count = 0
         for index in passed:
-            primitive = self.primitives_[index]
+            primitive = primitives[index]
             crossing = travelled.intersection(primitive.geometry)
             coords = shapely.get_coordinates(crossing)
             first = coords[np.argmin(shapely.line_locate_point(travelled, shapely.points(coords)))]
