@@ -1,0 +1,120 @@
+"""This checkout against another commit, in one process, runs interleaved: the ratios of a change.
+
+    python benchmarks/compare.py REV [--repeat N] [--out results]
+
+Separate runs of ``benchmarks/run.py`` on a shared 2-core machine vary by
+20% from one minute to the next, more than the changes they are meant to
+show. This script imports the package of commit ``REV`` (``git archive``
+into a temporary directory, as ``cmaplib_<rev>``) beside this checkout's
+and runs each workload on both, alternating, ``N`` times; it reports each
+side's least and median seconds and the ratio of the least (this checkout
+over ``REV``; above 1 is slower). Both sides identify the same stream, and
+the script checks they build the same model. Nothing here is asserted by a
+test.
+
+Workloads: identification of 4000 recorded random points of aaai1994, all
+primitives and lines only (set E); the random controller's simulation of
+20,000 points (configuration space included); 20,000 points of aaai1994
+tiled four times (the growing world of ``run.py``, shorter).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from run import tiled_stream  # noqa: E402
+
+import cmaplib  # noqa: E402
+from cmaplib import experiment  # noqa: E402
+from cmaplib.results import save_table  # noqa: E402
+
+
+def load_commit(rev: str, into: Path):
+    """The package of commit ``rev`` imported as ``cmaplib_<rev>`` from ``into``."""
+    name = f"cmaplib_{rev.replace('-', '_').replace('~', '_').replace('^', '_')}"
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "cmaplib"], check=True,
+                             capture_output=True).stdout
+    subprocess.run(["tar", "-x", "-C", str(into)], input=archive, check=True)
+    (into / "cmaplib").rename(into / name)
+    sys.path.insert(0, str(into))
+    return importlib.import_module(name)
+
+
+def _identify(package, stream, primitives):
+    identifier = package.ConstraintIdentifier(primitives=primitives, operations="E")
+    started = time.perf_counter()
+    for i in range(len(stream)):
+        identifier.partial_fit(stream.points[i], stream.directions[i], stream.paths[i])
+    return time.perf_counter() - started, (len(identifier.primitives_), identifier.f_err_)
+
+
+def _simulate(package, points):
+    experiment = importlib.import_module(f"{package.__name__}.experiment")
+    started = time.perf_counter()
+    stream = experiment.simulate(experiment.RunSettings("aaai1994", points=points, seed=0))
+    return time.perf_counter() - started, (stream.points.tobytes(),)
+
+
+def workloads(stream, tiled):
+    return {
+        "identify aaai1994, 4000 random points, lines+arcs+cubics, set E":
+            lambda package: _identify(package, stream, "lines+arcs+cubics"),
+        "identify aaai1994, 4000 random points, lines, set E": lambda package: _identify(package, stream, "lines"),
+        "random controller, aaai1994, 20000 constrained points (stepping contact)":
+            lambda package: _simulate(package, 20000),
+        "growing world, 20000 points (4 tiles of aaai1994), all primitives":
+            lambda package: _identify(package, tiled, "lines+arcs+cubics"),
+    }
+
+
+def main(argv=None) -> pd.DataFrame:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("rev", help="the commit to compare with (e.g. HEAD~3, a tag, a hash)")
+    parser.add_argument("--repeat", type=int, default=5, help="runs of each workload on each side")
+    parser.add_argument("--out", default=None, help="results directory to write tables/benchmark_compare.csv to")
+    args = parser.parse_args(argv)
+    head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], check=True,
+                          capture_output=True, text=True).stdout.strip()
+    with tempfile.TemporaryDirectory() as directory:
+        other = load_commit(args.rev, Path(directory))
+        experiment.warm_up()
+        importlib.import_module(f"{other.__name__}.experiment").warm_up()
+        stream = experiment.simulate(experiment.RunSettings("aaai1994", points=4000, seed=0))
+        tiled = tiled_stream(4, 5000)
+        rows = []
+        for name, workload in workloads(stream, tiled).items():
+            seconds = {args.rev: [], "this": []}
+            answers = {}
+            for _ in range(args.repeat):
+                for side, package in ((args.rev, other), ("this", cmaplib)):
+                    elapsed, answers[side] = workload(package)
+                    seconds[side].append(elapsed)
+            rows.append({"workload": name, "rev": args.rev, "this": head,
+                         "rev_least_s": min(seconds[args.rev]), "rev_median_s": float(np.median(seconds[args.rev])),
+                         "this_least_s": min(seconds["this"]), "this_median_s": float(np.median(seconds["this"])),
+                         "ratio_least": min(seconds["this"]) / min(seconds[args.rev]),
+                         "ratio_median": float(np.median(seconds["this"]) / np.median(seconds[args.rev])),
+                         "same_result": answers[args.rev] == answers["this"], "repeats": args.repeat})
+            print(f"{name}: {args.rev} {rows[-1]['rev_least_s']:.3f} s, this {rows[-1]['this_least_s']:.3f} s "
+                  f"(least of {args.repeat}), ratio {rows[-1]['ratio_least']:.3f}, "
+                  f"same result: {rows[-1]['same_result']}", flush=True)
+    table = pd.DataFrame(rows)
+    if args.out:
+        save_table(table, args.out, "benchmark_compare")
+    return table
+
+
+if __name__ == "__main__":
+    main()
