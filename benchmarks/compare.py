@@ -42,9 +42,12 @@ from cmaplib.results import save_table  # noqa: E402
 
 
 def load_commit(rev: str, into: Path):
-    """The package of commit ``rev`` imported as ``cmaplib_<rev>`` from ``into``."""
+    """The package of commit ``rev`` imported as ``cmaplib_<rev>`` from ``into`` (its worlds beside it).
+
+    Its kernels compile on the first use (its numba cache lives in ``into``).
+    """
     name = f"cmaplib_{rev.replace('-', '_').replace('~', '_').replace('^', '_')}"
-    archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "cmaplib"], check=True,
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "cmaplib", "environments"], check=True,
                              capture_output=True).stdout
     subprocess.run(["tar", "-x", "-C", str(into)], input=archive, check=True)
     (into / "cmaplib").rename(into / name)
