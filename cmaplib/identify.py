@@ -31,9 +31,13 @@ from .neighbours import NEIGHBOURS
 from .operations import Change, expand, split_at_parameter
 from .periodic import as_period
 from .primitives import PRIMITIVE_TYPES, primitive_set
+from .refine import refine
 from .scoring import SCORERS, CompiledScorer
 
-__all__ = ["ConstraintIdentifier", "reference_identifier", "StepRecord"]
+__all__ = ["ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
+
+#: Points between two refinements for ``refine=True`` (:mod:`cmaplib.refine`).
+REFINE_EVERY = 250
 
 
 @dataclass(frozen=True)
@@ -106,6 +110,12 @@ class ConstraintIdentifier:
     neighbours : {"auto", "grid", "scan", "brute"}
         The neighbour index (:mod:`cmaplib.neighbours`); ``"auto"`` is the
         grid in 2-D without a periodic axis and the scan otherwise.
+    refine : bool or int
+        Beyond the paper (:mod:`cmaplib.refine`): every ``refine`` points
+        (``True``: ``REFINE_EVERY``), apply merges and splits anywhere in the
+        model while they lower f_err, never across a path the robot took
+        (with ``forced_split``). False (the paper) never refines. Not with a
+        periodic axis.
 
     Attributes
     ----------
@@ -116,11 +126,13 @@ class ConstraintIdentifier:
     history_ : list of StepRecord
     scoring_, neighbours_ : str
         The scorer and the neighbour index in use.
+    n_refined_ : int
+        Changes the refinement applied.
     """
 
     def __init__(self, alpha=0.002, beta=0.1, eps=0.01, primitives="lines+arcs+cubics",
                  operations="E", record=False, tie_tolerance=1e-9, forced_split=True, period=None,
-                 scoring="auto", neighbours="auto"):
+                 scoring="auto", neighbours="auto", refine=False):
         self.alpha = alpha
         self.beta = beta
         self.eps = eps
@@ -132,6 +144,7 @@ class ConstraintIdentifier:
         self.period = period
         self.scoring = scoring
         self.neighbours = neighbours
+        self.refine = refine
 
     # -- the estimator API --------------------------------------------------
 
@@ -184,6 +197,8 @@ class ConstraintIdentifier:
             direction[~np.isfinite(direction)] = 0.0
         use_path = path is not None and self.forced_split and d == 2
         forced = self._forced_splits(path) if use_path else 0
+        if use_path and self._refine_every:
+            self._paths.append(np.array(path, dtype=float).reshape(-1, 2))
         neighbours = self._closest(point)
         every = self.record == "candidates"
         candidates, scores = self._scorer.candidates(self._state, neighbours, point, direction, every)
@@ -192,6 +207,8 @@ class ConstraintIdentifier:
         operation, change = candidates[best]
         self._state.apply(self._scorer.built(self._state, operation, change, neighbours, point, direction))
         self.n_points_ += 1
+        if self._refine_every and self.n_points_ % self._refine_every == 0:
+            self.refine_model()
         if self.record:
             self.history_.append(StepRecord(
                 step=self.n_points_,
@@ -223,6 +240,20 @@ class ConstraintIdentifier:
     def model_(self) -> ConstraintModel:
         """The current G(n) as an immutable :class:`ConstraintModel`."""
         return ConstraintModel(tuple(self.primitives_), self.alpha, self.beta)
+
+    def refine_model(self) -> int:
+        """Refine the model now (:func:`cmaplib.refine.refine`): the primitives changed since the last refinement.
+
+        The whole model the first time. Returns the number of changes applied.
+        """
+        if not hasattr(self, "_state"):
+            self._reset()
+        keys = sorted(self._state.touched) if self._refined_once else None
+        applied = refine(self._state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps)
+        self._state.touched.clear()
+        self._refined_once = True
+        self.n_refined_ += applied
+        return applied
 
     def primitive_of(self, point) -> int | None:
         """Index in ``primitives_`` of the primitive holding ``point`` (one of its points), or None.
@@ -256,8 +287,12 @@ class ConstraintIdentifier:
         self._scorer = (scorer(self._operations, self.alpha, self.beta, self._period, self.tie_tolerance)
                         if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
         self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
+        self._refine_every = _refine_every(self.refine, self._period)
+        self._refined_once = False
+        self._paths = []  # the robot's paths, which the refinement must not merge across (4.2.4)
         self.n_points_ = 0
         self.n_forced_splits_ = 0
+        self.n_refined_ = 0
         self.history_ = []
 
     def _closest(self, point: np.ndarray) -> list[int]:
@@ -325,6 +360,19 @@ def reference_identifier(**parameters) -> ConstraintIdentifier:
     ``parameters`` are the :class:`ConstraintIdentifier`'s others.
     """
     return ConstraintIdentifier(**parameters, scoring="literal", neighbours="brute")
+
+
+def _refine_every(value, period) -> int:
+    """Points between refinements (0: never) for the ``refine`` parameter."""
+    if value is True:
+        value = REFINE_EVERY
+    if value is False or value is None or (isinstance(value, (int, np.integer)) and value == 0):
+        return 0
+    if not isinstance(value, (int, np.integer)) or value < 0:
+        raise InputError("parameters", "refine", value, "must be True, False or a whole number of points >= 0")
+    if period is not None:
+        raise InputError("parameters", "refine", value, "does not support a periodic axis")
+    return int(value)
 
 
 def _part(name: str, value, choices: dict, auto: str, fast: bool) -> str:

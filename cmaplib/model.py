@@ -136,6 +136,9 @@ class ModelState:
     keys : list of int
         Order keys: increasing along ``primitives``, kept by a primitive
         while it keeps its place (the neighbour index files primitives by key).
+    touched : set of int
+        Keys of the primitives added since the caller last cleared it (the
+        refinement's work, :mod:`cmaplib.refine`).
     """
 
     def __init__(self, beta: float, neighbours):
@@ -144,6 +147,7 @@ class ModelState:
         self.primitives: list = []
         self.errors: list[float] = []
         self.keys: list[int] = []
+        self.touched: set[int] = set()  # keys of the primitives added since the caller last cleared it
         self._next_key = 0
 
     def apply(self, change) -> None:
@@ -157,6 +161,7 @@ class ModelState:
         replace_in_place(self.errors, removed, [p.error(self.beta) for p in added])
         replace_in_place(self.keys, removed, keys)
         replace_in_place(self.primitives, removed, added)
+        self.touched.update(keys)
         self.neighbours.changed(removed, old, list(zip(keys, added)))
 
     def position(self, key: int) -> int:

@@ -59,9 +59,9 @@ class GridNeighbours:
             if primitive.n_points > 1:
                 self._divisible.insert(key, bounds, segment)
 
-    def closest(self, state, point) -> list[int]:
-        """Positions of the ``N_NEIGHBOURS`` closest primitives, by (distance, index) (:meth:`GridIndex.closest`)."""
-        found = self._index.closest(point, N_NEIGHBOURS, lambda key: float(
+    def closest(self, state, point, count: int = N_NEIGHBOURS) -> list[int]:
+        """Positions of the ``count`` closest primitives, by (distance, index) (:meth:`GridIndex.closest`)."""
+        found = self._index.closest(point, count, lambda key: float(
             state.primitives[state.position(key)].distance(point)[0]))
         return [state.position(key) for _, key in found]
 
@@ -94,7 +94,7 @@ class ScanNeighbours:
     def changed(self, removed, old, added) -> None:
         self._bounds = _apply_rows(self._bounds, removed, [primitive.bounds for _, primitive in added])
 
-    def closest(self, state, point) -> list[int]:
+    def closest(self, state, point, count: int = N_NEIGHBOURS) -> list[int]:
         if not state.primitives:
             return []
         d = self._dimension
@@ -109,12 +109,12 @@ class ScanNeighbours:
                 found[int(index)] = float(image_distance(state.primitives[index].distance, point, self._period)[0])
 
         # the few smallest lower bounds first; then every box that could still beat the third best
-        first = min(len(lower), FIRST_VISITS)
+        first = min(len(lower), max(FIRST_VISITS, count))
         visit(np.argpartition(lower, first - 1)[:first] if first < len(lower) else range(len(lower)))
-        best = sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]
-        if len(best) == N_NEIGHBOURS:  # (with fewer primitives every one was visited)
+        best = sorted((dist, i) for i, dist in found.items())[:count]
+        if len(best) == count:  # (with fewer primitives every one was visited)
             visit(i for i in np.flatnonzero(lower <= best[-1][0]) if int(i) not in found)
-        return [i for _, i in sorted((dist, i) for i, dist in found.items())[:N_NEIGHBOURS]]
+        return [i for _, i in sorted((dist, i) for i, dist in found.items())[:count]]
 
     def crossings(self, state, path, eps) -> tuple[list[int], list[int]]:
         """Every primitive of two points or more whose box meets the path's, left for the caller to test."""
@@ -134,9 +134,9 @@ class BruteNeighbours:
     def changed(self, removed, old, added) -> None:
         """(Nothing to follow.)"""
 
-    def closest(self, state, point) -> list[int]:
+    def closest(self, state, point, count: int = N_NEIGHBOURS) -> list[int]:
         distances = np.array([float(image_distance(p.distance, point, self._period)[0]) for p in state.primitives])
-        return [int(i) for i in np.argsort(distances, kind="stable")[:N_NEIGHBOURS]]
+        return [int(i) for i in np.argsort(distances, kind="stable")[:count]]
 
     def crossings(self, state, path, eps) -> tuple[list[int], list[int]]:
         return [], list(range(len(state.primitives)))
