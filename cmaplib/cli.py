@@ -4,8 +4,10 @@
                       [--contact-model M] [--dof 2|3] --out FILE.csv
     cmap identify ENV [--points N] [--seed S] [--controller random|wall|explore] [--replay FILE.csv]
                       [--primitives SET] [--operations A-E|table2] [--alpha A] [--beta B] [--eps E]
-                      [--robot-radius R] [--contact-model M] [--dof 2|3] [--periodic] [--json]
+                      [--robot-radius R] [--contact-model M] [--dof 2|3] [--periodic] [--refine [K]] [--json]
 
+``--refine`` (beyond the paper) refines the model every K points (500 by
+default) and at the end, keeping Eq. (4) (:mod:`cmaplib.refine`).
 ``--dof 3`` drives the 0.4 m x 0.2 m car-like robot of Section 5 and
 identifies planar polygons in (x, y, theta / 2) (defaults: ``polygons``,
 operation set ``table2``).
@@ -21,6 +23,7 @@ import sys
 
 from .errors import InputError
 from .experiment import PAPER_DEFAULTS, RunSettings, run_identification, simulate
+from .identify import REFINE_EVERY
 from .operations import OPERATION_SETS
 from .primitives import PRIMITIVE_SETS
 from .sim.controllers import CONTACT_MODELS, CONTROLLERS
@@ -79,6 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--alpha", type=float, default=PAPER_DEFAULTS["alpha"])
     ident.add_argument("--beta", type=float, default=PAPER_DEFAULTS["beta"])
     ident.add_argument("--eps", type=float, default=PAPER_DEFAULTS["eps"])
+    ident.add_argument("--refine", type=_positive_int, nargs="?", const=REFINE_EVERY, default=0, metavar="K",
+                       help=f"beyond the paper: refine every K points and at the end (K = {REFINE_EVERY})")
     ident.add_argument("--json", action="store_true", help="print one JSON object")
     return parser
 
@@ -93,7 +98,8 @@ def _settings(args) -> RunSettings:
     fields.update(primitives=getattr(args, "primitives", None) or ("polygons" if three else "lines+arcs+cubics"),
                   operations=getattr(args, "operations", None) or ("table2" if three else "E"))
     if args.command == "identify":
-        fields.update(alpha=args.alpha, beta=args.beta, eps=args.eps, replay=args.replay, periodic=args.periodic)
+        fields.update(alpha=args.alpha, beta=args.beta, eps=args.eps, replay=args.replay, periodic=args.periodic,
+                      refine=args.refine)
     return RunSettings(**fields)
 
 

@@ -39,6 +39,8 @@ class RunSettings:
     ``dof=3`` runs the rectangular car-like robot of Section 5 (random
     controller only, polygon primitives, points in (x, y, theta / 2));
     ``periodic`` then treats theta as periodic (:mod:`cmaplib.periodic`).
+    ``refine`` (beyond the paper, :mod:`cmaplib.refine`): refine the model
+    every ``refine`` points and at the end of the stream; 0, the paper, never.
     """
 
     environment: str
@@ -63,6 +65,7 @@ class RunSettings:
     wall_spacing: float = 0.25
     dof: int = 2
     periodic: bool = False
+    refine: int = 0
 
     def __post_init__(self):
         if self.dof not in (2, 3):
@@ -87,8 +90,9 @@ class RunSettings:
 
     def identifier_options(self) -> dict:
         """Keyword arguments of the run's :class:`ConstraintIdentifier`."""
-        return {"alpha": self.alpha, "beta": self.beta, "eps": self.eps, "primitives": self.primitives,
-                "operations": self.operations, "forced_split": self.forced_split, "period": self.period}
+        options = {"alpha": self.alpha, "beta": self.beta, "eps": self.eps, "primitives": self.primitives,
+                   "operations": self.operations, "forced_split": self.forced_split, "period": self.period}
+        return {**options, "refine": self.refine} if self.refine else options  # (the paper's: as before)
 
     @property
     def period(self):
@@ -174,6 +178,8 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         started = time.perf_counter()
         for i in range(done, checkpoint):
             identifier.partial_fit(points[i], stream.directions[i], stream.paths[i])
+        if settings.refine and checkpoint == len(stream):  # (the end of the stream: every earlier checkpoint
+            identifier.refine_model(whole=True)            # is the model the later steps start from)
         seconds_identify += time.perf_counter() - started
         done = checkpoint
         report = measure.report(identifier.model_, checkpoint)
@@ -191,6 +197,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             "eps": settings.eps,
             "forced_split": settings.forced_split,
             **measure.columns,
+            **({"refine": settings.refine, "refined": identifier.n_refined_} if settings.refine else {}),
             **report,
             "sample_spacing": settings.sample_spacing,
             "forced_splits": identifier.n_forced_splits_,

@@ -37,7 +37,7 @@ from .scoring import SCORERS, CompiledScorer
 __all__ = ["ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
 
 #: Points between two refinements for ``refine=True`` (:mod:`cmaplib.refine`).
-REFINE_EVERY = 250
+REFINE_EVERY = 500
 
 
 @dataclass(frozen=True)
@@ -112,7 +112,7 @@ class ConstraintIdentifier:
         grid in 2-D without a periodic axis and the scan otherwise.
     refine : bool or int
         Beyond the paper (:mod:`cmaplib.refine`): every ``refine`` points
-        (``True``: ``REFINE_EVERY``), apply merges and splits anywhere in the
+        (``True``: ``REFINE_EVERY``) and at the end of ``fit``, apply merges and splits anywhere in the
         model while they lower f_err, never across a path the robot took
         (with ``forced_split``). False (the paper) never refines. Not with a
         periodic axis.
@@ -170,6 +170,8 @@ class ConstraintIdentifier:
                 None if directions is None else directions[i],
                 None if paths is None else paths[i],
             )
+        if self._refine_every:  # and at the end of the stream
+            self.refine_model(whole=True)
         return self
 
     def partial_fit(self, point, direction=None, path=None):
@@ -241,14 +243,14 @@ class ConstraintIdentifier:
         """The current G(n) as an immutable :class:`ConstraintModel`."""
         return ConstraintModel(tuple(self.primitives_), self.alpha, self.beta)
 
-    def refine_model(self) -> int:
+    def refine_model(self, whole: bool = False) -> int:
         """Refine the model now (:func:`cmaplib.refine.refine`): the primitives changed since the last refinement.
 
-        The whole model the first time. Returns the number of changes applied.
+        The whole model the first time, or with ``whole``. Returns the number of changes applied.
         """
         if not hasattr(self, "_state"):
             self._reset()
-        keys = sorted(self._state.touched) if self._refined_once else None
+        keys = sorted(self._state.touched) if self._refined_once and not whole else None
         applied = refine(self._state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps)
         self._state.touched.clear()
         self._refined_once = True

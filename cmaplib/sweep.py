@@ -79,6 +79,8 @@ def grid(base: RunSettings | None = None, **axes) -> list[RunSettings]:
 def settings_key(settings) -> str:
     """A stable name for a settings object (or a stream key)."""
     fields = dataclasses.asdict(settings) if dataclasses.is_dataclass(settings) else settings
+    if isinstance(fields, dict) and not fields.get("refine", 1):
+        fields = {k: v for k, v in fields.items() if k != "refine"}  # (the paper's runs keep their names)
     text = json.dumps(fields, sort_keys=True, default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 

@@ -206,6 +206,8 @@ def _map_rows(rows: _Rows, table: pd.DataFrame, environment: str, notebook: str)
     """Figs. 3 and 4: primitives, coverage and bytes per contact model at both alphas."""
     paper = paper_map(environment)
     prefix = {"aaai1994": "aaai", "nmah": "nmah"}[environment]
+    if "refine" in table:  # the verdicts are the paper's method's (the refined rows stand beside them)
+        table = table[table["refine"] == 0]
     for contact_model in table["contact_model"].unique():
         low = _one(table, PAPER_ALPHA, contact_model=contact_model)
         high = _one(table, ALPHA_EPS, contact_model=contact_model)

@@ -28,8 +28,9 @@ def test_every_refinement_change_lowers_the_literal_f_err_by_its_computed_gain(p
         steps.append((before, f_err(self.primitives, 0.002, 0.1)))
 
     for name, points, directions, paths in _streams(pillar_stream):
-        identifier = ConstraintIdentifier(refine=1000).fit(points[:300], None if directions is None else directions[:300],
-                                                          paths[:300])
+        identifier = ConstraintIdentifier(refine=1000)  # (point by point: fit would refine at the end)
+        for i in range(300):
+            identifier.partial_fit(points[i], None if directions is None else directions[i], paths[i])
         state = identifier._state
         # (no refinement yet: the first refines the whole model) what refine may apply, move by move: its
         # gain is the literal change of Eq. (4)
@@ -105,8 +106,9 @@ def test_polygons_refine_too():
     from cmaplib.sim.car import to_identification
 
     stream = simulate(RunSettings("room3dof", points=150, seed=1, dof=3, primitives="polygons"))
-    identifier = ConstraintIdentifier(primitives="polygons", refine=1000).fit(to_identification(stream.points),
-                                                                              stream.directions)
+    identifier = ConstraintIdentifier(primitives="polygons", refine=1000)
+    for point, direction in zip(to_identification(stream.points), stream.directions):
+        identifier.partial_fit(point, direction)
     before = identifier.f_err_
     assert identifier.refine_model() > 0
     assert identifier.f_err_ < before
