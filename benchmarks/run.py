@@ -31,6 +31,7 @@ from cmaplib import ConstraintIdentifier, reference_identifier
 from cmaplib.compiled import COMPILED
 from cmaplib.experiment import RunSettings, simulate
 from cmaplib.experiment import warm_up as use_kernels_once
+from cmaplib.identify import REFINE_EVERY
 from cmaplib.results import save_table
 from cmaplib.stream import Stream
 
@@ -76,6 +77,19 @@ def identification(quick: bool):
         rows.append({"workload": f"identify aaai1994, {n} random points, {primitives}, set E",
                      "measured": n / seconds, "unit": "points/s", "goal": goal, "met": n / seconds >= goal,
                      "detail": f"{len(identifier.primitives_)} primitives, {seconds:.1f} s"})
+    # beyond the paper: refined every REFINE_EVERY points and at the end (cmaplib.refine)
+    for contact_model in ("stepping", "exact"):
+        refined_stream = stream if contact_model == "stepping" else simulate(
+            RunSettings("aaai1994", points=n, seed=0, contact_model="exact"))
+        started = time.perf_counter()
+        identifier = ConstraintIdentifier(refine=REFINE_EVERY).fit(refined_stream.points, refined_stream.directions,
+                                                                    refined_stream.paths)
+        seconds = time.perf_counter() - started
+        rows.append({"workload": f"identify aaai1994, {n} random points ({contact_model} contact), lines+arcs+cubics, "
+                                 f"set E, refined every {REFINE_EVERY} points and at the end",
+                     "measured": n / seconds, "unit": "points/s", "goal": 1000.0, "met": n / seconds >= 1000.0,
+                     "detail": f"{len(identifier.primitives_)} primitives, f_err {identifier.f_err_:.3f}, "
+                               f"{identifier.n_refined_} refinement changes, {seconds:.1f} s"})
     return rows
 
 
