@@ -312,6 +312,7 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
     grid_graph(np.ones((2, 3), dtype=bool), np.ones((2, 3)))  # (the exploring controller's planning graph)
     least_segment_distance(0.0, 0.0, np.zeros((1, 2)), np.ones((1, 2)))  # (and its test of the traced segments)
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
+    ConstraintIdentifier(refine=len(stream) // 2).fit(stream.points, stream.directions, stream.paths)  # (its fits)
     # each 2-D primitive through its class, whose arrays are read-only (another signature for numba
     # than the scoring's), queried with read-only and writable points: whatever a short stream chose
     writable = np.array(stream.points[:12])

@@ -251,7 +251,7 @@ class ConstraintIdentifier:
         if not hasattr(self, "_state"):
             self._reset()
         keys = sorted(self._state.touched) if self._refined_once and not whole else None
-        applied = refine(self._state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps)
+        applied = refine(self._state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps, self._settled)
         self._state.touched.clear()
         self._refined_once = True
         self.n_refined_ += applied
@@ -292,6 +292,7 @@ class ConstraintIdentifier:
         self._refine_every = _refine_every(self.refine, self._period)
         self._refined_once = False
         self._paths = []  # the robot's paths, which the refinement must not merge across (4.2.4)
+        self._settled = {}  # what the refinement need not try again (cmaplib.refine.refine)
         self.n_points_ = 0
         self.n_forced_splits_ = 0
         self.n_refined_ = 0

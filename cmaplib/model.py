@@ -139,6 +139,10 @@ class ModelState:
     touched : set of int
         Keys of the primitives added since the caller last cleared it (the
         refinement's work, :mod:`cmaplib.refine`).
+    changes : int
+        Changes applied so far.
+    stamp : dict
+        Key -> ``changes`` when the primitive of that key was last added.
     """
 
     def __init__(self, beta: float, neighbours):
@@ -148,6 +152,8 @@ class ModelState:
         self.errors: list[float] = []
         self.keys: list[int] = []
         self.touched: set[int] = set()  # keys of the primitives added since the caller last cleared it
+        self.changes = 0
+        self.stamp: dict[int, int] = {}  # key -> the number of changes made when it was last added
         self._next_key = 0
 
     def apply(self, change) -> None:
@@ -162,6 +168,9 @@ class ModelState:
         replace_in_place(self.keys, removed, keys)
         replace_in_place(self.primitives, removed, added)
         self.touched.update(keys)
+        self.changes += 1
+        for key in keys:
+            self.stamp[key] = self.changes
         self.neighbours.changed(removed, old, list(zip(keys, added)))
 
     def position(self, key: int) -> int:

@@ -19,12 +19,14 @@ terminates and never raises it. A change whose primitives a recorded path of
 the robot passes through (the forced split's rule, 4.2.4: the path meets the
 primitive and both its ends lie farther than eps from it) is not applied, so
 refinement never undoes a forced split. A primitive's neighbours are the closest
-primitives (the identifier's neighbour index) to its two ends and its
-middle point.
+primitives (the identifier's neighbour index) to its two ends.
 
 The identifier runs it every ``refine`` points (``ConstraintIdentifier(refine=k)``)
-on the primitives changed since the last refinement and their neighbours,
-the whole model the first time (docs/decisions.md, "Refinement").
+on the primitives added since the last refinement (each applied change adds
+its new primitives and their neighbours to the work), the whole model the
+first time and at the end of the stream; a primitive whose neighbourhood has
+not changed since it last had no improving move is not tried again (exact:
+``settled``). docs/decisions.md, "Refinement".
 """
 
 from __future__ import annotations
@@ -43,11 +45,14 @@ __all__ = ["GAIN_TOLERANCE", "NEIGHBOURS", "refine", "moves"]
 #: A change is applied when it lowers f_err by more than this: the sums of err_j (plain, in the
 #: change's order) are exact to far less, so every applied change lowers the literal f_err too.
 GAIN_TOLERANCE = 1e-12
-#: Closest primitives looked up around each end and the middle of a primitive.
+#: Closest primitives looked up around each end of a primitive.
 NEIGHBOURS = 4
+#: Most neighbours merged with a primitive at once (the nearest first).
+MERGE_MOST = 4
 
 
-def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: float = 0.0) -> int:
+def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: float = 0.0,
+           settled=None) -> int:
     """Apply the best improving merge or split of each primitive of the work set until none improves.
 
     Parameters
@@ -60,13 +65,20 @@ def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: 
     alpha, beta : float
         Eq. (4) and Eq. (3).
     keys : iterable of int, optional
-        Order keys of the primitives to start from (they and their
-        neighbours form the work set); every primitive by default.
+        Order keys of the primitives to start from (the work set; each
+        applied change adds its new primitives and their neighbours);
+        every primitive by default.
     paths : sequence of ndarray, optional
         The robot's paths so far (polylines); a change whose primitives one
         passes through is not applied.
     eps : float
         Of the forced split's rule.
+    settled : dict, optional
+        Kept by the caller across refinements: key -> (``state.changes``,
+        neighbour keys) when the primitive had no improving move. Its moves
+        depend only on it and those neighbours, so while none of them has
+        changed since (``state.stamp``) and its neighbours are the same, it
+        is not tried again (exact).
 
     Returns
     -------
@@ -75,10 +87,7 @@ def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: 
     """
     alive = set(state.keys)
     start = alive if keys is None else {k for k in keys if k in alive}
-    work = set(start)
-    for key in start:
-        work.update(state.keys[i] for i in _neighbours(state, state.position(key)))
-    heap = sorted(work)
+    heap = sorted(start)
     queued = set(heap)
     crossed = _PathTest(paths, eps)
     applied = 0
@@ -88,8 +97,14 @@ def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: 
         index = state.position(key)
         if index >= len(state.keys) or state.keys[index] != key:
             continue  # (removed by an earlier change)
+        others = _neighbours(state, index)
+        near = tuple(state.keys[i] for i in others)
+        if settled is not None and key in settled:
+            since, was = settled[key]
+            if was == near and all(state.stamp[k] <= since for k in (key, *near)):
+                continue  # (nothing it depends on has changed since it had no improving move)
         candidates = [(gain, k, removed, parts) for k, (gain, removed, parts)
-                      in enumerate(moves(state, index, kinds, alpha, beta)) if gain < -GAIN_TOLERANCE]
+                      in enumerate(moves(state, index, kinds, alpha, beta, others)) if gain < -GAIN_TOLERANCE]
         change = None
         for _, _, removed, parts in sorted(candidates, key=lambda c: c[:2]):  # the steepest first
             added = tuple(PRIMITIVE_TYPES[kind].from_arrays(points, directions) for kind, points, directions in parts)
@@ -97,6 +112,8 @@ def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: 
                 change = Change(removed, added)
                 break
         if change is None:
+            if settled is not None:
+                settled[key] = (state.changes, near)
             continue
         state.apply(change)
         applied += 1
@@ -111,14 +128,14 @@ def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: 
     return applied
 
 
-def moves(state, index: int, kinds, alpha: float, beta: float):
+def moves(state, index: int, kinds, alpha: float, beta: float, others=None):
     """Every merge and split of the primitive at ``index``: (change of f_err, removed indices, parts).
 
     The merges: the primitive with its nearest neighbour, with the nearest
-    two, and so on up to all its neighbours (the nearest by their distance
-    to its points; several at once, since a run of single points along a
-    constraint merges only all together: two points ``d`` apart merge only
-    when ``beta d / 2 < alpha``), each into one primitive of each kind. The
+    two, and so on up to ``MERGE_MOST`` (nearest first, :func:`_neighbours`;
+    several at once, since a run of single points along a constraint merges
+    only all together: two points ``d`` apart merge only when
+    ``beta d / 2 < alpha``), each into one primitive of each kind. The
     split: at its largest deviation into two of each kind. ``parts`` are
     (kind, points, directions) of the primitives the change adds; the
     change of f_err is Eq. (4)'s, from the model's cached err_j (added err_j
@@ -127,10 +144,9 @@ def moves(state, index: int, kinds, alpha: float, beta: float):
     """
     primitive = state.primitives[index]
     held = state.errors[index]
-    others = _neighbours(state, index)
-    distance = [float(np.min(state.primitives[o].distance(primitive.points))) for o in others]
+    others = _neighbours(state, index) if others is None else others
     points, directions, removed, used = primitive.points, primitive.directions, held, [index]
-    for other in (others[k] for k in np.argsort(distance, kind="stable")):
+    for other in others[:MERGE_MOST]:
         points = np.concatenate([points, state.primitives[other].points])
         directions = np.concatenate([directions, state.primitives[other].directions])
         removed += state.errors[other]
@@ -200,12 +216,20 @@ def _error(kind: str, points: np.ndarray, directions: np.ndarray, beta: float) -
 
 
 def _neighbours(state, index: int) -> list[int]:
-    """Indices of the primitives closest to the ends and the middle of the primitive at ``index`` (not it)."""
+    """Indices of the primitives closest to the ends of the primitive at ``index`` (not it), nearest first.
+
+    ``NEIGHBOURS`` around each end (the point itself for a single point),
+    ordered by their rank in the closer of the two lists, then by index.
+    """
     primitive = state.primitives[index]
-    order = np.argsort(primitive.parameter(primitive.points), kind="stable")
-    probes = {int(order[0]), int(order[len(order) // 2]), int(order[-1])}
-    found = set()
-    for probe in sorted(probes):
-        found.update(state.neighbours.closest(state, primitive.points[probe], NEIGHBOURS))
-    found.discard(index)
-    return sorted(found)
+    if primitive.n_points == 1:
+        probes = (0,)
+    else:
+        order = np.argsort(primitive.parameter(primitive.points), kind="stable")
+        probes = (int(order[0]), int(order[-1]))
+    ranked: dict[int, int] = {}
+    for probe in probes:
+        for rank, other in enumerate(state.neighbours.closest(state, primitive.points[probe], NEIGHBOURS)):
+            if other != index and rank < ranked.get(other, NEIGHBOURS):
+                ranked[other] = rank
+    return sorted(ranked, key=lambda other: (ranked[other], other))

@@ -118,3 +118,28 @@ def test_duplicate_points_are_allowed(capsys, tmp_path):
     assert main(["identify", "fig1_office", "--replay", str(path), "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["points"] == 4 and result["primitives"] <= 2
+
+
+def test_identify_refine_lowers_f_err_and_says_so(capsys):
+    from cmaplib.experiment import RunSettings, run_identification
+
+    greedy = _identify(capsys, "--contact-model", "exact", "--points", "600")
+    refined = _identify(capsys, "--contact-model", "exact", "--points", "600", "--refine", "200")
+    assert "refine" not in greedy and (refined["refine"], refined["points"]) == (200, 600)
+    assert refined["refined"] > 0 and refined["f_err"] < greedy["f_err"]
+    assert refined["truth_f_err"] == greedy["truth_f_err"]  # the same points
+    _, identifier, _ = run_identification(RunSettings("fig1_office", points=600, contact_model="exact", refine=200))
+    assert refined["f_err"] == identifier.model_.f_err
+    assert _identify(capsys, "--points", "100", "--refine")["refine"] == 500  # --refine alone: REFINE_EVERY
+
+
+def test_the_paper_s_runs_keep_their_cache_names():
+    import dataclasses
+
+    from cmaplib.experiment import RunSettings
+    from cmaplib.sweep import settings_key
+
+    settings = RunSettings("aaai1994", points=4000, alpha=0.01)
+    assert settings_key(settings) == settings_key({k: v for k, v in dataclasses.asdict(settings).items()
+                                                   if k != "refine"})
+    assert settings_key(dataclasses.replace(settings, refine=500)) != settings_key(settings)

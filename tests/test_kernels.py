@@ -217,6 +217,7 @@ def test_warm_up_compiles_every_signature_the_runs_use():
                                            contact_model=contact_model, checkpoints=(120,)))
     run_identification(RunSettings("aaai1994", points=150, seed=1, controller="explore", contact_model="exact"))
     run_identification(RunSettings("aaai1994", points=40, seed=1, controller="wall", contact_model="exact"))
+    run_identification(RunSettings("nmah", points=300, seed=2, contact_model="exact", refine=100))
     run_identification(RunSettings("room3dof", points=60, seed=1, dof=3, primitives="polygons"))
     new = {key: found - before.get(key, set()) for key, found in signatures().items()}
     assert not {key: found for key, found in new.items() if found}
