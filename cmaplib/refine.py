@@ -185,8 +185,11 @@ class _PathTest:
         paths = [np.asarray(p, dtype=float) for p in (paths or ()) if p is not None and len(p) >= 2]
         self.eps = eps
         self.ends = [p[::len(p) - 1] for p in paths]
-        self.lines = shapely.linestrings(paths) if paths else None
-        self.tree = shapely.STRtree(self.lines) if paths else None
+        self.lines = self.tree = None
+        if paths:  # (paths of any lengths: one array of vertices, and the path each belongs to)
+            which = np.repeat(np.arange(len(paths)), [len(p) for p in paths])
+            self.lines = shapely.linestrings(np.vstack(paths), indices=which)
+            self.tree = shapely.STRtree(self.lines)
 
     def __call__(self, primitives) -> bool:
         if self.tree is None:

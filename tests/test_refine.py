@@ -1,11 +1,13 @@
 """The refinement (beyond the paper): monotone in Eq. (4), exact against a literal evaluation, deterministic."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from cmaplib import ConstraintIdentifier, f_err, reference_identifier
 from cmaplib.errors import InputError
-from cmaplib.experiment import RunSettings, simulate
+from cmaplib.experiment import RunSettings, run_identification, simulate
 from cmaplib.model import ModelState
 from cmaplib.refine import GAIN_TOLERANCE, moves
 
@@ -114,3 +116,14 @@ def test_polygons_refine_too():
     assert identifier.refine_model() > 0
     assert identifier.f_err_ < before
     assert identifier.f_err_ == pytest.approx(f_err(identifier.primitives_, 0.002, 0.1), abs=1e-9)
+
+
+def test_the_exploring_controller_refines_as_it_goes():
+    # its paths have any number of vertices; the refinement keeps them all
+    settings = RunSettings("fig1_office", points=300, seed=0, controller="explore", contact_model="exact", refine=100)
+    rows, identifier, stream = run_identification(settings)
+    greedy = run_identification(dataclasses.replace(settings, refine=0))[0]
+    assert len({len(p) for p in stream.paths}) > 1
+    assert rows[-1]["refined"] > 0 and identifier.n_refined_ == rows[-1]["refined"]
+    assert rows[-1]["f_err"] == pytest.approx(f_err(identifier.primitives_, 0.002, 0.1), abs=1e-9)
+    assert len(greedy) == len(rows)
