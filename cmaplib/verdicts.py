@@ -206,8 +206,7 @@ def _map_rows(rows: _Rows, table: pd.DataFrame, environment: str, notebook: str)
     """Figs. 3 and 4: primitives, coverage and bytes per contact model at both alphas."""
     paper = paper_map(environment)
     prefix = {"aaai1994": "aaai", "nmah": "nmah"}[environment]
-    if "refine" in table:  # the verdicts are the paper's method's (the refined rows stand beside them)
-        table = table[table["refine"] == 0]
+    table = _greedy(table)
     for contact_model in table["contact_model"].unique():
         low = _one(table, PAPER_ALPHA, contact_model=contact_model)
         high = _one(table, ALPHA_EPS, contact_model=contact_model)
@@ -272,7 +271,13 @@ def _primitive_set_rows(rows: _Rows, table: pd.DataFrame) -> None:
                  f"the same rule on the ground-truth models of the same points: {text(truth)}, {rule(truth)}")
 
 
+def _greedy(table: pd.DataFrame) -> pd.DataFrame:
+    """The rows of the paper's method: the verdicts are its (refined rows, beyond the paper, stand beside them)."""
+    return table[table["refine"] == 0] if "refine" in table else table
+
+
 def _operation_set_rows(rows: _Rows, table: pd.DataFrame) -> None:
+    table = _greedy(table)
     paper = PAPER["fig7_coverage_DE"]["value"]
     for key in ("D", "E"):
         low, high = _one(table, PAPER_ALPHA, operation_set=key), _one(table, ALPHA_EPS, operation_set=key)

@@ -86,14 +86,19 @@ def test_environment_table(quick):
 
 def test_map_tables(quick):
     for name, paper in [("fig03_aaai_map", 197), ("fig04_museum_map", 125)]:
-        t = table(quick, name)
+        everything = table(quick, name)
+        assert list(everything["refine"]) == [0] * 4 + [500] * 4  # the paper's greedy, then refined
+        refined, t = everything[everything["refine"] > 0], everything[everything["refine"] == 0]
         contact_models = QUICK_PARAMETERS[name]["contact_models"]
         assert list(t["contact_model"]) == contact_models * 2 and list(t["alpha"]) == [0.002] * 2 + [0.01] * 2
+        assert list(refined["contact_model"]) == contact_models * 2
+        # fewer points than 500: the refinement runs once, at the end, on the greedy's model, so never higher
+        assert (refined["f_err_mean"].to_numpy() <= t["f_err_mean"].to_numpy()).all()
         assert t["coverage_percent_mean"].between(0, 100).all()
         assert t["precision_percent_mean"].between(0, 100).all()
         assert (t["paper_primitives"] == paper).all()
         runs = table(quick, f"{name}_runs")
-        assert len(runs) == 2 * len(contact_models)
+        assert len(runs) == 2 * 2 * len(contact_models)
         assert (runs["points"] == QUICK_PARAMETERS[name]["points"]).all()
         # the ground truth beside every run: a model of the same points, within the ceiling
         assert (runs["truth_primitives"] <= runs["points"]).all()
@@ -105,7 +110,8 @@ def test_sweep_tables(quick):
     t = table(quick, "fig05_06_primitive_sets")
     assert len(t) == 2 * 2 * 3 * 2 and set(t["points"]) == {200, 400} and set(t["alpha"]) == {0.002, 0.01}
     t = table(quick, "fig07_operation_sets")
-    assert list(t["operation_set"]) == list("ABCDE") * 2 and list(t["alpha"]) == [0.002] * 5 + [0.01] * 5
+    assert list(t["refine"]) == [0] * 10 + [500] * 10  # the paper's greedy, then refined
+    assert list(t["operation_set"]) == list("ABCDE") * 4 and list(t["alpha"]) == ([0.002] * 5 + [0.01] * 5) * 2
     assert (t["primitives_mean"] >= 1).all()
     t = table(quick, "fig08_alpha")
     assert len(t) == 2 * 4
