@@ -250,10 +250,10 @@ class ConstraintIdentifier:
         """
         if not hasattr(self, "_state"):
             self._reset()
-        keys = sorted(self._state.touched) if self._refined_once and not whole else None
-        applied = refine(self._state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps, self._settled)
-        self._state.touched.clear()
-        self._refined_once = True
+        state, since = self._state, self._refined_at
+        keys = None if since is None or whole else sorted(k for k, stamp in state.stamp.items() if stamp > since)
+        applied = refine(state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps, self._settled)
+        self._refined_at = state.changes
         self.n_refined_ += applied
         return applied
 
@@ -290,7 +290,7 @@ class ConstraintIdentifier:
                         if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
         self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
         self._refine_every = _refine_every(self.refine, self._period)
-        self._refined_once = False
+        self._refined_at = None  # the model state's changes at the last refinement
         self._paths = []  # the robot's paths, which the refinement must not merge across (4.2.4)
         self._settled = {}  # what the refinement need not try again (cmaplib.refine.refine)
         self.n_points_ = 0

@@ -136,9 +136,6 @@ class ModelState:
     keys : list of int
         Order keys: increasing along ``primitives``, kept by a primitive
         while it keeps its place (the neighbour index files primitives by key).
-    touched : set of int
-        Keys of the primitives added since the caller last cleared it (the
-        refinement's work, :mod:`cmaplib.refine`).
     changes : int
         Changes applied so far.
     stamp : dict
@@ -151,7 +148,6 @@ class ModelState:
         self.primitives: list = []
         self.errors: list[float] = []
         self.keys: list[int] = []
-        self.touched: set[int] = set()  # keys of the primitives added since the caller last cleared it
         self.changes = 0
         self.stamp: dict[int, int] = {}  # key -> the number of changes made when it was last added
         self._next_key = 0
@@ -167,7 +163,6 @@ class ModelState:
         replace_in_place(self.errors, removed, [p.error(self.beta) for p in added])
         replace_in_place(self.keys, removed, keys)
         replace_in_place(self.primitives, removed, added)
-        self.touched.update(keys)
         self.changes += 1
         for key in keys:
             self.stamp[key] = self.changes

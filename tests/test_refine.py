@@ -89,8 +89,7 @@ def test_refinement_does_not_merge_across_a_path_the_robot_took():
     again.partial_fit([1.5, -1.0], direction=[0, -1], path=[[1.5, 1.0], [1.5, -1.0]])
     again._paths.clear()
     again._settled.clear()
-    again._state.touched.update(again._state.keys)
-    again.refine_model()
+    again.refine_model(whole=True)
     assert again.model_.distance([[1.5, 0.0]])[0] < 0.01
 
 
