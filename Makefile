@@ -11,15 +11,24 @@ STAMP := $(VENV)/.installed
 
 all: test
 
+# Bytecode of what the processes import (cmaplib, the notebooks' kernel, papermill, the report, the
+# tests), written once: with PYTHONDONTWRITEBYTECODE set each process (notebook kernels, sweep workers,
+# the tests' subprocesses) would otherwise compile it again (7 s -> 2 s). Importing writes it for
+# exactly those modules, in a third of the time compileall takes over the whole environment.
+IMPORTED := import importlib, pkgutil, cmaplib; \
+	[importlib.import_module(m.name) for m in pkgutil.walk_packages(cmaplib.__path__, "cmaplib.") \
+	 if not m.name.endswith("__main__")]; \
+	import ipykernel.kernelapp, matplotlib.pyplot, nbclient, nbconvert, papermill, pytest, hypothesis
+
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet --no-compile -r requirements.txt
-	$(BIN)/python -m pip install --quiet --no-deps -e .
-	@# bytecode once, on every core: with PYTHONDONTWRITEBYTECODE set, each process (notebook kernels,
-	@# sweep workers, the tests' subprocesses) would otherwise compile what it imports again (7 s -> 2 s);
-	@# a file that does not compile only goes without bytecode
-	$(BIN)/python -m compileall -q -j 0 $(VENV)/lib cmaplib > /dev/null || true
+	@# uv installs the wheels in parallel (about 10 s, against 70 s for pip); pip when uv cannot be had
+	($(BIN)/python -m pip install --quiet uv && $(BIN)/uv pip install --python $(BIN)/python --quiet \
+	   -r requirements.txt -e . ) \
+	|| ($(BIN)/python -m pip install --quiet --upgrade pip \
+	    && $(BIN)/python -m pip install --quiet --no-compile -r requirements.txt \
+	    && $(BIN)/python -m pip install --quiet --no-deps -e .)
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -c '$(IMPORTED)'
 	touch $(STAMP)
 
 venv: $(STAMP)

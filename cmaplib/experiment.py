@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from . import scoring
 from .errors import InputError
 from .grid_index import GridIndex
 from .ground_truth import GAP_KEYS, assign_points, constraint_pieces, gap_report, single_points
@@ -23,6 +24,7 @@ from .sim import CarSpace, ConfigurationSpace, controller_class, load_world, mak
 from .sim.cspace3d import constraint_surface_samples
 from .sim.explore import grid_graph, least_segment_distance
 from .stream import Stream, read_stream
+from .synthetic import points_on_curves
 
 __all__ = ["RunSettings", "simulate", "run_identification", "warm_up", "PAPER_DEFAULTS"]
 
@@ -256,11 +258,39 @@ class _CarMeasures:
 _MEASURES = {2: _DiscMeasures, 3: _CarMeasures}
 
 
-def _compile_curves() -> None:
-    """Compile the arc's and the cubic's fits (and the hull and farthest pair under both) in this process."""
+def _compile_shared(stage=lambda name: None) -> None:
+    """Compile, in this process, what the identifier's scoring calls and the fits do not.
+
+    Run by :func:`warm_up`'s second process while the first compiles the
+    line's and the arc's fits: the farthest pair (under the arc's and the
+    cubic's fits), the cubic's fit, the scoring's gathering of points and
+    its lower bound, then the simulators' and the explorer's kernels, the
+    car and the polygon. ``stage(name)`` is told when each of the first
+    three is on disk, so that the first process loads them rather than
+    compiling them again.
+    """
     points = np.random.default_rng(0).normal(size=(80, 2))
-    kernels.arc_fit(points, np.ones_like(points))
-    kernels.cubic_fit(points, kernels.DISTANCE_SAMPLES, kernels.LENGTH_CHORDS)  # as CubicSegment calls it
+    kernels.farthest_pair(points)
+    stage("farthest_pair")
+    kernels.cubic_fit(points)
+    stage("cubic_fit")
+    ranks = np.array([0, -1])
+    scoring._gathered(points, np.array([0, 40, 80]), ranks[ranks >= 0], points[0])
+    scoring.error_lower_bound(kernels.CUBIC, points, 0.1)
+    stage("gathered")
+    _compile_simulation(seed=0)
+
+
+def _compile_simulation(seed: int, points: int = 100):
+    """Simulate with each controller and the car, and use the explorer's kernels; return a random stream."""
+    space = RunSettings("aaai1994").space()
+    stream = simulate(RunSettings("aaai1994", points=points, seed=seed), space)
+    simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"), space)  # (its nearest constraint point)
+    grid_graph(np.ones((2, 3), dtype=bool), np.ones((2, 3)))  # (the exploring controller's planning graph)
+    least_segment_distance(0.0, 0.0, np.zeros((1, 2)), np.ones((1, 2)))  # (and its test of the traced segments)
+    car = simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
+    PRIMITIVE_TYPES["polygon"].from_points(car.points, car.directions).split_order()
+    return stream
 
 
 def _compile_grid() -> None:
@@ -277,6 +307,31 @@ def _compile_grid() -> None:
     kernels.line_fit(points, np.ones_like(points))
 
 
+class _Helper:
+    """:func:`warm_up`'s second process (:func:`_compile_shared`), which says each stage it has finished."""
+
+    def __init__(self):
+        # a fresh interpreter, not a fork or a spawn of this one (which would rerun a caller's script)
+        self.process = subprocess.Popen(
+            [sys.executable, "-c", "from cmaplib.experiment import _compile_shared; "
+             "_compile_shared(lambda name: print(name, flush=True))"], stdout=subprocess.PIPE, text=True)
+        self.done = set()
+
+    def reached(self, stage: str) -> None:
+        """Wait until the helper has finished ``stage`` (or has ended: then this process compiles it)."""
+        while stage not in self.done:
+            line = self.process.stdout.readline()
+            if not line:
+                return
+            self.done.add(line.strip())
+
+    def wait(self) -> None:
+        """Wait for the helper to end; warn when it failed (this process has compiled what it had not)."""
+        self.process.stdout.read()
+        if self.process.wait() != 0:
+            warnings.warn("warm_up: compiling kernels in a second process failed", stacklevel=3)
+
+
 def _on_disk(dispatcher) -> bool:
     """Whether numba's on-disk cache has an index for ``dispatcher`` (a second process would only load it)."""
     try:
@@ -288,29 +343,37 @@ def _on_disk(dispatcher) -> bool:
 def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
     """Use the compiled kernels once in this process; return the seconds it took.
 
-    Simulates ``points`` random points of aaai1994 and identifies them with
-    every 2-D primitive, puts each 2-D primitive class through its fit and
-    queries, and simulates a few contacts of the car (its footprint test is
-    compiled too). After an install numba compiles the kernels here and
-    caches them on disk; later processes load the cache
-    (:mod:`cmaplib.compiled`). With ``processes`` > 1, and the curves' fits
-    not yet on disk, a second process compiles them while this one compiles
-    the grid's, so that the first compile uses two cores. Run it before starting parallel
+    Identifies ``points`` points along a square and a circle, simulates
+    ``points`` random points of aaai1994 (and a few of the wall follower and
+    the car) and identifies them, greedy and refined, and puts each 2-D
+    primitive class through its fit and queries. After an install numba
+    compiles the kernels here and caches them on disk; later processes load
+    the cache (:mod:`cmaplib.compiled`). With ``processes`` > 1 and the
+    scoring not yet on disk, a second process (:func:`_compile_shared`)
+    compiles the cubic's fit, the scoring's helpers and the simulators while
+    this one compiles the line's and the arc's fits, the split and the
+    scoring, each loading from disk what the other finished (two cores for
+    the first compile, about half its time). Run it before starting parallel
     workers, which would otherwise each compile the same kernels.
     """
     started = time.perf_counter()
-    if processes > 1 and kernels.COMPILED and not all(map(_on_disk, (kernels.arc_fit, kernels.cubic_fit))):
-        # a fresh interpreter, not a fork or a spawn of this one (which would rerun a caller's script)
-        curves = subprocess.Popen([sys.executable, "-c", "from cmaplib.experiment import _compile_curves; "
-                                   "_compile_curves()"])
-        _compile_grid()
-        if curves.wait() != 0:  # (then this process compiles them below)
-            warnings.warn("warm_up: compiling the curves' kernels in a second process failed", stacklevel=2)
-    space = RunSettings("aaai1994").space()
-    stream = simulate(RunSettings("aaai1994", points=points, seed=seed), space)
-    simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"), space)  # (its nearest constraint point)
-    grid_graph(np.ones((2, 3), dtype=bool), np.ones((2, 3)))  # (the exploring controller's planning graph)
-    least_segment_distance(0.0, 0.0, np.zeros((1, 2)), np.ones((1, 2)))  # (and its test of the traced segments)
+    helper = _Helper() if processes > 1 and kernels.COMPILED and not _on_disk(scoring.candidate_scores) else None
+    reached = helper.reached if helper is not None else (lambda stage: None)
+    _compile_grid()
+    curve = np.random.default_rng(0).normal(size=(80, 2))
+    reached("farthest_pair")
+    kernels.arc_fit(curve, np.ones_like(curve))
+    reached("cubic_fit")
+    for kind in (kernels.LINE, kernels.ARC, kernels.CUBIC):
+        kernels.split_order(kind, curve, np.ones_like(curve))
+    reached("gathered")
+    # the scoring, on points along a square and a circle, while the helper compiles the simulators
+    square_and_circle = shapely.box(0.0, 0.0, 4.0, 4.0).union(shapely.Point(6.0, 2.0).buffer(1.5))
+    synthetic, paths = points_on_curves(square_and_circle, points, noise=0.005, seed=seed)
+    ConstraintIdentifier().fit(synthetic, np.ones_like(synthetic), paths)
+    if helper is not None:
+        helper.wait()
+    stream = _compile_simulation(seed, points)
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
     ConstraintIdentifier(refine=len(stream) // 2).fit(stream.points, stream.directions, stream.paths)  # (its fits)
     # each 2-D primitive through its class, whose arrays are read-only (another signature for numba
@@ -324,6 +387,4 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
             primitive.distance(query)
             primitive.parameter(query)
         primitive.split_order()  # (the built join and split's, from Python)
-    stream = simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
-    PRIMITIVE_TYPES["polygon"].from_points(stream.points, stream.directions).split_order()
     return time.perf_counter() - started

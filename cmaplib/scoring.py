@@ -31,8 +31,6 @@ from .primitives import PRIMITIVE_TYPES
 from .primitives.kernels import (
     ARC,
     CUBIC,
-    DISTANCE_SAMPLES,
-    LENGTH_CHORDS,
     LINE,
     arc_fit,
     cubic_fit,
@@ -210,7 +208,7 @@ def fit_error(kind, points, directions, beta):
     if kind == ARC:
         arc = arc_fit(points, directions)
         return primitive_error(arc.residual, arc.length, n, beta)
-    cubic = cubic_fit(points, DISTANCE_SAMPLES, LENGTH_CHORDS)
+    cubic = cubic_fit(points)
     return primitive_error(cubic.residual, cubic.length, n, beta)
 
 

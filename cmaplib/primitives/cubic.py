@@ -47,7 +47,7 @@ class CubicSegment(FittedPrimitive):
 
     def _fit(self) -> float:
         # every argument given: numba's dispatcher takes a call with an omitted default by its slow path (~90 us)
-        cubic = kernels.cubic_fit(self.points, kernels.DISTANCE_SAMPLES, kernels.LENGTH_CHORDS)
+        cubic = kernels.cubic_fit(self.points)
         self._set(coefficients_u=cubic.coefficients_u, x0=float(cubic.x0), scale=float(cubic.scale),
                   x_min=float(cubic.x_min), x_max=float(cubic.x_max), _samples=cubic.samples,
                   _length=float(cubic.length))

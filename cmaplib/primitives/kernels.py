@@ -532,7 +532,7 @@ def _distinct_up_to(values, most):
 
 
 @kernel
-def _cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
+def _cubic_fit(points):
     """``cubic_fit``, and each point's distance to the samples."""
     x, y = points[:, 0], points[:, 1]
     n = points.shape[0]
@@ -553,10 +553,10 @@ def _cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
         coefficients[3 - degree:] = solution
     i, j = farthest_pair(points)
     x_min, x_max = min(x[i], x[j]), max(x[i], x[j])
-    samples = np.empty((n_samples, 2))
-    samples[:, 0] = np.linspace(x_min, x_max, n_samples)
+    samples = np.empty((DISTANCE_SAMPLES, 2))
+    samples[:, 0] = np.linspace(x_min, x_max, DISTANCE_SAMPLES)
     samples[:, 1] = cubic_evaluate(coefficients, x0, scale, samples[:, 0])
-    cx = np.linspace(x_min, x_max, n_chords + 1)
+    cx = np.linspace(x_min, x_max, LENGTH_CHORDS + 1)
     cy = cubic_evaluate(coefficients, x0, scale, cx)
     length = np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
     distances = cubic_distance(points, samples)
@@ -564,7 +564,7 @@ def _cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
 
 
 @kernel
-def cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
+def cubic_fit(points):
     """Least-squares cubic of Eq. (16) in the centred, scaled x, with its extents (4.1.3).
 
     Returns
@@ -573,12 +573,12 @@ def cubic_fit(points, n_samples=DISTANCE_SAMPLES, n_chords=LENGTH_CHORDS):
         ``coefficients_u`` (4,), (a, b, c, d) in ``u = (x - x0) / scale``;
         ``x0``, ``scale``, ``x_min``, ``x_max``: the mean x, the largest
         ``|x - x0|`` (1 when 0), and the x of the farthest pair [m];
-        ``samples`` (n_samples, 2), evenly spaced points of the segment (the
-        distance function); ``length``, the sum of ``n_chords`` chords [m];
+        ``samples`` (``DISTANCE_SAMPLES``, 2), evenly spaced points of the segment (the
+        distance function); ``length``, the sum of ``LENGTH_CHORDS`` chords [m];
         ``residual``, the sum of the point distances to the samples, first
         term of Eq. (3) [m].
     """
-    return _cubic_fit(points, n_samples, n_chords)[0]
+    return _cubic_fit(points)[0]
 
 
 @kernel
@@ -625,7 +625,7 @@ def split_order(kind, points, directions):
         else:  # arc_parameter's arithmetic on the angles the fit measured
             along = arc.radius * np.mod(angles - arc.start_angle, TWO_PI)
     else:
-        distances = _cubic_fit(points, DISTANCE_SAMPLES, LENGTH_CHORDS)[1]
+        distances = _cubic_fit(points)[1]
         along = points[:, 0].copy()
     return deviation_cut(along, distances)
 
