@@ -11,15 +11,6 @@ STAMP := $(VENV)/.installed
 
 all: test
 
-# Bytecode of what the processes import (cmaplib, the notebooks' kernel, papermill, the report, the
-# tests), written once: with PYTHONDONTWRITEBYTECODE set each process (notebook kernels, sweep workers,
-# the tests' subprocesses) would otherwise compile it again (7 s -> 2 s). Importing writes it for
-# exactly those modules, in a third of the time compileall takes over the whole environment.
-IMPORTED := import importlib, pkgutil, cmaplib; \
-	[importlib.import_module(m.name) for m in pkgutil.walk_packages(cmaplib.__path__, "cmaplib.") \
-	 if not m.name.endswith("__main__")]; \
-	import ipykernel.kernelapp, matplotlib.pyplot, nbclient, nbconvert, papermill, pytest, hypothesis
-
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	@# uv installs the wheels in parallel (about 10 s, against 70 s for pip); pip when uv cannot be had
@@ -28,17 +19,18 @@ $(STAMP): requirements.txt pyproject.toml
 	|| ($(BIN)/python -m pip install --quiet --upgrade pip \
 	    && $(BIN)/python -m pip install --quiet --no-compile -r requirements.txt \
 	    && $(BIN)/python -m pip install --quiet --no-deps -e .)
-	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -c '$(IMPORTED)'
+	@# bytecode of what the processes import, once (tools/write_bytecode.py: 1-2 s less for each process)
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python tools/write_bytecode.py
 	touch $(STAMP)
 
 venv: $(STAMP)
 
 test: $(STAMP)
-	$(BIN)/python -m ruff check cmaplib tests benchmarks
+	$(BIN)/python -m ruff check cmaplib tests benchmarks tools
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
-	$(BIN)/python -m ruff check cmaplib tests benchmarks
+	$(BIN)/python -m ruff check cmaplib tests benchmarks tools
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -m "not slow"

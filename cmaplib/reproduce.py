@@ -79,7 +79,7 @@ QUICK_PARAMETERS = {
     "fig09_beta": {"points": 300, "seeds": [0], "betas": [0.02, 0.1, 0.5]},
     "fig10_wall_following": {"points": 300, "checkpoint_every": 100, "headings_deg": [-90],
                              "spacings_m": [0.03, 0.25]},
-    "fig11_12_three_dof": {"points": 300, "checkpoints": [100, 200, 300], "seeds": [0], "figure_points": 200},
+    "fig11_12_three_dof": {"points": 300, "checkpoints": [100, 200, 300], "seeds": [0], "figure_points": 300},
     "exploration": {"environments": {"fig1_office": 0.5}, "real_building": "", "seeds": [0],
                     "budgets": {"random": 1000, "wall": 300, "explore": 600}, "checkpoint_every": 100},
     "gap_anatomy": {"environments": ["aaai1994"], "contact_models": ["exact"], "counts": [250, 500, 1000],
