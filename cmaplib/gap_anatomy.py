@@ -32,13 +32,19 @@ def optimiser_excess_percent(f_err, truth_f_err):
     return 100.0 * (np.asarray(f_err, dtype=float) / np.asarray(truth_f_err, dtype=float) - 1.0)
 
 
-def anatomy_table(table: pd.DataFrame, by=("environment", "contact_model", "alpha", "points")) -> pd.DataFrame:
+def anatomy_table(table: pd.DataFrame,
+                  by=("environment", "contact_model", "alpha", "refine", "points")) -> pd.DataFrame:
     """Mean and spread over seeds of ``GAP_METRICS`` and of the optimiser's excess, per group.
 
     Adds ``points_per_metre`` (points over the constraint length) and
-    ``optimiser_excess_percent`` (per run, then averaged).
+    ``optimiser_excess_percent`` (per run, then averaged). ``refine`` is 0
+    (the paper's greedy) where the table has no such column; the refined
+    runs' (``refine`` > 0, :mod:`cmaplib.refine`) excess is the refined
+    model's f_err against the same ground-truth model.
     """
     table = table.copy()
+    if "refine" not in table:
+        table["refine"] = 0
     table["points_per_metre"] = table["points"] / table["constraint_length"]
     table["optimiser_excess_percent"] = optimiser_excess_percent(table["f_err"], table["truth_f_err"])
     summary = summarize(table, list(by), (*GAP_METRICS, "optimiser_excess_percent", "points_per_metre"))

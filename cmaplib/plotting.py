@@ -134,15 +134,21 @@ def plot_map(space, model=None, ax=None, title=None, points=None):
     return ax
 
 
-def plot_summary(summary, x, metric, hue=None, ax=None, logx=False, marker="o"):
-    """Mean and standard deviation (error bars) of ``metric`` against ``x``, one line per ``hue``."""
+def plot_summary(summary, x, metric, hue=None, ax=None, logx=False, marker="o", linestyle="-", label=""):
+    """Mean and standard deviation (error bars) of ``metric`` against ``x``, one line per ``hue``.
+
+    The i-th value of ``hue`` is drawn in colour ``Ci``, so that a second call
+    on the same axes (``linestyle="--"``, say, with ``label`` after each
+    value's name) draws each value in the colour of the first.
+    """
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4))
     groups = summary.groupby(hue, sort=False) if hue else [(None, summary)]
-    for key, group in groups:
+    for i, (key, group) in enumerate(groups):
         group = group.sort_values(x)
         ax.errorbar(group[x], group[f"{metric}_mean"], yerr=group[f"{metric}_std"], marker=marker,
-                    markersize=4, capsize=3, label=None if key is None else str(key))
+                    markersize=4, capsize=3, color=f"C{i}", linestyle=linestyle,
+                    label=None if key is None else f"{key}{label}")
     if logx:
         ax.set_xscale("log")
     ax.set_xlabel(x)
@@ -186,12 +192,14 @@ def plot_polygons(model, ax=None, axes=(0, 1), period=None, **style):
 
 
 def plot_gap_anatomy(anatomy, ceiling, environment, axes, paper=None):
-    """Greedy (solid) against the ground-truth model (dashed) and the coverage ceiling (dotted), per points per metre.
+    """Greedy (solid), ground-truth model (dashed), refined (dotted), coverage ceiling: per points per metre.
 
     Parameters
     ----------
     anatomy : DataFrame
-        ``cmaplib.gap_anatomy.anatomy_table`` rows.
+        ``cmaplib.gap_anatomy.anatomy_table`` rows; those with ``refine`` > 0
+        (beyond the paper, :mod:`cmaplib.refine`) are drawn dotted, with
+        squares, in the colour of the greedy of the same contacts and alpha.
     ceiling : DataFrame
         ``cmaplib.gap_anatomy.ceiling_curve`` rows, averaged over seeds (``coverage_ceiling_percent``).
     environment : str
@@ -201,17 +209,27 @@ def plot_gap_anatomy(anatomy, ceiling, environment, axes, paper=None):
         ``cmaplib.paper.paper_map`` of the world: its point marked with a star.
     """
     part = anatomy[anatomy["environment"] == environment]
+    refined = part[part["refine"] > 0] if "refine" in part else part.iloc[:0]
+    part = part[part["refine"] == 0] if "refine" in part else part
+    pairs = [("primitives", "truth_primitives"), ("f_err", "truth_f_err"),
+             ("coverage_percent", "truth_coverage_percent")]
     colours = {}
     for (contact_model, alpha), group in part.groupby(["contact_model", "alpha"], sort=True):
         colour = colours.setdefault((contact_model, alpha), f"C{len(colours)}")
         group = group.sort_values("points_per_metre_mean")
         x = group["points_per_metre_mean"]
-        for ax, (greedy, truth) in zip(axes, [("primitives", "truth_primitives"), ("f_err", "truth_f_err"),
-                                              ("coverage_percent", "truth_coverage_percent")]):
+        for ax, (greedy, truth) in zip(axes, pairs):
             ax.errorbar(x, group[f"{greedy}_mean"], yerr=group[f"{greedy}_std"], color=colour, marker="o",
                         markersize=3, capsize=2, label=f"greedy, {contact_model}, alpha {alpha:g}")
             ax.plot(x, group[f"{truth}_mean"], color=colour, linestyle="--", marker="x", markersize=4,
                     label=f"ground truth, {contact_model}, alpha {alpha:g}")
+    for (contact_model, alpha, refine), group in refined.groupby(["contact_model", "alpha", "refine"], sort=True):
+        colour = colours.setdefault((contact_model, alpha), f"C{len(colours)}")
+        group = group.sort_values("points_per_metre_mean")
+        for ax, (metric, _) in zip(axes, pairs):
+            ax.errorbar(group["points_per_metre_mean"], group[f"{metric}_mean"], yerr=group[f"{metric}_std"],
+                        color=colour, linestyle=":", marker="s", markersize=3, capsize=2,
+                        label=f"refined {refine}, {contact_model}, alpha {alpha:g}")
     own = ceiling[ceiling["environment"] == environment]
     for i, (contact_model, group) in enumerate(own.groupby("contact_model", sort=True)):
         group = group.sort_values("points_per_metre")

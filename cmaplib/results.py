@@ -31,12 +31,35 @@ def save_table(table, out_dir, name: str, float_format: str | None = None) -> Pa
     return path
 
 
-def save_figure(figure, out_dir, name: str, dpi: int = 110) -> Path:
-    """Write a matplotlib figure to ``out_dir/figures/name.png`` atomically."""
+def save_figure(figure, out_dir, name: str, dpi: int = 110, show: bool = True) -> Path:
+    """Write a matplotlib figure to ``out_dir/figures/name.png`` atomically; in a notebook, show that PNG.
+
+    With ``show`` and a notebook's kernel (Jupyter, papermill), the cell
+    shows the PNG just written and the figure is closed: the inline backend
+    would otherwise draw it a second time, the same picture (a notebook's
+    ``plt.show()`` after it shows nothing more). Elsewhere the figure stays
+    open, for the caller.
+    """
     path = figures_dir(out_dir) / f"{name}.png"
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
     temporary = path.with_name(f".{path.name}.tmp")
     temporary.write_bytes(buffer.getvalue())
     temporary.replace(path)
+    if show and _in_notebook():
+        import matplotlib.pyplot as plt
+        from IPython.display import Image, display
+
+        display(Image(data=buffer.getvalue(), format="png"))
+        plt.close(figure)
     return path
+
+
+def _in_notebook() -> bool:
+    """Whether this process is a notebook's kernel (an IPython kernel, not a terminal or a script)."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return False
+    shell = get_ipython()
+    return shell is not None and type(shell).__name__ == "ZMQInteractiveShell"

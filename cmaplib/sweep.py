@@ -212,7 +212,8 @@ def run_sweep(runs, cache_dir, n_jobs: int | None = None, backend: str = "loky",
     -------
     DataFrame
         Rows in the order of ``runs`` (and checkpoints within a run);
-        ``attrs["computed"]`` counts the runs computed by this call.
+        ``attrs["computed"]`` counts the runs computed by this call;
+        ``refine`` is 0 in the paper's greedy runs' rows.
     """
     runs = list(runs)
     n_jobs = default_workers() if n_jobs is None else n_jobs
@@ -241,5 +242,7 @@ def run_sweep(runs, cache_dir, n_jobs: int | None = None, backend: str = "loky",
     for run in runs:
         rows.extend(json.loads(_run_path(cache, run).read_text())["rows"])
     table = pd.DataFrame(rows)
+    # the paper's greedy runs' rows leave ``refine`` out (their cached files stay valid): 0
+    table["refine"] = table["refine"].fillna(0).astype(int) if "refine" in table else 0
     table.attrs["computed"] = len(unique)
     return table

@@ -249,8 +249,8 @@ def _final(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def _primitive_set_rows(rows: _Rows, table: pd.DataFrame) -> None:
-    """Figs. 5 and 6: the primitive-set trends at the last checkpoint, both alphas."""
-    final = _final(table)
+    """Figs. 5 and 6: the primitive-set trends at the last checkpoint, both alphas (the greedy's rows)."""
+    final = _final(_greedy(table))
 
     def counts(environment, alpha, column="primitives_mean"):
         part = _at(final, alpha, environment=environment).set_index("primitive_set")
