@@ -1,16 +1,28 @@
-"""The ``cmap`` command line: simulate streams and identify maps.
+"""The ``cmap`` command line: simulate streams, identify maps, save, evaluate and export them.
 
     cmap simulate ENV --points N --seed S [--controller random|wall|explore] [--robot-radius R]
                       [--contact-model M] [--dof 2|3] --out FILE.csv
     cmap identify ENV [--points N] [--seed S] [--controller random|wall|explore] [--replay FILE.csv]
                       [--primitives SET] [--operations A-E|table2] [--alpha A] [--beta B] [--eps E]
                       [--robot-radius R] [--contact-model M] [--dof 2|3] [--periodic] [--refine [K]] [--json]
+                      [--map-out MAP.geojson [--with-points]] [--continue MAP.geojson] [--plot FILE.png|svg]
+    cmap evaluate ENV MAP.geojson [--json] [--plot FILE.png|svg]
+    cmap export MAP.geojson --map-server OUT.yaml --resolution R
 
 ``--refine`` (beyond the paper) refines the model every K points (500 by
 default) and at the end, keeping Eq. (4) (:mod:`cmaplib.refine`).
 ``--dof 3`` drives the 0.4 m x 0.2 m car-like robot of Section 5 and
 identifies planar polygons in (x, y, theta / 2) (defaults: ``polygons``,
-operation set ``table2``).
+operation set ``table2``). ``--replay`` identifies the whole recorded stream
+unless ``--points N`` asks for its first N.
+
+``--map-out`` saves the identified map as GeoJSON (:mod:`cmaplib.mapfile`;
+``--with-points`` keeps the constrained points, so that ``--continue`` can
+integrate the rest of a replayed stream into it, giving the model the
+uninterrupted run gives). ``evaluate`` measures a saved map against a world:
+the numbers ``identify`` reported for it. ``export`` writes a map_server
+occupancy grid of the configuration space (:mod:`cmaplib.map_server`: plan on
+it with zero inflation).
 
 Bad input exits with status 2 and one line naming the file, field and value.
 """
@@ -22,12 +34,15 @@ import json
 import sys
 
 from .errors import InputError
-from .experiment import PAPER_DEFAULTS, RunSettings, run_identification, simulate
+from .experiment import PAPER_DEFAULTS, RunSettings, measure_map, run_identification, simulate
 from .identify import REFINE_EVERY
+from .map_server import write_map_server
+from .mapfile import read_map, write_map
 from .operations import OPERATION_SETS
 from .primitives import PRIMITIVE_SETS
+from .sim import load_world, robot_space
 from .sim.controllers import CONTACT_MODELS, CONTROLLERS
-from .stream import write_stream
+from .stream import atomic_write_text, read_stream, write_stream
 
 __all__ = ["main", "build_parser"]
 
@@ -72,7 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", required=True, help="CSV file to write")
 
     ident = commands.add_parser("identify", help="identify a map and report its quality")
-    world_options(ident, 1000)
+    world_options(ident, None)  # (1000, or the whole --replay stream)
     ident.add_argument("--replay", default=None, help="a recorded stream CSV instead of simulating")
     ident.add_argument("--primitives", choices=sorted(PRIMITIVE_SETS), default=None,
                        help="default: lines+arcs+cubics in 2-D, polygons in 3-D")
@@ -85,6 +100,26 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--refine", type=_positive_int, nargs="?", const=REFINE_EVERY, default=0, metavar="K",
                        help=f"beyond the paper: refine every K points and at the end (K = {REFINE_EVERY})")
     ident.add_argument("--json", action="store_true", help="print one JSON object")
+    ident.add_argument("--map-out", default=None, metavar="MAP.geojson", help="save the identified map")
+    ident.add_argument("--with-points", action="store_true", help="save the constrained points in the map too")
+    ident.add_argument("--continue", dest="resume", default=None, metavar="MAP.geojson",
+                       help="start from a map saved with --with-points; --replay gives the whole stream")
+    ident.add_argument("--plot", default=None, metavar="FILE.png|svg", help="draw the map over the world")
+
+    evaluate = commands.add_parser("evaluate", help="measure a saved map against a world")
+    evaluate.add_argument("environment", metavar="ENV",
+                          help="a name in environments/, or a .geojson or map_server .yaml path")
+    evaluate.add_argument("map", metavar="MAP.geojson")
+    evaluate.add_argument("--robot-radius", type=float, default=None, help="default: the map's")
+    evaluate.add_argument("--eps", type=float, default=None, help="default: the map's")
+    evaluate.add_argument("--json", action="store_true", help="print one JSON object")
+    evaluate.add_argument("--plot", default=None, metavar="FILE.png|svg", help="draw the map over the world")
+
+    export = commands.add_parser("export", help="write a saved map for other tools")
+    export.add_argument("map", metavar="MAP.geojson")
+    export.add_argument("--map-server", required=True, metavar="OUT.yaml",
+                        help="a map_server occupancy grid of the configuration space (PGM beside it)")
+    export.add_argument("--resolution", type=float, default=0.05, help="cell size [m] (0.05)")
     return parser
 
 
@@ -135,6 +170,12 @@ def _summary(result: dict) -> str:
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
+        if args.command == "evaluate":
+            return _evaluate(args)
+        if args.command == "export":
+            return _export(args)
+        if args.command == "identify" and args.points is None:  # (the whole stream, or the paper's 1000)
+            args.points = len(read_stream(args.replay)) if args.replay else 1000
         settings = _settings(args)
         if args.command == "simulate":
             if settings.points is None or args.points is None:
@@ -142,8 +183,23 @@ def main(argv=None) -> int:
             write_stream(args.out, simulate(settings))
             print(f"wrote {settings.points} constrained points to {args.out}")
             return 0
-        rows, _, _ = run_identification(settings)
+        if args.with_points and not args.map_out:
+            raise InputError("arguments", "--with-points", True, "saves points in the map of --map-out MAP")
+        resume = None
+        if args.resume:
+            if not args.replay:
+                raise InputError("arguments", "--continue", args.resume, "continues a recorded stream: give --replay")
+            resume = read_map(args.resume)
+        rows, identifier, _ = run_identification(settings, resume=resume)
         result = rows[-1]
+        space = settings.space()
+        if args.map_out:
+            write_map(identifier.model_, args.map_out, eps=settings.eps, robot_radius=space.robot_radius,
+                      world=settings.environment, period=settings.period, points_seen=result["points"],
+                      with_points=args.with_points)
+        if args.plot:
+            _plot(args.plot, space, identifier.model_, f"{space.world.name}: {result['primitives']} primitives, "
+                  f"coverage {result['coverage_percent']:.1f}%", settings.period)
     except InputError as error:
         print(f"cmap: error: {error}", file=sys.stderr)
         return 2
@@ -152,6 +208,71 @@ def main(argv=None) -> int:
     if hint:
         print(hint, file=sys.stderr)
     return 0
+
+
+def _evaluate(args) -> int:
+    """``cmap evaluate``: the quality numbers of a saved map against a world."""
+    saved = read_map(args.map)
+    eps = args.eps if args.eps is not None else saved.eps
+    if eps is None:
+        raise InputError(args.map, "eps", None, "the map does not say its eps: give --eps")
+    dimension = saved.model.primitives[0].dimension if saved.model.primitives else 2
+    radius = args.robot_radius if args.robot_radius is not None else saved.robot_radius
+    if dimension == 2 and radius is None:
+        raise InputError(args.map, "robot_radius", None, "the map does not say its robot radius: give --robot-radius")
+    space = robot_space(load_world(args.environment), dimension, radius if dimension == 2 else None)
+    result = {"environment": space.world.name, "map": args.map, "alpha": saved.model.alpha,
+              "beta": saved.model.beta, "eps": eps, "robot_radius": radius, "f_err": saved.f_err,
+              **measure_map(saved.model, space, eps, saved.period)}
+    if args.plot:
+        _plot(args.plot, space, saved.model, f"{space.world.name}: {result['primitives']} primitives, "
+              f"coverage {result['coverage_percent']:.1f}%", saved.period)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"{args.map} on {space.world.name}: {result['primitives']} primitives, coverage "
+              f"{result['coverage_percent']:.1f}%, precision {result['precision_percent']:.1f}%, "
+              f"{result['false_joins']} false joins; {result['map_bytes_ours']} bytes ours, "
+              f"{result['map_bytes_compact']} compact")
+    return 0
+
+
+def _export(args) -> int:
+    """``cmap export``: a saved map for other tools (a map_server grid)."""
+    saved = read_map(args.map)
+    yaml_path, pgm = write_map_server(saved.model, args.map_server, args.resolution, source=args.map)
+    print(f"wrote {yaml_path} and {pgm} (configuration space at {args.resolution:g} m: plan with zero inflation)")
+    return 0
+
+
+def _plot(path: str, space, model, title: str, period=None) -> None:
+    """Draw the map over the world into ``path`` (.png or .svg), atomically."""
+    import io
+    from pathlib import Path
+
+    suffix = Path(path).suffix.lower()
+    if suffix not in (".png", ".svg"):
+        raise InputError("arguments", "--plot", path, "must end in .png or .svg")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_map, plot_polygons, plot_world
+
+    fig, ax = plt.subplots(figsize=(8, 8))
+    if model.primitives and model.primitives[0].dimension == 3:
+        plot_world(space.world, ax, color="0.55", linewidth=0.8)
+        plot_polygons(model, ax, period=period)
+        ax.set_title(title)
+    else:
+        plot_map(space, model, ax, title=title)
+    ax.set_aspect("equal")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=suffix[1:], dpi=110, bbox_inches="tight",
+                metadata={"Software": None} if suffix == ".png" else {"Date": None})
+    plt.close(fig)
+    atomic_write_text(path, buffer.getvalue())
 
 
 def fragmentation_hint(result: dict) -> str:

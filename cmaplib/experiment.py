@@ -26,7 +26,7 @@ from .sim.explore import grid_graph, least_segment_distance
 from .stream import Stream, read_stream
 from .synthetic import points_on_curves
 
-__all__ = ["RunSettings", "simulate", "run_identification", "warm_up", "PAPER_DEFAULTS"]
+__all__ = ["RunSettings", "simulate", "run_identification", "measure_map", "warm_up", "PAPER_DEFAULTS"]
 
 #: The paper's settings (Section 4.2): alpha, beta, eps, robot radius, step.
 PAPER_DEFAULTS = {"alpha": 0.002, "beta": 0.1, "eps": 0.01, "robot_radius": 0.5, "step": 0.01}
@@ -135,7 +135,7 @@ def _check_inside(stream: Stream, space, source: str, eps: float) -> None:
                          f"outside the boundary of {space.world.name} ({int((~inside).sum())} such points)")
 
 
-def run_identification(settings: RunSettings, stream: Stream | None = None, space=None):
+def run_identification(settings: RunSettings, stream: Stream | None = None, space=None, resume=None):
     """Simulate (or replay), identify and measure.
 
     Parameters
@@ -145,6 +145,11 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         A stream to identify instead of simulating one.
     space : ConfigurationSpace, optional
         The settings' configuration space, when the caller has built it.
+    resume : SavedMap, optional
+        A map saved with its points after ``points_seen`` points of this
+        stream (:func:`cmaplib.mapfile.read_map`): the identification starts
+        from it and integrates the rest (``ConstraintIdentifier.start_from``);
+        its alpha and beta must be the settings'.
 
     Returns
     -------
@@ -172,10 +177,13 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         stream = simulate(settings, space)
     seconds_simulate = time.perf_counter() - started
     identifier = ConstraintIdentifier(**settings.identifier_options())
+    done = 0
+    if resume is not None:
+        done = _resume(identifier, resume, settings, len(stream))
     points = space.to_identification(stream.points)
     measure = _MEASURES[space.dimension](settings, space, stream, points)
-    checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints} | {len(stream)})
-    rows, done, seconds_identify = [], 0, 0.0
+    checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints if c > done} | {len(stream)})
+    rows, seconds_identify = [], 0.0
     for checkpoint in checkpoints:
         started = time.perf_counter()
         for i in range(done, checkpoint):
@@ -209,6 +217,21 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             "points_per_second": checkpoint / seconds_identify if seconds_identify > 0 else float("inf"),
         })
     return rows, identifier, stream
+
+
+def _resume(identifier, saved, settings: RunSettings, length: int) -> int:
+    """Start ``identifier`` from the saved map; return how many of the stream's points it holds."""
+    source = saved.source
+    for name in ("alpha", "beta"):
+        if getattr(saved.model, name) != getattr(settings, name):
+            raise InputError(source, name, getattr(settings, name),
+                             f"the map was identified with {name} {getattr(saved.model, name)!r}: "
+                             f"continue it with the same")
+    seen = saved.points_seen if saved.points_seen is not None else saved.model.n
+    if seen > length:
+        raise InputError(source, "points_seen", seen, f"the map holds more points than the stream's {length}")
+    identifier.start_from(saved.model, seen)
+    return seen
 
 
 class _DiscMeasures:
@@ -256,6 +279,20 @@ class _CarMeasures:
 
 #: What a run measures, by the dimension of its configuration space.
 _MEASURES = {2: _DiscMeasures, 3: _CarMeasures}
+
+
+def measure_map(model, space, eps: float, period=None) -> dict:
+    """The quality numbers of any model against a space: what a run reports of its model (``cmap evaluate``).
+
+    ``quality_report`` in 2-D (the default sample spacing), ``quality_report_3d``
+    on the car's constraint surface in 3-D, with ``single_points``; no ground
+    truth (that needs the stream).
+    """
+    if space.dimension == 3:
+        report = quality_report_3d(model, space.world, eps, constraint_surface_samples(space.world))
+    else:
+        report = quality_report(model, space, eps)
+    return {**report, "single_points": single_points(model)}
 
 
 def _compile_shared(stage=lambda name: None) -> None:

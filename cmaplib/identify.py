@@ -243,6 +243,33 @@ class ConstraintIdentifier:
         """The current G(n) as an immutable :class:`ConstraintModel`."""
         return ConstraintModel(tuple(self.primitives_), self.alpha, self.beta)
 
+    def start_from(self, model, n_points: int | None = None):
+        """Make ``model`` the current G(n), to integrate the rest of a stream with :meth:`partial_fit`.
+
+        ``model`` (a :class:`ConstraintModel`, as :func:`cmaplib.mapfile.read_map`
+        reads it saved with its points) holds what an identifier had after
+        ``n_points`` points (its n by default); the primitives take their
+        places in its order. Continuing the stream from there gives the model
+        the uninterrupted run gives, bit for bit (tested), for the paper's
+        greedy; a refining identifier would lack the paths before the save,
+        so it is refused.
+        """
+        self._reset()
+        if self._refine_every:
+            raise InputError("parameters", "refine", self.refine,
+                             "a model cannot be continued with refinement (the paths before it are not kept)")
+        for index, primitive in enumerate(model.primitives):
+            if primitive.kind not in self._kinds:
+                raise InputError("map", f"features[{index}].properties.kind", primitive.kind,
+                                 f"not in the identifier's primitives {list(self._kinds)}")
+            if len(primitive.points) != primitive.n_points:
+                raise InputError("map", f"features[{index}].properties.points", None,
+                                 "the map was saved without its points: it can be evaluated, not continued "
+                                 "(save it with --with-points)")
+            self._state.apply(Change((), (primitive,)))
+        self.n_points_ = model.n if n_points is None else int(n_points)
+        return self
+
     def refine_model(self, whole: bool = False) -> int:
         """Refine the model now (:func:`cmaplib.refine.refine`): the primitives changed since the last refinement.
 

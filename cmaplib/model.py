@@ -17,8 +17,12 @@ __all__ = ["ConstraintModel", "ModelState", "f_err", "primitive_errors", "n_comb
 
 
 def primitive_errors(primitives, beta: float) -> list[float]:
-    """Eq. (3) of each primitive, recomputed from its points: ``sum_i dist(prim_j, x_i) + beta * length / n_j``."""
-    return [primitive_error(float(np.sum(p.distance(p.points))), p.length, p.n_points, beta) for p in primitives]
+    """Eq. (3) of each primitive, recomputed from its points: ``sum_i dist(prim_j, x_i) + beta * length / n_j``.
+
+    A primitive read from a map saved without its points (:mod:`cmaplib.mapfile`) has its saved residual.
+    """
+    return [primitive_error(float(np.sum(p.distance(p.points))) if len(p.points) == p.n_points else p.residual,
+                            p.length, p.n_points, beta) for p in primitives]
 
 
 def f_err(primitives, alpha: float, beta: float) -> float:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
+from .compact import compact_bytes
 from .model import ConstraintModel, map_bytes
 
 __all__ = ["constraint_samples", "coverage_percent", "precision_percent", "false_joins",
@@ -163,6 +164,7 @@ def quality_report(model: ConstraintModel, space, eps: float, spacing: float = S
         "constraint_length": space.constraint_length,
         "map_bytes": sizes["paper"],
         "map_bytes_ours": sizes["ours"],
+        "map_bytes_compact": compact_bytes(model, eps),
         "grid_bytes_10cm": occupancy_grid_bytes(bounds, 0.1),
         "grid_bytes_1cm": occupancy_grid_bytes(bounds, 0.01),
     }

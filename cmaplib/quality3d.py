@@ -22,6 +22,7 @@ import numpy as np
 import shapely
 from scipy.spatial import cKDTree
 
+from .compact import compact_bytes
 from .model import ConstraintModel, map_bytes
 from .periodic import image_offsets
 from .quality import occupancy_grid_bytes
@@ -128,6 +129,7 @@ def quality_report_3d(model: ConstraintModel, world, eps: float, samples: np.nda
         "samples": int(len(samples)),
         "map_bytes": None,  # the paper gives no size for a polygon
         "map_bytes_ours": sizes["ours"],
+        "map_bytes_compact": compact_bytes(model, eps),
         "grid_bytes_10cm": occupancy_grid_bytes(world.bounds, 0.1) * slices,
         "grid_bytes_1cm": occupancy_grid_bytes(world.bounds, 0.01) * slices,
     }

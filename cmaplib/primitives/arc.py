@@ -97,14 +97,23 @@ class ArcSegment(FittedPrimitive):
         """Map representation: centre, radius, start angle, sweep, inside flag (6 float64)."""
         return np.array([*self.center, self.radius, self.start_angle, self.sweep, float(self.inside)])
 
+    def polyline(self, tolerance: float = GEOMETRY_TOLERANCE) -> np.ndarray:
+        """Vertices (k, 2) of a polyline within ``tolerance`` of the arc, from its start to its end [m].
+
+        Chords of the angle ``2 arccos(1 - tolerance / R)`` stray at most
+        ``tolerance`` from the circle (at most 4096 of them); the straight
+        arc is its chord, a zero-length arc its point twice.
+        """
+        if self.is_straight or self.length == 0.0:
+            return self._ends.copy()
+        step = 2.0 * np.arccos(max(1.0 - tolerance / self.radius, -1.0))
+        count = int(min(max(np.ceil(self.sweep / max(step, 1e-12)), 2), 4096)) + 1
+        angles = self.start_angle + np.linspace(0.0, self.sweep, count)
+        return self.center + self.radius * np.c_[np.cos(angles), np.sin(angles)]
+
     def _make_geometry(self) -> shapely.Geometry:
         """A polyline within ``GEOMETRY_TOLERANCE`` of the arc (a Point when zero-length)."""
         if self.length == 0.0:
             return shapely.Point(self._ends[0])
-        if self.is_straight:
-            return shapely.linestrings(self._ends)
-        step = 2.0 * np.arccos(max(1.0 - GEOMETRY_TOLERANCE / self.radius, -1.0))
-        count = int(min(max(np.ceil(self.sweep / max(step, 1e-12)), 2), 4096)) + 1
-        angles = self.start_angle + np.linspace(0.0, self.sweep, count)
-        return shapely.linestrings(self.center + self.radius * np.c_[np.cos(angles), np.sin(angles)])
+        return shapely.linestrings(self.polyline())
 

@@ -128,7 +128,10 @@ class FittedPrimitive:
     #: The kind's code in the compiled kernels (``kernels.LINE``, ...); None for a kind they do not fit.
     code: ClassVar[int | None] = None
 
-    __slots__ = ("points", "directions", "_residual", "_geometry")
+    __slots__ = ("points", "directions", "_n_points", "_residual", "_geometry")
+
+    #: Slots that are not the fitted shape: the points (stored apart), the cached geometry.
+    _NOT_STATE = ("points", "directions", "_geometry")
 
     def __init__(self, points, directions=None):
         points = as_points(points, dimension=self.dimension)
@@ -145,6 +148,7 @@ class FittedPrimitive:
         directions.setflags(write=True)
         object.__setattr__(self, "points", points)
         object.__setattr__(self, "directions", directions)
+        object.__setattr__(self, "_n_points", points.shape[0])
         object.__setattr__(self, "_residual", float(self._fit()))
         points.setflags(write=False)
         directions.setflags(write=False)
@@ -184,6 +188,56 @@ class FittedPrimitive:
         self._settle(points, directions)
         return self
 
+    @classmethod
+    def _state_slots(cls) -> tuple[str, ...]:
+        """The slots the fit sets (the shape, n_j, the residual), in a fixed order."""
+        slots = [slot for klass in reversed(cls.__mro__) for slot in getattr(klass, "__slots__", ())]
+        return tuple(slot for slot in slots if slot not in cls._NOT_STATE)
+
+    @classmethod
+    def state_fields(cls) -> tuple[str, ...]:
+        """:meth:`state`'s keys: the names of the slots the fit sets, without a leading underscore."""
+        return tuple(slot.lstrip("_") for slot in cls._state_slots())
+
+    def state(self) -> dict:
+        """What the fit set, by :meth:`state_fields` name: every parameter, exactly (arrays are copies).
+
+        With :meth:`from_state` it rebuilds the primitive without fitting it
+        again: the same parameters to the bit, hence the same distances
+        (:mod:`cmaplib.mapfile` saves maps so).
+        """
+        values = {}
+        for slot in self._state_slots():
+            value = getattr(self, slot)
+            values[slot.lstrip("_")] = value.copy() if isinstance(value, np.ndarray) else value
+        return values
+
+    @classmethod
+    def from_state(cls, state: dict, points=None, directions=None):
+        """The primitive whose fit set ``state`` (:meth:`state`), with its points when given.
+
+        Without points the primitive has none (``points`` of shape (0, d)) but
+        keeps its n_j and residual, so its err_j (Eq. 3) is the saved one; it
+        measures distances and draws as the saved primitive. Raises
+        ``KeyError`` naming a missing field.
+        """
+        self = object.__new__(cls)
+        for slot in cls._state_slots():
+            value = state[slot.lstrip("_")]
+            if isinstance(value, np.ndarray):
+                value = value.copy()
+                value.setflags(write=False)
+            object.__setattr__(self, slot, value)
+        d = cls.dimension
+        points = np.empty((0, d)) if points is None else np.array(points, dtype=np.float64).reshape(-1, d)
+        directions = (np.zeros_like(points) if directions is None
+                      else np.array(directions, dtype=np.float64).reshape(-1, d))
+        for array in (points, directions):
+            array.setflags(write=False)
+        object.__setattr__(self, "points", points)
+        object.__setattr__(self, "directions", directions)
+        return self
+
     def with_point(self, point, direction=None):
         """The same kind of primitive refitted with one more point (a join, 4.2.2)."""
         point = np.asarray(point, dtype=float).reshape(1, self.dimension)
@@ -197,7 +251,7 @@ class FittedPrimitive:
     @property
     def n_points(self) -> int:
         """Number of constrained points assigned, n_j."""
-        return self.points.shape[0]
+        return self._n_points
 
     @property
     def residual(self) -> float:

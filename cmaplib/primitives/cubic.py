@@ -94,6 +94,22 @@ class CubicSegment(FittedPrimitive):
         """Map representation: a, b, c, d (in u), x0, scale, x_min, x_max (8 float64)."""
         return np.array([*self.coefficients_u, self.x0, self.scale, self.x_min, self.x_max])
 
+    def polyline(self, tolerance: float = 1e-4) -> np.ndarray:
+        """Vertices (k, 2) of a polyline within ``tolerance`` of the cubic, from ``x_min`` to ``x_max`` [m].
+
+        A chord of width h strays from the curve by at most h^2 / 8 max |f''|
+        (vertically, hence also in distance); f'' is linear in x, largest at
+        an extent. At most 4096 chords.
+        """
+        if self.x_max == self.x_min:
+            return self.evaluate_xy([self.x_min, self.x_max])
+        a, b, _, _ = self.coefficients_u
+        curvature = max(abs(6.0 * a * (x - self.x0) / self.scale + 2.0 * b)
+                        for x in (self.x_min, self.x_max)) / self.scale ** 2
+        width = self.x_max - self.x_min
+        count = 1 if curvature == 0.0 else int(min(np.ceil(width / np.sqrt(8.0 * tolerance / curvature)), 4096))
+        return self.evaluate_xy(np.linspace(self.x_min, self.x_max, max(count, 1) + 1))
+
     def _make_geometry(self) -> shapely.Geometry:
         """The distance samples as a LineString (a Point when zero-width)."""
         if self.x_max == self.x_min:

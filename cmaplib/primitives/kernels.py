@@ -41,6 +41,8 @@ __all__ = [
     "arc_parameter",
     "cubic_normal_equations",
     "cubic_fit",
+    "cubic_samples",
+    "circumcenter",
     "primitive_error",
     "cubic_distance",
     "cubic_evaluate",
@@ -308,7 +310,7 @@ def line_fit(points, directions):
 
 
 @kernel
-def _circumcenter(a, b, c):
+def circumcenter(a, b, c):
     """Centre of the circle through three non-collinear points."""
     b, c = b - a, c - a
     d = 2.0 * (b[0] * c[1] - b[1] * c[0])
@@ -381,7 +383,7 @@ def _arc_fit(points, directions):
         return (ArcFit(0.5 * (p + q), radius, 0.0, 0.0, False, True, ends, chord_length, np.sum(distances)),
                 distances, np.zeros(n))
     r = points[k].copy()
-    center = _circumcenter(p, q, r)
+    center = circumcenter(p, q, r)
     radius = (np.hypot(p[0] - center[0], p[1] - center[1]) + np.hypot(q[0] - center[0], q[1] - center[1])
               + np.hypot(r[0] - center[0], r[1] - center[1])) / 3.0
     raw, norm = np.empty(n), np.empty(n)
@@ -532,6 +534,22 @@ def _distinct_up_to(values, most):
 
 
 @kernel
+def cubic_samples(coefficients, x0, scale, x_min, x_max):
+    """The cubic's ``DISTANCE_SAMPLES`` samples (its distance function) and its length by ``LENGTH_CHORDS`` chords.
+
+    Of ``y = cubic_evaluate(coefficients, x0, scale, x)`` between the extents
+    (4.1.3): the samples evenly spaced in x, shape (``DISTANCE_SAMPLES``, 2),
+    and the sum of the chords [m].
+    """
+    samples = np.empty((DISTANCE_SAMPLES, 2))
+    samples[:, 0] = np.linspace(x_min, x_max, DISTANCE_SAMPLES)
+    samples[:, 1] = cubic_evaluate(coefficients, x0, scale, samples[:, 0])
+    cx = np.linspace(x_min, x_max, LENGTH_CHORDS + 1)
+    cy = cubic_evaluate(coefficients, x0, scale, cx)
+    return samples, np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
+
+
+@kernel
 def _cubic_fit(points):
     """``cubic_fit``, and each point's distance to the samples."""
     x, y = points[:, 0], points[:, 1]
@@ -553,12 +571,7 @@ def _cubic_fit(points):
         coefficients[3 - degree:] = solution
     i, j = farthest_pair(points)
     x_min, x_max = min(x[i], x[j]), max(x[i], x[j])
-    samples = np.empty((DISTANCE_SAMPLES, 2))
-    samples[:, 0] = np.linspace(x_min, x_max, DISTANCE_SAMPLES)
-    samples[:, 1] = cubic_evaluate(coefficients, x0, scale, samples[:, 0])
-    cx = np.linspace(x_min, x_max, LENGTH_CHORDS + 1)
-    cy = cubic_evaluate(coefficients, x0, scale, cx)
-    length = np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
+    samples, length = cubic_samples(coefficients, x0, scale, x_min, x_max)
     distances = cubic_distance(points, samples)
     return CubicFit(coefficients, x0, scale, x_min, x_max, samples, length, np.sum(distances)), distances
 

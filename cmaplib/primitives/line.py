@@ -70,6 +70,10 @@ class LineSegment(FittedPrimitive):
         """Map representation: end-points and normal, 6 float64 (48 bytes)."""
         return np.concatenate([self.start, self.end, self.normal])
 
+    def polyline(self, tolerance: float = 0.0) -> np.ndarray:
+        """Vertices (2, 2) of the segment, ``start`` then ``end``, exact whatever the tolerance [m]."""
+        return np.array([self.start, self.end])
+
     def _make_geometry(self) -> shapely.Geometry:
         """The segment as a shapely LineString (a Point when zero-length)."""
         if self.length == 0.0:
