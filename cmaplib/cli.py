@@ -24,6 +24,13 @@ the numbers ``identify`` reported for it. ``export`` writes a map_server
 occupancy grid of the configuration space (:mod:`cmaplib.map_server`: plan on
 it with zero inflation).
 
+``--json`` prints strict JSON: a number that is not finite (``travelled`` of
+a stream recorded without it, say) is null. On a terminal ``identify`` shows
+a progress bar on stderr (``--quiet``: none); a run of a million points or
+more says first what memory it needs, and one the machine cannot hold is
+refused with the numbers. Ctrl-C ends a run with status 130 and one line;
+every file is written atomically, so none is left half-written.
+
 Bad input exits with status 2 and one line naming the file, field and value.
 """
 
@@ -31,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from .errors import InputError
@@ -100,6 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--refine", type=_positive_int, nargs="?", const=REFINE_EVERY, default=0, metavar="K",
                        help=f"beyond the paper: refine every K points and at the end (K = {REFINE_EVERY})")
     ident.add_argument("--json", action="store_true", help="print one JSON object")
+    ident.add_argument("--quiet", action="store_true", help="no progress bar on a terminal")
     ident.add_argument("--map-out", default=None, metavar="MAP.geojson", help="save the identified map")
     ident.add_argument("--with-points", action="store_true", help="save the constrained points in the map too")
     ident.add_argument("--continue", dest="resume", default=None, metavar="MAP.geojson",
@@ -167,15 +176,34 @@ def _summary(result: dict) -> str:
     ])
 
 
+#: Memory a run needs for each constrained point, measured (docs/decisions.md, "Long runs") [bytes].
+BYTES_PER_POINT = 4096
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    done = {"points": 0}
+    try:
+        return _main(args, done)
+    except KeyboardInterrupt:  # (every file is written atomically: nothing half-written is left)
+        print(f"cmap: interrupted after {done['points']} identified points; no file written", file=sys.stderr)
+        return 130
+
+
+def _main(args, done) -> int:
     try:
         if args.command == "evaluate":
             return _evaluate(args)
         if args.command == "export":
             return _export(args)
-        if args.command == "identify" and args.points is None:  # (the whole stream, or the paper's 1000)
-            args.points = len(read_stream(args.replay)) if args.replay else 1000
+        if args.command == "identify" and args.replay:  # the whole stream unless --points asks for fewer
+            length = len(read_stream(args.replay))
+            if args.points is not None and args.points > length:
+                print(f"cmap: note: {args.replay} holds {length} points, fewer than --points {args.points}: "
+                      f"identifying all {length}", file=sys.stderr)
+            args.points = length if args.points is None else min(args.points, length)
+        elif args.command == "identify" and args.points is None:
+            args.points = 1000
         settings = _settings(args)
         if args.command == "simulate":
             if settings.points is None or args.points is None:
@@ -190,7 +218,13 @@ def main(argv=None) -> int:
             if not args.replay:
                 raise InputError("arguments", "--continue", args.resume, "continues a recorded stream: give --replay")
             resume = read_map(args.resume)
-        rows, identifier, _ = run_identification(settings, resume=resume)
+        _check_memory(settings.points)
+        with _progress_bar(settings.points, args.quiet) as bar:
+            def progress(count, total):
+                bar(count)
+                done["points"] = count
+
+            rows, identifier, _ = run_identification(settings, resume=resume, progress=progress)
         result = rows[-1]
         space = settings.space()
         if args.map_out:
@@ -203,11 +237,58 @@ def main(argv=None) -> int:
     except InputError as error:
         print(f"cmap: error: {error}", file=sys.stderr)
         return 2
-    print(json.dumps(result) if args.json else _summary(result))
+    print(json.dumps(strict_json(result), allow_nan=False) if args.json else _summary(result))
     hint = fragmentation_hint(result)
     if hint:
         print(hint, file=sys.stderr)
     return 0
+
+
+def _check_memory(points: int) -> None:
+    """Say what a long run needs; refuse one the machine cannot hold (an InputError with the numbers)."""
+    need = points * BYTES_PER_POINT
+    available = _available_memory()
+    if available is not None and need > available:
+        raise InputError("arguments", "--points", points,
+                         f"needs about {need / 2**30:.1f} GiB ({BYTES_PER_POINT} bytes a point), more than the "
+                         f"{available / 2**30:.1f} GiB this machine has available")
+    if points >= 1_000_000:
+        shown = "" if available is None else f" of the {available / 2**30:.1f} GiB available"
+        print(f"cmap: note: {points} points need about {need / 2**30:.1f} GiB{shown}", file=sys.stderr)
+
+
+def _available_memory() -> int | None:
+    """Bytes of memory available to a new process (Linux's MemAvailable), or None where unknown."""
+    try:
+        for line in open("/proc/meminfo", encoding="ascii"):
+            if line.startswith("MemAvailable:"):
+                return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+class _progress_bar:
+    """A tqdm bar of identified points on stderr when it is a terminal (not with --quiet); a no-op otherwise."""
+
+    def __init__(self, total: int, quiet: bool):
+        self.bar = None
+        if not quiet and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit=" points", file=sys.stderr, leave=False, dynamic_ncols=True)
+
+    def __enter__(self):
+        return self.update
+
+    def update(self, count: int) -> None:
+        if self.bar is not None:
+            self.bar.update(count - self.bar.n)
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.close()
+        return False
 
 
 def _evaluate(args) -> int:
@@ -228,7 +309,7 @@ def _evaluate(args) -> int:
         _plot(args.plot, space, saved.model, f"{space.world.name}: {result['primitives']} primitives, "
               f"coverage {result['coverage_percent']:.1f}%", saved.period)
     if args.json:
-        print(json.dumps(result))
+        print(json.dumps(strict_json(result), allow_nan=False))
     else:
         print(f"{args.map} on {space.world.name}: {result['primitives']} primitives, coverage "
               f"{result['coverage_percent']:.1f}%, precision {result['precision_percent']:.1f}%, "
@@ -275,13 +356,24 @@ def _plot(path: str, space, model, title: str, period=None) -> None:
     atomic_write_text(path, buffer.getvalue())
 
 
+def strict_json(value):
+    """``value`` with every non-finite float (NaN, inf) as None: what ``--json`` prints is strict JSON."""
+    if isinstance(value, dict):
+        return {key: strict_json(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict_json(item) for item in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
 def fragmentation_hint(result: dict) -> str:
     """One line for a run whose map is mostly single points, saying what to try ('' otherwise).
 
     Mostly: more than half of the primitives hold one point (docs/decisions.md, "The hint").
     """
     primitives, single = result["primitives"], result.get("single_points") or 0
-    if primitives == 0 or single <= primitives / 2:
+    if primitives == 0 or single <= primitives / 2 or result["alpha"] >= result["eps"]:
         return ""
     return (f"cmap: note: {single} of {primitives} primitives hold a single point ({single} of {result['points']} "
             f"points): alpha {result['alpha']:g} is below what joining these contacts costs (Eq. 3-4); try "

@@ -28,6 +28,9 @@ from .synthetic import points_on_curves
 
 __all__ = ["RunSettings", "simulate", "run_identification", "measure_map", "warm_up", "PAPER_DEFAULTS"]
 
+#: Identified points between two calls of ``run_identification``'s ``progress``.
+PROGRESS_EVERY = 250
+
 #: The paper's settings (Section 4.2): alpha, beta, eps, robot radius, step.
 PAPER_DEFAULTS = {"alpha": 0.002, "beta": 0.1, "eps": 0.01, "robot_radius": 0.5, "step": 0.01}
 #: The periodic axes of each robot's space (``RunSettings.dof`` -> ``period``), for ``periodic``.
@@ -135,7 +138,8 @@ def _check_inside(stream: Stream, space, source: str, eps: float) -> None:
                          f"outside the boundary of {space.world.name} ({int((~inside).sum())} such points)")
 
 
-def run_identification(settings: RunSettings, stream: Stream | None = None, space=None, resume=None):
+def run_identification(settings: RunSettings, stream: Stream | None = None, space=None, resume=None,
+                       progress=None):
     """Simulate (or replay), identify and measure.
 
     Parameters
@@ -150,6 +154,9 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         stream (:func:`cmaplib.mapfile.read_map`): the identification starts
         from it and integrates the rest (``ConstraintIdentifier.start_from``);
         its alpha and beta must be the settings'.
+    progress : callable, optional
+        ``progress(done, total)`` after every ``PROGRESS_EVERY`` identified
+        points and at the end (the command line's progress bar).
 
     Returns
     -------
@@ -188,6 +195,8 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         started = time.perf_counter()
         for i in range(done, checkpoint):
             identifier.partial_fit(points[i], stream.directions[i], stream.paths[i])
+            if progress is not None and (i + 1) % PROGRESS_EVERY == 0:
+                progress(i + 1, len(stream))
         if settings.refine and checkpoint == len(stream):  # (the end of the stream: every earlier checkpoint
             identifier.refine_model(whole=True)            # is the model the later steps start from)
         seconds_identify += time.perf_counter() - started
@@ -216,6 +225,8 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             "seconds_identify": seconds_identify,
             "points_per_second": checkpoint / seconds_identify if seconds_identify > 0 else float("inf"),
         })
+    if progress is not None:
+        progress(len(stream), len(stream))
     return rows, identifier, stream
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from .stream import atomic_write_text
 
-__all__ = ["save_table", "save_figure", "tables_dir", "figures_dir"]
+__all__ = ["save_table", "save_figure", "tables_dir", "figures_dir", "in_notebook"]
 
 
 def tables_dir(out_dir) -> Path:
@@ -46,7 +46,7 @@ def save_figure(figure, out_dir, name: str, dpi: int = 110, show: bool = True) -
     temporary = path.with_name(f".{path.name}.tmp")
     temporary.write_bytes(buffer.getvalue())
     temporary.replace(path)
-    if show and _in_notebook():
+    if show and in_notebook():
         import matplotlib.pyplot as plt
         from IPython.display import Image, display
 
@@ -55,7 +55,7 @@ def save_figure(figure, out_dir, name: str, dpi: int = 110, show: bool = True) -
     return path
 
 
-def _in_notebook() -> bool:
+def in_notebook() -> bool:
     """Whether this process is a notebook's kernel (an IPython kernel, not a terminal or a script)."""
     try:
         from IPython import get_ipython

@@ -96,10 +96,17 @@ def read_stream(path) -> Stream:
     """
     source = str(path)
     try:
-        text = Path(path).read_text()
+        text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError(source, "file", source, f"cannot read ({exc.strerror})") from None
-    rows = list(csv.reader(io.StringIO(text)))
+    except UnicodeDecodeError as exc:
+        raise InputError(source, "file", f"byte {exc.start}", "not UTF-8 text: not a stream CSV") from None
+    if "\0" in text:
+        raise InputError(source, "file", f"character {text.index(chr(0))}", "binary content: not a stream CSV")
+    try:
+        rows = list(csv.reader(io.StringIO(text)))
+    except csv.Error as exc:
+        raise InputError(source, "file", source, f"not CSV ({exc})") from None
     if not rows or rows[0][:2] != ["x", "y"]:
         raise InputError(source, "header", rows[0] if rows else None,
                          "the first two columns must be named x and y")
@@ -135,12 +142,15 @@ def read_stream(path) -> Stream:
     elif "path" in column:
         paths = []
         for r, row in enumerate(rows[1:]):
+            text = row[column["path"]] if column["path"] < len(row) else None
             try:
-                paths.append(np.array([[float(v) for v in pair.split()] for pair in row[column["path"]].split(";")
-                                       if pair.strip()]).reshape(-1, 2))
-            except ValueError:
-                raise InputError(source, f"line {r + 2}, column path", row[column["path"]],
-                                 "expected 'x y;x y;...'") from None
+                path = np.array([[float(v) for v in pair.split()] for pair in text.split(";")
+                                 if pair.strip()]).reshape(-1, 2)
+            except (ValueError, AttributeError):
+                raise InputError(source, f"line {r + 2}, column path", text, "expected 'x y;x y;...'") from None
+            if not np.all(np.isfinite(path)):
+                raise InputError(source, f"line {r + 2}, column path", text, "every vertex must be finite")
+            paths.append(path)
         paths = tuple(paths)
     else:
         paths = tuple(points[i:i + 1] for i in range(n))

@@ -21,12 +21,14 @@ import hashlib
 import json
 import os
 import pickle
+import time
 from pathlib import Path
 
 import pandas as pd
 
 from .errors import InputError
 from .experiment import RunSettings, run_identification, simulate
+from .results import in_notebook
 from .stream import atomic_write_text, read_stream, write_stream
 
 __all__ = ["run_sweep", "run_result", "grid", "TIMING_COLUMNS", "settings_key", "default_workers", "WORKERS_VARIABLE"]
@@ -138,12 +140,26 @@ def run_result(settings: RunSettings, cache_dir):
 
 
 def _progress(total: int, description: str, mode: str):
-    """A callable advancing a progress display: a tqdm bar, a few log lines, or nothing."""
+    """A callable advancing a progress display: a tqdm bar, one line updated in place, a few log lines, or nothing."""
     if mode == "bar":
         from tqdm.auto import tqdm
 
         bar = tqdm(total=total, desc=description)
         return bar.update, bar.close
+    if mode == "line":  # (a notebook: one output, updated in place and emptied at the end)
+        from IPython.display import display
+
+        state = {"done": 0, "started": time.perf_counter()}
+        handle = display({"text/plain": f"{description}: 0/{total}"}, raw=True, display_id=True)
+
+        def update(n=1):
+            state["done"] += n
+            seconds = time.perf_counter() - state["started"]
+            left = seconds / state["done"] * (total - state["done"])
+            handle.update({"text/plain": f"{description}: {state['done']}/{total}, about {left:.0f} s left"},
+                          raw=True)
+
+        return update, lambda: handle.update({"text/plain": ""}, raw=True)
     if mode == "lines":
         state = {"done": 0, "shown": -1}
 
@@ -205,8 +221,11 @@ def run_sweep(runs, cache_dir, n_jobs: int | None = None, backend: str = "loky",
     backend : {"loky", "dask"}
     scheduler : str, optional
         Dask scheduler address (or set ``CMAPLIB_DASK_SCHEDULER``).
-    progress : {"bar", "lines", "none"}, optional
-        Progress display; by default a bar, or log lines when ``CMAPLIB_BATCH`` is set.
+    progress : {"bar", "line", "lines", "none"}, optional
+        Progress display. By default, in a notebook one line updated in place
+        and emptied when the sweep ends (so that an executed notebook, and the
+        report, keep no progress); elsewhere a bar, or log lines when
+        ``CMAPLIB_BATCH`` is set.
 
     Returns
     -------
@@ -219,7 +238,7 @@ def run_sweep(runs, cache_dir, n_jobs: int | None = None, backend: str = "loky",
     n_jobs = default_workers() if n_jobs is None else n_jobs
     cache = Path(cache_dir)
     (cache / "runs").mkdir(parents=True, exist_ok=True)
-    progress = progress or ("lines" if os.environ.get("CMAPLIB_BATCH") else "bar")
+    progress = progress or ("line" if in_notebook() else "lines" if os.environ.get("CMAPLIB_BATCH") else "bar")
     streams = {}
     for run in runs:
         if not run.replay:

@@ -143,3 +143,47 @@ def test_the_paper_s_runs_keep_their_cache_names():
     assert settings_key(settings) == settings_key({k: v for k, v in dataclasses.asdict(settings).items()
                                                    if k != "refine"})
     assert settings_key(dataclasses.replace(settings, refine=500)) != settings_key(settings)
+
+
+def test_replay_takes_the_whole_stream_and_says_when_points_ask_more(tmp_path, capsys):
+    stream = tmp_path / "s.csv"
+    assert main(["simulate", "fig1_office", "--points", "120", "--out", str(stream)]) == 0
+    capsys.readouterr()
+    assert main(["identify", "fig1_office", "--replay", str(stream), "--json", "--alpha", "0.01"]) == 0
+    assert json.loads(capsys.readouterr().out)["points"] == 120  # all of it, not the default 1000's cut
+    assert main(["identify", "fig1_office", "--replay", str(stream), "--points", "50", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["points"] == 50
+    assert main(["identify", "fig1_office", "--replay", str(stream), "--points", "500", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["points"] == 120
+    assert "holds 120 points, fewer than --points 500" in captured.err
+
+
+def test_json_is_strict_with_null_for_what_is_not_finite(tmp_path, capsys):
+    stream = tmp_path / "xy.csv"
+    stream.write_text("x,y\n1.0,0.5\n2.0,0.5\n3.0,0.5\n")  # no travelled column: NaN before
+    assert main(["identify", "fig1_office", "--replay", str(stream), "--json"]) == 0
+    text = capsys.readouterr().out
+    result = json.loads(text, parse_constant=lambda name: pytest.fail(f"{name} is not JSON"))
+    assert result["travelled"] is None and result["points"] == 3
+
+
+def test_a_run_the_machine_cannot_hold_is_refused_with_the_numbers(capsys):
+    assert main(["identify", "aaai1994", "--points", str(10**12)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "GiB" in err and "--points" in err
+
+
+def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path):
+    import signal
+    import time
+
+    process = subprocess.Popen([sys.executable, "-m", "cmaplib", "identify", "aaai1994", "--points", "400000",
+                                "--map-out", str(tmp_path / "m.geojson"), "--quiet"],
+                               stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    time.sleep(4.0)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130
+    assert err.strip().startswith("cmap: interrupted after") and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []  # no map, no temporary file

@@ -275,3 +275,14 @@ def test_output_of_notebooks_running_together_is_prefixed_line_by_line():
     assert sink.getvalue() == "[fig02] runs 1/3\n"  # a partial line waits for its end
     stream.write(" 2/3\n")
     assert sink.getvalue() == "[fig02] runs 1/3\n[fig02] runs 2/3\n"
+
+
+def test_executed_notebooks_hold_no_progress_lines(quick):
+    # a sweep in a notebook shows one line updated in place and emptied at the end (cmaplib.sweep._progress)
+    progress = re.compile(r"^\s*(runs|streams): \d+/\d+", re.MULTILINE)
+    for name in NOTEBOOKS:
+        book = nbformat.read(quick / "notebooks" / f"{name}.ipynb", as_version=4)
+        for cell in book.cells:
+            for output in cell.get("outputs", []):
+                text = output.get("text", "") + str(output.get("data", {}).get("text/plain", ""))
+                assert not progress.search(text), (name, text[:200])

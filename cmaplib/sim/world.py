@@ -125,7 +125,7 @@ def load_world(name_or_path, start=None) -> World:
 def _load_geojson(path: Path) -> World:
     source = str(path)
     try:
-        data = json.loads(path.read_text())
+        data = json.loads(path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise InputError(source, "file", path.name, f"not valid JSON ({exc})") from None
     if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
@@ -193,7 +193,9 @@ def _geometry(source: str, field: str, raw) -> shapely.Geometry:
 def _load_map_server(path: Path) -> World:
     source = str(path)
     try:
-        meta = yaml.safe_load(path.read_text())
+        meta = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise InputError(source, "file", f"byte {exc.start}", "not UTF-8 text: not a map_server YAML") from None
     except yaml.YAMLError as exc:
         raise InputError(source, "file", path.name, f"not valid YAML ({exc})") from None
     if not isinstance(meta, dict):
