@@ -42,7 +42,7 @@ import math
 import sys
 
 from .errors import InputError
-from .experiment import PAPER_DEFAULTS, RunSettings, measure_map, run_identification, simulate
+from .experiment import PAPER_DEFAULTS, RunSettings, measure_map, run_identification, simulate_to
 from .identify import REFINE_EVERY
 from .map_server import write_map_server
 from .mapfile import read_map, write_map
@@ -50,7 +50,7 @@ from .operations import OPERATION_SETS
 from .primitives import PRIMITIVE_SETS
 from .sim import load_world, robot_space
 from .sim.controllers import CONTACT_MODELS, CONTROLLERS
-from .stream import atomic_write_text, read_stream, write_stream
+from .stream import atomic_write_text, read_stream
 
 __all__ = ["main", "build_parser"]
 
@@ -92,7 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     sim = commands.add_parser("simulate", help="record a stream of constrained points")
     world_options(sim, None)
-    sim.add_argument("--out", required=True, help="CSV file to write")
+    sim.add_argument("--out", required=True, help="CSV file to write (row by row; it appears when complete)")
+    sim.add_argument("--quiet", action="store_true", help="no progress bar on a terminal")
 
     ident = commands.add_parser("identify", help="identify a map and report its quality")
     world_options(ident, None)  # (1000, or the whole --replay stream)
@@ -186,7 +187,7 @@ def main(argv=None) -> int:
     try:
         return _main(args, done)
     except KeyboardInterrupt:  # (every file is written atomically: nothing half-written is left)
-        print(f"cmap: interrupted after {done['points']} identified points; no file written", file=sys.stderr)
+        print(f"cmap: interrupted after {done['points']} points; no file written", file=sys.stderr)
         return 130
 
 
@@ -208,8 +209,14 @@ def _main(args, done) -> int:
         if args.command == "simulate":
             if settings.points is None or args.points is None:
                 raise InputError("arguments", "--points", None, "simulate needs --points N")
-            write_stream(args.out, simulate(settings))
-            print(f"wrote {settings.points} constrained points to {args.out}")
+            _check_memory(1)  # (a stream written as it goes: flat memory)
+            with _progress_bar(settings.points, args.quiet) as bar:
+                def progress(count, total):
+                    bar(count)
+                    done["points"] = count
+
+                count = simulate_to(settings, args.out, progress=progress)
+            print(f"wrote {count} constrained points to {args.out}")
             return 0
         if args.with_points and not args.map_out:
             raise InputError("arguments", "--with-points", True, "saves points in the map of --map-out MAP")

@@ -23,7 +23,7 @@ from .quality3d import quality_report_3d
 from .sim import CarSpace, ConfigurationSpace, controller_class, load_world, make_controller, robot_space
 from .sim.cspace3d import constraint_surface_samples
 from .sim.explore import grid_graph, least_segment_distance
-from .stream import Stream, read_stream
+from .stream import Stream, StreamWriter, read_stream
 from .synthetic import points_on_curves
 
 __all__ = ["RunSettings", "simulate", "run_identification", "measure_map", "warm_up", "PAPER_DEFAULTS"]
@@ -115,6 +115,28 @@ class RunSettings:
 
 def simulate(settings: RunSettings, space=None) -> Stream:
     """The stream of constrained points a controller observes in the settings' world."""
+    return controller_of(settings, space).run(settings.points)
+
+
+def simulate_to(settings: RunSettings, path, space=None, progress=None) -> int:
+    """Simulate the settings' stream into the CSV ``path``, each contact written as it comes; return the count.
+
+    The same stream as :func:`simulate` (the same rows :func:`write_stream`
+    writes), in flat memory; the file appears when the stream is complete
+    (an interrupted run leaves none). ``progress(done, total)`` every
+    ``PROGRESS_EVERY`` contacts.
+    """
+    controller, count = controller_of(settings, space), 0
+    with StreamWriter(path, controller.space.dimension) as write:
+        for count, (point, direction, route, travelled) in enumerate(controller.contacts(settings.points), 1):
+            write(point, direction, travelled, route)
+            if progress is not None and count % PROGRESS_EVERY == 0:
+                progress(count, settings.points)
+    return count
+
+
+def controller_of(settings: RunSettings, space=None):
+    """The settings' controller in their space (built from the settings when not given), at its start."""
     if space is None:
         space = settings.space()
     options = {} if settings.heading is None else {"heading": settings.heading}
@@ -123,9 +145,8 @@ def simulate(settings: RunSettings, space=None) -> Stream:
     if settings.controller == "explore":  # it maps as it goes, with the settings the stream is identified with
         options["identifier"] = settings.identifier_options()
     # (the start is the space's: the settings' world holds it)
-    controller = make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
-                                 contact_model=settings.contact_model, **options)
-    return controller.run(settings.points)
+    return make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
+                           contact_model=settings.contact_model, **options)
 
 
 def _check_inside(stream: Stream, space, source: str, eps: float) -> None:

@@ -23,7 +23,7 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["Stream", "write_stream", "read_stream", "atomic_write_text"]
+__all__ = ["Stream", "StreamWriter", "write_stream", "read_stream", "atomic_write_text", "atomic_file"]
 
 
 @dataclass(frozen=True)
@@ -61,29 +61,69 @@ class Stream:
 
 def atomic_write_text(path, text: str | bytes) -> None:
     """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename: all or nothing."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "wb") if isinstance(text, bytes) else os.fdopen(handle, "w", newline="") as out:
-            out.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    with atomic_file(path, binary=isinstance(text, bytes)) as out:
+        out.write(text)
+
+
+class atomic_file:
+    """A file written through a temporary one beside it, renamed to ``path`` only when the block ends well.
+
+    An exception (Ctrl-C included) removes the temporary file: ``path`` is
+    either the whole new file or what it was before.
+    """
+
+    def __init__(self, path, binary: bool = False):
+        self.path, self.binary = Path(path), binary
+
+    def __enter__(self):
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        handle, self.temporary = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.", suffix=".tmp")
+        self.out = os.fdopen(handle, "wb") if self.binary else os.fdopen(handle, "w", newline="")
+        return self.out
+
+    def __exit__(self, kind, error, trace):
+        try:
+            self.out.close()
+            if kind is None:
+                os.replace(self.temporary, self.path)
+        finally:
+            if Path(self.temporary).exists():  # (the block failed, or the rename did)
+                Path(self.temporary).unlink()
+        return False
+
+
+class StreamWriter:
+    """Rows of a stream CSV written as they come, atomically (``with StreamWriter(path, d) as write: ...``).
+
+    ``write(point, direction, travelled, path)`` adds a row; the file appears
+    when the block ends without an exception. Floats are written with
+    ``repr`` so that a replay is exact.
+    """
+
+    def __init__(self, path, dimension: int = 2):
+        self.file = atomic_file(path)
+        self.axes = ["x", "y", "theta"] if dimension == 3 else ["x", "y"]
+        self.rows = 0
+
+    def __enter__(self):
+        self.writer = csv.writer(self.file.__enter__(), lineterminator="\n")
+        self.writer.writerow(self.axes + ["d" + a for a in self.axes] + ["travelled", "path"])
+        return self.write
+
+    def write(self, point, direction, travelled, route) -> None:
+        encoded = "" if route is None else ";".join(f"{float(a)!r} {float(b)!r}" for a, b in np.reshape(route, (-1, 2)))
+        self.writer.writerow([repr(float(v)) for v in (*point, *direction, travelled)] + [encoded])
+        self.rows += 1
+
+    def __exit__(self, *exc):
+        return self.file.__exit__(*exc)
 
 
 def write_stream(path, stream: Stream) -> None:
-    """Record a stream as CSV (atomically); floats are written with ``repr`` so a replay is exact."""
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    three = stream.points.shape[1] == 3
-    axes = ["x", "y", "theta"] if three else ["x", "y"]
-    writer.writerow(axes + ["d" + a for a in axes] + ["travelled", "path"])
-    for p, d, t, route in zip(stream.points, stream.directions, stream.travelled, stream.paths):
-        encoded = "" if route is None else ";".join(f"{float(a)!r} {float(b)!r}" for a, b in np.reshape(route, (-1, 2)))
-        writer.writerow([repr(float(v)) for v in (*p, *d, t)] + [encoded])
-    atomic_write_text(path, buffer.getvalue())
+    """Record a stream as CSV (atomically; :class:`StreamWriter`'s rows)."""
+    with StreamWriter(path, stream.points.shape[1]) as write:
+        for p, d, t, route in zip(stream.points, stream.directions, stream.travelled, stream.paths):
+            write(p, d, t, route)
 
 
 def read_stream(path) -> Stream:

@@ -187,3 +187,13 @@ def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path):
     assert process.returncode == 130
     assert err.strip().startswith("cmap: interrupted after") and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []  # no map, no temporary file
+
+
+def test_simulate_writes_as_it_goes_the_same_file(tmp_path, capsys):
+    from cmaplib.experiment import RunSettings, simulate
+    from cmaplib.stream import write_stream
+
+    assert main(["simulate", "nmah", "--points", "400", "--seed", "5", "--out", str(tmp_path / "a.csv")]) == 0
+    write_stream(tmp_path / "b.csv", simulate(RunSettings("nmah", points=400, seed=5)))
+    assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "b.csv"]  # (no temporary file left)

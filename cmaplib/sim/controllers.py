@@ -104,26 +104,36 @@ class Controller:
         ``info["finished"]`` says whether it did (a controller that explores
         until nothing is left, :class:`~cmaplib.sim.explore.ExploringController`).
         """
-        if not (isinstance(n_points, (int, np.integer)) and n_points > 0):
-            raise InputError("parameters", "points", n_points, "must be a whole number > 0")
         points, directions, paths, travelled = [], [], [], []
-        finished = False
-        for _ in range(n_points):
-            contact = self.next_contact()
-            if contact is None:
-                finished = True
-                break
-            point, direction, path = contact
+        for point, direction, path, distance in self.contacts(n_points):
             points.append(point)
             directions.append(direction)
             paths.append(path)
-            travelled.append(self.travelled)
+            travelled.append(distance)
         info = {"controller": self.name, "seed": self.seed, "step": self.step,
                 "contact_model": self.contact_model, "robot_radius": self.space.robot_radius,
-                "environment": self.space.world.name, "finished": finished}
+                "environment": self.space.world.name, "finished": self.finished}
         d = self.space.dimension
         return Stream(np.array(points).reshape(-1, d), np.array(directions).reshape(-1, d), tuple(paths),
                       np.array(travelled), info)
+
+    def contacts(self, n_points: int):
+        """Yield up to ``n_points`` contacts as ``(point, direction, path, travelled)``, one at a time.
+
+        What :meth:`run` collects; ``cmap simulate --out`` writes each as it
+        comes, so that its memory stays flat. ``finished`` tells afterwards
+        whether the controller finished before ``n_points``.
+        """
+        if not (isinstance(n_points, (int, np.integer)) and n_points > 0):
+            raise InputError("parameters", "points", n_points, "must be a whole number > 0")
+        self.finished = False
+        for _ in range(n_points):
+            contact = self.next_contact()
+            if contact is None:
+                self.finished = True
+                return
+            point, direction, path = contact
+            yield point, direction, path, self.travelled
 
     def _at(self, origin, direction, k):
         return origin + (k * self.step) * direction
