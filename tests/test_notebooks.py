@@ -108,7 +108,14 @@ def test_map_tables(quick):
 
 def test_sweep_tables(quick):
     t = table(quick, "fig05_06_primitive_sets")
-    assert len(t) == 2 * 2 * 3 * 2 and set(t["points"]) == {200, 400} and set(t["alpha"]) == {0.002, 0.01}
+    assert len(t) == 2 * 2 * 2 * 3 * 2 and set(t["points"]) == {200, 400} and set(t["alpha"]) == {0.002, 0.01}
+    assert set(t["refine"]) == {0, 500}  # the paper's greedy and the refined rows beside it
+    keys = ["environment", "alpha", "primitive_set", "points"]
+    paired = t[t["refine"] == 0].merge(t[t["refine"] == 500], on=keys, suffixes=("", "_refined"))
+    assert len(paired) == 24  # (400 points < 500: refined once, at the end, on the greedy's model: never higher)
+    assert (paired["f_err_mean_refined"] <= paired["f_err_mean"] + 1e-12).all()
+    before = paired[paired["points"] == 200]
+    assert (before["f_err_mean_refined"] == before["f_err_mean"]).all()  # (not refined yet at 200)
     t = table(quick, "fig07_operation_sets")
     assert list(t["refine"]) == [0] * 10 + [500] * 10  # the paper's greedy, then refined
     assert list(t["operation_set"]) == list("ABCDE") * 4 and list(t["alpha"]) == ([0.002] * 5 + [0.01] * 5) * 2
@@ -182,6 +189,12 @@ def test_gap_anatomy_tables(quick):
     parameters = QUICK_PARAMETERS["gap_anatomy"]
     assert sorted(set(t["points"])) == parameters["counts"] and set(t["alpha"]) == {0.002, 0.01}
     assert (t["coverage_ceiling_percent_mean"] >= t["truth_coverage_percent_mean"] - 1e-9).all()
+    # the refined curve: the same streams (the same ground-truth model at every count), exact contacts
+    assert set(t["refine"]) == {0, 500}
+    keys = ["environment", "contact_model", "alpha", "points"]
+    paired = t[t["refine"] == 0].merge(t[t["refine"] == 500], on=keys, suffixes=("", "_refined"))
+    assert len(paired) == len(t[t["refine"] == 500]) > 0 and set(paired["contact_model"]) == {"exact"}
+    assert (paired["truth_f_err_mean"] == paired["truth_f_err_mean_refined"]).all()
     # the ceiling rises with the points
     ceiling = table(quick, "gap_anatomy_ceiling").sort_values("points")
     assert ceiling["points"].tolist() == parameters["ceiling_counts"]
