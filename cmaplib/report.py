@@ -9,7 +9,7 @@ from pathlib import Path
 
 from .stream import atomic_write_text
 
-__all__ = ["build_report", "source_commit"]
+__all__ = ["build_report", "render_notebook", "source_commit"]
 
 
 def source_commit(root=None) -> str:
@@ -34,23 +34,44 @@ def _title(notebook: dict, fallback: str) -> str:
     return fallback
 
 
-def build_report(out_dir, names) -> Path:
-    """Render ``out_dir/notebooks/<name>.ipynb`` to ``out_dir/report/`` with an ``index.html``."""
+def render_notebook(out_dir, name: str) -> Path | None:
+    """Render ``out_dir/notebooks/<name>.ipynb`` to ``out_dir/report/<name>.html``; None when it has not run.
+
+    ``make reproduce`` renders each notebook as soon as it has run, while
+    the next one runs beside it; :func:`build_report` renders what is left.
+    """
     import nbformat
     from nbconvert import HTMLExporter
 
     out_dir = Path(out_dir)
+    path = out_dir / "notebooks" / f"{name}.ipynb"
+    if not path.exists():
+        return None
+    target = out_dir / "report" / f"{name}.html"
+    target.parent.mkdir(parents=True, exist_ok=True)
+    body, _ = HTMLExporter(template_name="lab", embed_images=True).from_notebook_node(
+        nbformat.read(path, as_version=4))
+    atomic_write_text(target, body)
+    return target
+
+
+def build_report(out_dir, names) -> Path:
+    """Render ``out_dir/notebooks/<name>.ipynb`` to ``out_dir/report/`` with an ``index.html``.
+
+    A notebook whose page is newer than it (:func:`render_notebook` ran
+    after it) is not rendered again.
+    """
+    out_dir = Path(out_dir)
     report = out_dir / "report"
     report.mkdir(parents=True, exist_ok=True)
-    exporter = HTMLExporter(template_name="lab", embed_images=True)
     entries = []
     for name in names:
         path = out_dir / "notebooks" / f"{name}.ipynb"
         if not path.exists():
             continue
-        notebook = nbformat.read(path, as_version=4)
-        body, _ = exporter.from_notebook_node(notebook)
-        atomic_write_text(report / f"{name}.html", body)
+        page = report / f"{name}.html"
+        if not page.exists() or page.stat().st_mtime < path.stat().st_mtime:
+            render_notebook(out_dir, name)
         raw = json.loads(path.read_text())
         run = raw.get("metadata", {}).get("papermill", {})
         when = f"executed {run['end_time'][:19].replace('T', ' ')} UTC in {run['duration']:.0f} s" if run.get(

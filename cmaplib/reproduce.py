@@ -28,7 +28,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .report import build_report
+from .report import build_report, render_notebook
 from .sweep import WORKERS_VARIABLE
 
 __all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME"]
@@ -202,6 +202,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             failed.set()  # (raised by future.result() below; no further notebook starts)
             raise
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
+        render_notebook(out_dir, name)  # (its page now, while the next notebook runs beside)
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         order = schedule(selected, out_dir, NOTEBOOK_DIR.parent / "results")
