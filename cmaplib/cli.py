@@ -42,7 +42,7 @@ import math
 import sys
 
 from .errors import InputError
-from .experiment import PAPER_DEFAULTS, RunSettings, measure_map, run_identification, simulate_to
+from .experiment import PAPER_DEFAULTS, RunSettings, measure_map, replayed, run_identification, simulate_to
 from .identify import REFINE_EVERY
 from .map_server import write_map_server
 from .mapfile import read_map, write_map
@@ -197,8 +197,10 @@ def _main(args, done) -> int:
             return _evaluate(args)
         if args.command == "export":
             return _export(args)
+        recorded = None
         if args.command == "identify" and args.replay:  # the whole stream unless --points asks for fewer
-            length = len(read_stream(args.replay))
+            recorded = read_stream(args.replay)
+            length = len(recorded)
             if args.points is not None and args.points > length:
                 print(f"cmap: note: {args.replay} holds {length} points, fewer than --points {args.points}: "
                       f"identifying all {length}", file=sys.stderr)
@@ -210,11 +212,7 @@ def _main(args, done) -> int:
             if settings.points is None or args.points is None:
                 raise InputError("arguments", "--points", None, "simulate needs --points N")
             _check_memory(1)  # (a stream written as it goes: flat memory)
-            with _progress_bar(settings.points, args.quiet) as bar:
-                def progress(count, total):
-                    bar(count)
-                    done["points"] = count
-
+            with _progress_bar(settings.points, args.quiet, done) as progress:
                 count = simulate_to(settings, args.out, progress=progress)
             print(f"wrote {count} constrained points to {args.out}")
             return 0
@@ -226,14 +224,11 @@ def _main(args, done) -> int:
                 raise InputError("arguments", "--continue", args.resume, "continues a recorded stream: give --replay")
             resume = read_map(args.resume)
         _check_memory(settings.points)
-        with _progress_bar(settings.points, args.quiet) as bar:
-            def progress(count, total):
-                bar(count)
-                done["points"] = count
-
-            rows, identifier, _ = run_identification(settings, resume=resume, progress=progress)
-        result = rows[-1]
         space = settings.space()
+        stream = None if recorded is None else replayed(settings, space, recorded)
+        with _progress_bar(settings.points, args.quiet, done) as progress:
+            rows, identifier, _ = run_identification(settings, stream, space, resume=resume, progress=progress)
+        result = rows[-1]
         if args.map_out:
             write_map(identifier.model_, args.map_out, eps=settings.eps, robot_radius=space.robot_radius,
                       world=settings.environment, period=settings.period, points_seen=result["points"],
@@ -276,10 +271,11 @@ def _available_memory() -> int | None:
 
 
 class _progress_bar:
-    """A tqdm bar of identified points on stderr when it is a terminal (not with --quiet); a no-op otherwise."""
+    """``progress(count, total)`` for a run: it records the count in ``done`` (what Ctrl-C reports) and
+    advances a tqdm bar on stderr when that is a terminal (not with --quiet)."""
 
-    def __init__(self, total: int, quiet: bool):
-        self.bar = None
+    def __init__(self, total: int, quiet: bool, done: dict):
+        self.bar, self.done = None, done
         if not quiet and sys.stderr.isatty():
             from tqdm import tqdm
 
@@ -288,7 +284,8 @@ class _progress_bar:
     def __enter__(self):
         return self.update
 
-    def update(self, count: int) -> None:
+    def update(self, count: int, total: int) -> None:
+        self.done["points"] = count
         if self.bar is not None:
             self.bar.update(count - self.bar.n)
 
@@ -311,7 +308,7 @@ def _evaluate(args) -> int:
     space = robot_space(load_world(args.environment), dimension, radius if dimension == 2 else None)
     result = {"environment": space.world.name, "map": args.map, "alpha": saved.model.alpha,
               "beta": saved.model.beta, "eps": eps, "robot_radius": radius, "f_err": saved.f_err,
-              **measure_map(saved.model, space, eps, saved.period)}
+              **measure_map(saved.model, space, eps)}
     if args.plot:
         _plot(args.plot, space, saved.model, f"{space.world.name}: {result['primitives']} primitives, "
               f"coverage {result['coverage_percent']:.1f}%", saved.period)

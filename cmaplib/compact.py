@@ -133,10 +133,8 @@ def _key_points(primitive):
         if primitive.x_max == primitive.x_min:
             return primitive.evaluate_xy([primitive.x_min]), False
         return primitive.evaluate_xy(np.linspace(primitive.x_min, primitive.x_max, 4)), False
-    if primitive.is_planar:
-        return primitive.vertices, False
-    ends = np.asarray(primitive._ends)
-    return (ends[:1] if primitive.length == 0.0 else ends), False
+    vertices = primitive.vertices  # (its two end-points when it spans no plane)
+    return (vertices[:1] if primitive.length == 0.0 else vertices), False
 
 
 def _decoded(kind: str, points: np.ndarray, side: bool):

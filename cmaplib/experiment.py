@@ -26,7 +26,8 @@ from .sim.explore import grid_graph, least_segment_distance
 from .stream import Stream, StreamWriter, read_stream
 from .synthetic import points_on_curves
 
-__all__ = ["RunSettings", "simulate", "run_identification", "measure_map", "warm_up", "PAPER_DEFAULTS"]
+__all__ = ["RunSettings", "simulate", "simulate_to", "controller_of", "replayed", "run_identification", "measure_map",
+           "warm_up", "PAPER_DEFAULTS"]
 
 #: Identified points between two calls of ``run_identification``'s ``progress``.
 PROGRESS_EVERY = 250
@@ -149,6 +150,22 @@ def controller_of(settings: RunSettings, space=None):
                            contact_model=settings.contact_model, **options)
 
 
+def replayed(settings: RunSettings, space, recorded: Stream | None = None) -> Stream:
+    """The first ``settings.points`` of the recorded stream ``settings.replay`` (read unless ``recorded``), checked.
+
+    Its columns must be the settings' degrees of freedom and its points
+    inside the world (within eps of its boundary).
+    """
+    stream = (read_stream(settings.replay) if recorded is None else recorded).head(settings.points)
+    if stream.points.shape[1] != settings.dof:
+        names = ["x", "y", "theta"]
+        raise InputError(settings.replay, "columns", names[:stream.points.shape[1]],
+                         f"a {settings.dof}-degree-of-freedom run needs {', '.join(names[:settings.dof])}"
+                         f"{'' if settings.dof == 3 else ' without theta'}")
+    _check_inside(stream, space, settings.replay, settings.eps)
+    return stream
+
+
 def _check_inside(stream: Stream, space, source: str, eps: float) -> None:
     """A replayed stream must lie in the world it is replayed in (within eps of its boundary)."""
     region = shapely.buffer(space.world.boundary, eps)
@@ -194,13 +211,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         space = settings.space()
     started = time.perf_counter()
     if stream is None and settings.replay:
-        stream = read_stream(settings.replay).head(settings.points)
-        if stream.points.shape[1] != settings.dof:
-            names = ["x", "y", "theta"]
-            raise InputError(settings.replay, "columns", names[:stream.points.shape[1]],
-                             f"a {settings.dof}-degree-of-freedom run needs {', '.join(names[:settings.dof])}"
-                             f"{'' if settings.dof == 3 else ' without theta'}")
-        _check_inside(stream, space, settings.replay, settings.eps)
+        stream = replayed(settings, space)
     elif stream is None:
         stream = simulate(settings, space)
     seconds_simulate = time.perf_counter() - started
@@ -313,7 +324,7 @@ class _CarMeasures:
 _MEASURES = {2: _DiscMeasures, 3: _CarMeasures}
 
 
-def measure_map(model, space, eps: float, period=None) -> dict:
+def measure_map(model, space, eps: float) -> dict:
     """The quality numbers of any model against a space: what a run reports of its model (``cmap evaluate``).
 
     ``quality_report`` in 2-D (the default sample spacing), ``quality_report_3d``

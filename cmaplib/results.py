@@ -43,9 +43,7 @@ def save_figure(figure, out_dir, name: str, dpi: int = 110, show: bool = True) -
     path = figures_dir(out_dir) / f"{name}.png"
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
-    temporary = path.with_name(f".{path.name}.tmp")
-    temporary.write_bytes(buffer.getvalue())
-    temporary.replace(path)
+    atomic_write_text(path, buffer.getvalue())
     if show and in_notebook():
         import matplotlib.pyplot as plt
         from IPython.display import Image, display

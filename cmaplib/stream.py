@@ -103,7 +103,6 @@ class StreamWriter:
     def __init__(self, path, dimension: int = 2):
         self.file = atomic_file(path)
         self.axes = ["x", "y", "theta"] if dimension == 3 else ["x", "y"]
-        self.rows = 0
 
     def __enter__(self):
         self.writer = csv.writer(self.file.__enter__(), lineterminator="\n")
@@ -113,7 +112,6 @@ class StreamWriter:
     def write(self, point, direction, travelled, route) -> None:
         encoded = "" if route is None else ";".join(f"{float(a)!r} {float(b)!r}" for a, b in np.reshape(route, (-1, 2)))
         self.writer.writerow([repr(float(v)) for v in (*point, *direction, travelled)] + [encoded])
-        self.rows += 1
 
     def __exit__(self, *exc):
         return self.file.__exit__(*exc)
