@@ -13,7 +13,7 @@ all: test
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	@# uv installs the wheels in parallel (about 10 s, against 70 s for pip); pip when uv cannot be had
+	@# uv installs the wheels in parallel (about 11 s from a cold cache, against about 50 s for pip); pip when uv cannot be had
 	($(BIN)/python -m pip install --quiet uv && $(BIN)/uv pip install --python $(BIN)/python --quiet \
 	   -r requirements.txt -e . ) \
 	|| ($(BIN)/python -m pip install --quiet --upgrade pip \
