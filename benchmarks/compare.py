@@ -1,6 +1,6 @@
 """This checkout against another commit, in one process, runs interleaved: the ratios of a change.
 
-    python benchmarks/compare.py REV [--repeat N] [--out results]
+    python benchmarks/compare.py REV [--repeat N] [--only TEXT] [--out results]
 
 Separate runs of ``benchmarks/run.py`` on a shared 2-core machine vary by
 20% from one minute to the next, more than the changes they are meant to
@@ -15,7 +15,9 @@ test.
 Workloads: identification of 4000 recorded random points of aaai1994, all
 primitives and lines only (set E); the random controller's simulation of
 20,000 points (configuration space included); 20,000 points of aaai1994
-tiled four times (the growing world of ``run.py``, shorter).
+tiled four times (the growing world of ``run.py``, shorter); the refined
+identification (``refine=REFINE_EVERY``) of 3500 stepping points of nmah and
+4000 exact points of aaai1994 at alpha 0.002 and 0.01.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ from run import tiled_stream  # noqa: E402
 
 import cmaplib  # noqa: E402
 from cmaplib import experiment  # noqa: E402
+from cmaplib.identify import REFINE_EVERY  # noqa: E402
 from cmaplib.results import save_table  # noqa: E402
 
 
@@ -55,8 +58,8 @@ def load_commit(rev: str, into: Path):
     return importlib.import_module(name)
 
 
-def _identify(package, stream, primitives):
-    identifier = package.ConstraintIdentifier(primitives=primitives, operations="E")
+def _identify(package, stream, primitives, **options):
+    identifier = package.ConstraintIdentifier(primitives=primitives, operations="E", **options)
     started = time.perf_counter()
     for i in range(len(stream)):
         identifier.partial_fit(stream.points[i], stream.directions[i], stream.paths[i])
@@ -70,7 +73,7 @@ def _simulate(package, points):
     return time.perf_counter() - started, (stream.points.tobytes(),)
 
 
-def workloads(stream, tiled):
+def workloads(stream, tiled, refined):
     return {
         "identify aaai1994, 4000 random points, lines+arcs+cubics, set E":
             lambda package: _identify(package, stream, "lines+arcs+cubics"),
@@ -79,13 +82,25 @@ def workloads(stream, tiled):
             lambda package: _simulate(package, 20000),
         "growing world, 20000 points (4 tiles of aaai1994), all primitives":
             lambda package: _identify(package, tiled, "lines+arcs+cubics"),
+        **{f"refined (every {REFINE_EVERY}), {name}, alpha {alpha}, all primitives":
+           (lambda package, s=refined[name], a=alpha: _identify(package, s, "lines+arcs+cubics", alpha=a,
+                                                                refine=REFINE_EVERY))
+           for name in refined for alpha in (0.002, 0.01)},
     }
+
+
+def refined_streams():
+    """The refinement's slowest settings (benchmarks/refine_goals.py): nmah, stepping; aaai1994, exact."""
+    return {f"{environment}, {points} {contact} points": experiment.simulate(experiment.RunSettings(
+        environment, points=points, seed=0, contact_model=contact))
+        for environment, points, contact in (("nmah", 3500, "stepping"), ("aaai1994", 4000, "exact"))}
 
 
 def main(argv=None) -> pd.DataFrame:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("rev", help="the commit to compare with (e.g. HEAD~3, a tag, a hash)")
     parser.add_argument("--repeat", type=int, default=5, help="runs of each workload on each side")
+    parser.add_argument("--only", default="", help="run only the workloads whose name contains this text")
     parser.add_argument("--out", default=None, help="results directory to write tables/benchmark_compare.csv to")
     args = parser.parse_args(argv)
     head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], check=True,
@@ -97,7 +112,9 @@ def main(argv=None) -> pd.DataFrame:
         stream = experiment.simulate(experiment.RunSettings("aaai1994", points=4000, seed=0))
         tiled = tiled_stream(4, 5000)
         rows = []
-        for name, workload in workloads(stream, tiled).items():
+        for name, workload in workloads(stream, tiled, refined_streams()).items():
+            if args.only not in name:
+                continue
             seconds = {args.rev: [], "this": []}
             answers = {}
             for _ in range(args.repeat):

@@ -9,7 +9,8 @@ of the same points (``cmaplib.ground_truth``). Writes
 ``tables/refine_goals.csv`` (one row per run and method) and prints the
 goals of the refinement (f_err at most 1.02 x the ground truth's, primitives
 at most 1.2 x, coverage at least the ground truth's minus 1 point, at least
-1000 points/s). Timings are wall-clock on this machine.
+1000 points/s). Timings are wall-clock on this machine, after each worker
+process has loaded the compiled kernels (as ``benchmarks/run.py`` does).
 """
 
 from __future__ import annotations
@@ -24,11 +25,16 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from cmaplib.experiment import RunSettings, run_identification  # noqa: E402
+from cmaplib.experiment import RunSettings, run_identification, warm_up  # noqa: E402
 from cmaplib.identify import REFINE_EVERY  # noqa: E402
 from cmaplib.results import save_table  # noqa: E402
 
 WORLDS = {"aaai1994": 4000, "nmah": 3500}
+
+
+def _ready():
+    """Load the compiled kernels in a worker before its first run, so that no run's rate includes it."""
+    warm_up(processes=1)
 
 
 def _run(arguments):
@@ -51,7 +57,7 @@ def main(argv=None) -> pd.DataFrame:
     parser.add_argument("--out", default=str(ROOT / "results"))
     args = parser.parse_args(argv)
     grid = list(itertools.product(WORLDS, args.seeds, ("stepping", "exact"), (0.002, 0.01), (0, args.refine)))
-    with ProcessPoolExecutor(args.processes) as pool:
+    with ProcessPoolExecutor(args.processes, initializer=_ready) as pool:
         table = pd.DataFrame(list(pool.map(_run, grid)))
     table["f_err_over_truth"] = table["f_err"] / table["truth_f_err"]
     table["primitives_over_truth"] = table["primitives"] / table["truth_primitives"]

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from . import scoring
+from . import refine, scoring
 from .errors import InputError
 from .grid_index import GridIndex
 from .ground_truth import GAP_KEYS, assign_points, constraint_pieces, gap_report, single_points
@@ -345,7 +345,7 @@ def _compile_shared(stage=lambda name: None) -> None:
     line's and the arc's fits: the farthest pair (under the arc's and the
     cubic's fits), the cubic's fit, the scoring's gathering of points and
     its lower bound, then the simulators' and the explorer's kernels, the
-    car and the polygon. ``stage(name)`` is told when each of the first
+    car and the polygon, and the refinement's scoring. ``stage(name)`` is told when each of the first
     three is on disk, so that the first process loads them rather than
     compiling them again.
     """
@@ -359,6 +359,14 @@ def _compile_shared(stage=lambda name: None) -> None:
     scoring.error_lower_bound(kernels.CUBIC, points, 0.1)
     stage("gathered")
     _compile_simulation(seed=0)
+    _compile_refinement(points)
+
+
+def _compile_refinement(points) -> None:
+    """Compile the refinement's scoring of one primitive's moves (:func:`cmaplib.refine.move_gains`)."""
+    kinds = np.array([kernels.LINE, kernels.ARC, kernels.CUBIC])
+    refine.move_gains(kinds, kernels.LINE, points[:9], points[:9], 0.0, np.array([0, 8]), np.arange(9), 4,
+                      points[9:30], points[9:30], np.array([0, 10, 21]), kinds[:2], np.zeros(2), 4, 0.002, 0.1, 1e-12)
 
 
 def _compile_simulation(seed: int, points: int = 100):

@@ -279,7 +279,8 @@ class ConstraintIdentifier:
             self._reset()
         state, since = self._state, self._refined_at
         keys = None if since is None or whole else sorted(k for k, stamp in state.stamp.items() if stamp > since)
-        applied = refine(state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps, self._settled)
+        applied = refine(state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps, self._settled,
+                         compiled=self.scoring_ == "compiled")
         self._refined_at = state.changes
         self.n_refined_ += applied
         return applied

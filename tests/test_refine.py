@@ -9,7 +9,7 @@ from cmaplib import ConstraintIdentifier, f_err, reference_identifier
 from cmaplib.errors import InputError
 from cmaplib.experiment import RunSettings, run_identification, simulate
 from cmaplib.model import ModelState
-from cmaplib.refine import GAIN_TOLERANCE, moves
+from cmaplib.refine import GAIN_TOLERANCE, _ends, _gains, _neighbours, moves
 
 
 def _streams(pillar_stream):
@@ -51,6 +51,22 @@ def test_every_refinement_change_lowers_the_literal_f_err_by_its_computed_gain(p
         monkeypatch.setattr(ModelState, "apply", apply)
         assert steps, name  # it changed something
         assert all(after < before for before, after in steps), name
+
+
+def test_the_compiled_move_gains_equal_the_literal_moves_to_the_bit(pillar_stream):
+    checked = 0
+    for name, points, directions, paths in _streams(pillar_stream):
+        identifier = ConstraintIdentifier()  # (the greedy's model: plenty of moves that lower f_err)
+        identifier.fit(points[:300], None if directions is None else directions[:300], paths[:300])
+        state, kinds = identifier._state, identifier._kinds
+        for index in range(len(state.primitives)):
+            ends = _ends(state.primitives[index])
+            others = _neighbours(state, index, ends)
+            literal = np.array([gain for gain, _, _ in moves(state, index, kinds, 0.002, 0.1, others)])
+            compiled = _gains(state, index, kinds, 0.002, 0.1, others, ends, compiled=True)
+            assert compiled.tobytes() == literal.tobytes(), (name, index)
+            checked += int(np.sum(literal < -GAIN_TOLERANCE))
+    assert checked > 50  # (moves the refinement would apply among them)
 
 
 def test_refinement_lowers_f_err_and_is_deterministic():
