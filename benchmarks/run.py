@@ -9,7 +9,8 @@ only (set E); the fast identifier against the literal reference on the same
 stream in the same run;
 the random controller's simulation rate; 100,000 points on a world that
 grows with the stream (aaai1994 tiled along x, one tile per 4000 points);
-and a fixed world from 4000 to 40,000 points. Each row gives the measured
+a fixed world from 4000 to 40,000 points; and the exploring controller on
+Willow Garage (``../shared/maps``, skipped when absent). Each row gives the measured
 value, the goal and whether it is met. Timings are wall-clock on this
 machine; nothing here is asserted by a test.
 """
@@ -166,8 +167,33 @@ def fixed_world(quick: bool):
                        f"({blocks[0][2]} -> {blocks[-1][2]} primitives)"}]
 
 
+#: The real building of the exploring controller's workload (data beside the project; skipped when absent).
+WILLOW = ROOT.parent / "shared" / "maps" / "willow_garage" / "willow-full.yaml"
+
+
+def real_building(quick: bool):
+    """The exploring controller on Willow (r = 0.25 m, alpha = eps = 0.01): points/s, identification included."""
+    if not WILLOW.exists():
+        return [{"workload": "explore Willow Garage", "measured": float("nan"), "unit": "points/s", "goal": 300.0,
+                 "met": None, "detail": f"skipped: {WILLOW.name} is absent (../shared/maps)"}]
+    n = 1000 if quick else 5000
+    settings = RunSettings(str(WILLOW), points=n, controller="explore", robot_radius=0.25, alpha=0.01, eps=0.01)
+    space = settings.space()
+    started = time.perf_counter()
+    stream = simulate(settings, space)  # (the explorer identifies every point as it goes)
+    seconds = time.perf_counter() - started
+    identifier, identify_seconds, _ = _identify(stream, alpha=0.01, eps=0.01)
+    total = seconds + identify_seconds
+    return [{"workload": f"explore Willow Garage (r 0.25 m, alpha = eps = 0.01), {len(stream)} points, "
+                         "stepping contact, the run's identification included",
+             "measured": len(stream) / total, "unit": "points/s", "goal": 300.0, "met": len(stream) / total >= 300.0,
+             "detail": f"simulate (exploring, its own identification included) {seconds:.1f} s, identify again "
+                       f"{identify_seconds:.1f} s; {len(identifier.primitives_)} primitives, "
+                       f"{stream.travelled[-1]:.0f} m travelled"}]
+
+
 WORKLOADS = {"warm_up": warm_up, "identification": identification, "reference": reference_ratio,
-             "simulation": simulation, "scale": scale, "fixed_world": fixed_world}
+             "simulation": simulation, "scale": scale, "fixed_world": fixed_world, "real_building": real_building}
 
 
 def main(argv=None) -> pd.DataFrame:

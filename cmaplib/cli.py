@@ -87,6 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--contact-model", choices=CONTACT_MODELS, default="stepping")
         sub.add_argument("--step", type=float, default=PAPER_DEFAULTS["step"])
         sub.add_argument("--start", type=float, nargs=2, metavar=("X", "Y"), default=None)
+        sub.add_argument("--min-obstacle-area", type=float, default=0.0, metavar="A",
+                         help="map_server maps: make occupied specks smaller than A m^2 free (default 0: keep them)")
         sub.add_argument("--dof", type=int, choices=(2, 3), default=2,
                          help="2: circular robot (x, y); 3: rectangular car-like robot (x, y, theta)")
 
@@ -136,7 +138,8 @@ def build_parser() -> argparse.ArgumentParser:
 def _settings(args) -> RunSettings:
     fields = dict(environment=args.environment, seed=args.seed, controller=args.controller,
                   contact_model=args.contact_model, robot_radius=args.robot_radius, step=args.step,
-                  start=tuple(args.start) if args.start else None, dof=args.dof)
+                  start=tuple(args.start) if args.start else None, dof=args.dof,
+                  min_obstacle_area=args.min_obstacle_area)
     if args.points is not None:
         fields["points"] = args.points
     three = args.dof == 3

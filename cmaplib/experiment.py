@@ -22,7 +22,7 @@ from .quality import SAMPLE_SPACING, constraint_samples, quality_report
 from .quality3d import quality_report_3d
 from .sim import CarSpace, ConfigurationSpace, controller_class, load_world, make_controller, robot_space
 from .sim.cspace3d import constraint_surface_samples
-from .sim.explore import grid_graph, least_segment_distance
+from .sim.explore import grid_path, least_segment_distance
 from .stream import Stream, StreamWriter, read_stream
 from .synthetic import points_on_curves
 
@@ -47,6 +47,8 @@ class RunSettings:
     ``periodic`` then treats theta as periodic (:mod:`cmaplib.periodic`).
     ``refine`` (beyond the paper, :mod:`cmaplib.refine`): refine the model
     every ``refine`` points and at the end of the stream; 0, the paper, never.
+    ``min_obstacle_area`` [m^2]: a map_server world's specks smaller than it
+    are made free (:func:`cmaplib.sim.load_world`); 0 keeps them.
     """
 
     environment: str
@@ -72,6 +74,7 @@ class RunSettings:
     dof: int = 2
     periodic: bool = False
     refine: int = 0
+    min_obstacle_area: float = 0.0
 
     def __post_init__(self):
         if self.dof not in (2, 3):
@@ -87,7 +90,7 @@ class RunSettings:
 
     def world(self):
         """The settings' world (scaled when ``scale`` is not 1)."""
-        world = load_world(self.environment, start=self.start)
+        world = load_world(self.environment, start=self.start, min_obstacle_area=self.min_obstacle_area)
         return world if self.scale == 1 else world.scaled(self.scale)
 
     def space(self):
@@ -111,7 +114,8 @@ class RunSettings:
         explorer = tuple(self.identifier_options().values()) if self.controller == "explore" else ()
         return (self.environment, self.points, self.seed, self.controller, self.contact_model,
                 self.robot_radius, self.step, self.start, self.replay, self.scale, self.heading,
-                self.wall_spacing, self.dof, *explorer)
+                self.wall_spacing, self.dof, *explorer,
+                *((self.min_obstacle_area,) if self.min_obstacle_area else ()))  # (0: the keys of before)
 
 
 def simulate(settings: RunSettings, space=None) -> Stream:
@@ -302,6 +306,8 @@ class _DiscMeasures:
                                  settings.eps, settings.primitives, settings.sample_spacing,
                                  None if self.owner is None else self.owner[:checkpoint], self.truth_memo,
                                  self.samples))
+        if settings.min_obstacle_area:
+            report["specks_removed"] = space.world.specks_removed
         return report
 
 
@@ -374,7 +380,7 @@ def _compile_simulation(seed: int, points: int = 100):
     space = RunSettings("aaai1994").space()
     stream = simulate(RunSettings("aaai1994", points=points, seed=seed), space)
     simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"), space)  # (its nearest constraint point)
-    grid_graph(np.ones((2, 3), dtype=bool), np.ones((2, 3)))  # (the exploring controller's planning graph)
+    grid_path(np.ones((2, 3), dtype=bool), np.ones((2, 3)), (0, 0), (1, 2))  # (the exploring controller's planner)
     least_segment_distance(0.0, 0.0, np.zeros((1, 2)), np.ones((1, 2)))  # (and its test of the traced segments)
     car = simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
     PRIMITIVE_TYPES["polygon"].from_points(car.points, car.directions).split_order()

@@ -30,9 +30,9 @@ from scipy import ndimage
 from .errors import InputError
 from .stream import atomic_write_text
 
-__all__ = ["OCCUPIED", "FREE", "UNKNOWN", "rasterise", "write_map_server"]
+__all__ = ["OCCUPIED", "FREE", "UNKNOWN", "rasterise", "write_map_server", "grid_image", "write_grid"]
 
-#: Pixel values of the trinary image.
+#: map_server's trinary grey levels (``mode: trinary``).
 OCCUPIED, FREE, UNKNOWN = 0, 254, 205
 
 #: Cells of unknown space kept around the map's bounds.
@@ -80,29 +80,11 @@ def rasterise(model, resolution: float):
 
 def write_map_server(model, yaml_path, resolution: float, source: str = "") -> tuple[Path, Path]:
     """Write the grid of :func:`rasterise` as ``yaml_path`` and a PGM beside it; return both paths."""
-    from PIL import Image
-
-    image, (ox, oy) = rasterise(model, resolution)
-    yaml_path = Path(yaml_path)
-    pgm = yaml_path.with_suffix(".pgm")
-    buffer = io.BytesIO()
-    Image.fromarray(image, mode="L").save(buffer, format="PPM")  # (a greyscale PPM is a binary PGM, P5)
-    atomic_write_text(pgm, buffer.getvalue())
-    atomic_write_text(yaml_path, "\n".join([
-        "# cmaplib: an occupancy grid of the configuration space (the robot's centre), from "
-        + (source or "a saved map"),
-        "# occupied cells are the identified constraints on the centre: plan with zero inflation",
-        "# (robot radius 0); unknown (205) is what the map does not reach",
-        f"image: {pgm.name}",
-        "mode: trinary",
-        f"resolution: {float(resolution)!r}",
-        f"origin: [{ox!r}, {oy!r}, 0.0]",
-        "negate: 0",
-        "occupied_thresh: 0.65",
-        "free_thresh: 0.196",
-        "",
-    ]))
-    return yaml_path, pgm
+    image, origin = rasterise(model, resolution)
+    return write_grid(image, yaml_path, resolution, origin, "\n".join([
+        "cmaplib: an occupancy grid of the configuration space (the robot's centre), from " + (source or "a saved map"),
+        "occupied cells are the identified constraints on the centre: plan with zero inflation",
+        "(robot radius 0); unknown (205) is what the map does not reach"]))
 
 
 def _densified(vertices: np.ndarray, spacing: float) -> np.ndarray:
@@ -141,3 +123,32 @@ def _seeds(model, resolution: float) -> np.ndarray:
             outward = (middle - primitive.center) / primitive.radius
             seeds.append((middle - back * outward if primitive.inside else middle + back * outward)[None])
     return np.vstack(seeds) if seeds else np.empty((0, 2))
+
+
+def grid_image(free: np.ndarray, occupied=None) -> np.ndarray:
+    """map_server's trinary image of a free mask: 254 free, 0 occupied, 205 unknown (not free, not ``occupied``)."""
+    image = np.where(free, FREE, OCCUPIED).astype(np.uint8)
+    if occupied is not None:
+        image[~free & ~np.asarray(occupied, dtype=bool)] = UNKNOWN
+    return image
+
+
+def write_grid(image: np.ndarray, yaml_path, resolution: float, origin=(0.0, 0.0), comment: str = "",
+               ) -> tuple[Path, Path]:
+    """Write a trinary grey image (:func:`grid_image`) as a map_server YAML and a PGM beside it; return both paths.
+
+    ``origin`` is the map position of the image's lower-left corner [m];
+    ``comment`` goes at the top of the YAML, each line after a ``#``.
+    """
+    from PIL import Image
+
+    yaml_path = Path(yaml_path)
+    pgm = yaml_path.with_suffix(".pgm")
+    buffer = io.BytesIO()
+    Image.fromarray(np.asarray(image, dtype=np.uint8), mode="L").save(buffer, format="PPM")  # (binary PGM, P5)
+    atomic_write_text(pgm, buffer.getvalue())
+    atomic_write_text(yaml_path, "\n".join([
+        *(f"# {line}" for line in comment.splitlines()), f"image: {pgm.name}", "mode: trinary",
+        f"resolution: {float(resolution)!r}", f"origin: [{float(origin[0])!r}, {float(origin[1])!r}, 0.0]",
+        "negate: 0", "occupied_thresh: 0.65", "free_thresh: 0.196", ""]))
+    return yaml_path, pgm

@@ -17,7 +17,7 @@ from .compact import compact_bytes
 from .model import ConstraintModel, map_bytes
 
 __all__ = ["constraint_samples", "coverage_percent", "precision_percent", "false_joins",
-           "occupancy_grid_bytes", "quality_report", "SAMPLE_SPACING", "PRECISION_SPACING",
+           "occupancy_grid_bytes", "occupancy_grid_storage", "quality_report", "SAMPLE_SPACING", "PRECISION_SPACING",
            "FALSE_JOIN_DISTANCE"]
 
 #: Spacing of the coverage samples along the actual constraints [m] (docs/decisions.md).
@@ -139,6 +139,31 @@ def occupancy_grid_bytes(bounds, resolution: float, bytes_per_cell: int = 1) -> 
     minx, miny, maxx, maxy = bounds
     cells = int(np.ceil((maxx - minx) / resolution)) * int(np.ceil((maxy - miny) / resolution))
     return cells * bytes_per_cell
+
+
+def occupancy_grid_storage(world, resolution: float) -> dict[str, int]:
+    """What an occupancy grid of the world's bounds at ``resolution`` takes: cells, bytes, bits, its PNG.
+
+    The grid marks a cell free when its centre lies in the world's free
+    region (``world.boundary``); ``bytes`` stores a cell in a byte (map_server's
+    PGM), ``bits_bytes`` in a bit, ``png_bytes`` is the PNG of the trinary
+    image (254 free, 0 not), as map_server maps are often stored, at PIL's
+    highest compression.
+    """
+    import io
+
+    from PIL import Image
+
+    minx, miny, maxx, maxy = world.bounds
+    cols, rows = int(np.ceil((maxx - minx) / resolution)), int(np.ceil((maxy - miny) / resolution))
+    x = minx + (np.arange(cols) + 0.5) * resolution
+    y = maxy - (np.arange(rows) + 0.5) * resolution  # (row 0 at the top, as an image)
+    xx, yy = np.meshgrid(x, y)
+    free = shapely.contains_xy(world.boundary, xx.ravel(), yy.ravel()).reshape(rows, cols)
+    buffer = io.BytesIO()
+    Image.fromarray(np.where(free, 254, 0).astype(np.uint8), mode="L").save(buffer, format="PNG", optimize=True)
+    return {"cells": rows * cols, "bytes": rows * cols, "bits_bytes": int(np.ceil(rows * cols / 8)),
+            "png_bytes": len(buffer.getvalue())}
 
 
 def quality_report(model: ConstraintModel, space, eps: float, spacing: float = SAMPLE_SPACING,

@@ -78,11 +78,15 @@ def grid(base: RunSettings | None = None, **axes) -> list[RunSettings]:
     return runs
 
 
+#: Settings added after the first sweeps, with the value that leaves a run as it was: left out of its key.
+_OFF_BY_DEFAULT = {"refine": 0, "min_obstacle_area": 0.0}
+
+
 def settings_key(settings) -> str:
     """A stable name for a settings object (or a stream key)."""
     fields = dataclasses.asdict(settings) if dataclasses.is_dataclass(settings) else settings
-    if isinstance(fields, dict) and not fields.get("refine", 1):
-        fields = {k: v for k, v in fields.items() if k != "refine"}  # (the paper's runs keep their names)
+    if isinstance(fields, dict):  # (the options off: the paper's runs keep their names)
+        fields = {k: v for k, v in fields.items() if k not in _OFF_BY_DEFAULT or v != _OFF_BY_DEFAULT[k]}
     text = json.dumps(fields, sort_keys=True, default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 

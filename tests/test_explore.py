@@ -161,29 +161,46 @@ def test_the_planning_marks_of_growing_segments_equal_a_marking_from_nothing():
         assert mask.sum() > 0
 
 
-def test_the_planning_graph_is_the_matrix_coo_to_csr_builds_from_the_grids_edges():
+def test_the_planner_finds_the_least_cost_path_dijkstra_finds_on_the_literal_graph():
     from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
 
-    from cmaplib.sim.explore import grid_graph
+    from cmaplib.sim.explore import grid_path
 
     rng = np.random.default_rng(5)
-    for shape in ((1, 1), (1, 7), (6, 1), (23, 31)):
-        region = rng.random(shape) < 0.7
-        cost = 1.0 + 4.0 * rng.random(shape)
-        index, data, indices, indptr = grid_graph(region, cost)
-        # the literal construction: every cell a with its neighbour b = a + (di, dj), then COO -> CSR
-        expected_index = -np.ones(shape, dtype=int)
-        expected_index[region] = np.arange(region.sum())
-        rows, cols, weights = [], [], []
-        for i, j in np.argwhere(region):
-            for di, dj in ((0, 1), (1, 0), (1, 1), (1, -1)):
-                if 0 <= i + di < shape[0] and 0 <= j + dj < shape[1] and region[i + di, j + dj]:
-                    rows.append(expected_index[i, j])
-                    cols.append(expected_index[i + di, j + dj])
-                    weights.append(np.hypot(di, dj) * 0.5 * (cost[i, j] + cost[i + di, j + dj]))
-        n = int(region.sum())
-        expected = coo_matrix((np.array(weights, dtype=float), (np.array(rows, dtype=int), np.array(cols, dtype=int))),
-                              shape=(n, n)).tocsr()
-        assert np.array_equal(index, expected_index)
-        assert np.array_equal(indptr, expected.indptr) and np.array_equal(indices, expected.indices)
-        assert np.array_equal(data, expected.data)  # to the bit
+    checked = 0
+    for shape in ((1, 1), (1, 7), (6, 1), (23, 31), (40, 40)):
+        for _ in range(4):
+            region = rng.random(shape) < 0.7
+            cost = 1.0 + 4.0 * rng.random(shape)
+            # the literal graph: every cell a with each 8-neighbour b, weighted |a - b| x mean cost, a diagonal
+            # edge only where both cells beside it are in the region
+            index = -np.ones(shape, dtype=int)
+            index[region] = np.arange(region.sum())
+            rows, cols, weights = [], [], []
+            for i, j in np.argwhere(region):
+                for di, dj in ((0, 1), (1, 0), (1, 1), (1, -1)):
+                    if 0 <= i + di < shape[0] and 0 <= j + dj < shape[1] and region[i + di, j + dj] and (
+                            di == 0 or dj == 0 or (region[i + di, j] and region[i, j + dj])):  # (no corner cut)
+                        rows.append(index[i, j])
+                        cols.append(index[i + di, j + dj])
+                        weights.append(np.hypot(di, dj) * 0.5 * (cost[i, j] + cost[i + di, j + dj]))
+            n = int(region.sum())
+            if n < 2:
+                continue
+            graph = coo_matrix((np.array(weights, dtype=float), (np.array(rows, dtype=int), np.array(cols, dtype=int))),
+                               shape=(n, n)).tocsr()
+            cells = np.argwhere(region)
+            source, goal = (tuple(cells[k]) for k in rng.choice(n, size=2, replace=False))
+            least = dijkstra(graph, directed=False, indices=index[source])[index[goal]]
+            path = grid_path(region, cost, source, goal)
+            if not np.isfinite(least):
+                assert path is None
+                continue
+            assert tuple(path[0]) == source and tuple(path[-1]) == goal and region[tuple(path.T)].all()
+            steps = np.diff(path, axis=0)
+            assert np.abs(steps).max() == 1  # (8-connected, one cell a step)
+            along = np.sum(np.hypot(*steps.T) * 0.5 * (cost[tuple(path[:-1].T)] + cost[tuple(path[1:].T)]))
+            assert along == pytest.approx(least, rel=1e-12)
+            checked += 1
+    assert checked > 10

@@ -160,6 +160,23 @@ def test_exploration_tables(quick):
     assert (summary["notebook"] == "exploration").sum() == 1
 
 
+def test_real_buildings_tables(quick):
+    # a window of Willow where ../shared/maps is beside the project, a generated building elsewhere (CI)
+    curves = table(quick, "real_buildings")
+    settings = [tuple(row[:3]) for row in QUICK_PARAMETERS["real_buildings"]["studies"]]  # (controller, alpha, eps)
+    assert list(dict.fromkeys(zip(curves["controller"], curves["alpha"], curves["eps"]))) == settings
+    assert curves.groupby("setting")["points"].apply(lambda p: p.is_monotonic_increasing).all()
+    assert curves["coverage_percent"].between(0, 100).all() and (curves["map_bytes_compact"] > 0).all()
+    grids = table(quick, "real_buildings_grids").set_index("resolution_m")
+    assert grids.loc[0.05, "cells"] > 3.9 * grids.loc[0.1, "cells"]  # (a quarter of the cell, about 4 x the cells)
+    assert ((grids["png_bytes"] < grids["bits_bytes"]) & (grids["bits_bytes"] * 8 >= grids["bytes"])).all()
+    specks = table(quick, "real_buildings_specks")
+    assert specks["min_obstacle_area"].tolist() == [0.0, 0.05] and specks.loc[0, "specks_removed"] == 0
+    assert specks.loc[1, "specks_removed"] > 0  # (Willow's window and the generated building both have specks)
+    executed = nbformat.read(quick / "notebooks" / "real_buildings.ipynb", as_version=4)
+    assert "The claim" in "".join(o.get("text", "") for c in executed.cells for o in c.get("outputs", []))
+
+
 def test_memory_table(quick):
     t = table(quick, "memory")
     assert len(t) == 4 + 2

@@ -40,10 +40,10 @@ The Explorer's strategy (docs/decisions.md, "The exploring controller"):
 
 from __future__ import annotations
 
+import heapq
+
 import numpy as np
 from scipy import ndimage
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from ..compiled import kernel
 from ..errors import InputError
@@ -67,11 +67,19 @@ PROBE_OFFSET = 0.15
 LOCAL_REACH = 1.0
 #: Half the width of the constraint a contact reveals across the robot's motion [m] (planning).
 BUMP_HALF_WIDTH = 0.1
-#: Contacts in a row, each after less than STUCK_DISTANCE [m] of motion, before the robot seeks afresh.
+#: Contacts in a row, each after less than STUCK_DISTANCE [m] of motion, or all within a planning cell of
+#: their mean (a pocket narrower than the grid sees, bumped back and forth), before the robot seeks afresh.
 STUCK_CONTACTS = 8
 STUCK_DISTANCE = 0.02
-#: Cell size of the Explorer's planning grid [m].
+#: Largest cell size of the Explorer's planning grid [m]; half the robot radius when that is smaller, so
+#: that a door whose gap in the configuration space is a robot radius stays open on the grid.
 GRID = 0.2
+#: Slack around what is known when the planning grid has to grow [m, and a fraction of the known extent]:
+#: it grows rarely, and the marks of what is known are kept between plans while it does not.
+GROW_SLACK = 2.0
+GROW_FRACTION = 0.25
+#: A path planned at a contact starts by backing off this many planning cells the way the robot came.
+BACK_OFF_CELLS = 1.5
 #: A contact this close to a traced constraint [m] lies on it.
 KNOWN_DISTANCE = 0.1
 #: Trace length [m] behind the current contact that cannot close the trace (it is the constraint just traced).
@@ -146,11 +154,13 @@ class Explorer:
                              f"must be at least alpha / beta = {self.min_spacing}")
         self.phase = _Seek()
         self.traced = _TracedConstraints()
-        self.known = _KnownMap(self.position)
+        self.known = _KnownMap(self.position, min(GRID, 0.5 * self.robot_radius))
         self.replans = 0  # replans toward the current target
         self.refined = False  # whether the refine phase has begun (it runs once)
         self.approach = np.array([1.0, 0.0])  # the motion into the last contact
+        self.at_contact = False  # whether the robot is at a contact (not moved freely since)
         self.stuck = 0  # contacts in a row after less than STUCK_DISTANCE of motion
+        self.recent = []  # the robot's positions at its last STUCK_CONTACTS contacts
 
     @property
     def mode(self) -> str:
@@ -179,7 +189,7 @@ class Explorer:
         ``path`` is the polyline travelled since the previous constrained point
         (the identifier's forced splits use it).
         """
-        self._record_move(position)
+        self._record_move(position, contact=True)
         point = np.asarray(point, dtype=float)
         direction = np.asarray(direction, dtype=float)
         self.identifier.partial_fit(point, direction, path)
@@ -191,15 +201,20 @@ class Explorer:
             self.known.bumps.append((point - across, point + across))
         path = np.asarray(path, dtype=float)
         self.stuck = self.stuck + 1 if np.sum(np.hypot(*np.diff(path, axis=0).T)) < STUCK_DISTANCE else 0
-        if self.stuck >= STUCK_CONTACTS and not isinstance(self.phase, (_Trace, _Refine)):
-            self.stuck, self.phase = 0, _Seek()
+        self.recent = self.recent[1 - STUCK_CONTACTS:] + [self.position]
+        pocket = len(self.recent) == STUCK_CONTACTS and np.all(
+            np.hypot(*(np.array(self.recent) - np.mean(self.recent, axis=0)).T) <= self.known.cell)
+        probing = isinstance(self.phase, (_Trace, _Refine)) or getattr(self.phase, "then", None) is not None
+        if (self.stuck >= STUCK_CONTACTS or pocket) and not probing:  # (a trace or a probe stays put on purpose)
+            self.stuck, self.recent, self.phase = 0, [], _Seek()
             return
         self.phase.contact(self, point, direction)
 
     # -- what the phases share -------------------------------------------------------
 
-    def _record_move(self, position) -> None:
+    def _record_move(self, position, contact: bool = False) -> None:
         self.position = np.asarray(position, dtype=float).copy()
+        self.at_contact = contact
         self.known.record(self.position)
 
     def _toward(self, xy):
@@ -237,43 +252,63 @@ class Explorer:
         self._plan(keep_target=travel is not None and self.replans <= MAX_REPLANS)
 
     def _plan(self, keep_target: bool = False) -> None:
-        """Choose the enclosed cell farthest from everywhere the robot has been, and a path to it."""
+        """Choose the enclosed cell farthest from everywhere the robot has been, and a path to it.
+
+        With ``keep_target`` (bumped on the way), only a new path to the same
+        target, on the last plan's costs (:meth:`_KnownMap.detour`); a new
+        target when there is none (:meth:`_start`: backing off first when at a contact).
+        """
         if not keep_target:
             self.replans = 0
-        state = self.known.state(self.position, self.traced)
+        start, lead = self._start()
+        if keep_target and self.phase.waypoints:
+            detour = self.known.detour(start, self.phase.waypoints[-1], self.traced)
+            if detour is not None:
+                self.phase = _Travel(lead + detour)
+                return
+        state = self.known.state(start, self.traced, targets=True)
         if state is None:  # no path yet
             self.phase = _Seek()
             return
-        grid, here, reach, predecessor, distance_known, enclosed = state
-        candidate = np.where(np.isfinite(reach), distance_known, -1.0)
-        if keep_target and self.phase.waypoints:
-            goal = grid.cell(self.phase.waypoints[-1])
-            if not np.isfinite(reach[goal]):
-                keep_target = False
-        if not keep_target:
-            goal = np.unravel_index(int(np.argmax(candidate)), candidate.shape)
-            if candidate[goal] < self.robot_radius and not enclosed:  # nowhere new in reach: look around
-                self.phase = _Seek()
-                return
-            if candidate[goal] < self.robot_radius:
-                if self.refined:
-                    self.phase = _Done()
-                else:
-                    self._start_refine()
-                return
-        self.phase = _Travel(grid.path(predecessor, here, goal))
+        candidate = np.where(state.region, state.distance_known, -1.0)
+        goal = np.unravel_index(int(np.argmax(candidate)), candidate.shape)
+        if candidate[goal] < self.robot_radius and not state.enclosed:  # nowhere new in reach: look around
+            self.phase = _Seek()
+            return
+        if candidate[goal] < self.robot_radius:
+            if self.refined:
+                self.phase = _Done()
+            else:
+                self._start_refine()
+            return
+        path = state.path(goal)
+        self.phase = _Seek() if path is None else _Travel(lead + path)  # (out of a pocket at random)
+
+    def _start(self):
+        """Where a path starts, and the moves before it: at a contact, backing off the way the robot came.
+
+        ``BACK_OFF_CELLS`` planning cells (at most a robot radius), not to its
+        own cell's centre, which may lie beyond the constraint it touches.
+        """
+        if not self.at_contact:
+            return self.position, []
+        start = self.position - min(self.robot_radius, BACK_OFF_CELLS * self.known.cell) * self.approach
+        return start, [start]
 
     def _travel_to(self, xy, then) -> bool:
         """Plan a path to the point ``xy``, to resume the phase ``then`` there; False if it is not reachable."""
-        state = self.known.state(self.position, self.traced)
+        start, lead = self._start()
+        state = self.known.state(start, self.traced)
         if state is None:
             return False
-        grid, here, reach, predecessor, _, _ = state
-        goal = grid.cell(xy)
-        if not (0 <= goal[0] < grid.shape[0] and 0 <= goal[1] < grid.shape[1]) or not np.isfinite(reach[goal]):
+        goal = state.grid.cell(xy)
+        if not state.grid.holds(goal) or not state.region[goal]:
+            return False
+        path = state.path(goal, from_region=True)
+        if path is None:
             return False
         target = np.asarray(xy, dtype=float)
-        self.phase = _Travel(grid.path(predecessor, here, goal) + [target], then, target)
+        self.phase = _Travel(lead + path + [target], then, target)
         return True
 
     def _start_refine(self) -> None:
@@ -531,11 +566,13 @@ class _TracedConstraints:
         self.trace = np.empty(0, dtype=int)
         self.along = np.empty(0)
         self.traces: list[np.ndarray] = []
+        self.lo, self.hi = np.full(2, np.inf), np.full(2, -np.inf)  # the box of the segments
 
     def add(self, a, b, along: float) -> float:
         """Add the segment a-b of the current trace, at its length ``along``; return the length after it."""
         self.a = np.vstack([self.a, a])
         self.b = np.vstack([self.b, b])
+        self.lo, self.hi = np.minimum(self.lo, np.minimum(a, b)), np.maximum(self.hi, np.maximum(a, b))
         self.trace = np.append(self.trace, len(self.traces))
         self.along = np.append(self.along, along)
         return along + float(np.hypot(*(b - a)))
@@ -567,17 +604,28 @@ class _TracedConstraints:
 
 
 class _KnownMap:
-    """What the robot knows for planning: where it has moved, what it bumped into, targets it gave up."""
+    """What the robot knows for planning: where it has moved, what it bumped into, targets it gave up.
 
-    def __init__(self, start):
+    The planning grid (cells of ``cell`` metres) covers all of it with a
+    margin, and grows, with slack, only when something known falls outside
+    it; while it does not, each layer marks only its segments added since
+    the last plan (:class:`_Marks`).
+    """
+
+    def __init__(self, start, cell: float = GRID):
+        self.cell = float(cell)
         self.moves: list[np.ndarray] = [np.array(start, dtype=float)]
         self._moves_array = np.empty((0, 2))  # the first rows of moves, as one array (see moved)
         self.bumps: list = []
         self.given_up: list[np.ndarray] = []
         self._marks = {layer: _Marks() for layer in ("traced", "bumps", "path", "given_up")}
+        self.grid = None
+        self._last = None  # the last full plan's state (its costs serve the detours until the next)
+        self.lo = self.hi = self.moves[0]  # the box of the moves
 
     def record(self, position) -> None:
         self.moves.append(position.copy())
+        self.lo, self.hi = np.minimum(self.lo, position), np.maximum(self.hi, position)
 
     def moved(self) -> np.ndarray:
         """Every position the robot has moved to, as one array (extended by the moves since the last call)."""
@@ -585,21 +633,43 @@ class _KnownMap:
             self._moves_array = np.vstack([self._moves_array, np.array(self.moves[len(self._moves_array):])])
         return self._moves_array
 
-    def state(self, position, traced: _TracedConstraints):
-        """The planning grid, the robot's cell, costs and predecessors from it, and distance to where it has been.
+    def _window(self, traced: _TracedConstraints, moves: np.ndarray) -> _Grid:
+        """The part of the planning grid a plan sees: what is known (traced, moved) with a margin of 1 m.
 
-        Also whether that region is enclosed by traced constraints; when it is
-        not, it reaches the grid's margin (1 m beyond everything known), so its
-        farthest cell is a frontier. None before the robot has moved.
+        The grid itself (``self.grid``, which the marks are kept on) grows, with
+        slack, only when that window would not fit in it.
         """
-        moves = self.moved()
-        grid = _Grid(np.vstack([traced.a, traced.b, moves]), GRID)
-        marks = self._marks
+        lo, hi = self.lo, self.hi
+        if len(traced.a):
+            lo, hi = np.minimum(lo, traced.lo), np.maximum(hi, traced.hi)
+        lo, hi = lo - _Grid.MARGIN, hi + _Grid.MARGIN
+        if self.grid is None or not self.grid.covers(lo, hi):
+            slack = GROW_SLACK + GROW_FRACTION * (hi - lo) if self.grid is not None else 0.0
+            self.grid = _Grid(np.vstack([lo - slack, hi + slack]), self.cell)
+        return self.grid.window(lo, hi)
+
+    def _walls(self, window: _Grid, traced: _TracedConstraints, moves: np.ndarray):
+        """The window's cells of the traced constraints and bumps, of the path, and of the targets given up."""
+        grid, marks = self.grid, self._marks
         wall = marks["traced"].of(grid, len(traced.a), lambda k: (traced.a[k:], traced.b[k:]))
         wall = wall | marks["bumps"].of(grid, len(self.bumps), lambda k: _ends(self.bumps[k:]))
         path = marks["path"].of(grid, len(moves) - 1, lambda k: (moves[k:-1], moves[k + 1:]))
         given_up = marks["given_up"].of(grid, len(self.given_up), lambda k: (np.array(self.given_up[k:]),) * 2)
-        been = wall | path | given_up
+        return wall[window.slices], path[window.slices], given_up[window.slices]
+
+    def state(self, position, traced: _TracedConstraints, targets: bool = False):
+        """The planning state (:class:`_PlanState`) from the robot's position; None before it has moved.
+
+        The free region is the part of the window enclosed by the traced
+        constraints that holds most of the path; when they do not enclose it
+        yet, it reaches the window's edge (1 m beyond everything known), so
+        its farthest cell is a frontier. ``targets`` also computes each
+        cell's distance to everywhere the robot has been (what a new target
+        needs).
+        """
+        moves = self.moved()
+        window = self._window(traced, moves)
+        wall, path, given_up = self._walls(window, traced, moves)
         # the free region is the enclosed part holding most of the path (the robot touches the traced
         # constraints, and chords across a concave corner can put its own cell on their far side)
         labels, _ = ndimage.label(~wall)
@@ -608,17 +678,65 @@ class _KnownMap:
         region = labels == int(np.argmax(counts))
         if not region.any() or counts.max() == 0:
             return None
-        robot = grid.cell(position)
+        robot = window.cell(position)
         here = robot
         if not region[robot]:  # the nearest cell of the region (in it, the robot's own cell is)
             _, (rows, cols) = ndimage.distance_transform_edt(~region, return_indices=True)
             here = (int(rows[robot]), int(cols[robot]))
         enclosed = not (region[0, :].any() or region[-1, :].any() or region[:, 0].any() or region[:, -1].any())
-        clearance = ndimage.distance_transform_edt(~wall) * GRID
-        distance_known = ndimage.distance_transform_edt(~been) * GRID
+        clearance = ndimage.distance_transform_edt(~wall) * window.size
         cost = 1.0 + CLEARANCE_COST * np.clip(1.0 - clearance / CLEARANCE, 0.0, 1.0)
-        reach, predecessor = grid.shortest_paths(region, cost, here)
-        return grid, here, reach, predecessor, distance_known, enclosed
+        distance_known = ndimage.distance_transform_edt(~(wall | path | given_up)) * window.size if targets else None
+        self._last = _PlanState(window, robot, here, wall, region, cost, distance_known, enclosed)
+        return self._last
+
+    def detour(self, position, target, traced: _TracedConstraints):
+        """Waypoints to ``target`` around what is known now, on the last full plan's costs; None if there is none.
+
+        The cells of the constraints traced and bumped into since are closed;
+        the costs near them are the last plan's (no full replanning per
+        contact). None also when the window has changed since that plan.
+        """
+        last = self._last
+        if last is None:
+            return None
+        moves = self.moved()
+        window = self._window(traced, moves)
+        if window.key != last.grid.key:
+            return None
+        wall, _, _ = self._walls(window, traced, moves)
+        start, goal = window.cell(position), window.cell(target)
+        if not window.holds(goal) or wall[goal]:
+            return None
+        passable = ~wall
+        passable[start] = True  # (the robot may touch what it traced)
+        cells = grid_path(passable, last.cost, start, goal)
+        return None if cells is None else window.waypoints(cells)
+
+
+class _PlanState:
+    """One full plan's view of the grid: the robot's cell, the free region, costs, distances, enclosed or not."""
+
+    def __init__(self, grid, robot, here, wall, region, cost, distance_known, enclosed):
+        self.grid, self.robot, self.here, self.wall, self.region = grid, robot, here, wall, region
+        self.cost, self.distance_known, self.enclosed = cost, distance_known, enclosed
+
+    def path(self, goal, from_region: bool = False):
+        """Waypoints of the least-cost path from the robot's cell to ``goal`` (:func:`grid_path`), or None.
+
+        Through any cell not a wall, from the robot's own cell (which may lie
+        outside the region: chords across a concave corner). When there is
+        no such path the robot is in a pocket the walls on the grid close: a
+        straight move to the region's nearest cell would cross one. Then,
+        with ``from_region``, the path from that cell (a probe's approach
+        bumps its way there), else None.
+        """
+        passable = ~self.wall
+        passable[self.robot] = True
+        cells = grid_path(passable, self.cost, self.robot, goal)
+        if cells is None and from_region:
+            cells = grid_path(self.region, self.cost, self.here, goal)
+        return None if cells is None else self.grid.waypoints(cells)
 
 
 def _ends(pairs) -> tuple:
@@ -651,19 +769,52 @@ class _Marks:
 
 
 class _Grid:
-    """A planning grid over the bounding box of ``points`` with a margin of a robot's reach."""
+    """A planning grid over the bounding box of ``points`` with a margin of a robot's reach (1 m).
+
+    A window of it (:meth:`window`) is a grid of its own cells in a box:
+    its cells are the grid's, less an ``offset``.
+    """
+
+    MARGIN = 1.0
 
     def __init__(self, points, size: float):
         self.size = size
-        self.origin = points.min(axis=0) - 1.0
-        self.shape = tuple((np.ceil((points.max(axis=0) + 1.0 - self.origin) / size)).astype(int) + 1)
+        self.origin = points.min(axis=0) - self.MARGIN
+        self.shape = tuple((np.ceil((points.max(axis=0) + self.MARGIN - self.origin) / size)).astype(int) + 1)
+        self.offset = np.zeros(2, dtype=int)
+        self.slices = (slice(0, self.shape[0]), slice(0, self.shape[1]))
+
+    @property
+    def key(self) -> tuple:
+        """What the grid's cells are: equal keys, the same cells."""
+        return (tuple(self.origin), tuple(self.offset), self.shape)
+
+    def window(self, lo, hi) -> _Grid:
+        """The grid's cells in the box lo-hi (which :meth:`covers` it), as a grid."""
+        window = object.__new__(_Grid)
+        first = np.floor((np.asarray(lo) - self.origin) / self.size).astype(int)
+        last = np.floor((np.asarray(hi) - self.origin) / self.size).astype(int) + 1
+        window.size, window.origin = self.size, self.origin
+        window.offset = self.offset + first
+        window.shape = tuple(int(v) for v in last - first + 1)
+        window.slices = tuple(slice(int(a), int(a) + n) for a, n in zip(first, window.shape))
+        return window
 
     def cell(self, xy) -> tuple:
-        i, j = np.floor((np.asarray(xy) - self.origin) / self.size).astype(int)
+        i, j = np.floor((np.asarray(xy) - self.origin) / self.size).astype(int) - self.offset
         return int(i), int(j)
 
+    def holds(self, cell) -> bool:
+        return 0 <= cell[0] < self.shape[0] and 0 <= cell[1] < self.shape[1]
+
+    def covers(self, lo, hi) -> bool:
+        """Whether the box lo-hi lies inside the grid, a cell to spare."""
+        first = np.floor((np.asarray(lo) - self.origin) / self.size).astype(int)
+        last = np.floor((np.asarray(hi) - self.origin) / self.size).astype(int) + 1
+        return bool(np.all(first >= 1) and np.all(last < np.array(self.shape) - 1))
+
     def centre(self, cell) -> np.ndarray:
-        return self.origin + (np.asarray(cell, dtype=float) + 0.5) * self.size
+        return self.origin + (np.asarray(cell, dtype=float) + self.offset + 0.5) * self.size
 
     def mark(self, a, b) -> np.ndarray:
         """Cells touched by the segments a-b, sampled every half cell."""
@@ -678,28 +829,13 @@ class _Grid:
         t = (np.arange(ends[-1]) - np.repeat(ends - counts, counts)) * np.repeat(1.0 / (counts - 1), counts)
         t[ends - 1] = 1.0
         xy = a[which] + t[:, None] * (b - a)[which]
-        cells = np.floor((xy - self.origin) / self.size).astype(int)
-        mask[cells[:, 0], cells[:, 1]] = True
+        cells = np.floor((xy - self.origin) / self.size).astype(int) - self.offset
+        inside = np.all((cells >= 0) & (cells < np.array(self.shape)), axis=1)  # (what lies beyond: not this grid's)
+        mask[cells[inside, 0], cells[inside, 1]] = True
         return mask
 
-    def shortest_paths(self, region, cost, source):
-        """Dijkstra over the 8-connected cells of ``region`` (edge cost: length x mean cell cost)."""
-        cells = np.argwhere(region)
-        index, data, indices, indptr = grid_graph(region, cost)
-        graph = csr_matrix((data, indices, indptr), shape=(len(cells), len(cells)))
-        distance, predecessor = dijkstra(graph, directed=False, indices=index[source], return_predecessors=True)
-        reach = np.full(self.shape, np.inf)
-        reach[region] = distance
-        self._cells, self._index = cells, index
-        return reach, predecessor
-
-    def path(self, predecessor, source, goal) -> list:
-        """Waypoints (cell centres) from ``source`` to ``goal``, keeping only where the direction changes."""
-        node, nodes = self._index[goal], []
-        while node >= 0:
-            nodes.append(node)
-            node = predecessor[node]
-        cells = self._cells[nodes[::-1]]
+    def waypoints(self, cells) -> list:
+        """Waypoints (cell centres) along a path of cells, keeping only where the direction changes."""
         if len(cells) <= 2:
             return [self.centre(c) for c in cells]
         turn = np.any(np.diff(np.diff(cells, axis=0), axis=0) != 0, axis=1)
@@ -707,58 +843,83 @@ class _Grid:
         return [self.centre(c) for c in cells[keep]]
 
 
-#: The edges of a cell to the neighbours after it in row-major order, in the order of their indices
-#: (right; below left, below, below right), and each edge's length in cells (``np.hypot`` of its step).
-_FORWARD = ((0, 1), (1, -1), (1, 0), (1, 1))
-_FORWARD_LENGTH = np.array([np.hypot(di, dj) for di, dj in _FORWARD])
+#: The 8 steps from a cell to its neighbours, and each step's length in cells (``np.hypot`` of it).
+_STEPS = ((0, 1), (1, -1), (1, 0), (1, 1), (0, -1), (-1, 1), (-1, 0), (-1, -1))
+_STEP_LENGTH = np.array([np.hypot(di, dj) for di, dj in _STEPS])
 
 
-def grid_graph(region, cost):
-    """The planning graph of ``region``'s 8-connected cells as CSR arrays, and each cell's node.
+def grid_path(passable, cost, source, goal):
+    """The least-cost 8-connected path of cells from ``source`` to ``goal`` through ``passable`` cells (A*).
 
-    Node k is the k-th cell of ``region`` in row-major order (``index``,
-    -1 outside). Each node holds its edges to the neighbours after it in
-    row-major order, in increasing node order, weighted by the edge's length
-    times the mean cost of its two cells: the matrix ``coo_matrix(...).tocsr()``
-    builds from those edges, in one compiled pass instead of array
-    expressions over the whole grid (``tests/test_explore.py`` compares them).
-
-    Returns
-    -------
-    index : ndarray of int, shape of ``region``
-    data, indices, indptr : ndarray
-        Of ``scipy.sparse.csr_matrix((data, indices, indptr))``.
+    A diagonal step needs both cells beside it passable (a wall marked as a
+    diagonal chain of cells does not let a path through, nor does a path cut
+    an obstacle's corner). An edge between neighbouring cells costs its length (1 or sqrt 2 cells)
+    times the mean of its two cells' costs (each >= 1), so the octile
+    distance is an admissible, consistent heuristic and the path's cost is
+    the least, the cost Dijkstra's algorithm finds on the same graph
+    (``tests/test_explore.py``). Returns the cells (k, 2), ``source`` first,
+    or None when ``goal`` cannot be reached. The search stops at the goal:
+    its cost grows with the area between the two, not with the grid.
     """
-    return _grid_graph(np.ascontiguousarray(region, dtype=np.bool_), np.ascontiguousarray(cost, dtype=np.float64),
-                       np.array(_FORWARD, dtype=np.int64), _FORWARD_LENGTH)
+    cells = _grid_path(np.ascontiguousarray(passable, dtype=np.bool_), np.ascontiguousarray(cost, dtype=np.float64),
+                       int(source[0]), int(source[1]), int(goal[0]), int(goal[1]),
+                       np.array(_STEPS, dtype=np.int64), _STEP_LENGTH)
+    return None if len(cells) == 0 else cells
 
 
 @kernel
-def _grid_graph(region, cost, steps, lengths):
-    height, width = region.shape
-    index = -np.ones((height, width), dtype=np.int64)
-    nodes = 0
-    for i in range(height):
-        for j in range(width):
-            if region[i, j]:
-                index[i, j] = nodes
-                nodes += 1
-    indptr = np.zeros(nodes + 1, dtype=np.int64)
-    indices = np.empty(4 * nodes, dtype=np.int64)
-    data = np.empty(4 * nodes)
-    edges = 0
-    for i in range(height):
-        for j in range(width):
-            if not region[i, j]:
+def _grid_path(passable, cost, si, sj, gi, gj, steps, lengths):
+    height, width = passable.shape
+    if not (0 <= si < height and 0 <= sj < width and 0 <= gi < height and 0 <= gj < width) or not passable[gi, gj]:
+        return np.empty((0, 2), dtype=np.int64)
+    size = height * width
+    best = np.full(size, np.inf)
+    parent = -np.ones(size, dtype=np.int64)
+    done = np.zeros(size, dtype=np.bool_)
+    source, goal = si * width + sj, gi * width + gj
+    best[source] = 0.0
+    heap = [(_octile(si, sj, gi, gj), 0.0, source)]
+    while len(heap):
+        _, g, node = heapq.heappop(heap)
+        if done[node]:
+            continue
+        done[node] = True
+        if node == goal:
+            break
+        i, j = node // width, node % width
+        for k in range(steps.shape[0]):
+            ni, nj = i + steps[k, 0], j + steps[k, 1]
+            if not (0 <= ni < height and 0 <= nj < width) or not passable[ni, nj]:
                 continue
-            for k in range(steps.shape[0]):
-                ni, nj = i + steps[k, 0], j + steps[k, 1]
-                if 0 <= ni < height and 0 <= nj < width and region[ni, nj]:
-                    indices[edges] = index[ni, nj]
-                    data[edges] = lengths[k] * 0.5 * (cost[i, j] + cost[ni, nj])
-                    edges += 1
-            indptr[index[i, j] + 1] = edges
-    return index, data[:edges], indices[:edges], indptr
+            if ni != i and nj != j and not (passable[ni, j] and passable[i, nj]):
+                continue  # (no corner cut: a diagonal step needs both cells beside it)
+            other = ni * width + nj
+            if done[other]:
+                continue
+            through = g + lengths[k] * 0.5 * (cost[i, j] + cost[ni, nj])
+            if through < best[other]:
+                best[other] = through
+                parent[other] = node
+                heapq.heappush(heap, (through + _octile(ni, nj, gi, gj), through, other))
+    if not done[goal]:
+        return np.empty((0, 2), dtype=np.int64)
+    count, node = 1, goal
+    while node != source:
+        node = parent[node]
+        count += 1
+    cells = np.empty((count, 2), dtype=np.int64)
+    node = goal
+    for k in range(count - 1, -1, -1):
+        cells[k, 0], cells[k, 1] = node // width, node % width
+        node = parent[node]
+    return cells
+
+
+@kernel
+def _octile(i, j, gi, gj):
+    """The octile distance between two cells: a lower bound of the path cost, every cell costing >= 1."""
+    di, dj = abs(gi - i), abs(gj - j)
+    return float(max(di, dj) - min(di, dj)) + np.sqrt(2.0) * min(di, dj)
 
 
 def _feet(point, a, b) -> np.ndarray:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import warnings
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,6 +28,7 @@ from PIL import Image
 from scipy import ndimage
 
 from ..errors import InputError
+from .floorplan import remove_specks
 
 __all__ = ["World", "load_world", "world_from_grid", "environment_path", "ENVIRONMENTS_DIR",
            "MAX_COORDINATE"]
@@ -55,6 +57,9 @@ class World:
         The robot's start [m]; None lets the configuration space choose one.
     source : str
         The file it came from (for error messages).
+    specks_removed : int
+        Occupied components of a map_server map made free by its loader's
+        ``min_obstacle_area`` (:func:`cmaplib.sim.floorplan.remove_specks`).
     """
 
     name: str
@@ -62,6 +67,7 @@ class World:
     obstacles: shapely.Geometry
     start: shapely.Point | None
     source: str = "<memory>"
+    specks_removed: int = 0
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:
@@ -75,7 +81,7 @@ class World:
         grow = lambda g: shapely.affinity.scale(g, factor, factor, origin=(0, 0))  # noqa: E731
         start = None if self.start is None else grow(self.start)
         name = self.name if factor == 1 else f"{self.name}x{factor:g}"
-        return World(name, grow(self.boundary), grow(self.obstacles), start, self.source)
+        return World(name, grow(self.boundary), grow(self.obstacles), start, self.source, self.specks_removed)
 
 
 def environment_path(name_or_path) -> Path:
@@ -92,7 +98,7 @@ def environment_path(name_or_path) -> Path:
                      f"not an environment name ({', '.join(known)}) nor a .geojson/.yaml path")
 
 
-def load_world(name_or_path, start=None) -> World:
+def load_world(name_or_path, start=None, min_obstacle_area: float = 0.0) -> World:
     """Load a world from an environment name, a GeoJSON file or a map_server YAML.
 
     Parameters
@@ -100,6 +106,12 @@ def load_world(name_or_path, start=None) -> World:
     name_or_path : str or Path
     start : (float, float), optional
         Override the start [m].
+    min_obstacle_area : float
+        A map_server map's occupied components smaller than this [m^2] that
+        do not touch the image's border are made free (SLAM specks;
+        :func:`cmaplib.sim.floorplan.remove_specks`); 0, the default, keeps
+        every one. Their number is the world's ``specks_removed``. Not for a
+        GeoJSON world (an input error when > 0).
 
     Raises
     ------
@@ -110,12 +122,15 @@ def load_world(name_or_path, start=None) -> World:
     if not path.exists():
         raise InputError(str(path), "file", str(path), "does not exist")
     if path.suffix in (".yaml", ".yml"):
-        world = _load_map_server(path)
+        world = _load_map_server(path, min_obstacle_area)
+    elif min_obstacle_area:
+        raise InputError(str(path), "min_obstacle_area", min_obstacle_area,
+                         "applies to map_server maps (a grid), not to a GeoJSON world")
     else:
         world = _load_geojson(path)
     if start is not None:
         world = World(world.name, world.boundary, world.obstacles, shapely.Point(*map(float, start)),
-                      world.source)
+                      world.source, world.specks_removed)
     return world
 
 
@@ -190,7 +205,25 @@ def _geometry(source: str, field: str, raw) -> shapely.Geometry:
 # -- map_server occupancy grids --------------------------------------------------------------
 
 
-def _load_map_server(path: Path) -> World:
+def _load_map_server(path: Path, min_obstacle_area: float = 0.0) -> World:
+    free_mask, resolution, origin = read_grid(path)
+    free_mask, removed = remove_specks(free_mask, resolution, min_obstacle_area)
+    world = world_from_grid(free_mask, resolution, origin, name=path.stem, source=str(path))
+    return dataclasses.replace(world, specks_removed=removed)
+
+
+def read_grid(path) -> tuple[np.ndarray, float, tuple[float, float]]:
+    """A map_server map's free cells (row 0 at the top), its resolution [m] and origin (x, y) [m].
+
+    A cell is free when its occupancy probability is below ``free_thresh``
+    (occupied and unknown cells are not free).
+
+    Raises
+    ------
+    InputError
+        Naming the file, field and value of anything malformed.
+    """
+    path = Path(path)
     source = str(path)
     try:
         meta = yaml.safe_load(path.read_text(encoding="utf-8"))
@@ -226,7 +259,7 @@ def _load_map_server(path: Path) -> World:
     free_mask = occupancy < free
     if not free_mask.any():
         raise InputError(source, "image", str(meta["image"]), "no free cell: the map is all occupied or unknown")
-    return world_from_grid(free_mask, resolution, (ox, oy), name=path.stem, source=source)
+    return free_mask, resolution, (ox, oy)
 
 
 def world_from_grid(free_mask: np.ndarray, resolution: float, origin=(0.0, 0.0), name="grid",
