@@ -206,7 +206,8 @@ def _proposals(state, index: int, kinds, alpha: float, others, ends):
     order, cut = primitive.split_order()
     first, second = order[: int(cut) + 1], order[int(cut) + 1:]
     for kind in kinds:
-        yield "split", None, (index,), tuple((kind, primitive.points[p], primitive.directions[p]) for p in (first, second))
+        parts = tuple((kind, primitive.points[p], primitive.directions[p]) for p in (first, second))
+        yield "split", None, (index,), parts
 
 
 def _gains(state, index: int, kinds, alpha: float, beta: float, others, ends, compiled: bool) -> np.ndarray:

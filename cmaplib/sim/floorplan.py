@@ -138,7 +138,8 @@ def crop(free: np.ndarray, origin, resolution: float, box) -> tuple[np.ndarray, 
     height, width = free.shape
     ox, oy = origin
     x0, y0, x1, y1 = box
-    c0, c1 = int(np.clip(np.floor((x0 - ox) / resolution), 0, width)), int(np.clip(np.ceil((x1 - ox) / resolution), 0, width))
+    c0 = int(np.clip(np.floor((x0 - ox) / resolution), 0, width))
+    c1 = int(np.clip(np.ceil((x1 - ox) / resolution), 0, width))
     r1 = int(np.clip(height - np.floor((y0 - oy) / resolution), 0, height))
     r0 = int(np.clip(height - np.ceil((y1 - oy) / resolution), 0, height))
     if c1 <= c0 or r1 <= r0:

@@ -13,9 +13,9 @@ PNG) whose occupied and unknown cells are obstacles.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import warnings
-import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
