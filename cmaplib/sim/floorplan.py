@@ -41,7 +41,7 @@ def generated_building(seed: int = 0, rooms=(3, 2), room_cells: int = 40, wall_c
         Least and most door width [cells]; each pair of neighbouring rooms
         on a random spanning tree gets a door, and a third of the others too.
     islands : int
-        Occupied rectangles (2-8 cells a side) inside each room, away from its walls.
+        Occupied rectangles (2-8 cells a side) inside each room of 20 cells or more, away from its walls.
     specks : int
         Single occupied cells scattered over the free space (SLAM clutter).
     open_border : bool
@@ -86,7 +86,7 @@ def generated_building(seed: int = 0, rooms=(3, 2), room_cells: int = 40, wall_c
     for i in range(across):
         for j in range(down):
             row, col = corner(i, j)
-            for _ in range(islands):
+            for _ in range(islands if room_cells >= 20 else 0):  # (a small room keeps no island)
                 h, w = rng.integers(2, 9, size=2)
                 r, c = rng.integers(4, room_cells - 4 - 8, size=2)
                 free[row + r:row + r + h, col + c:col + c + w] = False
@@ -103,7 +103,8 @@ def generated_building(seed: int = 0, rooms=(3, 2), room_cells: int = 40, wall_c
 def _door(free, corner, horizontal: bool, room_cells: int, wall_cells: int, width: int, rng) -> None:
     """Open a door of ``width`` cells in the wall after the room at ``corner`` (right of it, or below)."""
     row, col = corner
-    offset = int(rng.integers(2, room_cells - width - 2, endpoint=True))
+    width = min(width, room_cells - 2)
+    offset = int(rng.integers(1, max(1, room_cells - width - 1), endpoint=True))
     if horizontal:
         free[row + offset:row + offset + width, col + room_cells:col + room_cells + wall_cells] = True
     else:
