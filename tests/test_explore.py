@@ -204,3 +204,17 @@ def test_the_planner_finds_the_least_cost_path_dijkstra_finds_on_the_literal_gra
             assert along == pytest.approx(least, rel=1e-12)
             checked += 1
     assert checked > 10
+
+
+def test_a_trace_that_turns_all_the_way_round_in_place_is_left():
+    # (seen on Willow at alpha = eps = 0.05: a trace in a pocket turned in place for 2000 contacts)
+    from cmaplib.sim.explore import STALL_TURNS
+
+    explorer = Explorer([0.0, 0.0], 0.25, ConstraintIdentifier(alpha=0.05, beta=0.1))
+    point, direction = np.array([1.0, 0.0]), np.array([1.0, 0.0])
+    explorer.contact(point, point, direction, np.array([[0.0, 0.0], point]))
+    assert explorer.mode == "trace"
+    for turn in range(STALL_TURNS):
+        assert explorer.mode == "trace", turn
+        explorer.contact(point, point, direction, np.array([point, point]))  # no progress: it turns 45 degrees
+    assert explorer.mode == "seek" and len(explorer.traces) == 1

@@ -86,6 +86,8 @@ KNOWN_DISTANCE = 0.1
 RECENT_LENGTH = 2.0
 #: Approach legs, each turned a further 45 degrees toward the constraint, before a trace gives up.
 APPROACH_LEGS = 7
+#: Turns of 45 degrees in a row without progress (once all the way round) before a trace is left.
+STALL_TURNS = 8
 #: Replans toward one target before it is given up as unreachable.
 MAX_REPLANS = 4
 #: Extra cost per cell of passing within CLEARANCE of a traced constraint (planning).
@@ -385,6 +387,7 @@ class _Trace(_Phase):
         self.heading = None
         self.curvature = 0.0
         self.spacing = 0.0
+        self.turns = 0  # turns in a row without progress
 
     def next_move(self, explorer):
         normal = _right(self.tangent)
@@ -408,7 +411,13 @@ class _Trace(_Phase):
         advance = float(np.hypot(offset[0], offset[1]))
         if advance < 0.5 * explorer.min_spacing:  # no progress: a corner ahead, turn along it
             self.tangent = _rotate(self.tangent, np.pi / 4)
+            self.turns += 1
+            if self.turns >= STALL_TURNS:  # (turned all the way round in place: a pocket, not a corner)
+                explorer.traced.end(self.contacts)
+                explorer.phase = _Seek()
+                return
         else:
+            self.turns = 0
             tangent = offset / advance
             turn = abs(float(np.arctan2(self.tangent[0] * tangent[1] - self.tangent[1] * tangent[0],
                                         self.tangent @ tangent)))
