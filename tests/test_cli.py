@@ -178,9 +178,11 @@ def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path):
     import signal
     import time
 
+    # (SIGINT restored in the child: a shell's background job inherits it ignored, and Python keeps it so)
     process = subprocess.Popen([sys.executable, "-m", "cmaplib", "identify", "aaai1994", "--points", "400000",
                                 "--map-out", str(tmp_path / "m.geojson"), "--quiet"],
-                               stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+                               stderr=subprocess.PIPE, text=True, cwd=tmp_path,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(4.0)
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=60)
