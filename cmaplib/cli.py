@@ -124,6 +124,8 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("map", metavar="MAP.geojson")
     evaluate.add_argument("--robot-radius", type=float, default=None, help="default: the map's")
     evaluate.add_argument("--eps", type=float, default=None, help="default: the map's")
+    evaluate.add_argument("--min-obstacle-area", type=float, default=0.0, metavar="A",
+                          help="as for identify: the world the map was identified in (default 0)")
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.add_argument("--plot", default=None, metavar="FILE.png|svg", help="draw the map over the world")
 
@@ -308,7 +310,8 @@ def _evaluate(args) -> int:
     radius = args.robot_radius if args.robot_radius is not None else saved.robot_radius
     if dimension == 2 and radius is None:
         raise InputError(args.map, "robot_radius", None, "the map does not say its robot radius: give --robot-radius")
-    space = robot_space(load_world(args.environment), dimension, radius if dimension == 2 else None)
+    world = load_world(args.environment, min_obstacle_area=args.min_obstacle_area)
+    space = robot_space(world, dimension, radius if dimension == 2 else None)
     result = {"environment": space.world.name, "map": args.map, "alpha": saved.model.alpha,
               "beta": saved.model.beta, "eps": eps, "robot_radius": radius, "f_err": saved.f_err,
               **measure_map(saved.model, space, eps)}

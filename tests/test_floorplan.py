@@ -53,6 +53,16 @@ def test_the_command_line_takes_min_obstacle_area(tmp_path, capsys):
                  "--min-obstacle-area", "0.01", "--alpha", "0.01"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["specks_removed"] == load_world(path, min_obstacle_area=0.01).specks_removed > 0
+    # the saved map evaluated in the same cleaned world gives the same numbers; in the raw world, others
+    saved = str(tmp_path / "m.geojson")
+    assert main(["identify", path, "--robot-radius", "0.1", "--points", "200", "--json", "--quiet",
+                 "--min-obstacle-area", "0.01", "--alpha", "0.01", "--map-out", saved]) == 0
+    identified = json.loads(capsys.readouterr().out)
+    assert main(["evaluate", path, saved, "--json", "--min-obstacle-area", "0.01"]) == 0
+    evaluated = json.loads(capsys.readouterr().out)
+    assert all(evaluated[k] == identified[k] for k in ("coverage_percent", "samples", "constraint_length"))
+    assert main(["evaluate", path, saved, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["samples"] > identified["samples"]  # (the specks' constraints too)
 
 
 def test_a_crop_keeps_the_cells_and_places_them_where_they_were():
