@@ -157,7 +157,7 @@ def moves(state, index: int, kinds, alpha: float, beta: float, others=None):
     """
     held = state.errors[index]
     others = _neighbours(state, index) if others is None else others
-    kept_of = {}  # (a handover's kept part, fitted once per end)
+    last_kept = kept_error = None  # (an end's handovers share its kept part, fitted once)
     for how, saved, removed, parts in _proposals(state, index, kinds, alpha, others, _ends(state.primitives[index])):
         if how == "merge":
             (kind, points, directions), = parts
@@ -167,9 +167,9 @@ def moves(state, index: int, kinds, alpha: float, beta: float, others=None):
                 yield _error(kind, points, directions, beta) - saved, removed, parts
         elif how == "handover":
             kept, joined = parts if removed[0] == index else parts[::-1]
-            if id(kept) not in kept_of:
-                kept_of[id(kept)] = (kept, _error(*kept, beta))
-            yield kept_of[id(kept)][1] + _error(*joined, beta) - held - saved, removed, parts
+            if kept is not last_kept:
+                last_kept, kept_error = kept, _error(*kept, beta)
+            yield kept_error + _error(*joined, beta) - held - saved, removed, parts
         else:
             yield sum(_error(*part, beta) for part in parts) - held + alpha, removed, parts
 

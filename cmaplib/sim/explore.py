@@ -717,10 +717,15 @@ class _KnownMap:
         start, goal = window.cell(position), window.cell(target)
         if not window.holds(goal) or wall[goal]:
             return None
-        passable = ~wall
-        passable[start] = True  # (the robot may touch what it traced)
-        cells = grid_path(passable, last.cost, start, goal)
+        cells = _path_off_walls(wall, last.cost, start, goal)
         return None if cells is None else window.waypoints(cells)
+
+
+def _path_off_walls(wall, cost, start, goal):
+    """:func:`grid_path` through every cell that is not a wall, from ``start`` (which may touch what it traced)."""
+    passable = ~wall
+    passable[start] = True
+    return grid_path(passable, cost, start, goal)
 
 
 class _PlanState:
@@ -740,9 +745,7 @@ class _PlanState:
         with ``from_region``, the path from that cell (a probe's approach
         bumps its way there), else None.
         """
-        passable = ~self.wall
-        passable[self.robot] = True
-        cells = grid_path(passable, self.cost, self.robot, goal)
+        cells = _path_off_walls(self.wall, self.cost, self.robot, goal)
         if cells is None and from_region:
             cells = grid_path(self.region, self.cost, self.here, goal)
         return None if cells is None else self.grid.waypoints(cells)
@@ -798,11 +801,15 @@ class _Grid:
         """What the grid's cells are: equal keys, the same cells."""
         return (tuple(self.origin), tuple(self.offset), self.shape)
 
+    def _span(self, lo, hi):
+        """The cells (of the whole grid, first and one past the last) of the box lo-hi."""
+        first = np.floor((np.asarray(lo) - self.origin) / self.size).astype(int)
+        return first, np.floor((np.asarray(hi) - self.origin) / self.size).astype(int) + 1
+
     def window(self, lo, hi) -> _Grid:
         """The grid's cells in the box lo-hi (which :meth:`covers` it), as a grid."""
         window = object.__new__(_Grid)
-        first = np.floor((np.asarray(lo) - self.origin) / self.size).astype(int)
-        last = np.floor((np.asarray(hi) - self.origin) / self.size).astype(int) + 1
+        first, last = self._span(lo, hi)
         window.size, window.origin = self.size, self.origin
         window.offset = self.offset + first
         window.shape = tuple(int(v) for v in last - first + 1)
@@ -818,8 +825,7 @@ class _Grid:
 
     def covers(self, lo, hi) -> bool:
         """Whether the box lo-hi lies inside the grid, a cell to spare."""
-        first = np.floor((np.asarray(lo) - self.origin) / self.size).astype(int)
-        last = np.floor((np.asarray(hi) - self.origin) / self.size).astype(int) + 1
+        first, last = self._span(lo, hi)
         return bool(np.all(first >= 1) and np.all(last < np.array(self.shape) - 1))
 
     def centre(self, cell) -> np.ndarray:
