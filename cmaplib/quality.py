@@ -17,7 +17,8 @@ from .compact import compact_bytes
 from .model import ConstraintModel, map_bytes
 
 __all__ = ["constraint_samples", "coverage_percent", "precision_percent", "false_joins",
-           "occupancy_grid_bytes", "occupancy_grid_storage", "quality_report", "SAMPLE_SPACING", "PRECISION_SPACING",
+           "occupancy_grid_bytes", "occupancy_grid_storage", "passage_reach_percent", "quality_report",
+           "SAMPLE_SPACING", "PRECISION_SPACING",
            "FALSE_JOIN_DISTANCE"]
 
 #: Spacing of the coverage samples along the actual constraints [m] (docs/decisions.md).
@@ -164,6 +165,45 @@ def occupancy_grid_storage(world, resolution: float) -> dict[str, int]:
     Image.fromarray(np.where(free, 254, 0).astype(np.uint8), mode="L").save(buffer, format="PNG", optimize=True)
     return {"cells": rows * cols, "bytes": rows * cols, "bits_bytes": int(np.ceil(rows * cols / 8)),
             "png_bytes": len(buffer.getvalue())}
+
+
+def passage_reach_percent(space, width: float) -> float:
+    """The percentage of the constraint length reachable through passages at least ``width`` wide (beyond the paper).
+
+    In the configuration space of the circular robot, where it is a point:
+    the free region (``space.free``) is eroded by half the width, and of its
+    parts the one nearest the start is kept; a passage narrower than
+    ``width`` closes on erosion, so what lies only beyond such passages is
+    cut off. Reached is the part of the constraints (``space.constraints``)
+    within ``sqrt(2)`` half-widths of the kept part (a right-angled corner of
+    the free region lies that far from its erosion). It bounds what a
+    planner that cannot pass passages narrower than ``width`` (its grid
+    cells, its contact spacing) can cover; ``width = 0`` gives 100.
+
+    Parameters
+    ----------
+    space : ConfigurationSpace
+        A circular robot's (``free`` a polygon, ``start`` a point).
+    width : float
+        Narrowest passage the robot is to pass [m], >= 0.
+
+    Returns
+    -------
+    float
+    """
+    total = space.constraints.length
+    if width <= 0.0:
+        return 100.0
+    half = 0.5 * float(width)
+    eroded = space.free.buffer(-half)
+    parts = list(getattr(eroded, "geoms", [eroded]))
+    parts = [part for part in parts if not part.is_empty]
+    if not parts or total == 0.0:
+        return 0.0
+    start = shapely.Point(space.start)
+    kept = min(parts, key=start.distance)
+    reached = space.constraints.intersection(kept.buffer(np.sqrt(2.0) * half))
+    return 100.0 * reached.length / total
 
 
 def quality_report(model: ConstraintModel, space, eps: float, spacing: float = SAMPLE_SPACING,

@@ -218,3 +218,132 @@ def test_a_trace_that_turns_all_the_way_round_in_place_is_left():
         assert explorer.mode == "trace", turn
         explorer.contact(point, point, direction, np.array([point, point]))  # no progress: it turns 45 degrees
     assert explorer.mode == "seek" and len(explorer.traces) == 1
+
+
+def test_the_clearance_cost_stamped_as_walls_come_equals_the_cost_from_a_distance_transform():
+    from scipy import ndimage
+
+    from cmaplib.sim.explore import CLEARANCE, CLEARANCE_COST, _Clearance, _Grid
+
+    rng = np.random.default_rng(11)
+    grid = _Grid(np.array([[0.0, 0.0], [12.0, 9.0]]), 0.125)
+    wall, clearance = np.zeros(grid.shape, dtype=bool), _Clearance()
+    for _ in range(6):  # walls only added, as the Explorer's are while its grid stays
+        a = rng.uniform(0.0, [12.0, 9.0], size=(5, 2))
+        cells = grid.cells(a, a + rng.normal(size=(5, 2)))
+        wall[cells[:, 0], cells[:, 1]] = True
+        cost = clearance.update(grid, cells).copy()
+        distance = ndimage.distance_transform_edt(~wall) * grid.size
+        assert np.array_equal(cost, 1.0 + CLEARANCE_COST * np.clip(1.0 - distance / CLEARANCE, 0.0, 1.0))
+    assert (cost > 1.0).sum() > wall.sum()
+    other = _Grid(np.array([[0.0, 0.0], [3.0, 3.0]]), 0.125)  # a new grid starts afresh
+    assert np.array_equal(clearance.update(other, np.empty((0, 2), dtype=int)), np.ones(other.shape))
+
+
+def test_the_distances_lowered_as_cells_become_known_are_a_distance_transform_within_a_tenth_of_a_cell():
+    # the dynamic brushfire's known error: rare cells a fraction of a cell too far, never too near
+    from scipy import ndimage
+
+    from cmaplib.sim.explore import _Distance, _Grid
+
+    rng = np.random.default_rng(1)
+    off, counted = 0, 0
+    for _ in range(10):
+        grid = _Grid(np.array([[0.0, 0.0], [20.0, 15.0]]), 0.1)
+        known, distance = np.zeros(grid.shape, dtype=bool), _Distance()
+        for _ in range(6):
+            cells = []
+            for _ in range(rng.integers(1, 6)):
+                a = rng.uniform(0.0, [20.0, 15.0])
+                cells.append(grid.cells(a, a + rng.normal(size=2) * rng.uniform(0.1, 5.0)))
+            cells = np.concatenate(cells)
+            known[cells[:, 0], cells[:, 1]] = True
+            error = np.sqrt(distance.update(grid, cells)) - ndimage.distance_transform_edt(~known)
+            assert error.min() >= -1e-12 and error.max() <= 0.1
+            off, counted = off + int((error > 1e-12).sum()), counted + error.size
+    assert off / counted < 1e-3
+
+
+def test_the_nearest_cell_is_the_nearest_a_brute_force_finds():
+    from cmaplib.sim.explore import nearest_cell
+
+    rng = np.random.default_rng(4)
+    for density in (0.0005, 0.01, 0.3):
+        mask = rng.random((90, 70)) < density
+        mask[rng.integers(90), rng.integers(70)] = True
+        cells = np.argwhere(mask)
+        for cell in rng.integers(0, (90, 70), size=(25, 2)):
+            found = nearest_cell(mask, tuple(int(v) for v in cell))
+            assert mask[found]
+            assert np.sum((np.array(found) - cell) ** 2) == np.min(np.sum((cells - cell) ** 2, axis=1))
+    assert nearest_cell(np.zeros((5, 4), dtype=bool), (2, 2)) is None
+
+
+def _traced(polygon, spacing):
+    """The contacts of a trace along a closed polygon's boundary, every ``spacing`` metres, in its order."""
+    import shapely
+
+    ring = shapely.LineString(np.vstack([polygon, polygon[:1]]))
+    return np.array([ring.interpolate(s).coords[0] for s in np.arange(0.0, ring.length, spacing)])
+
+
+def test_traced_walls_on_their_obstacle_side_block_the_planner_and_keep_a_passage_a_cell_wide_open():
+    from scipy import ndimage
+
+    from cmaplib.sim.explore import _Grid
+
+    rng = np.random.default_rng(8)
+    size = 0.125
+    for k in range(12):
+        # a star-shaped polygon traced at spacings up to two cells: clockwise, an island (on the right); the
+        # other way round, a room's walls; either way the inside and the outside do not meet on the grid
+        angles = np.linspace(2.0 * np.pi, 0.0, 9, endpoint=False) + rng.uniform(-0.3, 0.3, 9)
+        polygon = np.c_[np.cos(angles), np.sin(angles)] * rng.uniform(1.0, 2.5, (9, 1)) + 5.0
+        contacts = _traced(polygon if k % 2 else polygon[::-1], rng.uniform(0.05, 2.0 * size))
+        grid = _Grid(np.array([[0.0, 0.0], [10.0, 10.0]]), size)
+        wall = grid.mark(contacts, np.roll(contacts, -1, axis=0), sided=True)
+        labels, _ = ndimage.label(~wall)  # (4-connected: the planner's 8 steps without corner cuts reach as far)
+        inside, outside = labels[grid.cell((5.0, 5.0))], labels[grid.cell((0.5, 0.5))]
+        assert inside != 0 and outside != 0 and inside != outside, k
+    closed = 0
+    for angle in rng.uniform(0.0, np.pi, 20):
+        # a straight passage between two traces (each wall on its right), 1.5 cells wide: open on the grid
+        along = np.array([np.cos(angle), np.sin(angle)])
+        across = np.array([-along[1], along[0]])
+        near = 5.0 + np.arange(-3.0, 3.0, 0.2)[:, None] * along + rng.uniform(-0.5, 0.5) * size * across
+        far = near + 1.5 * size * across
+        middle = near + 0.75 * size * across
+        grid = _Grid(np.array([[0.0, 0.0], [10.0, 10.0]]), size)
+        for sided in (True, False):
+            wall = grid.mark(near[:-1], near[1:], sided=sided) | grid.mark(far[:0:-1], far[-2::-1], sided=sided)
+            labels, _ = ndimage.label(~wall)
+            ends = labels[grid.cell(middle[2])], labels[grid.cell(middle[-3])]
+            is_open = ends[0] != 0 and ends[0] == ends[1]
+            if sided:
+                assert is_open, angle
+            else:
+                closed += not is_open
+    assert closed >= 15  # (the cells the walls touch close it: 19 of these 20)
+
+
+def test_the_region_filled_from_the_robot_is_the_component_holding_most_of_the_path():
+    from scipy import ndimage
+
+    from cmaplib.sim.explore import _majority_region
+
+    rng = np.random.default_rng(6)
+    filled = 0
+    for _ in range(60):
+        wall = rng.random((40, 50)) < rng.uniform(0.3, 0.5)
+        path = rng.random((40, 50)) < rng.uniform(0.01, 0.3)
+        seed = tuple(int(v) for v in rng.integers(0, (40, 50)))
+        labels, _ = ndimage.label(~wall)
+        counts = np.bincount(labels[path], minlength=2)
+        counts[0] = 0
+        region = _majority_region(wall, path, seed)
+        if counts.max() == 0:
+            assert region is None
+            continue
+        assert np.array_equal(region, labels == int(np.argmax(counts)))
+        filled += bool(labels[seed] and 2 * counts[labels[seed]] > counts.sum())
+    assert filled > 5  # (both ways of finding it are exercised)

@@ -122,3 +122,24 @@ def test_a_runs_checkpoints_sharing_a_memo_measure_what_each_would_alone():
         assert set(precision_memo) == {id(p) for p in model.primitives}  # the memo keeps the current model's only
         compared += 1
     assert compared == 7 and 0 < model.m < 600
+
+
+def test_the_reach_through_passages_by_hand_two_rooms_and_a_corridor():
+    from cmaplib.quality import passage_reach_percent
+    from cmaplib.sim.world import world_from_grid
+
+    # two 4 m rooms joined by a corridor 0.6 m wide and 1 m long; robot radius 0.1 m. In the configuration
+    # space: rooms 3.8 m square, each less the corridor's mouth (0.6 m) plus two quarter circles of 0.1 m at it,
+    # and the corridor's two walls, 0.4 m apart, 1 m long: 2 (15.2 - 0.6) + 4 (pi / 20) + 2 = 31.828 m
+    free = np.zeros((60, 110), dtype=bool)
+    free[10:50, 10:50] = free[10:50, 60:100] = free[27:33, 50:60] = True
+    space = configuration_space(world_from_grid(free, 0.1), 0.1)
+    assert space.constraints.length == pytest.approx(2 * 14.6 + 4 * np.pi / 20 + 2.0, rel=1e-3)
+    for width in (0.0, 0.1, 0.39):  # the corridor passes
+        assert passage_reach_percent(space, width) == pytest.approx(100.0, abs=1e-9)
+    # wider than 0.4 m: the start's room and its mouth's quarter circles (46.85%), and at most a few cm of the
+    # corridor's walls near the mouth (within sqrt(2) half-widths of the eroded room)
+    room = 100.0 * (14.6 + 2 * np.pi / 20) / space.constraints.length
+    for width in (0.41, 0.5, 1.0):
+        assert room - 0.01 <= passage_reach_percent(space, width) <= room + 100.0 * 0.4 / space.constraints.length
+    assert passage_reach_percent(space, 4.0) == 0.0  # (nothing of the free region is left)

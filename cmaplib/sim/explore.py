@@ -22,14 +22,17 @@ The Explorer's strategy (docs/decisions.md, "The exploring controller"):
    of contacts comes from the model: a point joins a primitive of ``n``
    points spaced ``s`` apart when the length term of Eq. (3) grows by less
    than alpha, ``beta s / (n (n + 1)) < alpha``; the next contact is placed at
-   half that largest spacing, between ``alpha / beta`` and the robot's radius.
+   half that largest spacing, between ``alpha / beta`` and 0.4 robot radii
+   (``SPACING_RADII``).
    A trace ends when a contact lands on a constraint already traced in the
    same direction.
-3. *Travel*: on a grid of what the traced constraints enclose, go to the
-   reachable cell farthest from everywhere the robot has been (its path and
-   the constraints); where they do not enclose it yet, the same cell lies at
-   the frontier, beyond what is known. A contact that is not on a traced constraint starts
-   a new trace (an obstacle inside the room).
+3. *Travel*: on a grid of what the traced constraints enclose (each traced
+   chord walls off the cells on its obstacle side), go to the nearest
+   reachable cell that is at least half as far from everywhere the robot
+   has been (its path and the constraints) as the farthest such cell; where
+   they do not enclose it yet, such cells lie at the frontier, beyond what
+   is known. A contact that is not on a traced constraint starts a new
+   trace (an obstacle inside the room).
 4. *Refine*, when no enclosed cell is a robot radius from everywhere it has
    been (an unseen obstacle would hold a disc of that radius in the
    configuration space, which the path cannot have entered): probe the gaps
@@ -71,9 +74,16 @@ BUMP_HALF_WIDTH = 0.1
 #: their mean (a pocket narrower than the grid sees, bumped back and forth), before the robot seeks afresh.
 STUCK_CONTACTS = 8
 STUCK_DISTANCE = 0.02
-#: Largest cell size of the Explorer's planning grid [m]; half the robot radius when that is smaller, so
-#: that a door whose gap in the configuration space is a robot radius stays open on the grid.
+#: Largest cell size of the Explorer's planning grid [m]; CELL_RADII robot radii when that is smaller, so that
+#: the narrow doors of real buildings stay open on the grid (on Willow, r = 0.25 m, a quarter of the constraint
+#: length lies beyond passages 0.08-0.1 m wide in the configuration space; docs/decisions.md).
 GRID = 0.2
+CELL_RADII = 0.2
+#: Largest spacing of contacts along a trace, in robot radii (wider, a trace steps over such passages' mouths).
+SPACING_RADII = 0.4
+#: The next target: the nearest cell (by path) at least this fraction of the farthest cell's distance from
+#: everything known (and a robot radius) away from it.
+TARGET_FRACTION = 0.5
 #: Slack around what is known when the planning grid has to grow [m, and a fraction of the known extent]:
 #: it grows rarely, and the marks of what is known are kept between plans while it does not.
 GROW_SLACK = 2.0
@@ -132,8 +142,8 @@ class Explorer:
     seed : int
         Seed of the random directions of the seek phase.
     max_spacing : float, optional
-        Largest spacing of contacts along a trace [m]; the robot radius (or the
-        minimum spacing, if larger) by default.
+        Largest spacing of contacts along a trace [m]; ``SPACING_RADII`` robot
+        radii (or the minimum spacing, if larger) by default.
 
     Attributes
     ----------
@@ -150,13 +160,15 @@ class Explorer:
         self.identifier = identifier
         self.rng = np.random.default_rng(seed)
         self.min_spacing = SPACING_SAFETY * 2.0 * identifier.alpha / identifier.beta
-        self.max_spacing = max(self.robot_radius, self.min_spacing) if max_spacing is None else float(max_spacing)
+        if max_spacing is None:
+            max_spacing = max(SPACING_RADII * self.robot_radius, self.min_spacing)
+        self.max_spacing = float(max_spacing)
         if not self.min_spacing <= self.max_spacing:
             raise InputError("parameters", "max_spacing", self.max_spacing,
                              f"must be at least alpha / beta = {self.min_spacing}")
         self.phase = _Seek()
         self.traced = _TracedConstraints()
-        self.known = _KnownMap(self.position, min(GRID, 0.5 * self.robot_radius))
+        self.known = _KnownMap(self.position, min(GRID, CELL_RADII * self.robot_radius))
         self.replans = 0  # replans toward the current target
         self.refined = False  # whether the refine phase has begun (it runs once)
         self.approach = np.array([1.0, 0.0])  # the motion into the last contact
@@ -272,18 +284,17 @@ class Explorer:
         if state is None:  # no path yet
             self.phase = _Seek()
             return
-        candidate = np.where(state.region, state.distance_known, -1.0)
-        goal = np.unravel_index(int(np.argmax(candidate)), candidate.shape)
-        if candidate[goal] < self.robot_radius and not state.enclosed:  # nowhere new in reach: look around
+        farthest, targets = state.targets(self.robot_radius)
+        if farthest < self.robot_radius and not state.enclosed:  # nowhere new in reach: look around
             self.phase = _Seek()
             return
-        if candidate[goal] < self.robot_radius:
+        if farthest < self.robot_radius:
             if self.refined:
                 self.phase = _Done()
             else:
                 self._start_refine()
             return
-        path = state.path(goal)
+        path = state.nearest(targets)
         self.phase = _Seek() if path is None else _Travel(lead + path)  # (out of a pocket at random)
 
     def _start(self):
@@ -600,16 +611,33 @@ class _TracedConstraints:
         """The nearest point of an earlier traced constraint that ``point`` lies on, going the same way, or None."""
         if not len(self.a):
             return None
-        current = len(self.traces)
-        old = (self.trace != current) | (self.along < along - RECENT_LENGTH)
-        old &= np.einsum("ij,j->i", self.b - self.a, tangent) > 0.0
-        if not old.any():
-            return None
-        a, b = self.a[old], self.b[old]
-        feet = _feet(point, a, b)
-        distance = np.hypot(*(feet - point).T)
-        nearest = int(np.argmin(distance))
-        return None if distance[nearest] > KNOWN_DISTANCE else feet[nearest]
+        distance, x, y = _closing_foot(float(point[0]), float(point[1]), float(tangent[0]), float(tangent[1]),
+                                       self.a, self.b, self.trace, self.along, len(self.traces), along - RECENT_LENGTH)
+        return None if distance > KNOWN_DISTANCE else np.array([x, y])
+
+
+@kernel
+def _closing_foot(px, py, tx, ty, a, b, trace, along, current, before):
+    """The least distance from (px, py) to a segment going along (tx, ty), not of trace ``current`` after ``before``.
+
+    Returns the distance and the segment's nearest point (the first such
+    segment on ties); infinite when there is none.
+    """
+    least, fx, fy = np.inf, 0.0, 0.0
+    for i in range(a.shape[0]):
+        if trace[i] == current and along[i] >= before:
+            continue  # (the constraint just traced)
+        dx, dy = b[i, 0] - a[i, 0], b[i, 1] - a[i, 1]
+        if dx * tx + dy * ty <= 0.0:
+            continue  # (traced the other way: the opposite wall of a corridor)
+        length_sq = dx * dx + dy * dy
+        t = ((px - a[i, 0]) * dx + (py - a[i, 1]) * dy) / (length_sq if length_sq > 0.0 else 1.0)
+        t = min(max(t, 0.0), 1.0)
+        qx, qy = a[i, 0] + t * dx, a[i, 1] + t * dy
+        distance = np.hypot(qx - px, qy - py)
+        if distance < least:
+            least, fx, fy = distance, qx, qy
+    return least, fx, fy
 
 
 class _KnownMap:
@@ -627,7 +655,10 @@ class _KnownMap:
         self._moves_array = np.empty((0, 2))  # the first rows of moves, as one array (see moved)
         self.bumps: list = []
         self.given_up: list[np.ndarray] = []
-        self._marks = {layer: _Marks() for layer in ("traced", "bumps", "path", "given_up")}
+        self._marks = {layer: _Marks() for layer in ("bumps", "path", "given_up")}
+        self._marks["traced"] = _Marks(sided=True)
+        self._clearance, self._distance = _Clearance(), _Distance()
+        self._read = {}  # for each of them, the grid and the batches of each layer's cells it has read
         self.grid = None
         self._last = None  # the last full plan's state (its costs serve the detours until the next)
         self.lo = self.hi = self.moves[0]  # the box of the moves
@@ -666,6 +697,20 @@ class _KnownMap:
         given_up = marks["given_up"].of(grid, len(self.given_up), lambda k: (np.array(self.given_up[k:]),) * 2)
         return wall[window.slices], path[window.slices], given_up[window.slices]
 
+    def _fresh(self, reader: str, layers) -> np.ndarray:
+        """The cells (k, 2) the ``layers`` marked since ``reader`` last asked (all of them when the grid is new)."""
+        key = (tuple(self.grid.origin), self.grid.shape)
+        grid, read = self._read.get(reader, (None, {}))
+        if grid != key:
+            read = {}
+        batches = []
+        for layer in layers:
+            marks = self._marks[layer].batches
+            batches += marks[read.get(layer, 0):]
+            read[layer] = len(marks)
+        self._read[reader] = (key, read)
+        return np.concatenate(batches) if batches else np.empty((0, 2), dtype=np.int64)
+
     def state(self, position, traced: _TracedConstraints, targets: bool = False):
         """The planning state (:class:`_PlanState`) from the robot's position; None before it has moved.
 
@@ -681,22 +726,19 @@ class _KnownMap:
         wall, path, given_up = self._walls(window, traced, moves)
         # the free region is the enclosed part holding most of the path (the robot touches the traced
         # constraints, and chords across a concave corner can put its own cell on their far side)
-        labels, _ = ndimage.label(~wall)
-        counts = np.bincount(labels[path & ~wall], minlength=2)
-        counts[0] = 0
-        region = labels == int(np.argmax(counts))
-        if not region.any() or counts.max() == 0:
-            return None
         robot = window.cell(position)
-        here = robot
-        if not region[robot]:  # the nearest cell of the region (in it, the robot's own cell is)
-            _, (rows, cols) = ndimage.distance_transform_edt(~region, return_indices=True)
-            here = (int(rows[robot]), int(cols[robot]))
+        region = _majority_region(wall, path, robot)
+        if region is None:
+            return None
+        here = robot if region[robot] else nearest_cell(region, robot)  # (in the region, the robot's own cell)
         enclosed = not (region[0, :].any() or region[-1, :].any() or region[:, 0].any() or region[:, -1].any())
-        clearance = ndimage.distance_transform_edt(~wall) * window.size
-        cost = 1.0 + CLEARANCE_COST * np.clip(1.0 - clearance / CLEARANCE, 0.0, 1.0)
-        distance_known = ndimage.distance_transform_edt(~(wall | path | given_up)) * window.size if targets else None
-        self._last = _PlanState(window, robot, here, wall, region, cost, distance_known, enclosed)
+        cost = self._clearance.update(self.grid, self._fresh("clearance", ("traced", "bumps")))
+        cost = np.ascontiguousarray(cost[window.slices])  # (copied once: every path of this plan reads it)
+        known = None
+        if targets:
+            known = self._distance.update(self.grid, self._fresh("distance", ("traced", "bumps", "path", "given_up")))
+            known = known[window.slices]
+        self._last = _PlanState(window, robot, here, wall, region, cost, known, enclosed)
         return self._last
 
     def detour(self, position, target, traced: _TracedConstraints):
@@ -721,19 +763,195 @@ class _KnownMap:
         return None if cells is None else window.waypoints(cells)
 
 
-def _path_off_walls(wall, cost, start, goal):
+class _Clearance:
+    """The planning cost of each cell of the grid, for passing near a wall; updated only where walls were added.
+
+    A cell at distance ``d`` from the nearest wall cell (between cell
+    centres) costs ``1 + CLEARANCE_COST * clip(1 - d / CLEARANCE, 0, 1)``:
+    the largest cost any one wall cell gives it, so each new wall cell
+    raises the cost of the cells within CLEARANCE of it (:func:`_stamp`), and
+    the cost equals the one computed from a Euclidean distance transform of
+    all the walls (``tests/test_explore.py``).
+    """
+
+    def __init__(self):
+        self._grid, self.cost = None, None
+
+    def update(self, grid, cells) -> np.ndarray:
+        """The cost on the whole ``grid`` once the wall cells ``cells`` (k, 2) are added (all of them on a new grid)."""
+        key = (tuple(grid.origin), grid.shape)
+        if key != self._grid:
+            self._grid, self.cost = key, np.ones(grid.shape)
+        if len(cells):
+            _stamp(self.cost, cells, int(np.ceil(CLEARANCE / grid.size)), grid.size, CLEARANCE, CLEARANCE_COST)
+        return self.cost
+
+
+@kernel
+def _stamp(cost, cells, reach, size, clearance, weight):
+    """Raise the cost of each cell within ``clearance`` of one of ``cells`` to what that cell alone gives it."""
+    height, width = cost.shape
+    for k in range(cells.shape[0]):
+        ci, cj = cells[k, 0], cells[k, 1]
+        for i in range(max(0, ci - reach), min(height, ci + reach + 1)):
+            for j in range(max(0, cj - reach), min(width, cj + reach + 1)):
+                d = np.sqrt(float((i - ci) * (i - ci) + (j - cj) * (j - cj))) * size
+                near = 1.0 - d / clearance
+                if near > 0.0:
+                    value = 1.0 + weight * min(near, 1.0)
+                    if value > cost[i, j]:
+                        cost[i, j] = value
+
+
+class _Distance:
+    """Each cell's squared distance [cells^2] to the nearest known cell, updated only where known cells were added.
+
+    Known cells (walls, the path, targets given up) are only ever added
+    while the grid stays, so distances only fall: each new known cell
+    lowers them around it, as far as it is the nearest (:func:`_brushfire`:
+    the nearest known cell is handed from cell to neighbouring cell; Lau,
+    Sprunk and Burgard's dynamic brushfire, its lowering wave). Equal to a
+    Euclidean distance transform but in rare cells, where it is larger by
+    a fraction of a cell (``tests/test_explore.py`` measures it).
+    """
+
+    def __init__(self):
+        self._grid, self.squared, self._site = None, None, None
+
+    def update(self, grid, cells) -> np.ndarray:
+        """The squared distances on the whole ``grid`` once the known cells ``cells`` (k, 2) are added."""
+        key = (tuple(grid.origin), grid.shape)
+        if key != self._grid:
+            self._grid = key
+            self.squared = np.full(grid.shape, np.iinfo(np.int64).max, dtype=np.int64)
+            self._site = np.zeros(grid.shape + (2,), dtype=np.int64)
+        if len(cells):
+            _brushfire(self.squared, self._site, cells, np.array(_STEPS, dtype=np.int64))
+        return self.squared
+
+
+@kernel
+def _brushfire(squared, site, cells, steps):
+    """Lower ``squared`` (and the nearest known cell ``site``) from the new known ``cells`` outward."""
+    height, width = squared.shape
+    heap = [(0, 0, 0)]
+    heap.pop()
+    for k in range(cells.shape[0]):
+        i, j = cells[k, 0], cells[k, 1]
+        if squared[i, j] != 0:  # (known already, or listed twice)
+            squared[i, j] = 0
+            site[i, j, 0], site[i, j, 1] = i, j
+            heap.append((0, i, j))
+    while len(heap):
+        d, i, j = heapq.heappop(heap)
+        if d != squared[i, j]:
+            continue  # (lowered again since it was queued)
+        si, sj = site[i, j, 0], site[i, j, 1]
+        for k in range(steps.shape[0]):
+            ni, nj = i + steps[k, 0], j + steps[k, 1]
+            if not (0 <= ni < height and 0 <= nj < width):
+                continue
+            nd = (ni - si) * (ni - si) + (nj - sj) * (nj - sj)
+            if nd < squared[ni, nj]:
+                squared[ni, nj] = nd
+                site[ni, nj, 0], site[ni, nj, 1] = si, sj
+                heapq.heappush(heap, (nd, ni, nj))
+
+
+def _majority_region(wall, path, seed):
+    """The component of the cells that are not walls (4-connected) holding most of the ``path`` cells; None if none.
+
+    Filled from ``seed`` first (:func:`_flood`, the robot's cell: its
+    component is almost always that one, and a component holding more than
+    half the path cells holds the most); all components labelled otherwise.
+    """
+    open_cells = ~wall
+    if open_cells[seed]:
+        region = _flood(open_cells, seed[0], seed[1])
+        if 2 * np.count_nonzero(region & path) > np.count_nonzero(path & open_cells):
+            return region
+    labels, _ = ndimage.label(open_cells)
+    counts = np.bincount(labels[path], minlength=2)  # (a wall cell's label is 0)
+    counts[0] = 0
+    if counts.max() == 0:
+        return None
+    return labels == int(np.argmax(counts))
+
+
+@kernel
+def _flood(open_cells, si, sj):
+    """The 4-connected component of ``open_cells`` that holds the cell (si, sj)."""
+    height, width = open_cells.shape
+    region = np.zeros((height, width), dtype=np.bool_)
+    stack = np.empty(height * width, dtype=np.int32)
+    region[si, sj] = True
+    stack[0], top = si * width + sj, 1
+    while top:
+        top -= 1
+        i, j = stack[top] // width, stack[top] % width
+        for ni, nj in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+            if 0 <= ni < height and 0 <= nj < width and open_cells[ni, nj] and not region[ni, nj]:
+                region[ni, nj] = True
+                stack[top] = ni * width + nj
+                top += 1
+    return region
+
+
+def nearest_cell(mask, cell) -> tuple:
+    """The ``mask`` cell nearest to ``cell`` (Euclidean, between centres), searched in boxes that grow around it.
+
+    A cell found at distance ``d`` within a box reaching ``r`` cells each way
+    is the nearest of all when ``d <= r``; the box doubles until it is, or
+    holds the whole mask. Ties go to the first in row-major order. None when
+    ``mask`` is empty.
+    """
+    height, width = mask.shape
+    reach = 4
+    while True:
+        i0, j0 = max(0, cell[0] - reach), max(0, cell[1] - reach)
+        box = mask[i0:cell[0] + reach + 1, j0:cell[1] + reach + 1]
+        rows, cols = np.nonzero(box)
+        whole = i0 == 0 and j0 == 0 and cell[0] + reach + 1 >= height and cell[1] + reach + 1 >= width
+        if len(rows):
+            squared = (rows + i0 - cell[0]) ** 2 + (cols + j0 - cell[1]) ** 2
+            k = int(np.argmin(squared))
+            if squared[k] <= reach * reach or whole:
+                return int(rows[k] + i0), int(cols[k] + j0)
+        elif whole:
+            return None
+        reach *= 2
+
+
+def _path_off_walls(wall, cost, start, goal, targets=None):
     """:func:`grid_path` through every cell that is not a wall, from ``start`` (which may touch what it traced)."""
     passable = ~wall
     passable[start] = True
-    return grid_path(passable, cost, start, goal)
+    return grid_path(passable, cost, start, goal, targets)
 
 
 class _PlanState:
-    """One full plan's view of the grid: the robot's cell, the free region, costs, distances, enclosed or not."""
+    """One full plan's view of the grid: the robot's cell, the free region, costs, distances, enclosed or not.
 
-    def __init__(self, grid, robot, here, wall, region, cost, distance_known, enclosed):
+    ``known``: each cell's squared distance to everything known [cells^2]
+    (:class:`_Distance`), when the plan looks for a target.
+    """
+
+    def __init__(self, grid, robot, here, wall, region, cost, known, enclosed):
         self.grid, self.robot, self.here, self.wall, self.region = grid, robot, here, wall, region
-        self.cost, self.distance_known, self.enclosed = cost, distance_known, enclosed
+        self.cost, self.known, self.enclosed = cost, known, enclosed
+
+    def targets(self, radius: float):
+        """The region's farthest distance from everything known [m], and its cells at least ``TARGET_FRACTION`` of it
+        (and ``radius``) away."""
+        farthest_sq = _farthest(self.region, self.known)
+        farthest = float(np.sqrt(farthest_sq)) * self.grid.size if farthest_sq >= 0 else -1.0
+        threshold = max(radius, TARGET_FRACTION * farthest) / self.grid.size
+        return farthest, self.region & (self.known >= threshold * threshold)
+
+    def nearest(self, targets):
+        """Waypoints of the least-cost path from the robot's cell to the nearest of the ``targets`` cells, or None."""
+        cells = _path_off_walls(self.wall, self.cost, self.robot, None, targets)
+        return None if cells is None else self.grid.waypoints(cells)
 
     def path(self, goal, from_region: bool = False):
         """Waypoints of the least-cost path from the robot's cell to ``goal`` (:func:`grid_path`), or None.
@@ -751,6 +969,17 @@ class _PlanState:
         return None if cells is None else self.grid.waypoints(cells)
 
 
+@kernel
+def _farthest(region, squared):
+    """The largest of ``squared`` over the ``region`` cells; -1 when there are none."""
+    farthest = -1
+    for i in range(region.shape[0]):
+        for j in range(region.shape[1]):
+            if region[i, j] and squared[i, j] > farthest:
+                farthest = squared[i, j]
+    return farthest
+
+
 def _ends(pairs) -> tuple:
     """The segments ``[(a, b), ...]`` as the arrays of their a and of their b."""
     pairs = np.array(pairs)
@@ -764,18 +993,27 @@ class _Marks:
     ``count`` segments (``ends(k)``: the a and b arrays of segments k
     onward): a cell is marked by its own segment alone, so the segments
     marked on an earlier call on a grid of the same origin and shape are
-    not marked again.
+    not marked again. ``batches`` holds the cells each call added, on the
+    current grid (what :class:`_Clearance` and :class:`_Distance` update from).
     """
 
-    def __init__(self):
-        self._grid, self._count, self._mask = None, 0, None
+    def __init__(self, sided: bool = False):
+        self._grid, self._count, self._mask, self._sided = None, 0, None, sided
+        self.batches: list[np.ndarray] = []
+
+    @property
+    def mask(self) -> np.ndarray:
+        """The cells marked at the last call."""
+        return self._mask
 
     def of(self, grid, count: int, ends) -> np.ndarray:
         key = (tuple(grid.origin), grid.shape)
         if key != self._grid:
-            self._grid, self._count, self._mask = key, 0, np.zeros(grid.shape, dtype=bool)
+            self._grid, self._count, self._mask, self.batches = key, 0, np.zeros(grid.shape, dtype=bool), []
         if count > self._count:
-            self._mask = self._mask | grid.mark(*ends(self._count))
+            cells = grid.cells(*ends(self._count), sided=self._sided)
+            self._mask[cells[:, 0], cells[:, 1]] = True
+            self.batches.append(cells)
             self._count = count
         return self._mask
 
@@ -831,11 +1069,34 @@ class _Grid:
     def centre(self, cell) -> np.ndarray:
         return self.origin + (np.asarray(cell, dtype=float) + self.offset + 0.5) * self.size
 
-    def mark(self, a, b) -> np.ndarray:
-        """Cells touched by the segments a-b, sampled every half cell."""
+    def mark(self, a, b, sided: bool = False) -> np.ndarray:
+        """The mask of :meth:`cells`."""
         mask = np.zeros(self.shape, dtype=bool)
+        cells = self.cells(a, b, sided)
+        mask[cells[:, 0], cells[:, 1]] = True
+        return mask
+
+    def cells(self, a, b, sided: bool = False) -> np.ndarray:
+        """Cells (k, 2) touched by the segments a-b, sampled every half cell; ``sided``: the cells on their right.
+
+        With ``sided``, the segments are a trace's, the constraint on their
+        right (the obstacle beyond it): the cells are those whose centre
+        lies on that side, within a cell of the segment and of its ends
+        (:func:`_cells_right`). That band of centres blocks a path of cells
+        as the touched cells do, and leaves open every cell whose centre is
+        on the free side: a passage between two traces stays open on the
+        grid while it holds a 4-connected chain of cell centres (wider
+        than a cell times ``|cos| + |sin|`` of its direction, at most 1.42
+        cells), where the touched cells close passages up to two or three
+        cells wide (``tests/test_explore.py``). Cells beyond the grid are
+        left out (what lies there is not this grid's). Cells may repeat.
+        """
+        a, b = np.asarray(a, dtype=np.float64).reshape(-1, 2), np.asarray(b, dtype=np.float64).reshape(-1, 2)
         if not len(a):
-            return mask
+            return np.empty((0, 2), dtype=np.int64)
+        if sided:
+            return _cells_right(np.ascontiguousarray(a), np.ascontiguousarray(b), self.origin.astype(np.float64),
+                                self.offset.astype(np.int64), float(self.size), self.shape[0], self.shape[1])
         length = np.hypot(*(b - a).T)
         counts = np.maximum(1, np.ceil(2.0 * length / self.size).astype(int)) + 1
         which = np.repeat(np.arange(len(a)), counts)
@@ -844,10 +1105,8 @@ class _Grid:
         t = (np.arange(ends[-1]) - np.repeat(ends - counts, counts)) * np.repeat(1.0 / (counts - 1), counts)
         t[ends - 1] = 1.0
         xy = a[which] + t[:, None] * (b - a)[which]
-        cells = np.floor((xy - self.origin) / self.size).astype(int) - self.offset
-        inside = np.all((cells >= 0) & (cells < np.array(self.shape)), axis=1)  # (what lies beyond: not this grid's)
-        mask[cells[inside, 0], cells[inside, 1]] = True
-        return mask
+        cells = np.floor((xy - self.origin) / self.size).astype(np.int64) - self.offset
+        return cells[np.all((cells >= 0) & (cells < np.array(self.shape)), axis=1)]
 
     def waypoints(self, cells) -> list:
         """Waypoints (cell centres) along a path of cells, keeping only where the direction changes."""
@@ -858,12 +1117,48 @@ class _Grid:
         return [self.centre(c) for c in cells[keep]]
 
 
+@kernel
+def _cells_right(a, b, origin, offset, size, height, width):
+    """The cells whose centre lies right of a segment a_k-b_k, within a cell of it, beside it or a cell past an end."""
+    found = np.empty((0, 2), dtype=np.int64)
+    count = 0
+    for k in range(a.shape[0]):
+        dx, dy = b[k, 0] - a[k, 0], b[k, 1] - a[k, 1]
+        length = np.sqrt(dx * dx + dy * dy)
+        if length > 0.0:
+            tx, ty = dx / length, dy / length
+        else:
+            tx, ty = 1.0, 0.0
+        nx, ny = ty, -tx  # (the right-hand normal: toward the constraint)
+        lo_x, hi_x = min(a[k, 0], b[k, 0]) - 2.0 * size, max(a[k, 0], b[k, 0]) + 2.0 * size
+        lo_y, hi_y = min(a[k, 1], b[k, 1]) - 2.0 * size, max(a[k, 1], b[k, 1]) + 2.0 * size
+        i0 = max(0, int(np.floor((lo_x - origin[0]) / size)) - offset[0])
+        i1 = min(height - 1, int(np.floor((hi_x - origin[0]) / size)) - offset[0])
+        j0 = max(0, int(np.floor((lo_y - origin[1]) / size)) - offset[1])
+        j1 = min(width - 1, int(np.floor((hi_y - origin[1]) / size)) - offset[1])
+        if i1 < i0 or j1 < j0:
+            continue
+        if count + (i1 - i0 + 1) * (j1 - j0 + 1) > found.shape[0]:
+            grown = np.empty((2 * (count + (i1 - i0 + 1) * (j1 - j0 + 1)), 2), dtype=np.int64)
+            grown[:count] = found[:count]
+            found = grown
+        for i in range(i0, i1 + 1):
+            cx = origin[0] + (i + offset[0] + 0.5) * size - a[k, 0]
+            for j in range(j0, j1 + 1):
+                cy = origin[1] + (j + offset[1] + 0.5) * size - a[k, 1]
+                across = cx * nx + cy * ny
+                along = cx * tx + cy * ty
+                if 0.0 <= across <= size and -size <= along <= length + size:
+                    found[count, 0], found[count, 1] = i, j
+                    count += 1
+    return found[:count].copy()
+
 #: The 8 steps from a cell to its neighbours, and each step's length in cells (``np.hypot`` of it).
 _STEPS = ((0, 1), (1, -1), (1, 0), (1, 1), (0, -1), (-1, 1), (-1, 0), (-1, -1))
 _STEP_LENGTH = np.array([np.hypot(di, dj) for di, dj in _STEPS])
 
 
-def grid_path(passable, cost, source, goal):
+def grid_path(passable, cost, source, goal, targets=None):
     """The least-cost 8-connected path of cells from ``source`` to ``goal`` through ``passable`` cells (A*).
 
     A diagonal step needs both cells beside it passable (a wall marked as a
@@ -875,17 +1170,28 @@ def grid_path(passable, cost, source, goal):
     (``tests/test_explore.py``). Returns the cells (k, 2), ``source`` first,
     or None when ``goal`` cannot be reached. The search stops at the goal:
     its cost grows with the area between the two, not with the grid.
+
+    With ``targets`` (a mask) and ``goal`` None: the least-cost path to the
+    nearest of the target cells (Dijkstra's search, stopped at the first
+    target it settles).
     """
+    if goal is None:
+        goal, heuristic = (-1, -1), False
+        targets = np.ascontiguousarray(targets, dtype=np.bool_)
+    else:
+        heuristic, targets = True, np.zeros((0, 0), dtype=np.bool_)
     cells = _grid_path(np.ascontiguousarray(passable, dtype=np.bool_), np.ascontiguousarray(cost, dtype=np.float64),
-                       int(source[0]), int(source[1]), int(goal[0]), int(goal[1]),
+                       int(source[0]), int(source[1]), int(goal[0]), int(goal[1]), targets, heuristic,
                        np.array(_STEPS, dtype=np.int64), _STEP_LENGTH)
     return None if len(cells) == 0 else cells
 
 
 @kernel
-def _grid_path(passable, cost, si, sj, gi, gj, steps, lengths):
+def _grid_path(passable, cost, si, sj, gi, gj, targets, heuristic, steps, lengths):
     height, width = passable.shape
-    if not (0 <= si < height and 0 <= sj < width and 0 <= gi < height and 0 <= gj < width) or not passable[gi, gj]:
+    if not (0 <= si < height and 0 <= sj < width):
+        return np.empty((0, 2), dtype=np.int64)
+    if heuristic and not (0 <= gi < height and 0 <= gj < width and passable[gi, gj]):
         return np.empty((0, 2), dtype=np.int64)
     size = height * width
     best = np.full(size, np.inf)
@@ -893,15 +1199,17 @@ def _grid_path(passable, cost, si, sj, gi, gj, steps, lengths):
     done = np.zeros(size, dtype=np.bool_)
     source, goal = si * width + sj, gi * width + gj
     best[source] = 0.0
-    heap = [(_octile(si, sj, gi, gj), 0.0, source)]
+    heap = [(_octile(si, sj, gi, gj) if heuristic else 0.0, 0.0, source)]
+    reached = -1
     while len(heap):
         _, g, node = heapq.heappop(heap)
         if done[node]:
             continue
         done[node] = True
-        if node == goal:
-            break
         i, j = node // width, node % width
+        if node == goal or (not heuristic and targets[i, j]):
+            reached = node
+            break
         for k in range(steps.shape[0]):
             ni, nj = i + steps[k, 0], j + steps[k, 1]
             if not (0 <= ni < height and 0 <= nj < width) or not passable[ni, nj]:
@@ -915,15 +1223,15 @@ def _grid_path(passable, cost, si, sj, gi, gj, steps, lengths):
             if through < best[other]:
                 best[other] = through
                 parent[other] = node
-                heapq.heappush(heap, (through + _octile(ni, nj, gi, gj), through, other))
-    if not done[goal]:
+                heapq.heappush(heap, (through + (_octile(ni, nj, gi, gj) if heuristic else 0.0), through, other))
+    if reached < 0:
         return np.empty((0, 2), dtype=np.int64)
-    count, node = 1, goal
+    count, node = 1, reached
     while node != source:
         node = parent[node]
         count += 1
     cells = np.empty((count, 2), dtype=np.int64)
-    node = goal
+    node = reached
     for k in range(count - 1, -1, -1):
         cells[k, 0], cells[k, 1] = node // width, node % width
         node = parent[node]
@@ -935,14 +1243,6 @@ def _octile(i, j, gi, gj):
     """The octile distance between two cells: a lower bound of the path cost, every cell costing >= 1."""
     di, dj = abs(gi - i), abs(gj - j)
     return float(max(di, dj) - min(di, dj)) + np.sqrt(2.0) * min(di, dj)
-
-
-def _feet(point, a, b) -> np.ndarray:
-    """The point of each segment a_i-b_i nearest to ``point`` (a zero-length segment is its end)."""
-    delta = b - a
-    length_sq = np.einsum("ij,ij->i", delta, delta)
-    t = np.clip(np.einsum("ij,ij->i", point - a, delta) / np.where(length_sq > 0, length_sq, 1.0), 0.0, 1.0)
-    return a + t[:, None] * delta
 
 
 @kernel
