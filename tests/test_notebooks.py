@@ -173,6 +173,9 @@ def test_real_buildings_tables(quick):
     specks = table(quick, "real_buildings_specks")
     assert specks["min_obstacle_area"].tolist() == [0.0, 0.05] and specks.loc[0, "specks_removed"] == 0
     assert specks.loc[1, "specks_removed"] > 0  # (Willow's window and the generated building both have specks)
+    passages = table(quick, "real_buildings_passages")
+    assert passages.loc[0, "passage_width_m"] == 0.0 and passages.loc[0, "reach_percent"] == pytest.approx(100.0)
+    assert passages["reach_percent"].between(0, 100 + 1e-9).all()
     executed = nbformat.read(quick / "notebooks" / "real_buildings.ipynb", as_version=4)
     assert "The claim" in "".join(o.get("text", "") for c in executed.cells for o in c.get("outputs", []))
 

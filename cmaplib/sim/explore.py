@@ -889,11 +889,14 @@ def _flood(open_cells, si, sj):
     while top:
         top -= 1
         i, j = stack[top] // width, stack[top] % width
-        for ni, nj in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
-            if 0 <= ni < height and 0 <= nj < width and open_cells[ni, nj] and not region[ni, nj]:
-                region[ni, nj] = True
-                stack[top] = ni * width + nj
-                top += 1
+        if i + 1 < height and open_cells[i + 1, j] and not region[i + 1, j]:
+            region[i + 1, j], stack[top], top = True, (i + 1) * width + j, top + 1
+        if i > 0 and open_cells[i - 1, j] and not region[i - 1, j]:
+            region[i - 1, j], stack[top], top = True, (i - 1) * width + j, top + 1
+        if j + 1 < width and open_cells[i, j + 1] and not region[i, j + 1]:
+            region[i, j + 1], stack[top], top = True, i * width + j + 1, top + 1
+        if j > 0 and open_cells[i, j - 1] and not region[i, j - 1]:
+            region[i, j - 1], stack[top], top = True, i * width + j - 1, top + 1
     return region
 
 
@@ -946,7 +949,7 @@ class _PlanState:
         farthest_sq = _farthest(self.region, self.known)
         farthest = float(np.sqrt(farthest_sq)) * self.grid.size if farthest_sq >= 0 else -1.0
         threshold = max(radius, TARGET_FRACTION * farthest) / self.grid.size
-        return farthest, self.region & (self.known >= threshold * threshold)
+        return farthest, _at_least(self.region, self.known, threshold * threshold)
 
     def nearest(self, targets):
         """Waypoints of the least-cost path from the robot's cell to the nearest of the ``targets`` cells, or None."""
@@ -978,6 +981,16 @@ def _farthest(region, squared):
             if region[i, j] and squared[i, j] > farthest:
                 farthest = squared[i, j]
     return farthest
+
+
+@kernel
+def _at_least(region, squared, least):
+    """The ``region`` cells whose ``squared`` is at least ``least``."""
+    found = np.zeros(region.shape, dtype=np.bool_)
+    for i in range(region.shape[0]):
+        for j in range(region.shape[1]):
+            found[i, j] = region[i, j] and squared[i, j] >= least
+    return found
 
 
 def _ends(pairs) -> tuple:
