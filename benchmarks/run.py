@@ -172,11 +172,12 @@ WILLOW = ROOT.parent / "shared" / "maps" / "willow_garage" / "willow-full.yaml"
 
 
 def real_building(quick: bool):
-    """The exploring controller on Willow (r = 0.25 m, alpha = eps = 0.01): points/s, identification included."""
+    """The exploring controller on the whole of Willow (r = 0.25 m, alpha = eps = 0.01), to its finish (issue 17's
+    budget of 100,000 points): points/s, identification included."""
     if not WILLOW.exists():
         return [{"workload": "explore Willow Garage", "measured": float("nan"), "unit": "points/s", "goal": 300.0,
                  "met": None, "detail": f"skipped: {WILLOW.name} is absent (../shared/maps)"}]
-    n = 1000 if quick else 5000
+    n = 1000 if quick else 100_000
     settings = RunSettings(str(WILLOW), points=n, controller="explore", robot_radius=0.25, alpha=0.01, eps=0.01)
     space = settings.space()
     started = time.perf_counter()
@@ -189,7 +190,8 @@ def real_building(quick: bool):
              "measured": len(stream) / total, "unit": "points/s", "goal": 300.0, "met": len(stream) / total >= 300.0,
              "detail": f"simulate (exploring, its own identification included) {seconds:.1f} s, identify again "
                        f"{identify_seconds:.1f} s; {len(identifier.primitives_)} primitives, "
-                       f"{stream.travelled[-1]:.0f} m travelled"}]
+                       f"{stream.travelled[-1]:.0f} m travelled"
+                       + ("; finished by itself" if stream.info.get("finished") else "")}]
 
 
 WORKLOADS = {"warm_up": warm_up, "identification": identification, "reference": reference_ratio,

@@ -141,6 +141,9 @@ def read_stream(path) -> Stream:
         raise InputError(source, "file", f"byte {exc.start}", "not UTF-8 text: not a stream CSV") from None
     if "\0" in text:
         raise InputError(source, "file", f"character {text.index(chr(0))}", "binary content: not a stream CSV")
+    # a path between two contacts may hold thousands of moves (an explorer travelling from target to target):
+    # a field may be as long as the file, beyond the csv module's default limit of 131,072 characters
+    csv.field_size_limit(max(csv.field_size_limit(), len(text)))
     try:
         rows = list(csv.reader(io.StringIO(text)))
     except csv.Error as exc:

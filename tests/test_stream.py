@@ -19,6 +19,18 @@ def test_round_trip_is_exact(tmp_path):
     assert all(np.array_equal(a, b) for a, b in zip(again.paths, stream.paths))
 
 
+def test_a_path_of_many_thousand_moves_reads_back(tmp_path):
+    # (an exploring run on nmah recorded 4195 moves between two contacts: 151,131 characters in one field)
+    from cmaplib.stream import Stream
+
+    path = np.cumsum(np.random.default_rng(2).normal(size=(20_000, 2)), axis=0)
+    stream = Stream(path[[-1, -1]], np.array([[1.0, 0.0], [0.0, 1.0]]), [path, path[-1:]], np.array([1.0, 2.0]))
+    write_stream(tmp_path / "s.csv", stream)
+    assert len((tmp_path / "s.csv").read_text()) > 131072 * 4
+    again = read_stream(tmp_path / "s.csv")
+    assert np.array_equal(again.paths[0], path) and again.points.tobytes() == stream.points.tobytes()
+
+
 def test_minimal_stream_needs_only_x_and_y(tmp_path):
     (tmp_path / "s.csv").write_text("x,y\n1.5,2\n3,4\n")
     stream = read_stream(tmp_path / "s.csv")

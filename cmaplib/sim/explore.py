@@ -266,7 +266,8 @@ class Explorer:
         self._plan(keep_target=travel is not None and self.replans <= MAX_REPLANS)
 
     def _plan(self, keep_target: bool = False) -> None:
-        """Choose the enclosed cell farthest from everywhere the robot has been, and a path to it.
+        """Choose a target (the nearest enclosed cell at least ``TARGET_FRACTION`` as far from everything known as the
+        farthest), and a path to it.
 
         With ``keep_target`` (bumped on the way), only a new path to the same
         target, on the last plan's costs (:meth:`_KnownMap.detour`); a new
@@ -723,7 +724,7 @@ class _KnownMap:
         """
         moves = self.moved()
         window = self._window(traced, moves)
-        wall, path, given_up = self._walls(window, traced, moves)
+        wall, path, _ = self._walls(window, traced, moves)
         # the free region is the enclosed part holding most of the path (the robot touches the traced
         # constraints, and chords across a concave corner can put its own cell on their far side)
         robot = window.cell(position)
