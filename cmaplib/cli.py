@@ -89,6 +89,8 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--start", type=float, nargs=2, metavar=("X", "Y"), default=None)
         sub.add_argument("--min-obstacle-area", type=float, default=0.0, metavar="A",
                          help="map_server maps: make occupied specks smaller than A m^2 free (default 0: keep them)")
+        sub.add_argument("--trace-spacing", type=float, default=None, metavar="R",
+                         help="--controller explore: contacts along a trace at most R robot radii apart (default 0.4)")
         sub.add_argument("--dof", type=int, choices=(2, 3), default=2,
                          help="2: circular robot (x, y); 3: rectangular car-like robot (x, y, theta)")
 
@@ -141,7 +143,7 @@ def _settings(args) -> RunSettings:
     fields = dict(environment=args.environment, seed=args.seed, controller=args.controller,
                   contact_model=args.contact_model, robot_radius=args.robot_radius, step=args.step,
                   start=tuple(args.start) if args.start else None, dof=args.dof,
-                  min_obstacle_area=args.min_obstacle_area)
+                  min_obstacle_area=args.min_obstacle_area, trace_spacing=args.trace_spacing)
     if args.points is not None:
         fields["points"] = args.points
     three = args.dof == 3

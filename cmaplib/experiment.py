@@ -49,6 +49,9 @@ class RunSettings:
     every ``refine`` points and at the end of the stream; 0, the paper, never.
     ``min_obstacle_area`` [m^2]: a map_server world's specks smaller than it
     are made free (:func:`cmaplib.sim.load_world`); 0 keeps them.
+    ``trace_spacing`` [robot radii]: the exploring controller's largest
+    spacing of contacts along a trace (:class:`cmaplib.sim.Explorer`); None,
+    its default (``SPACING_RADII``, 0.4).
     """
 
     environment: str
@@ -75,8 +78,11 @@ class RunSettings:
     periodic: bool = False
     refine: int = 0
     min_obstacle_area: float = 0.0
+    trace_spacing: float | None = None
 
     def __post_init__(self):
+        if self.trace_spacing is not None and not (np.isfinite(self.trace_spacing) and self.trace_spacing > 0):
+            raise InputError("parameters", "trace_spacing", self.trace_spacing, "must be a positive number of radii")
         if self.dof not in (2, 3):
             raise InputError("parameters", "dof", self.dof, "must be 2 (circular robot) or 3 (rectangular robot)")
         if any(PRIMITIVE_TYPES[k].dimension != self.dof for k in primitive_set(self.primitives)):
@@ -115,7 +121,8 @@ class RunSettings:
         return (self.environment, self.points, self.seed, self.controller, self.contact_model,
                 self.robot_radius, self.step, self.start, self.replay, self.scale, self.heading,
                 self.wall_spacing, self.dof, *explorer,
-                *((self.min_obstacle_area,) if self.min_obstacle_area else ()))  # (0: the keys of before)
+                *((self.min_obstacle_area,) if self.min_obstacle_area else ()),  # (0: the keys of before)
+                *(("trace_spacing", self.trace_spacing) if self.trace_spacing is not None else ()))
 
 
 def simulate(settings: RunSettings, space=None) -> Stream:
@@ -149,6 +156,8 @@ def controller_of(settings: RunSettings, space=None):
         options["spacing"] = settings.wall_spacing
     if settings.controller == "explore":  # it maps as it goes, with the settings the stream is identified with
         options["identifier"] = settings.identifier_options()
+        if settings.trace_spacing is not None:
+            options["max_spacing"] = settings.trace_spacing * settings.robot_radius
     # (the start is the space's: the settings' world holds it)
     return make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
                            contact_model=settings.contact_model, **options)

@@ -79,7 +79,7 @@ def grid(base: RunSettings | None = None, **axes) -> list[RunSettings]:
 
 
 #: Settings added after the first sweeps, with the value that leaves a run as it was: left out of its key.
-_OFF_BY_DEFAULT = {"refine": 0, "min_obstacle_area": 0.0}
+_OFF_BY_DEFAULT = {"refine": 0, "min_obstacle_area": 0.0, "trace_spacing": None}
 
 
 def settings_key(settings) -> str:

@@ -13,6 +13,9 @@ the same runs (``cmaplib.ground_truth``):
   do not reach enough of the constraints), or pieces of constraint received
   no point at all;
 - ``reconstruction``: our world differs from the paper's (with the number);
+- ``trace spacing`` (the exploring controller, beyond the paper): its goal
+  is met at another of the spacings the exploration notebook compares
+  (``exploration_spacing``), not at its default;
 - ``not explained``: what the measured causes leave of the difference.
 
 For a coverage the difference splits exactly into shares, paper - ours =
@@ -41,7 +44,7 @@ __all__ = ["CAUSES", "TOLERANCES", "OPTIMISER_TOLERANCE", "SHARE_OF_GAP", "PAPER
            "coverage_causes", "count_causes", "trend_cause", "describe_causes", "summary_table", "SUMMARY_COLUMNS"]
 
 #: The fixed list of causes, in the order the module docstring defines them.
-CAUSES = ("objective", "optimiser", "density", "reconstruction", "not explained")
+CAUSES = ("objective", "optimiser", "density", "reconstruction", "trace spacing", "not explained")
 #: The paper's alpha (Section 4.2) and alpha = eps (the top of Eq. 8, eps = 0.01).
 PAPER_ALPHA, ALPHA_EPS = PAPER["alpha"]["value"], PAPER["eps"]["value"]
 #: What counts as reproduced.
@@ -405,7 +408,7 @@ def _three_dof_rows(rows: _Rows, compare: pd.DataFrame, curves: pd.DataFrame | N
                  f"constraint surface ({r['coverage_percent']:.1f}% against {best_2d:.1f}% for the best 2-D run)")
 
 
-def _exploration_rows(rows: _Rows, table: pd.DataFrame) -> None:
+def _exploration_rows(rows: _Rows, table: pd.DataFrame, spacing: pd.DataFrame | None = None) -> None:
     for _, r in table.iterrows():
         if r["bound"] == "unreached":
             ours = (f"{r['world']}: neither reaches {r['goal']:.0f}% in its budget; final coverage explore "
@@ -416,9 +419,18 @@ def _exploration_rows(rows: _Rows, table: pd.DataFrame) -> None:
                     f"(min {r['points_ratio_min']:.1f}), "
                     f"{r['bound']} {r['travelled_ratio_mean']:.1f}x less distance, to {r['goal']:.0f}% coverage, "
                     f"{int(r['seeds'])} seeds")
+        causes, why = [("not explained", float("nan"))], \
+            "the exploring controller does not reach the goal, or not 3x sooner, on every seed"
+        others = None if spacing is None else spacing[(spacing["world"] == r["world"]) & spacing["goal_met"]]
+        if not r["goal_met"] and others is not None and len(others):
+            other = others.iloc[0]
+            causes = [("trace spacing", float("nan"))]
+            why += (f"; with contacts at most {other['trace_spacing']:g} robot radii apart (not its default, for real "
+                    f"buildings' doors) it is met: {other['points_ratio_mean']:.1f}x fewer points (min "
+                    f"{other['points_ratio_min']:.1f}), {other['travelled_ratio_mean']:.1f}x less distance "
+                    "(exploration_spacing)")
         rows.add("explore_faster", ours, "not measured", "exploration", _verdict(bool(r["goal_met"])), "not measured",
-                 [("not explained", float("nan"))],
-                 "the exploring controller does not reach the goal, or not 3x sooner, on every seed")
+                 causes, why)
 
 
 def summary_table(tables_dir) -> pd.DataFrame:
@@ -477,5 +489,5 @@ def summary_table(tables_dir) -> pd.DataFrame:
         _three_dof_rows(rows, compare, load("fig11_12_three_dof"))
     exploration = load("exploration")
     if exploration is not None:  # beyond the paper: its "future work" controller
-        _exploration_rows(rows, exploration)
+        _exploration_rows(rows, exploration, load("exploration_spacing"))
     return pd.DataFrame(rows.rows, columns=SUMMARY_COLUMNS)

@@ -123,3 +123,29 @@ def test_summary_table_from_hand_made_tables(tmp_path):
     assert fig3.loc["less than 14 kB", "verdict_paper_alpha"] == "reproduced"
     assert (summary.loc[summary["verdict_paper_alpha"] == "reproduced", "cause"] == "").all()
     assert summary.loc[summary["paper says"].str.contains("3.23e11"), "verdict_paper_alpha"].item() == "reproduced"
+
+
+def test_an_exploration_goal_met_only_at_another_trace_spacing_names_the_spacing(tmp_path):
+    tables = tmp_path / "tables"
+    tables.mkdir()
+    base = {"seeds": 3, "points_ratio_std": 0.5, "travelled_ratio_std": 1.0, "travelled_ratio_min": 19.8,
+            "random_points_mean": 7750.0, "random_all_reached": True, "explore_all_reached": True,
+            "random_final_coverage_mean": 98.8, "explore_final_coverage_mean": 99.1, "bound": "=", "goal": 95.0}
+    met = {"points_ratio_mean": 4.1, "points_ratio_min": 3.8, "travelled_ratio_mean": 21.1, "goal_met": True}
+    missed = {"points_ratio_mean": 3.4, "points_ratio_min": 2.9, "travelled_ratio_mean": 52.7, "goal_met": False}
+    pd.DataFrame([{**base, "world": "aaai1994", **met, "explore_points_mean": 2500.0},
+                  {**base, "world": "nmah", **missed, "explore_points_mean": 2250.0}]).to_csv(
+        tables / "exploration.csv", index=False)
+    summary = summary_table(tables)
+    rows = summary[summary["notebook"] == "exploration"].reset_index(drop=True)
+    assert rows["verdict_paper_alpha"].tolist() == ["reproduced", "differs"]
+    assert rows.loc[1, "cause"] == "not explained"  # (no spacing table: nothing measured explains it)
+    wider = {"points_ratio_mean": 5.2, "points_ratio_min": 4.3, "travelled_ratio_mean": 10.6, "goal_met": True}
+    spacing = [{**base, "world": "aaai1994", **met, "trace_spacing": 0.4},
+               {**base, "world": "nmah", **missed, "trace_spacing": 0.4},
+               {**base, "world": "nmah", **wider, "trace_spacing": 1.0}]
+    pd.DataFrame(spacing).to_csv(tables / "exploration_spacing.csv", index=False)
+    rows = summary_table(tables)
+    rows = rows[rows["notebook"] == "exploration"].reset_index(drop=True)
+    assert rows.loc[0, "cause"] == "" and rows.loc[1, "cause"] == "trace spacing"
+    assert "at most 1 robot radii apart" in rows.loc[1, "why"] and "5.2x fewer points (min 4.3)" in rows.loc[1, "why"]
