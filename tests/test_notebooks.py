@@ -20,7 +20,9 @@ pytestmark = pytest.mark.slow
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("quick")
     lines = []
-    assert run_notebooks(out, quick=True, log=lines.append) == 0, "\n".join(lines)
+    # (a QUICK cell takes seconds; a kernel that stops answering, seen once in interactive's widgets cell, then
+    # fails the run within 10 minutes instead of holding it for the default 2 hours)
+    assert run_notebooks(out, quick=True, log=lines.append, timeout=600) == 0, "\n".join(lines)
     return out
 
 
