@@ -20,8 +20,8 @@ pytestmark = pytest.mark.slow
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("quick")
     lines = []
-    # (a QUICK cell takes seconds; a kernel that stops answering, seen once in interactive's widgets cell, then
-    # fails the run within 10 minutes instead of holding it for the default 2 hours)
+    # (a QUICK cell takes seconds: a client left waiting, as interactive's widgets cell did before batch runs left
+    # the widgets out, then fails the run within 10 minutes instead of holding it for the default 2 hours)
     assert run_notebooks(out, quick=True, log=lines.append, timeout=600) == 0, "\n".join(lines)
     return out
 
