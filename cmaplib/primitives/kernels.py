@@ -74,6 +74,22 @@ CubicFit.__doc__ = """A cubic's fit (4.1.3); see :func:`cubic_fit` for the field
 
 
 @kernel
+def segment_parameter(p, a, e):
+    """The parameter ``s`` of the point of the segment ``a + s e``, 0 <= s <= 1, nearest to the point ``p``.
+
+    What :func:`point_segment_distance` measures to (and the exploring
+    controller's closing test takes the point itself); 0 for a zero-length
+    segment. The sums run in coordinate order.
+    """
+    length_sq = 0.0
+    along = 0.0
+    for d in range(len(p)):
+        length_sq += e[d] * e[d]
+        along += (p[d] - a[d]) * e[d]
+    return 0.0 if length_sq == 0.0 else min(max(along / length_sq, 0.0), 1.0)
+
+
+@kernel
 def point_segment_distance(p, a, e):
     """Euclidean distance from the point ``p`` to the segment ``a + s e``, 0 <= s <= 1 [m].
 
@@ -83,12 +99,7 @@ def point_segment_distance(p, a, e):
     coordinates; a zero-length segment is a point. The sums run in
     coordinate order, as ``np.sum`` over a row adds them.
     """
-    length_sq = 0.0
-    along = 0.0
-    for d in range(len(p)):
-        length_sq += e[d] * e[d]
-        along += (p[d] - a[d]) * e[d]
-    t = 0.0 if length_sq == 0.0 else min(max(along / length_sq, 0.0), 1.0)
+    t = segment_parameter(p, a, e)
     squared = 0.0
     for d in range(len(p)):
         foot = (p[d] - a[d]) - t * e[d]

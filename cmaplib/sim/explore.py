@@ -51,7 +51,7 @@ from scipy import ndimage
 from ..compiled import kernel
 from ..errors import InputError
 from ..identify import ConstraintIdentifier
-from ..primitives.kernels import point_segment_distance
+from ..primitives.kernels import point_segment_distance, segment_parameter
 from .controllers import Controller
 
 __all__ = ["Explorer", "ExploringController", "SPACING_SAFETY", "GRID"]
@@ -631,9 +631,7 @@ def _closing_foot(px, py, tx, ty, a, b, trace, along, current, before):
         dx, dy = b[i, 0] - a[i, 0], b[i, 1] - a[i, 1]
         if dx * tx + dy * ty <= 0.0:
             continue  # (traced the other way: the opposite wall of a corridor)
-        length_sq = dx * dx + dy * dy
-        t = ((px - a[i, 0]) * dx + (py - a[i, 1]) * dy) / (length_sq if length_sq > 0.0 else 1.0)
-        t = min(max(t, 0.0), 1.0)
+        t = segment_parameter((px, py), (a[i, 0], a[i, 1]), (dx, dy))
         qx, qy = a[i, 0] + t * dx, a[i, 1] + t * dy
         distance = np.hypot(qx - px, qy - py)
         if distance < least:
@@ -690,17 +688,20 @@ class _KnownMap:
         return self.grid.window(lo, hi)
 
     def _walls(self, window: _Grid, traced: _TracedConstraints, moves: np.ndarray):
-        """The window's cells of the traced constraints and bumps, of the path, and of the targets given up."""
+        """The window's cells of the traced constraints and bumps, and of the path; every layer marked up to now.
+
+        (The targets given up are read only as cells, by :class:`_Distance`.)
+        """
         grid, marks = self.grid, self._marks
         wall = marks["traced"].of(grid, len(traced.a), lambda k: (traced.a[k:], traced.b[k:]))
         wall = wall | marks["bumps"].of(grid, len(self.bumps), lambda k: _ends(self.bumps[k:]))
         path = marks["path"].of(grid, len(moves) - 1, lambda k: (moves[k:-1], moves[k + 1:]))
-        given_up = marks["given_up"].of(grid, len(self.given_up), lambda k: (np.array(self.given_up[k:]),) * 2)
-        return wall[window.slices], path[window.slices], given_up[window.slices]
+        marks["given_up"].of(grid, len(self.given_up), lambda k: (np.array(self.given_up[k:]),) * 2)
+        return wall[window.slices], path[window.slices]
 
     def _fresh(self, reader: str, layers) -> np.ndarray:
         """The cells (k, 2) the ``layers`` marked since ``reader`` last asked (all of them when the grid is new)."""
-        key = (tuple(self.grid.origin), self.grid.shape)
+        key = self.grid.key
         grid, read = self._read.get(reader, (None, {}))
         if grid != key:
             read = {}
@@ -724,7 +725,7 @@ class _KnownMap:
         """
         moves = self.moved()
         window = self._window(traced, moves)
-        wall, path, _ = self._walls(window, traced, moves)
+        wall, path = self._walls(window, traced, moves)
         # the free region is the enclosed part holding most of the path (the robot touches the traced
         # constraints, and chords across a concave corner can put its own cell on their far side)
         robot = window.cell(position)
@@ -756,7 +757,7 @@ class _KnownMap:
         window = self._window(traced, moves)
         if window.key != last.grid.key:
             return None
-        wall, _, _ = self._walls(window, traced, moves)
+        wall, _ = self._walls(window, traced, moves)
         start, goal = window.cell(position), window.cell(target)
         if not window.holds(goal) or wall[goal]:
             return None
@@ -780,7 +781,7 @@ class _Clearance:
 
     def update(self, grid, cells) -> np.ndarray:
         """The cost on the whole ``grid`` once the wall cells ``cells`` (k, 2) are added (all of them on a new grid)."""
-        key = (tuple(grid.origin), grid.shape)
+        key = grid.key
         if key != self._grid:
             self._grid, self.cost = key, np.ones(grid.shape)
         if len(cells):
@@ -821,7 +822,7 @@ class _Distance:
 
     def update(self, grid, cells) -> np.ndarray:
         """The squared distances on the whole ``grid`` once the known cells ``cells`` (k, 2) are added."""
-        key = (tuple(grid.origin), grid.shape)
+        key = grid.key
         if key != self._grid:
             self._grid = key
             self.squared = np.full(grid.shape, np.iinfo(np.int64).max, dtype=np.int64)
@@ -1015,13 +1016,8 @@ class _Marks:
         self._grid, self._count, self._mask, self._sided = None, 0, None, sided
         self.batches: list[np.ndarray] = []
 
-    @property
-    def mask(self) -> np.ndarray:
-        """The cells marked at the last call."""
-        return self._mask
-
     def of(self, grid, count: int, ends) -> np.ndarray:
-        key = (tuple(grid.origin), grid.shape)
+        key = grid.key
         if key != self._grid:
             self._grid, self._count, self._mask, self.batches = key, 0, np.zeros(grid.shape, dtype=bool), []
         if count > self._count:
