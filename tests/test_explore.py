@@ -194,6 +194,18 @@ def test_the_planner_finds_the_least_cost_path_dijkstra_finds_on_the_literal_gra
             source, goal = (tuple(cells[k]) for k in rng.choice(n, size=2, replace=False))
             least = dijkstra(graph, directed=False, indices=index[source])[index[goal]]
             path = grid_path(region, cost, source, goal)
+            # the nearest target: of the cells of a mask whose value reaches a bound (one search over the grid)
+            targets, values = rng.random(shape) < 0.1, rng.integers(0, 10, shape)
+            wanted = targets & (values >= 6) & region
+            costs = dijkstra(graph, directed=False, indices=index[source])[index[wanted]]
+            nearest = grid_path(region, cost, source, None, targets, far=(values, 6))
+            if not np.isfinite(costs).any():
+                assert nearest is None
+            else:
+                assert tuple(nearest[0]) == source and wanted[tuple(nearest[-1])]
+                ends = (tuple(nearest[:-1].T), tuple(nearest[1:].T))
+                along = np.sum(np.hypot(*np.diff(nearest, axis=0).T) * 0.5 * (cost[ends[0]] + cost[ends[1]]))
+                assert along == pytest.approx(costs.min(), rel=1e-12)
             if not np.isfinite(least):
                 assert path is None
                 continue

@@ -285,7 +285,7 @@ class Explorer:
         if state is None:  # no path yet
             self.phase = _Seek()
             return
-        farthest, targets = state.targets(self.robot_radius)
+        farthest, least = state.targets(self.robot_radius)
         if farthest < self.robot_radius and not state.enclosed:  # nowhere new in reach: look around
             self.phase = _Seek()
             return
@@ -295,7 +295,7 @@ class Explorer:
             else:
                 self._start_refine()
             return
-        path = state.nearest(targets)
+        path = state.nearest(least)
         self.phase = _Seek() if path is None else _Travel(lead + path)  # (out of a pocket at random)
 
     def _start(self):
@@ -726,21 +726,26 @@ class _KnownMap:
         moves = self.moved()
         window = self._window(traced, moves)
         wall, path = self._walls(window, traced, moves)
+        # the walls as the last plan saw them (travelling on, the robot often meets no new ones): its region
+        # and costs stand
+        walls = (window.key, self._marks["traced"].count, self._marks["bumps"].count)
+        last = self._last if self._last is not None and self._last.walls == walls else None
         # the free region is the enclosed part holding most of the path (the robot touches the traced
         # constraints, and chords across a concave corner can put its own cell on their far side)
         robot = window.cell(position)
-        region = _majority_region(wall, path, robot)
+        region = _majority_region(wall, path, robot, None if last is None else last.region)
         if region is None:
             return None
         here = robot if region[robot] else nearest_cell(region, robot)  # (in the region, the robot's own cell)
         enclosed = not (region[0, :].any() or region[-1, :].any() or region[:, 0].any() or region[:, -1].any())
         cost = self._clearance.update(self.grid, self._fresh("clearance", ("traced", "bumps")))
-        cost = np.ascontiguousarray(cost[window.slices])  # (copied once: every path of this plan reads it)
+        # (copied once: every path of this plan reads it)
+        cost = np.ascontiguousarray(cost[window.slices]) if last is None else last.cost
         known = None
         if targets:
             known = self._distance.update(self.grid, self._fresh("distance", ("traced", "bumps", "path", "given_up")))
             known = known[window.slices]
-        self._last = _PlanState(window, robot, here, wall, region, cost, known, enclosed)
+        self._last = _PlanState(window, robot, here, wall, region, cost, known, enclosed, walls)
         return self._last
 
     def detour(self, position, target, traced: _TracedConstraints):
@@ -860,16 +865,18 @@ def _brushfire(squared, site, cells, steps):
                 heapq.heappush(heap, (nd, ni, nj))
 
 
-def _majority_region(wall, path, seed):
+def _majority_region(wall, path, seed, before=None):
     """The component of the cells that are not walls (4-connected) holding most of the ``path`` cells; None if none.
 
     Filled from ``seed`` first (:func:`_flood`, the robot's cell: its
     component is almost always that one, and a component holding more than
     half the path cells holds the most); all components labelled otherwise.
+    ``before``: a component of the same walls (the last plan's region), which
+    is the seed's component when it holds the seed (no fill needed then).
     """
     open_cells = ~wall
     if open_cells[seed]:
-        region = _flood(open_cells, seed[0], seed[1])
+        region = before if before is not None and before[seed] else _flood(open_cells, seed[0], seed[1])
         if 2 * np.count_nonzero(region & path) > np.count_nonzero(path & open_cells):
             return region
     labels, _ = ndimage.label(open_cells)
@@ -927,35 +934,37 @@ def nearest_cell(mask, cell) -> tuple:
         reach *= 2
 
 
-def _path_off_walls(wall, cost, start, goal, targets=None):
+def _path_off_walls(wall, cost, start, goal, targets=None, far=None):
     """:func:`grid_path` through every cell that is not a wall, from ``start`` (which may touch what it traced)."""
     passable = ~wall
     passable[start] = True
-    return grid_path(passable, cost, start, goal, targets)
+    return grid_path(passable, cost, start, goal, targets, far)
 
 
 class _PlanState:
     """One full plan's view of the grid: the robot's cell, the free region, costs, distances, enclosed or not.
 
     ``known``: each cell's squared distance to everything known [cells^2]
-    (:class:`_Distance`), when the plan looks for a target.
+    (:class:`_Distance`), when the plan looks for a target. ``walls``: what
+    the walls were (the window, the segments of each wall layer marked).
     """
 
-    def __init__(self, grid, robot, here, wall, region, cost, known, enclosed):
+    def __init__(self, grid, robot, here, wall, region, cost, known, enclosed, walls=None):
         self.grid, self.robot, self.here, self.wall, self.region = grid, robot, here, wall, region
-        self.cost, self.known, self.enclosed = cost, known, enclosed
+        self.cost, self.known, self.enclosed, self.walls = cost, known, enclosed, walls
 
     def targets(self, radius: float):
-        """The region's farthest distance from everything known [m], and its cells at least ``TARGET_FRACTION`` of it
-        (and ``radius``) away."""
+        """The region's farthest distance from everything known [m], and the least squared distance [cells^2] of a
+        target: ``TARGET_FRACTION`` of the farthest, and ``radius``."""
         farthest_sq = _farthest(self.region, self.known)
         farthest = float(np.sqrt(farthest_sq)) * self.grid.size if farthest_sq >= 0 else -1.0
         threshold = max(radius, TARGET_FRACTION * farthest) / self.grid.size
-        return farthest, _at_least(self.region, self.known, threshold * threshold)
+        return farthest, threshold * threshold
 
-    def nearest(self, targets):
-        """Waypoints of the least-cost path from the robot's cell to the nearest of the ``targets`` cells, or None."""
-        cells = _path_off_walls(self.wall, self.cost, self.robot, None, targets)
+    def nearest(self, least: float):
+        """Waypoints of the least-cost path from the robot's cell to the nearest region cell at least ``least``
+        [cells^2] from everything known, or None."""
+        cells = _path_off_walls(self.wall, self.cost, self.robot, None, self.region, (self.known, least))
         return None if cells is None else self.grid.waypoints(cells)
 
     def path(self, goal, from_region: bool = False):
@@ -985,16 +994,6 @@ def _farthest(region, squared):
     return farthest
 
 
-@kernel
-def _at_least(region, squared, least):
-    """The ``region`` cells whose ``squared`` is at least ``least``."""
-    found = np.zeros(region.shape, dtype=np.bool_)
-    for i in range(region.shape[0]):
-        for j in range(region.shape[1]):
-            found[i, j] = region[i, j] and squared[i, j] >= least
-    return found
-
-
 def _ends(pairs) -> tuple:
     """The segments ``[(a, b), ...]`` as the arrays of their a and of their b."""
     pairs = np.array(pairs)
@@ -1015,6 +1014,11 @@ class _Marks:
     def __init__(self, sided: bool = False):
         self._grid, self._count, self._mask, self._sided = None, 0, None, sided
         self.batches: list[np.ndarray] = []
+
+    @property
+    def count(self) -> int:
+        """The number of segments marked on the current grid."""
+        return self._count
 
     def of(self, grid, count: int, ends) -> np.ndarray:
         key = grid.key
@@ -1168,7 +1172,7 @@ _STEPS = ((0, 1), (1, -1), (1, 0), (1, 1), (0, -1), (-1, 1), (-1, 0), (-1, -1))
 _STEP_LENGTH = np.array([np.hypot(di, dj) for di, dj in _STEPS])
 
 
-def grid_path(passable, cost, source, goal, targets=None):
+def grid_path(passable, cost, source, goal, targets=None, far=None):
     """The least-cost 8-connected path of cells from ``source`` to ``goal`` through ``passable`` cells (A*).
 
     A diagonal step needs both cells beside it passable (a wall marked as a
@@ -1183,41 +1187,69 @@ def grid_path(passable, cost, source, goal, targets=None):
 
     With ``targets`` (a mask) and ``goal`` None: the least-cost path to the
     nearest of the target cells (Dijkstra's search, stopped at the first
-    target it settles).
+    target it settles). ``far``, ``(values, least)``: only the target cells
+    whose value is at least ``least`` (the same as the mask
+    ``targets & (values >= least)``, without a pass over the grid to make it).
     """
+    values, least = (np.zeros((0, 0), dtype=np.int64), 0) if far is None else far
     if goal is None:
         goal, heuristic = (-1, -1), False
         targets = np.ascontiguousarray(targets, dtype=np.bool_)
     else:
         heuristic, targets = True, np.zeros((0, 0), dtype=np.bool_)
-    cells = _grid_path(np.ascontiguousarray(passable, dtype=np.bool_), np.ascontiguousarray(cost, dtype=np.float64),
-                       int(source[0]), int(source[1]), int(goal[0]), int(goal[1]), targets, heuristic,
-                       np.array(_STEPS, dtype=np.int64), _STEP_LENGTH)
+    passable = np.ascontiguousarray(passable, dtype=np.bool_)
+    best, parent, seen, done, search = _SEARCH.take(passable.size)
+    cells = _grid_path(passable, np.ascontiguousarray(cost, dtype=np.float64),
+                       int(source[0]), int(source[1]), int(goal[0]), int(goal[1]), targets, values, float(least),
+                       heuristic, np.array(_STEPS, dtype=np.int64), _STEP_LENGTH, best, parent, seen, done, search)
     return None if len(cells) == 0 else cells
 
 
+class _SearchSpace:
+    """The per-cell arrays of :func:`grid_path`'s search, kept from one search to the next.
+
+    Filling arrays the size of the grid would cost each search as much as
+    a search over the whole grid; instead each search has a number, and a
+    cell's entries belong to the search whose number its stamps (``seen``:
+    a cost found, ``done``: settled) hold.
+    """
+
+    def __init__(self):
+        self.search = 0
+        self.best, self.parent = np.empty(0), np.empty(0, dtype=np.int64)
+        self.seen, self.done = np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+
+    def take(self, size: int):
+        """Arrays of at least ``size`` cells, and the new search's number."""
+        if size > len(self.best):
+            self.best, self.parent = np.empty(size), np.empty(size, dtype=np.int64)
+            self.seen, self.done = np.zeros(size, dtype=np.int64), np.zeros(size, dtype=np.int64)
+        self.search += 1
+        return self.best, self.parent, self.seen, self.done, self.search
+
+
+_SEARCH = _SearchSpace()
+
+
 @kernel
-def _grid_path(passable, cost, si, sj, gi, gj, targets, heuristic, steps, lengths):
+def _grid_path(passable, cost, si, sj, gi, gj, targets, values, least, heuristic, steps, lengths, best, parent, seen,
+               done, search):
     height, width = passable.shape
     if not (0 <= si < height and 0 <= sj < width):
         return np.empty((0, 2), dtype=np.int64)
     if heuristic and not (0 <= gi < height and 0 <= gj < width and passable[gi, gj]):
         return np.empty((0, 2), dtype=np.int64)
-    size = height * width
-    best = np.full(size, np.inf)
-    parent = -np.ones(size, dtype=np.int64)
-    done = np.zeros(size, dtype=np.bool_)
     source, goal = si * width + sj, gi * width + gj
-    best[source] = 0.0
+    best[source], parent[source], seen[source] = 0.0, -1, search
     heap = [(_octile(si, sj, gi, gj) if heuristic else 0.0, 0.0, source)]
     reached = -1
     while len(heap):
         _, g, node = heapq.heappop(heap)
-        if done[node]:
+        if done[node] == search:
             continue
-        done[node] = True
+        done[node] = search
         i, j = node // width, node % width
-        if node == goal or (not heuristic and targets[i, j]):
+        if node == goal or (not heuristic and targets[i, j] and (values.shape[0] == 0 or values[i, j] >= least)):
             reached = node
             break
         for k in range(steps.shape[0]):
@@ -1227,11 +1259,11 @@ def _grid_path(passable, cost, si, sj, gi, gj, targets, heuristic, steps, length
             if ni != i and nj != j and not (passable[ni, j] and passable[i, nj]):
                 continue  # (no corner cut: a diagonal step needs both cells beside it)
             other = ni * width + nj
-            if done[other]:
+            if done[other] == search:
                 continue
             through = g + lengths[k] * 0.5 * (cost[i, j] + cost[ni, nj])
-            if through < best[other]:
-                best[other] = through
+            if seen[other] != search or through < best[other]:
+                best[other], seen[other] = through, search
                 parent[other] = node
                 heapq.heappush(heap, (through + (_octile(ni, nj, gi, gj) if heuristic else 0.0), through, other))
     if reached < 0:
