@@ -358,4 +358,7 @@ def test_the_region_filled_from_the_robot_is_the_component_holding_most_of_the_p
             continue
         assert np.array_equal(region, labels == int(np.argmax(counts)))
         filled += bool(labels[seed] and 2 * counts[labels[seed]] > counts.sum())
+        # the last plan's region, of the same walls, read for the seed's component (from a seed in it or not)
+        for before in (labels == labels[seed], labels == labels[tuple(np.argwhere(labels > 0)[0])]):
+            assert np.array_equal(_majority_region(wall, path, seed, before), region)
     assert filled > 5  # (both ways of finding it are exercised)
