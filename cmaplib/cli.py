@@ -90,7 +90,8 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--min-obstacle-area", type=float, default=0.0, metavar="A",
                          help="map_server maps: make occupied specks smaller than A m^2 free (default 0: keep them)")
         sub.add_argument("--trace-spacing", type=float, default=None, metavar="R",
-                         help="--controller explore: contacts along a trace at most R robot radii apart (default 0.4)")
+                         help="--controller explore: contacts along a trace at most R robot radii apart (default 0.4; "
+                              "below alpha / beta, every contact R radii from the last)")
         sub.add_argument("--dof", type=int, choices=(2, 3), default=2,
                          help="2: circular robot (x, y); 3: rectangular car-like robot (x, y, theta)")
 

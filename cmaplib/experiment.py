@@ -51,7 +51,9 @@ class RunSettings:
     are made free (:func:`cmaplib.sim.load_world`); 0 keeps them.
     ``trace_spacing`` [robot radii]: the exploring controller's largest
     spacing of contacts along a trace (:class:`cmaplib.sim.Explorer`); None,
-    its default (``SPACING_RADII``, 0.4).
+    its default (``SPACING_RADII``, 0.4); below ``alpha / beta`` every contact
+    is that far from the last (0.12 on Willow at r = 0.25 m: 0.03 m, for
+    coverage at eps = 0.01 m; docs/decisions.md).
     """
 
     environment: str

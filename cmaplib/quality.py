@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
+from scipy.spatial import cKDTree
 
 from .compact import compact_bytes
 from .model import ConstraintModel, map_bytes
 
 __all__ = ["constraint_samples", "coverage_percent", "precision_percent", "false_joins",
-           "occupancy_grid_bytes", "occupancy_grid_storage", "passage_reach_percent", "quality_report",
+           "occupancy_grid_bytes", "occupancy_grid_storage", "passage_reach_percent", "contact_reach_percent",
+           "quality_report",
            "SAMPLE_SPACING", "PRECISION_SPACING",
            "FALSE_JOIN_DISTANCE"]
 
@@ -204,6 +206,34 @@ def passage_reach_percent(space, width: float) -> float:
     kept = min(parts, key=start.distance)
     reached = space.constraints.intersection(kept.buffer(np.sqrt(2.0) * half))
     return 100.0 * reached.length / total
+
+
+def contact_reach_percent(samples, points, distance: float) -> float:
+    """The percentage of the coverage samples within ``distance`` of a constrained point (beyond the paper).
+
+    What the robot has *reached* of the constraints, whatever the model
+    makes of it: coverage (Eq. 9-10) cannot exceed it at ``distance = eps``
+    by much, and where it is high at a few contact spacings while coverage
+    is low, the points are there and the model between them is what misses
+    (docs/decisions.md, "The exploring controller").
+
+    Parameters
+    ----------
+    samples : ndarray, shape (k, 2)
+        The coverage samples (:func:`constraint_samples`).
+    points : array_like, shape (n, 2)
+        The constrained points.
+    distance : float
+        How near a point must be [m] (<=, Euclidean).
+    """
+    samples = np.reshape(np.asarray(samples, dtype=float), (-1, 2))
+    points = np.reshape(np.asarray(points, dtype=float), (-1, 2))
+    if len(samples) == 0:
+        raise ValueError("samples: need at least one sample")
+    if len(points) == 0:
+        return 0.0
+    nearest, _ = cKDTree(points).query(samples, distance_upper_bound=distance * (1.0 + 1e-12))
+    return 100.0 * float(np.mean(nearest <= distance))
 
 
 def quality_report(model: ConstraintModel, space, eps: float, spacing: float = SAMPLE_SPACING,

@@ -107,9 +107,17 @@ def test_the_trace_spacing_follows_eq3():
     assert Explorer([0.0, 1.0], 0.1, ConstraintIdentifier(alpha=0.05, beta=0.1)).max_spacing == pytest.approx(0.5)
 
 
-def test_bad_spacing_is_named():
-    with pytest.raises(InputError, match="max_spacing"):
-        Explorer([0.0, 0.0], 0.5, ConstraintIdentifier(alpha=0.002, beta=0.1), max_spacing=0.01)
+def test_bad_spacing_is_named_and_a_spacing_below_eq3s_least_is_every_spacing():
+    for bad in (0.0, -0.1, np.nan, np.inf):
+        with pytest.raises(InputError, match="max_spacing"):
+            Explorer([0.0, 0.0], 0.5, ConstraintIdentifier(alpha=0.002, beta=0.1), max_spacing=bad)
+    # below alpha / beta (0.02 m here) the asked spacing is the least too: every contact 0.01 m from the last
+    identifier = ConstraintIdentifier(alpha=0.002, beta=0.1)
+    line = np.column_stack([np.arange(4) * 0.01, np.zeros(4)])
+    identifier.fit(line, np.tile([0.0, -1.0], (4, 1)))
+    explorer = Explorer([0.0, 1.0], 0.5, identifier, max_spacing=0.01)
+    assert explorer.min_spacing == explorer.max_spacing == 0.01
+    assert explorer._model_spacing(line[-1]) == 0.01 and explorer._model_spacing(np.array([9.0, 9.0])) == 0.01
 
 
 def test_first_reaching_takes_the_first_row_at_the_goal_or_the_budget():

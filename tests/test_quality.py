@@ -143,3 +143,16 @@ def test_the_reach_through_passages_by_hand_two_rooms_and_a_corridor():
     for width in (0.41, 0.5, 1.0):
         assert room - 0.01 <= passage_reach_percent(space, width) <= room + 100.0 * 0.4 / space.constraints.length
     assert passage_reach_percent(space, 4.0) == 0.0  # (nothing of the free region is left)
+
+
+def test_contact_reach_by_hand():
+    from cmaplib.quality import contact_reach_percent
+
+    samples = np.column_stack([np.arange(10.0), np.zeros(10)])
+    points = np.array([[0.0, 0.5], [5.0, 0.3]])
+    # within 0.5 m: (0, 0) at exactly 0.5 and (5, 0) at 0.3; (4, 0) and (6, 0) are sqrt(1.09) = 1.044 m away
+    assert contact_reach_percent(samples, points, 0.5) == pytest.approx(20.0)
+    assert contact_reach_percent(samples, points, 0.49) == pytest.approx(10.0)
+    assert contact_reach_percent(samples, points, 1.05) == pytest.approx(40.0)  # (1, 0): sqrt(1.25) = 1.118 m
+    assert contact_reach_percent(samples, points, 1.2) == pytest.approx(50.0)
+    assert contact_reach_percent(samples, np.empty((0, 2)), 1.0) == 0.0

@@ -143,7 +143,11 @@ class Explorer:
         Seed of the random directions of the seek phase.
     max_spacing : float, optional
         Largest spacing of contacts along a trace [m]; ``SPACING_RADII`` robot
-        radii (or the minimum spacing, if larger) by default.
+        radii (or the minimum spacing, if larger) by default. Below the
+        minimum spacing (``alpha / beta``, from Eq. 3) it is the minimum too:
+        every contact that far from the last, closer than Eq. (3) asks for
+        (where the constraint's pieces are short, as on a SLAM map's jagged
+        walls, coverage needs it: docs/decisions.md).
 
     Attributes
     ----------
@@ -163,9 +167,9 @@ class Explorer:
         if max_spacing is None:
             max_spacing = max(SPACING_RADII * self.robot_radius, self.min_spacing)
         self.max_spacing = float(max_spacing)
-        if not self.min_spacing <= self.max_spacing:
-            raise InputError("parameters", "max_spacing", self.max_spacing,
-                             f"must be at least alpha / beta = {self.min_spacing}")
+        if not (np.isfinite(self.max_spacing) and self.max_spacing > 0.0):
+            raise InputError("parameters", "max_spacing", self.max_spacing, "must be a positive length [m]")
+        self.min_spacing = min(self.min_spacing, self.max_spacing)
         self.phase = _Seek()
         self.traced = _TracedConstraints()
         self.known = _KnownMap(self.position, min(GRID, CELL_RADII * self.robot_radius))
