@@ -178,6 +178,12 @@ def test_real_buildings_tables(quick):
     passages = table(quick, "real_buildings_passages")
     assert passages.loc[0, "passage_width_m"] == 0.0 and passages.loc[0, "reach_percent"] == pytest.approx(100.0)
     assert passages["reach_percent"].between(0, 100 + 1e-9).all()
+    reach = table(quick, "real_buildings_reach")
+    final = curves.groupby("setting", sort=False).tail(1)
+    assert reach["setting"].tolist() == final["setting"].tolist()
+    assert reach["points"].tolist() == final["points"].tolist()
+    within = reach[["reached_1cm_percent", "reached_5cm_percent", "reached_10cm_percent", "reached_25cm_percent"]]
+    assert within.apply(lambda row: row.is_monotonic_increasing, axis=1).all() and within.stack().between(0, 100).all()
     executed = nbformat.read(quick / "notebooks" / "real_buildings.ipynb", as_version=4)
     assert "The claim" in "".join(o.get("text", "") for c in executed.cells for o in c.get("outputs", []))
 
