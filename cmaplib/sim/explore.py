@@ -902,14 +902,11 @@ def _flood(open_cells, si, sj):
     while top:
         top -= 1
         i, j = stack[top] // width, stack[top] % width
-        if i + 1 < height and open_cells[i + 1, j] and not region[i + 1, j]:
-            region[i + 1, j], stack[top], top = True, (i + 1) * width + j, top + 1
-        if i > 0 and open_cells[i - 1, j] and not region[i - 1, j]:
-            region[i - 1, j], stack[top], top = True, (i - 1) * width + j, top + 1
-        if j + 1 < width and open_cells[i, j + 1] and not region[i, j + 1]:
-            region[i, j + 1], stack[top], top = True, i * width + j + 1, top + 1
-        if j > 0 and open_cells[i, j - 1] and not region[i, j - 1]:
-            region[i, j - 1], stack[top], top = True, i * width + j - 1, top + 1
+        for ni, nj in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+            if 0 <= ni < height and 0 <= nj < width and open_cells[ni, nj] and not region[ni, nj]:
+                region[ni, nj] = True
+                stack[top] = ni * width + nj
+                top += 1
     return region
 
 
