@@ -200,12 +200,13 @@ def test_the_planner_finds_the_least_cost_path_dijkstra_finds_on_the_literal_gra
                                shape=(n, n)).tocsr()
             cells = np.argwhere(region)
             source, goal = (tuple(cells[k]) for k in rng.choice(n, size=2, replace=False))
-            least = dijkstra(graph, directed=False, indices=index[source])[index[goal]]
+            distances = dijkstra(graph, directed=False, indices=index[source])
+            least = distances[index[goal]]
             path = grid_path(region, cost, source, goal)
             # the nearest target: of the cells of a mask whose value reaches a bound (one search over the grid)
             targets, values = rng.random(shape) < 0.1, rng.integers(0, 10, shape)
             wanted = targets & (values >= 6) & region
-            costs = dijkstra(graph, directed=False, indices=index[source])[index[wanted]]
+            costs = distances[index[wanted]]
             nearest = grid_path(region, cost, source, None, targets, far=(values, 6))
             if not np.isfinite(costs).any():
                 assert nearest is None
