@@ -371,3 +371,31 @@ def test_the_region_filled_from_the_robot_is_the_component_holding_most_of_the_p
         for before in (labels == labels[seed], labels == labels[tuple(np.argwhere(labels > 0)[0])]):
             assert np.array_equal(_majority_region(wall, path, seed, before), region)
     assert filled > 5  # (both ways of finding it are exercised)
+
+
+def test_the_boundary_oracle_adds_the_constraint_point_halfway_between_neighbours_of_different_primitives():
+    import importlib.util
+    from pathlib import Path
+
+    import shapely
+
+    path = Path(__file__).resolve().parents[1] / "tools" / "boundary_oracle.py"
+    spec = importlib.util.spec_from_file_location("boundary_oracle", path)
+    oracle = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(oracle)
+
+    class Owners:  # primitive_of by x: the left half of the square's bottom one primitive, the rest another
+        def primitive_of(self, point):
+            return 0 if point[1] < 0.5 and point[0] < 0.5 else 1
+
+    square = shapely.LinearRing([(0, 0), (1, 0), (1, 1), (0, 1)])
+    # along the bottom (the ring's first edge), out of order; 0.4 -> 0.6 changes primitive, 0.6 -> 0.7 does not
+    points = np.array([[0.6, 0.0], [0.2, 0.0], [0.4, 0.0], [0.7, 0.0]])
+    added = oracle.midpoints([square], points, Owners(), gap=0.02)
+    assert len(added) == 1
+    np.testing.assert_allclose(added[0][0], [0.5, 0.0], atol=1e-12)
+    assert added[0][1] == 0  # (the later of the two along the ring gives the direction)
+    # closer than the gap, or farther than FARTHEST: no point
+    assert oracle.midpoints([square], points, Owners(), gap=0.25) == []
+    far = np.array([[0.1, 0.0], [0.9, 0.0]])
+    assert oracle.midpoints([square], far, Owners(), gap=0.02) == []
