@@ -94,7 +94,7 @@ def test_the_explorer_is_deterministic_for_a_seed(office, explored):
 
 def test_the_trace_spacing_follows_eq3():
     # beta s / (n (n + 1)) < alpha: the largest spacing at which the next contact still joins;
-    # the trace uses SPACING_SAFETY of it, at least alpha / beta and at most the robot radius
+    # the trace uses SPACING_SAFETY of it, at least alpha / beta and at most 0.4 robot radii
     identifier = ConstraintIdentifier(alpha=0.002, beta=0.1)
     line = np.column_stack([np.arange(4) * 0.05, np.zeros(4)])
     identifier.fit(line, np.tile([0.0, -1.0], (4, 1)))
@@ -103,8 +103,10 @@ def test_the_trace_spacing_follows_eq3():
     assert identifier.primitives_[identifier.primitive_of(line[-1])].n_points == 4
     assert explorer._model_spacing(line[-1]) == pytest.approx(SPACING_SAFETY * 0.002 * 4 * 5 / 0.1)  # 0.2 m
     assert explorer._model_spacing(np.array([9.0, 9.0])) == pytest.approx(0.02)  # not in the model: n = 1
-    # a large alpha raises the minimum above a small robot's radius: the radius no longer caps it
-    assert Explorer([0.0, 1.0], 0.1, ConstraintIdentifier(alpha=0.05, beta=0.1)).max_spacing == pytest.approx(0.5)
+    # a large alpha puts Eq. (3)'s least spacing (0.5 m) above 0.4 radii (0.04 m): the radii still cap it
+    # (a trace that steps farther steps over doors), and every contact is that far from the last
+    large = Explorer([0.0, 1.0], 0.1, ConstraintIdentifier(alpha=0.05, beta=0.1))
+    assert large.max_spacing == large.min_spacing == pytest.approx(0.04)
 
 
 def test_bad_spacing_is_named_and_a_spacing_below_eq3s_least_is_every_spacing():

@@ -23,7 +23,7 @@ The Explorer's strategy (docs/decisions.md, "The exploring controller"):
    points spaced ``s`` apart when the length term of Eq. (3) grows by less
    than alpha, ``beta s / (n (n + 1)) < alpha``; the next contact is placed at
    half that largest spacing, between ``alpha / beta`` and 0.4 robot radii
-   (``SPACING_RADII``).
+   (``SPACING_RADII``; 0.4 radii everywhere when that is less).
    A trace ends when a contact lands on a constraint already traced in the
    same direction.
 3. *Travel*: on a grid of what the traced constraints enclose (each traced
@@ -143,11 +143,11 @@ class Explorer:
         Seed of the random directions of the seek phase.
     max_spacing : float, optional
         Largest spacing of contacts along a trace [m]; ``SPACING_RADII`` robot
-        radii (or the minimum spacing, if larger) by default. Below the
-        minimum spacing (``alpha / beta``, from Eq. 3) it is the minimum too:
-        every contact that far from the last, closer than Eq. (3) asks for
-        (where the constraint's pieces are short, as on a SLAM map's jagged
-        walls, coverage needs it: docs/decisions.md).
+        radii by default. Below the minimum spacing (``alpha / beta``, from
+        Eq. 3) it is the minimum too: every contact that far from the last,
+        closer than Eq. (3) asks for (a trace that steps farther steps over
+        doors; where the constraint's pieces are short, as on a SLAM map's
+        jagged walls, coverage needs it: docs/decisions.md).
 
     Attributes
     ----------
@@ -165,7 +165,7 @@ class Explorer:
         self.rng = np.random.default_rng(seed)
         self.min_spacing = SPACING_SAFETY * 2.0 * identifier.alpha / identifier.beta
         if max_spacing is None:
-            max_spacing = max(SPACING_RADII * self.robot_radius, self.min_spacing)
+            max_spacing = SPACING_RADII * self.robot_radius
         self.max_spacing = float(max_spacing)
         if not (np.isfinite(self.max_spacing) and self.max_spacing > 0.0):
             raise InputError("parameters", "max_spacing", self.max_spacing, "must be a positive length [m]")
