@@ -44,7 +44,7 @@ def midpoints(rings, points, identifier, gap):
     found = shapely.STRtree(rings).query_nearest(shapely.points(points))
     ring = np.full(len(points), -1)
     ring[found[0]] = found[1]
-    along = np.array([rings[k].line_locate_point(shapely.Point(p)) for k, p in zip(ring, points)])
+    along = shapely.line_locate_point(np.asarray(rings, dtype=object)[ring], shapely.points(points))
     order = np.lexsort((along, ring))
     added = []
     for a, b in zip(order[:-1], order[1:]):
