@@ -173,23 +173,23 @@ WILLOW = ROOT.parent / "shared" / "maps" / "willow_garage" / "willow-full.yaml"
 
 def real_building(quick: bool):
     """The exploring controller on the whole of Willow (r = 0.25 m, alpha = eps = 0.01), to its finish (issue 17's
-    budget of 100,000 points): points/s, identification included; at its default trace spacing and at 0.12 robot
-    radii (0.03 m, what coverage at eps = 0.01 m needs there: docs/decisions.md)."""
+    budget of 100,000 points): points/s, identification included; by default (the boundaries' cap on the spacing,
+    ``BOUNDARY_LOSS``) and with that cap off (contacts 0.1 m apart, the spacing before it: docs/decisions.md)."""
     if not WILLOW.exists():
         return [{"workload": "explore Willow Garage", "measured": float("nan"), "unit": "points/s", "goal": 300.0,
                  "met": None, "detail": f"skipped: {WILLOW.name} is absent (../shared/maps)"}]
     n = 1000 if quick else 100_000
     rows = []
-    for trace_spacing in (None, 0.12):
+    for boundary_loss in (None, float("inf")):
         settings = RunSettings(str(WILLOW), points=n, controller="explore", robot_radius=0.25, alpha=0.01, eps=0.01,
-                               trace_spacing=trace_spacing)
+                               boundary_loss=boundary_loss)
         space = settings.space()
         started = time.perf_counter()
         stream = simulate(settings, space)  # (the explorer identifies every point as it goes)
         seconds = time.perf_counter() - started
         identifier, identify_seconds, _ = _identify(stream, alpha=0.01, eps=0.01)
         total = seconds + identify_seconds
-        spacing = "" if trace_spacing is None else f", contacts {trace_spacing:g} radii apart"
+        spacing = "" if boundary_loss is None else ", the boundaries' cap off"
         rows.append({"workload": f"explore Willow Garage (r 0.25 m, alpha = eps = 0.01{spacing}), {len(stream)} "
                                  "points, stepping contact, the run's identification included",
                      "measured": len(stream) / total, "unit": "points/s", "goal": 300.0,

@@ -92,6 +92,10 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--trace-spacing", type=float, default=None, metavar="R",
                          help="--controller explore: contacts along a trace at most R robot radii apart (default 0.4; "
                               "below alpha / beta, every contact R radii from the last)")
+        sub.add_argument("--boundary-loss", type=float, default=None, metavar="F",
+                         help="--controller explore: contacts along a trace at most 2 eps + F x the model's mean "
+                              "primitive length apart, so that the boundaries between primitives leave at most a "
+                              "share F uncovered (default 0.03; inf: off)")
         sub.add_argument("--dof", type=int, choices=(2, 3), default=2,
                          help="2: circular robot (x, y); 3: rectangular car-like robot (x, y, theta)")
 
@@ -144,7 +148,8 @@ def _settings(args) -> RunSettings:
     fields = dict(environment=args.environment, seed=args.seed, controller=args.controller,
                   contact_model=args.contact_model, robot_radius=args.robot_radius, step=args.step,
                   start=tuple(args.start) if args.start else None, dof=args.dof,
-                  min_obstacle_area=args.min_obstacle_area, trace_spacing=args.trace_spacing)
+                  min_obstacle_area=args.min_obstacle_area, trace_spacing=args.trace_spacing,
+                  boundary_loss=args.boundary_loss)
     if args.points is not None:
         fields["points"] = args.points
     three = args.dof == 3

@@ -22,7 +22,7 @@ from .quality import SAMPLE_SPACING, constraint_samples, quality_report
 from .quality3d import quality_report_3d
 from .sim import CarSpace, ConfigurationSpace, controller_class, load_world, make_controller, robot_space
 from .sim.cspace3d import constraint_surface_samples
-from .sim.explore import grid_path, least_segment_distance
+from .sim.explore import BOUNDARY_LOSS, grid_path, least_segment_distance
 from .stream import Stream, StreamWriter, read_stream
 from .synthetic import points_on_curves
 
@@ -54,6 +54,10 @@ class RunSettings:
     its default (``SPACING_RADII``, 0.4); below ``alpha / beta`` every contact
     is that far from the last (0.12 on Willow at r = 0.25 m: 0.03 m, for
     coverage at eps = 0.01 m; docs/decisions.md).
+    ``boundary_loss``: the exploring controller's largest share of the traced
+    length left uncovered at the boundaries between primitives
+    (:class:`cmaplib.sim.Explorer`); None, its default (``BOUNDARY_LOSS``,
+    0.03); ``inf``, off (the trace's spacing before that cap).
     """
 
     environment: str
@@ -81,10 +85,13 @@ class RunSettings:
     refine: int = 0
     min_obstacle_area: float = 0.0
     trace_spacing: float | None = None
+    boundary_loss: float | None = None
 
     def __post_init__(self):
         if self.trace_spacing is not None and not (np.isfinite(self.trace_spacing) and self.trace_spacing > 0):
             raise InputError("parameters", "trace_spacing", self.trace_spacing, "must be a positive number of radii")
+        if self.boundary_loss is not None and not self.boundary_loss > 0:
+            raise InputError("parameters", "boundary_loss", self.boundary_loss, "must be a positive share (inf: off)")
         if self.dof not in (2, 3):
             raise InputError("parameters", "dof", self.dof, "must be 2 (circular robot) or 3 (rectangular robot)")
         if any(PRIMITIVE_TYPES[k].dimension != self.dof for k in primitive_set(self.primitives)):
@@ -119,7 +126,9 @@ class RunSettings:
     def stream_key(self) -> tuple:
         """What the stream depends on: runs with equal keys see identical points."""
         # the exploring controller maps as it goes, so its points depend on the identifier's settings too
-        explorer = tuple(self.identifier_options().values()) if self.controller == "explore" else ()
+        explorer = () if self.controller != "explore" else (
+            *self.identifier_options().values(),
+            "boundary_loss", BOUNDARY_LOSS if self.boundary_loss is None else self.boundary_loss)
         return (self.environment, self.points, self.seed, self.controller, self.contact_model,
                 self.robot_radius, self.step, self.start, self.replay, self.scale, self.heading,
                 self.wall_spacing, self.dof, *explorer,
@@ -160,6 +169,8 @@ def controller_of(settings: RunSettings, space=None):
         options["identifier"] = settings.identifier_options()
         if settings.trace_spacing is not None:
             options["max_spacing"] = settings.trace_spacing * settings.robot_radius
+        if settings.boundary_loss is not None:
+            options["boundary_loss"] = settings.boundary_loss
     # (the start is the space's: the settings' world holds it)
     return make_controller(settings.controller, space, seed=settings.seed, step=settings.step,
                            contact_model=settings.contact_model, **options)
@@ -264,6 +275,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             "forced_split": settings.forced_split,
             **measure.columns,
             **({"refine": settings.refine, "refined": identifier.n_refined_} if settings.refine else {}),
+            **({"boundary_loss": settings.boundary_loss} if settings.boundary_loss is not None else {}),
             **report,
             "sample_spacing": settings.sample_spacing,
             "forced_splits": identifier.n_forced_splits_,

@@ -79,7 +79,7 @@ def grid(base: RunSettings | None = None, **axes) -> list[RunSettings]:
 
 
 #: Settings added after the first sweeps, with the value that leaves a run as it was: left out of its key.
-_OFF_BY_DEFAULT = {"refine": 0, "min_obstacle_area": 0.0, "trace_spacing": None}
+_OFF_BY_DEFAULT = {"refine": 0, "min_obstacle_area": 0.0, "trace_spacing": None, "boundary_loss": None}
 
 
 def settings_key(settings) -> str:
@@ -101,8 +101,13 @@ def _record_stream(settings: RunSettings, path: str) -> str:
 
 
 def _run_path(cache: Path, settings: RunSettings, suffix: str = ".json") -> Path:
-    """A finished run's rows (``.json``) or final model (``.model.pickle``) in ``cache``."""
-    return cache / "runs" / f"{settings_key(settings)}-v{ROWS_VERSION}{suffix}"
+    """A finished run's rows (``.json``) or final model (``.model.pickle``) in ``cache``.
+
+    Named after the settings and what their stream depends on (a controller
+    that behaves differently gives its streams new keys, and so its rows).
+    """
+    stream = settings_key(list(settings.stream_key()))[:8]
+    return cache / "runs" / f"{settings_key(settings)}-{stream}-v{ROWS_VERSION}{suffix}"
 
 
 def _model_path(cache: Path, settings: RunSettings) -> Path:

@@ -85,6 +85,8 @@ def test_replay_gives_the_same_model_as_simulating(capsys, tmp_path):
         (["identify", "fig1_office", "--replay", "nowhere.csv"],
          "cmap: error: nowhere.csv: file = 'nowhere.csv': cannot read"),
         (["identify", "fig1_office", "--robot-radius", "5"], "robot_radius = 5.0: the robot fits nowhere"),
+        (["identify", "fig1_office", "--controller", "explore", "--boundary-loss", "0"],
+         "cmap: error: parameters: boundary_loss = 0.0: must be a positive share (inf: off)"),
     ],
 )
 def test_bad_input_is_one_line_and_status_2(capsys, args, expected):
@@ -131,6 +133,15 @@ def test_identify_refine_lowers_f_err_and_says_so(capsys):
     _, identifier, _ = run_identification(RunSettings("fig1_office", points=600, contact_model="exact", refine=200))
     assert refined["f_err"] == identifier.model_.f_err
     assert _identify(capsys, "--points", "100", "--refine")["refine"] == 500  # --refine alone: REFINE_EVERY
+
+
+def test_the_boundary_loss_reaches_the_explorer_and_its_rows(capsys):
+    default = _identify(capsys, "--controller", "explore")
+    off = _identify(capsys, "--controller", "explore", "--boundary-loss", "inf")
+    # (a loss set is a column of the run's row; JSON has no infinity, so off prints as null)
+    assert "boundary_loss" not in default and "boundary_loss" in off and off["boundary_loss"] is None
+    assert _identify(capsys, "--controller", "explore", "--boundary-loss", "0.05")["boundary_loss"] == 0.05
+    assert off["travelled"] != default["travelled"]  # (other contacts: the cap changes the trace's spacing)
 
 
 def test_the_paper_s_runs_keep_their_cache_names():

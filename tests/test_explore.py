@@ -8,7 +8,7 @@ from cmaplib.errors import InputError
 from cmaplib.identify import ConstraintIdentifier
 from cmaplib.quality import constraint_samples, coverage_percent
 from cmaplib.sim import Explorer, ExploringController, configuration_space, load_world, make_controller
-from cmaplib.sim.explore import SPACING_SAFETY
+from cmaplib.sim.explore import BOUNDARY_LOSS, SPACING_SAFETY
 from cmaplib.study import first_reaching
 
 BUDGET = 3000
@@ -98,7 +98,7 @@ def test_the_trace_spacing_follows_eq3():
     identifier = ConstraintIdentifier(alpha=0.002, beta=0.1)
     line = np.column_stack([np.arange(4) * 0.05, np.zeros(4)])
     identifier.fit(line, np.tile([0.0, -1.0], (4, 1)))
-    explorer = Explorer([0.0, 1.0], 0.5, identifier)
+    explorer = Explorer([0.0, 1.0], 0.5, identifier, boundary_loss=np.inf)  # (the boundaries' cap off)
     assert explorer.min_spacing == pytest.approx(0.02)
     assert identifier.primitives_[identifier.primitive_of(line[-1])].n_points == 4
     assert explorer._model_spacing(line[-1]) == pytest.approx(SPACING_SAFETY * 0.002 * 4 * 5 / 0.1)  # 0.2 m
@@ -107,6 +107,39 @@ def test_the_trace_spacing_follows_eq3():
     # (a trace that steps farther steps over doors), and every contact is that far from the last
     large = Explorer([0.0, 1.0], 0.1, ConstraintIdentifier(alpha=0.05, beta=0.1))
     assert large.max_spacing == large.min_spacing == pytest.approx(0.04)
+
+
+def test_the_boundaries_cap_the_spacing_at_two_eps_plus_the_loss_times_the_mean_primitive_length():
+    # (s - 2 eps) / l <= BOUNDARY_LOSS: a boundary's contacts s apart leave s - 2 eps uncovered
+    identifier = ConstraintIdentifier(alpha=0.01, beta=0.1, eps=0.01)
+    line = np.column_stack([np.arange(4) * 0.1, np.zeros(4)])
+    identifier.fit(line, np.tile([0.0, -1.0], (4, 1)))
+    assert len(identifier.primitives_) == 1
+    explorer = Explorer([0.0, 1.0], 0.25, identifier)
+    assert explorer.min_spacing == pytest.approx(0.1) and explorer.max_spacing == pytest.approx(0.1)
+    assert explorer._model_spacing(line[-1]) == pytest.approx(0.02)  # nothing traced yet: l = 0, s = 2 eps
+    for a, b in zip(line[:-1], line[1:]):
+        explorer.traced.add(a, b, 0.0)
+    # 0.3 m traced, one primitive: 0.02 + 0.03 * 0.3 = 0.029 m
+    assert explorer._model_spacing(line[-1]) == pytest.approx(0.02 + BOUNDARY_LOSS * 0.3)
+    explorer.traced.add(line[-1], line[-1] + [10.0, 0.0], 0.3)  # 10.3 m on one primitive: above the cap of 0.1 m
+    assert explorer._model_spacing(line[-1]) == pytest.approx(0.1)
+    off = Explorer([0.0, 1.0], 0.25, identifier, boundary_loss=np.inf)
+    assert off._model_spacing(line[-1]) == pytest.approx(0.1)
+    for bad in (0.0, -0.03, np.nan):
+        with pytest.raises(InputError, match="boundary_loss"):
+            Explorer([0.0, 0.0], 0.25, identifier, boundary_loss=bad)
+
+
+def test_a_trace_closer_than_the_least_spacing_of_eq3_still_progresses():
+    # at the boundaries' cap a contact 0.02 m on is progress, though alpha / beta is 0.1 m
+    explorer = Explorer([0.0, 0.0], 0.25, ConstraintIdentifier(alpha=0.01, beta=0.1, eps=0.01))
+    first, direction = np.array([1.0, 0.0]), np.array([1.0, 0.0])
+    explorer.contact(first, first, direction, np.array([[0.0, 0.0], first]))
+    assert explorer.mode == "trace" and explorer.phase.spacing == pytest.approx(0.02)
+    second = first + [0.0, 0.02]  # along the constraint (kept on the right: tangent +y)
+    explorer.contact(second, second, direction, np.array([first, second]))
+    assert explorer.phase.turns == 0 and len(explorer.phase.contacts) == 2
 
 
 def test_bad_spacing_is_named_and_a_spacing_below_eq3s_least_is_every_spacing():

@@ -6,11 +6,13 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
+from cmaplib.errors import InputError
 from cmaplib.experiment import RunSettings
 from cmaplib.sweep import TIMING_COLUMNS, grid, run_sweep, settings_key
 
@@ -123,3 +125,24 @@ def test_run_result_gives_a_sweeps_rows_and_final_model_without_identifying_agai
     other = dataclasses.replace(BASE, seed=5)
     assert run_result(other, tmp_path)[0][-1]["seed"] == 5
     assert len(list(tmp_path.glob("runs/*.model.pickle"))) == 2  # runs[1] again, and the new one
+
+
+def test_an_explorer_s_runs_are_keyed_by_its_boundary_loss_and_other_runs_are_not():
+    # the exploring controller's streams (and so its runs' rows) depend on the boundaries' cap on its spacing:
+    # runs recorded before the cap existed carry no loss in their stream key and are not reused
+    from cmaplib.sim.explore import BOUNDARY_LOSS
+    from cmaplib.sweep import _run_path
+
+    explore = RunSettings("fig1_office", controller="explore")
+    assert explore.stream_key()[-2:] == ("boundary_loss", BOUNDARY_LOSS)
+    off = dataclasses.replace(explore, boundary_loss=float("inf"))
+    assert off.stream_key() != explore.stream_key()
+    assert _run_path(Path("c"), off) != _run_path(Path("c"), explore)
+    # a run named by its loss equal to the default is the same stream
+    assert dataclasses.replace(explore, boundary_loss=BOUNDARY_LOSS).stream_key() == explore.stream_key()
+    random = RunSettings("fig1_office")
+    assert dataclasses.replace(random, boundary_loss=0.5).stream_key() == random.stream_key()
+    assert settings_key(random) == settings_key({k: v for k, v in dataclasses.asdict(random).items()
+                                                 if k != "boundary_loss"})
+    with pytest.raises(InputError, match="boundary_loss"):
+        RunSettings("fig1_office", controller="explore", boundary_loss=0.0)

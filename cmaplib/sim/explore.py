@@ -23,7 +23,10 @@ The Explorer's strategy (docs/decisions.md, "The exploring controller"):
    points spaced ``s`` apart when the length term of Eq. (3) grows by less
    than alpha, ``beta s / (n (n + 1)) < alpha``; the next contact is placed at
    half that largest spacing, between ``alpha / beta`` and 0.4 robot radii
-   (``SPACING_RADII``; 0.4 radii everywhere when that is less).
+   (``SPACING_RADII``; 0.4 radii everywhere when that is less), and at most
+   ``2 eps + 0.03 l`` (``BOUNDARY_LOSS``; ``l`` the model's mean primitive
+   length): a boundary between primitives leaves the constraint between its
+   two contacts, less eps at each, uncovered, and this keeps that below 3%.
    A trace ends when a contact lands on a constraint already traced in the
    same direction.
 3. *Travel*: on a grid of what the traced constraints enclose (each traced
@@ -54,7 +57,7 @@ from ..identify import ConstraintIdentifier
 from ..primitives.kernels import point_segment_distance, segment_parameter
 from .controllers import Controller
 
-__all__ = ["Explorer", "ExploringController", "SPACING_SAFETY", "GRID"]
+__all__ = ["Explorer", "ExploringController", "SPACING_SAFETY", "BOUNDARY_LOSS", "GRID"]
 
 #: Fraction of the largest spacing at which a contact still joins its primitive (Eq. 3) that the trace uses.
 SPACING_SAFETY = 0.5
@@ -81,6 +84,12 @@ GRID = 0.2
 CELL_RADII = 0.2
 #: Largest spacing of contacts along a trace, in robot radii (wider, a trace steps over such passages' mouths).
 SPACING_RADII = 0.4
+#: Largest share of the traced length that the boundaries between primitives may leave uncovered. Contacts ``s``
+#: apart on either side of a boundary leave ``s - 2 eps`` of the constraint between them farther than eps from both
+#: primitives; with primitives ``l`` long on average that is a share ``(s - 2 eps) / l``, so a trace keeps
+#: ``s <= 2 eps + BOUNDARY_LOSS * l``, ``l`` the traced length over the model's primitives (docs/decisions.md,
+#: "Where the contacts should go": on Willow at eps = 0.01 m, l is about 0.3 m; on the paper's worlds metres).
+BOUNDARY_LOSS = 0.03
 #: The next target: the nearest cell (by path) at least this fraction of the farthest cell's distance from
 #: everything known (and a robot radius) away from it.
 TARGET_FRACTION = 0.5
@@ -148,6 +157,11 @@ class Explorer:
         closer than Eq. (3) asks for (a trace that steps farther steps over
         doors; where the constraint's pieces are short, as on a SLAM map's
         jagged walls, coverage needs it: docs/decisions.md).
+    boundary_loss : float
+        Largest share of the traced length that the boundaries between
+        primitives may leave uncovered (``BOUNDARY_LOSS``, 0.03): contacts at
+        most ``2 eps + boundary_loss * l`` apart, ``l`` the model's mean
+        primitive length; ``inf`` turns the cap off (the spacing before it).
 
     Attributes
     ----------
@@ -158,7 +172,7 @@ class Explorer:
     """
 
     def __init__(self, start, robot_radius: float, identifier: ConstraintIdentifier, seed: int = 0,
-                 max_spacing: float | None = None):
+                 max_spacing: float | None = None, boundary_loss: float = BOUNDARY_LOSS):
         self.position = np.asarray(start, dtype=float).reshape(2).copy()
         self.robot_radius = float(robot_radius)
         self.identifier = identifier
@@ -170,6 +184,9 @@ class Explorer:
         if not (np.isfinite(self.max_spacing) and self.max_spacing > 0.0):
             raise InputError("parameters", "max_spacing", self.max_spacing, "must be a positive length [m]")
         self.min_spacing = min(self.min_spacing, self.max_spacing)
+        self.boundary_loss = float(boundary_loss)
+        if not self.boundary_loss > 0.0:
+            raise InputError("parameters", "boundary_loss", boundary_loss, "must be a positive share (inf: off)")
         self.phase = _Seek()
         self.traced = _TracedConstraints()
         self.known = _KnownMap(self.position, min(GRID, CELL_RADII * self.robot_radius))
@@ -260,7 +277,19 @@ class Explorer:
         largest = SPACING_SAFETY * self.identifier.alpha * n * (n + 1) / self.identifier.beta
         if curvature > 0.0:  # where the constraint turns, at most TURN_STEP per contact
             largest = min(largest, TURN_STEP / curvature)
-        return float(np.clip(largest, self.min_spacing, self.max_spacing))
+        return min(float(np.clip(largest, self.min_spacing, self.max_spacing)), self._boundary_spacing())
+
+    def _boundary_spacing(self) -> float:
+        """The largest spacing at which boundaries leave at most ``boundary_loss`` of the constraint uncovered [m].
+
+        ``2 eps + boundary_loss * l``, ``l`` the mean length of the model's
+        primitives (the traced length over their number); infinite when the
+        loss is (off).
+        """
+        if not np.isfinite(self.boundary_loss):
+            return np.inf
+        mean = self.traced.total / max(1, len(self.identifier.primitives_))
+        return 2.0 * self.identifier.eps + self.boundary_loss * mean
 
     def _replan(self) -> None:
         self.replans += 1
@@ -425,7 +454,7 @@ class _Trace(_Phase):
         previous = self.contacts[-1]
         offset = point - previous
         advance = float(np.hypot(offset[0], offset[1]))
-        if advance < 0.5 * explorer.min_spacing:  # no progress: a corner ahead, turn along it
+        if advance < 0.5 * min(explorer.min_spacing, self.spacing):  # no progress: a corner ahead, turn along it
             self.tangent = _rotate(self.tangent, np.pi / 4)
             self.turns += 1
             if self.turns >= STALL_TURNS:  # (turned all the way round in place: a pocket, not a corner)
@@ -592,6 +621,7 @@ class _TracedConstraints:
         self.along = np.empty(0)
         self.traces: list[np.ndarray] = []
         self.lo, self.hi = np.full(2, np.inf), np.full(2, -np.inf)  # the box of the segments
+        self.total = 0.0  # the length of every segment [m]
 
     def add(self, a, b, along: float) -> float:
         """Add the segment a-b of the current trace, at its length ``along``; return the length after it."""
@@ -600,7 +630,9 @@ class _TracedConstraints:
         self.lo, self.hi = np.minimum(self.lo, np.minimum(a, b)), np.maximum(self.hi, np.maximum(a, b))
         self.trace = np.append(self.trace, len(self.traces))
         self.along = np.append(self.along, along)
-        return along + float(np.hypot(*(b - a)))
+        length = float(np.hypot(*(b - a)))
+        self.total += length
+        return along + length
 
     def end(self, contacts) -> None:
         """The current trace is finished with these contacts."""
@@ -1313,17 +1345,17 @@ class ExploringController(Controller):
         Keyword arguments of the Explorer's :class:`ConstraintIdentifier`
         (the paper's settings by default); use the settings the stream will
         be identified with.
-    max_spacing : float, optional
+    max_spacing, boundary_loss : float, optional
         See :class:`Explorer`.
     """
 
     name = "explore"
 
     def __init__(self, space, seed=0, step=0.01, contact_model="stepping", start=None,
-                 stepping="raycast", identifier=None, max_spacing=None):
+                 stepping="raycast", identifier=None, max_spacing=None, boundary_loss=BOUNDARY_LOSS):
         super().__init__(space, seed, step, contact_model, start, stepping)
         self.explorer = Explorer(self.position.copy(), space.robot_radius,
-                                 ConstraintIdentifier(**(identifier or {})), seed, max_spacing)
+                                 ConstraintIdentifier(**(identifier or {})), seed, max_spacing, boundary_loss)
 
     def next_contact(self):
         path = [self.position.copy()]
