@@ -120,7 +120,7 @@ def test_the_boundaries_cap_the_spacing_at_two_eps_plus_the_loss_times_the_mean_
     assert explorer._model_spacing(line[-1]) == pytest.approx(0.02)  # nothing traced yet: l = 0, s = 2 eps
     for a, b in zip(line[:-1], line[1:]):
         explorer.traced.add(a, b, 0.0)
-    # 0.3 m traced, one primitive: 0.02 + 0.03 * 0.3 = 0.029 m
+    # 0.3 m traced, one primitive: 0.02 + 0.05 * 0.3 = 0.035 m
     assert explorer._model_spacing(line[-1]) == pytest.approx(0.02 + BOUNDARY_LOSS * 0.3)
     explorer.traced.add(line[-1], line[-1] + [10.0, 0.0], 0.3)  # 10.3 m on one primitive: above the cap of 0.1 m
     assert explorer._model_spacing(line[-1]) == pytest.approx(0.1)

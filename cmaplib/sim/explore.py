@@ -24,9 +24,9 @@ The Explorer's strategy (docs/decisions.md, "The exploring controller"):
    than alpha, ``beta s / (n (n + 1)) < alpha``; the next contact is placed at
    half that largest spacing, between ``alpha / beta`` and 0.4 robot radii
    (``SPACING_RADII``; 0.4 radii everywhere when that is less), and at most
-   ``2 eps + 0.03 l`` (``BOUNDARY_LOSS``; ``l`` the model's mean primitive
+   ``2 eps + 0.05 l`` (``BOUNDARY_LOSS``; ``l`` the model's mean primitive
    length): a boundary between primitives leaves the constraint between its
-   two contacts, less eps at each, uncovered, and this keeps that below 3%.
+   two contacts, less eps at each, uncovered, and this keeps that below 5%.
    A trace ends when a contact lands on a constraint already traced in the
    same direction.
 3. *Travel*: on a grid of what the traced constraints enclose (each traced
@@ -88,8 +88,8 @@ SPACING_RADII = 0.4
 #: apart on either side of a boundary leave ``s - 2 eps`` of the constraint between them farther than eps from both
 #: primitives; with primitives ``l`` long on average that is a share ``(s - 2 eps) / l``, so a trace keeps
 #: ``s <= 2 eps + BOUNDARY_LOSS * l``, ``l`` the traced length over the model's primitives (docs/decisions.md,
-#: "Where the contacts should go": on Willow at eps = 0.01 m, l is about 0.3 m; on the paper's worlds metres).
-BOUNDARY_LOSS = 0.03
+#: "The boundaries' cap": at the finish l is 0.27 m on a window of Willow at eps = 0.01 m, 3.2 m on aaai1994).
+BOUNDARY_LOSS = 0.05
 #: The next target: the nearest cell (by path) at least this fraction of the farthest cell's distance from
 #: everything known (and a robot radius) away from it.
 TARGET_FRACTION = 0.5
@@ -159,7 +159,7 @@ class Explorer:
         jagged walls, coverage needs it: docs/decisions.md).
     boundary_loss : float
         Largest share of the traced length that the boundaries between
-        primitives may leave uncovered (``BOUNDARY_LOSS``, 0.03): contacts at
+        primitives may leave uncovered (``BOUNDARY_LOSS``, 0.05): contacts at
         most ``2 eps + boundary_loss * l`` apart, ``l`` the model's mean
         primitive length; ``inf`` turns the cap off (the spacing before it).
 
