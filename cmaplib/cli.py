@@ -95,7 +95,7 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--boundary-loss", type=float, default=None, metavar="F",
                          help="--controller explore: contacts along a trace at most 2 eps + F x the model's mean "
                               "primitive length apart, so that the boundaries between primitives leave at most a "
-                              "share F uncovered (default 0.05; inf: off)")
+                              "share F uncovered (default 0.03, where alpha / beta > 2 eps; inf: off)")
         sub.add_argument("--dof", type=int, choices=(2, 3), default=2,
                          help="2: circular robot (x, y); 3: rectangular car-like robot (x, y, theta)")
 

@@ -57,7 +57,7 @@ class RunSettings:
     ``boundary_loss``: the exploring controller's largest share of the traced
     length left uncovered at the boundaries between primitives
     (:class:`cmaplib.sim.Explorer`); None, its default (``BOUNDARY_LOSS``,
-    0.05); ``inf``, off (the trace's spacing before that cap).
+    0.03); ``inf``, off (the trace's spacing before that cap).
     """
 
     environment: str

@@ -136,8 +136,8 @@ def test_identify_refine_lowers_f_err_and_says_so(capsys):
 
 
 def test_the_boundary_loss_reaches_the_explorer_and_its_rows(capsys):
-    default = _identify(capsys, "--controller", "explore")
-    off = _identify(capsys, "--controller", "explore", "--boundary-loss", "inf")
+    default = _identify(capsys, "--controller", "explore", "--alpha", "0.01")  # (alpha / beta > 2 eps: capped)
+    off = _identify(capsys, "--controller", "explore", "--alpha", "0.01", "--boundary-loss", "inf")
     # (a loss set is a column of the run's row; JSON has no infinity, so off prints as null)
     assert "boundary_loss" not in default and "boundary_loss" in off and off["boundary_loss"] is None
     assert _identify(capsys, "--controller", "explore", "--boundary-loss", "0.05")["boundary_loss"] == 0.05

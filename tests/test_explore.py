@@ -120,7 +120,7 @@ def test_the_boundaries_cap_the_spacing_at_two_eps_plus_the_loss_times_the_mean_
     assert explorer._model_spacing(line[-1]) == pytest.approx(0.02)  # nothing traced yet: l = 0, s = 2 eps
     for a, b in zip(line[:-1], line[1:]):
         explorer.traced.add(a, b, 0.0)
-    # 0.3 m traced, one primitive: 0.02 + 0.05 * 0.3 = 0.035 m
+    # 0.3 m traced, one primitive: 0.02 + 0.03 * 0.3 = 0.029 m
     assert explorer._model_spacing(line[-1]) == pytest.approx(0.02 + BOUNDARY_LOSS * 0.3)
     explorer.traced.add(line[-1], line[-1] + [10.0, 0.0], 0.3)  # 10.3 m on one primitive: above the cap of 0.1 m
     assert explorer._model_spacing(line[-1]) == pytest.approx(0.1)
@@ -129,6 +129,20 @@ def test_the_boundaries_cap_the_spacing_at_two_eps_plus_the_loss_times_the_mean_
     for bad in (0.0, -0.03, np.nan):
         with pytest.raises(InputError, match="boundary_loss"):
             Explorer([0.0, 0.0], 0.25, identifier, boundary_loss=bad)
+
+
+def test_the_boundaries_cap_binds_only_where_eq3s_least_spacing_is_more_than_two_eps():
+    # alpha / beta = 0.02 m = 2 eps at the paper's values: Eq. (3)'s spacing alone, as before the cap
+    line = np.column_stack([np.arange(4) * 0.05, np.zeros(4)])
+    for alpha, capped in ((0.002, False), (0.0021, True), (0.01, True)):
+        identifier = ConstraintIdentifier(alpha=alpha, beta=0.1, eps=0.01)
+        identifier.fit(line, np.tile([0.0, -1.0], (4, 1)))
+        explorer = Explorer([0.0, 1.0], 0.5, identifier)
+        assert explorer.caps_boundaries is capped, alpha
+        eq3 = float(np.clip(SPACING_SAFETY * alpha * 4 * 5 / 0.1, explorer.min_spacing, explorer.max_spacing))
+        expected = min(eq3, 0.02) if capped else eq3  # (nothing traced: the cap is 2 eps)
+        assert explorer._model_spacing(line[-1]) == pytest.approx(expected), alpha
+    assert not Explorer([0.0, 1.0], 0.5, ConstraintIdentifier(alpha=0.01), boundary_loss=np.inf).caps_boundaries
 
 
 def test_a_trace_closer_than_the_least_spacing_of_eq3_still_progresses():

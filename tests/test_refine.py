@@ -135,10 +135,9 @@ def test_polygons_refine_too():
 
 def test_the_exploring_controller_refines_as_it_goes():
     # its paths have any number of vertices; the refinement keeps them all (stepping contacts: with exact ones
-    # the greedy's model of the office at 300 points, its contacts 0.4 radii apart, is one it does not improve;
-    # so is the model of the default explorer's denser contacts there: its boundaries' cap is off here)
+    # the greedy's model of the office at 300 points, its contacts 0.4 radii apart, is one it does not improve)
     settings = RunSettings("fig1_office", points=300, seed=0, controller="explore", contact_model="stepping",
-                           refine=100, boundary_loss=float("inf"))
+                           refine=100)
     rows, identifier, stream = run_identification(settings)
     greedy = run_identification(dataclasses.replace(settings, refine=0))[0]
     assert len({len(p) for p in stream.paths}) > 1

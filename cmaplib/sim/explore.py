@@ -24,9 +24,10 @@ The Explorer's strategy (docs/decisions.md, "The exploring controller"):
    than alpha, ``beta s / (n (n + 1)) < alpha``; the next contact is placed at
    half that largest spacing, between ``alpha / beta`` and 0.4 robot radii
    (``SPACING_RADII``; 0.4 radii everywhere when that is less), and at most
-   ``2 eps + 0.05 l`` (``BOUNDARY_LOSS``; ``l`` the model's mean primitive
-   length): a boundary between primitives leaves the constraint between its
-   two contacts, less eps at each, uncovered, and this keeps that below 5%.
+   ``2 eps + 0.03 l`` (``BOUNDARY_LOSS``; ``l`` the model's mean primitive
+   length) where ``alpha / beta > 2 eps``: a boundary between primitives
+   leaves the constraint between its two contacts, less eps at each,
+   uncovered, and this keeps that below 3%.
    A trace ends when a contact lands on a constraint already traced in the
    same direction.
 3. *Travel*: on a grid of what the traced constraints enclose (each traced
@@ -88,8 +89,9 @@ SPACING_RADII = 0.4
 #: apart on either side of a boundary leave ``s - 2 eps`` of the constraint between them farther than eps from both
 #: primitives; with primitives ``l`` long on average that is a share ``(s - 2 eps) / l``, so a trace keeps
 #: ``s <= 2 eps + BOUNDARY_LOSS * l``, ``l`` the traced length over the model's primitives (docs/decisions.md,
-#: "The boundaries' cap": at the finish l is 0.27 m on a window of Willow at eps = 0.01 m, 3.2 m on aaai1994).
-BOUNDARY_LOSS = 0.05
+#: "The boundaries' cap": at the finish l is 0.26 m on a window of Willow at alpha = eps = 0.01 m). Only where
+#: alpha / beta > 2 eps (``Explorer.caps_boundaries``): at the paper's values Eq. (3)'s spacing does it.
+BOUNDARY_LOSS = 0.03
 #: The next target: the nearest cell (by path) at least this fraction of the farthest cell's distance from
 #: everything known (and a robot radius) away from it.
 TARGET_FRACTION = 0.5
@@ -159,9 +161,11 @@ class Explorer:
         jagged walls, coverage needs it: docs/decisions.md).
     boundary_loss : float
         Largest share of the traced length that the boundaries between
-        primitives may leave uncovered (``BOUNDARY_LOSS``, 0.05): contacts at
+        primitives may leave uncovered (``BOUNDARY_LOSS``, 0.03): contacts at
         most ``2 eps + boundary_loss * l`` apart, ``l`` the model's mean
-        primitive length; ``inf`` turns the cap off (the spacing before it).
+        primitive length, where Eq. (3)'s least spacing ``alpha / beta`` is
+        more than ``2 eps`` (at the paper's values it is ``2 eps``: no cap);
+        ``inf`` turns the cap off (the spacing before it).
 
     Attributes
     ----------
@@ -187,6 +191,10 @@ class Explorer:
         self.boundary_loss = float(boundary_loss)
         if not self.boundary_loss > 0.0:
             raise InputError("parameters", "boundary_loss", boundary_loss, "must be a positive share (inf: off)")
+        # the boundaries' cap binds where Eq. (3)'s least spacing leaves every boundary a gap (alpha / beta > 2 eps);
+        # at or below it, Eq. (3)'s spacing is short where the primitives are (docs/decisions.md)
+        self.caps_boundaries = bool(np.isfinite(self.boundary_loss)
+                                    and identifier.alpha / identifier.beta > 2.0 * identifier.eps)
         self.phase = _Seek()
         self.traced = _TracedConstraints()
         self.known = _KnownMap(self.position, min(GRID, CELL_RADII * self.robot_radius))
@@ -284,9 +292,9 @@ class Explorer:
 
         ``2 eps + boundary_loss * l``, ``l`` the mean length of the model's
         primitives (the traced length over their number); infinite when the
-        loss is (off).
+        loss is (off), or when alpha / beta <= 2 eps (``caps_boundaries``).
         """
-        if not np.isfinite(self.boundary_loss):
+        if not self.caps_boundaries:
             return np.inf
         mean = self.traced.total / max(1, len(self.identifier.primitives_))
         return 2.0 * self.identifier.eps + self.boundary_loss * mean
