@@ -56,8 +56,9 @@ class RunSettings:
     coverage at eps = 0.01 m; docs/decisions.md).
     ``boundary_loss``: the exploring controller's largest share of the traced
     length left uncovered at the boundaries between primitives
-    (:class:`cmaplib.sim.Explorer`); None, its default (``BOUNDARY_LOSS``,
-    0.03); ``inf``, off (the trace's spacing before that cap).
+    (:class:`cmaplib.sim.Explorer`; it binds only where alpha / beta > 2 eps);
+    None, its default (``BOUNDARY_LOSS``, 0.03); ``inf``, off (the trace's
+    spacing before that cap).
     """
 
     environment: str
