@@ -131,8 +131,8 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("map", metavar="MAP.geojson")
     evaluate.add_argument("--robot-radius", type=float, default=None, help="default: the map's")
     evaluate.add_argument("--eps", type=float, default=None, help="default: the map's")
-    evaluate.add_argument("--min-obstacle-area", type=float, default=0.0, metavar="A",
-                          help="as for identify: the world the map was identified in (default 0)")
+    evaluate.add_argument("--min-obstacle-area", type=float, default=None, metavar="A",
+                          help="as for identify: the world the map was identified in (default: the map's, else 0)")
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.add_argument("--plot", default=None, metavar="FILE.png|svg", help="draw the map over the world")
 
@@ -245,7 +245,7 @@ def _main(args, done) -> int:
         if args.map_out:
             write_map(identifier.model_, args.map_out, eps=settings.eps, robot_radius=space.robot_radius,
                       world=settings.environment, period=settings.period, points_seen=result["points"],
-                      with_points=args.with_points)
+                      with_points=args.with_points, min_obstacle_area=settings.min_obstacle_area)
         if args.plot:
             _plot(args.plot, space, identifier.model_, f"{space.world.name}: {result['primitives']} primitives, "
                   f"coverage {result['coverage_percent']:.1f}%", settings.period)
@@ -318,10 +318,12 @@ def _evaluate(args) -> int:
     radius = args.robot_radius if args.robot_radius is not None else saved.robot_radius
     if dimension == 2 and radius is None:
         raise InputError(args.map, "robot_radius", None, "the map does not say its robot radius: give --robot-radius")
-    world = load_world(args.environment, min_obstacle_area=args.min_obstacle_area)
+    area = args.min_obstacle_area if args.min_obstacle_area is not None else (saved.min_obstacle_area or 0.0)
+    world = load_world(args.environment, min_obstacle_area=area)
     space = robot_space(world, dimension, radius if dimension == 2 else None)
     result = {"environment": space.world.name, "map": args.map, "alpha": saved.model.alpha,
-              "beta": saved.model.beta, "eps": eps, "robot_radius": radius, "f_err": saved.f_err,
+              "beta": saved.model.beta, "eps": eps, "robot_radius": radius, "min_obstacle_area": area,
+              "f_err": saved.f_err,
               **measure_map(saved.model, space, eps)}
     if args.plot:
         _plot(args.plot, space, saved.model, f"{space.world.name}: {result['primitives']} primitives, "

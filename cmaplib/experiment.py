@@ -298,6 +298,10 @@ def _resume(identifier, saved, settings: RunSettings, length: int) -> int:
             raise InputError(source, name, getattr(settings, name),
                              f"the map was identified with {name} {getattr(saved.model, name)!r}: "
                              f"continue it with the same")
+    if saved.min_obstacle_area is not None and saved.min_obstacle_area != settings.min_obstacle_area:
+        raise InputError(source, "min_obstacle_area", settings.min_obstacle_area,
+                         f"the map's world had specks below {saved.min_obstacle_area!r} m^2 removed: "
+                         "continue it with the same")
     seen = saved.points_seen if saved.points_seen is not None else saved.model.n
     if seen > length:
         raise InputError(source, "points_seen", seen, f"the map holds more points than the stream's {length}")

@@ -60,6 +60,10 @@ class SavedMap:
     eps, robot_radius : float or None
     world : str or None
         The world's name or path as the writer gave it.
+    min_obstacle_area : float or None
+        The specks removed from a map_server world before it was identified
+        (``load_world(min_obstacle_area=...)``, m^2; 0: none; None in maps
+        written before it was recorded).
     period : tuple of float or None
         The identifier's period (:mod:`cmaplib.periodic`), None when no axis is periodic.
     points_seen : int or None
@@ -78,6 +82,7 @@ class SavedMap:
     eps: float | None = None
     robot_radius: float | None = None
     world: str | None = None
+    min_obstacle_area: float | None = None
     period: tuple | None = None
     points_seen: int | None = None
     with_points: bool = False
@@ -86,20 +91,20 @@ class SavedMap:
 
 
 def write_map(model: ConstraintModel, path, *, eps=None, robot_radius=None, world=None, period=None,
-              points_seen=None, with_points: bool = False) -> Path:
+              points_seen=None, with_points: bool = False, min_obstacle_area=None) -> Path:
     """Write ``model`` to ``path`` as a GeoJSON map (atomically); return the path.
 
     ``eps`` also sets the drawing tolerance (``eps / 10``; 1e-4 m when not
     given). ``with_points`` stores each primitive's points and directions.
     """
     document = map_document(model, eps=eps, robot_radius=robot_radius, world=world, period=period,
-                            points_seen=points_seen, with_points=with_points)
+                            points_seen=points_seen, with_points=with_points, min_obstacle_area=min_obstacle_area)
     atomic_write_text(path, json.dumps(document, allow_nan=False, separators=(",", ":")) + "\n")
     return Path(path)
 
 
 def map_document(model: ConstraintModel, *, eps=None, robot_radius=None, world=None, period=None,
-                 points_seen=None, with_points: bool = False) -> dict:
+                 points_seen=None, with_points: bool = False, min_obstacle_area=None) -> dict:
     """The GeoJSON document :func:`write_map` writes (a dict of JSON values)."""
     tolerance = GEOMETRY_TOLERANCE_OF_EPS * (eps if eps else 1e-3)
     features = []
@@ -116,6 +121,7 @@ def map_document(model: ConstraintModel, *, eps=None, robot_radius=None, world=N
         "type": "FeatureCollection", "format": FORMAT, "format_version": FORMAT_VERSION,
         "cmaplib_version": __version__, "alpha": _encode(float(model.alpha)), "beta": _encode(float(model.beta)),
         "eps": _encode(eps), "robot_radius": _encode(robot_radius), "world": None if world is None else str(world),
+        "min_obstacle_area": _encode(min_obstacle_area),
         "f_err": _encode(float(model.f_err)), "dimension": dimension,
         "period": None if period is None else [_encode(float(p)) for p in period],
         "points_seen": None if points_seen is None else int(points_seen), "with_points": bool(with_points),
@@ -172,7 +178,9 @@ def model_from_document(document, source: str = "map") -> SavedMap:
     model = ConstraintModel(primitives=primitives, alpha=alpha, beta=beta)
     return SavedMap(model=model, eps=_optional_number(document, "eps", source),
                     robot_radius=_optional_number(document, "robot_radius", source),
-                    world=document.get("world"), period=period, points_seen=points_seen, with_points=with_points,
+                    world=document.get("world"),
+                    min_obstacle_area=_optional_number(document, "min_obstacle_area", source, zero=True),
+                    period=period, points_seen=points_seen, with_points=with_points,
                     f_err=_number(document, "f_err", source), source=source)
 
 
@@ -311,5 +319,5 @@ def _number(document, name: str, source: str, positive=False, zero=False) -> flo
     return float(value)
 
 
-def _optional_number(document, name: str, source: str):
-    return None if document.get(name) is None else _number(document, name, source, positive=True)
+def _optional_number(document, name: str, source: str, zero: bool = False):
+    return None if document.get(name) is None else _number(document, name, source, positive=True, zero=zero)

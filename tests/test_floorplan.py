@@ -1,6 +1,7 @@
 """Real-building maps (issue 17): generated buildings, crops, specks removed, and the explorer on them."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,6 +10,7 @@ from cmaplib.cli import main
 from cmaplib.errors import InputError
 from cmaplib.experiment import RunSettings, controller_of
 from cmaplib.map_server import grid_image, write_grid
+from cmaplib.mapfile import read_map
 from cmaplib.sim import load_world
 from cmaplib.sim.floorplan import crop, generated_building, remove_specks
 
@@ -58,11 +60,32 @@ def test_the_command_line_takes_min_obstacle_area(tmp_path, capsys):
     assert main(["identify", path, "--robot-radius", "0.1", "--points", "200", "--json", "--quiet",
                  "--min-obstacle-area", "0.01", "--alpha", "0.01", "--map-out", saved]) == 0
     identified = json.loads(capsys.readouterr().out)
-    assert main(["evaluate", path, saved, "--json", "--min-obstacle-area", "0.01"]) == 0
-    evaluated = json.loads(capsys.readouterr().out)
-    assert all(evaluated[k] == identified[k] for k in ("coverage_percent", "samples", "constraint_length"))
+    assert read_map(saved).min_obstacle_area == 0.01  # (the map keeps the world it was identified in)
     assert main(["evaluate", path, saved, "--json"]) == 0
+    evaluated = json.loads(capsys.readouterr().out)
+    assert evaluated["min_obstacle_area"] == 0.01
+    assert all(evaluated[k] == identified[k] for k in ("coverage_percent", "samples", "constraint_length"))
+    assert main(["evaluate", path, saved, "--json", "--min-obstacle-area", "0"]) == 0
     assert json.loads(capsys.readouterr().out)["samples"] > identified["samples"]  # (the specks' constraints too)
+    # continuing it in the world with its specks: refused, naming the field
+    stream = str(tmp_path / "s.csv")
+    assert main(["simulate", path, "--robot-radius", "0.1", "--points", "300", "--out", stream]) == 0
+    assert main(["identify", path, "--robot-radius", "0.1", "--points", "250", "--alpha", "0.01", "--map-out", saved,
+                 "--with-points", "--replay", stream, "--min-obstacle-area", "0.01", "--quiet"]) == 0
+    capsys.readouterr()
+    assert main(["identify", path, "--robot-radius", "0.1", "--alpha", "0.01", "--replay", stream, "--continue",
+                 saved, "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "min_obstacle_area" in err
+    # a map written before the area was recorded reads as None (evaluated in the world as given); a bad one is named
+    document = json.loads(Path(saved).read_text())
+    del document["min_obstacle_area"]
+    Path(saved).write_text(json.dumps(document))
+    assert read_map(saved).min_obstacle_area is None
+    document["min_obstacle_area"] = -1
+    Path(saved).write_text(json.dumps(document))
+    with pytest.raises(InputError, match="min_obstacle_area"):
+        read_map(saved)
 
 
 def test_a_crop_keeps_the_cells_and_places_them_where_they_were():
