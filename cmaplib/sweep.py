@@ -115,8 +115,12 @@ def _model_path(cache: Path, settings: RunSettings) -> Path:
 
 
 def _run(settings: RunSettings, stream_path: str, model_path: str) -> list[dict]:
-    """Identify the recorded stream; keep the final model (pickled) for :func:`run_result`; return the rows."""
-    stream = read_stream(stream_path)
+    """Identify the recorded stream; keep the final model (pickled) for :func:`run_result`; return the rows.
+
+    A replay is the first ``settings.points`` of its file, checked
+    (:func:`cmaplib.experiment.replayed`), as on the command line.
+    """
+    stream = None if settings.replay else read_stream(stream_path)
     rows, identifier, _ = run_identification(settings, stream=stream)
     atomic_write_text(model_path, pickle.dumps(identifier.model_))
     return rows

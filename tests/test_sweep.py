@@ -146,3 +146,14 @@ def test_an_explorer_s_runs_are_keyed_by_its_boundary_loss_and_other_runs_are_no
                                                  if k != "boundary_loss"})
     with pytest.raises(InputError, match="boundary_loss"):
         RunSettings("fig1_office", controller="explore", boundary_loss=0.0)
+
+
+def test_a_replayed_run_takes_its_points_of_the_recording(tmp_path):
+    from cmaplib.experiment import simulate
+    from cmaplib.stream import write_stream
+
+    recording = tmp_path / "s.csv"
+    write_stream(recording, simulate(dataclasses.replace(BASE, points=120)))
+    runs = [RunSettings("fig1_office", points=n, replay=str(recording)) for n in (50, 120)]
+    table = run_sweep(runs, tmp_path / "cache", n_jobs=1, progress="none")
+    assert table["points"].tolist() == [50, 120]  # (the whole recording before, whatever points said)
