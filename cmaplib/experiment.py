@@ -293,15 +293,12 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
 def _resume(identifier, saved, settings: RunSettings, length: int) -> int:
     """Start ``identifier`` from the saved map; return how many of the stream's points it holds."""
     source = saved.source
-    for name in ("alpha", "beta"):
-        if getattr(saved.model, name) != getattr(settings, name):
+    # (a map written before min_obstacle_area was recorded says None: any world)
+    for name, value in (("alpha", saved.model.alpha), ("beta", saved.model.beta),
+                        ("min_obstacle_area", saved.min_obstacle_area)):
+        if value is not None and value != getattr(settings, name):
             raise InputError(source, name, getattr(settings, name),
-                             f"the map was identified with {name} {getattr(saved.model, name)!r}: "
-                             f"continue it with the same")
-    if saved.min_obstacle_area is not None and saved.min_obstacle_area != settings.min_obstacle_area:
-        raise InputError(source, "min_obstacle_area", settings.min_obstacle_area,
-                         f"the map's world had specks below {saved.min_obstacle_area!r} m^2 removed: "
-                         "continue it with the same")
+                             f"the map was identified with {name} {value!r}: continue it with the same")
     seen = saved.points_seen if saved.points_seen is not None else saved.model.n
     if seen > length:
         raise InputError(source, "points_seen", seen, f"the map holds more points than the stream's {length}")

@@ -91,8 +91,12 @@ def settings_key(settings) -> str:
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 
 
+def _stream_name(settings: RunSettings) -> str:
+    return settings_key(list(settings.stream_key()))
+
+
 def _stream_path(cache: Path, settings: RunSettings) -> Path:
-    return cache / "streams" / f"{settings_key(list(settings.stream_key()))}.csv"
+    return cache / "streams" / f"{_stream_name(settings)}.csv"
 
 
 def _record_stream(settings: RunSettings, path: str) -> str:
@@ -106,8 +110,7 @@ def _run_path(cache: Path, settings: RunSettings, suffix: str = ".json") -> Path
     Named after the settings and what their stream depends on (a controller
     that behaves differently gives its streams new keys, and so its rows).
     """
-    stream = settings_key(list(settings.stream_key()))[:8]
-    return cache / "runs" / f"{settings_key(settings)}-{stream}-v{ROWS_VERSION}{suffix}"
+    return cache / "runs" / f"{settings_key(settings)}-{_stream_name(settings)[:8]}-v{ROWS_VERSION}{suffix}"
 
 
 def _model_path(cache: Path, settings: RunSettings) -> Path:

@@ -3,7 +3,8 @@
     python tools/boundary_oracle.py [MAP_YAML] [--rounds 5] [--gap 0.02]
 
 Explores the map (r = 0.25 m, alpha = eps = 0.01, stepping contacts, the
-explorer's defaults: the done-when run of issue 17), then, in rounds: orders
+explorer's defaults but the boundaries' cap off: the spacing this oracle was
+written to study, contacts 0.1 m apart), then, in rounds: orders
 every constrained point along the actual constraint it lies on, and wherever
 two neighbours are held by different primitives and lie more than ``gap``
 apart (and less than 0.3 m), adds the exact point of the constraint halfway
@@ -59,7 +60,8 @@ def main():
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--gap", type=float, default=0.02, help="[m]; 2 eps")
     args = parser.parse_args()
-    settings = RunSettings(args.map, points=100000, controller="explore", robot_radius=0.25, alpha=0.01)
+    settings = RunSettings(args.map, points=100000, controller="explore", robot_radius=0.25, alpha=0.01,
+                           boundary_loss=float("inf"))
     space = settings.space()
     stream = simulate(settings, space)
     rings = list(shapely.get_parts(space.constraints))
