@@ -42,7 +42,7 @@ bench: $(STAMP)
 
 reproduce: $(STAMP)
 	$(BIN)/python -m ipykernel install --sys-prefix --name cmaplib --display-name "Python (cmaplib)" > /dev/null
-	CMAPLIB_BATCH=1 $(BIN)/python -m cmaplib.reproduce $(if $(QUICK),--quick)
+	CMAPLIB_BATCH=1 $(BIN)/python -m cmaplib.replication.reproduce $(if $(QUICK),--quick)
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache

@@ -39,9 +39,9 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from run import tiled_stream  # noqa: E402
 
 import cmaplib  # noqa: E402
-from cmaplib import experiment  # noqa: E402
-from cmaplib.identify import REFINE_EVERY  # noqa: E402
-from cmaplib.results import save_table  # noqa: E402
+from cmaplib.method.identify import REFINE_EVERY  # noqa: E402
+from cmaplib.replication import experiment, warmup  # noqa: E402
+from cmaplib.replication.outputs import save_table  # noqa: E402
 
 
 def load_commit(rev: str, into: Path):
@@ -58,6 +58,14 @@ def load_commit(rev: str, into: Path):
     return importlib.import_module(name)
 
 
+def _module(package, name: str):
+    """``package``'s module ``name`` (``replication.experiment``), or where an older layout had it (``experiment``)."""
+    try:
+        return importlib.import_module(f"{package.__name__}.{name}")
+    except ModuleNotFoundError:
+        return importlib.import_module(f"{package.__name__}.{name.rpartition('.')[2]}")
+
+
 def _identify(package, stream, primitives, **options):
     identifier = package.ConstraintIdentifier(primitives=primitives, operations="E", **options)
     started = time.perf_counter()
@@ -67,7 +75,7 @@ def _identify(package, stream, primitives, **options):
 
 
 def _simulate(package, points):
-    experiment = importlib.import_module(f"{package.__name__}.experiment")
+    experiment = _module(package, "replication.experiment")
     started = time.perf_counter()
     stream = experiment.simulate(experiment.RunSettings("aaai1994", points=points, seed=0))
     return time.perf_counter() - started, (stream.points.tobytes(),)
@@ -107,8 +115,9 @@ def main(argv=None) -> pd.DataFrame:
                           capture_output=True, text=True).stdout.strip()
     with tempfile.TemporaryDirectory() as directory:
         other = load_commit(args.rev, Path(directory))
-        experiment.warm_up()
-        importlib.import_module(f"{other.__name__}.experiment").warm_up()
+        warmup.warm_up()
+        other_warm_up = getattr(_module(other, "replication.experiment"), "warm_up", None)
+        (other_warm_up or _module(other, "replication.warmup").warm_up)()
         stream = experiment.simulate(experiment.RunSettings("aaai1994", points=4000, seed=0))
         tiled = tiled_stream(4, 5000)
         rows = []

@@ -18,9 +18,9 @@ import pandas as pd
 import shapely
 
 from cmaplib import ConstraintIdentifier, reference_identifier
-from cmaplib.primitives import primitive_sets_of_dimension
-from cmaplib.stream import read_stream
-from cmaplib.synthetic import points_on_curves
+from cmaplib.formats.stream import read_stream
+from cmaplib.method.primitives import primitive_sets_of_dimension
+from cmaplib.sim.synthetic import points_on_curves
 
 
 def synthetic_stream(n: int, seed: int = 0):

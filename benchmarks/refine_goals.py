@@ -5,7 +5,7 @@
 For aaai1994 (4000 points) and nmah (3500), stepping and exact contacts,
 alpha 0.002 and 0.01, all primitives, set E: each run identified by the
 paper's greedy and with ``refine=K``, and the ground-truth assignment model
-of the same points (``cmaplib.ground_truth``). Writes
+of the same points (``cmaplib.evaluation.ground_truth``). Writes
 ``tables/refine_goals.csv`` (one row per run and method) and prints the
 goals of the refinement (f_err at most 1.02 x the ground truth's, primitives
 at most 1.2 x, coverage at least the ground truth's minus 1 point, at least
@@ -25,9 +25,10 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from cmaplib.experiment import RunSettings, run_identification, warm_up  # noqa: E402
-from cmaplib.identify import REFINE_EVERY  # noqa: E402
-from cmaplib.results import save_table  # noqa: E402
+from cmaplib.method.identify import REFINE_EVERY  # noqa: E402
+from cmaplib.replication.experiment import RunSettings, run_identification
+from cmaplib.replication.outputs import save_table  # noqa: E402
+from cmaplib.replication.warmup import warm_up  # noqa: E402
 
 WORLDS = {"aaai1994": 4000, "nmah": 3500}
 

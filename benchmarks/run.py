@@ -30,11 +30,11 @@ import pandas as pd
 
 from cmaplib import ConstraintIdentifier, reference_identifier
 from cmaplib.compiled import COMPILED
-from cmaplib.experiment import RunSettings, simulate
-from cmaplib.experiment import warm_up as use_kernels_once
-from cmaplib.identify import REFINE_EVERY
-from cmaplib.results import save_table
-from cmaplib.stream import Stream
+from cmaplib.formats.stream import Stream
+from cmaplib.method.identify import REFINE_EVERY
+from cmaplib.replication.experiment import RunSettings, simulate
+from cmaplib.replication.outputs import save_table
+from cmaplib.replication.warmup import warm_up as use_kernels_once
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Width of one tile of the growing world: aaai1994 is 32 m wide, so tiles never touch [m].
@@ -78,7 +78,7 @@ def identification(quick: bool):
         rows.append({"workload": f"identify aaai1994, {n} random points, {primitives}, set E",
                      "measured": n / seconds, "unit": "points/s", "goal": goal, "met": n / seconds >= goal,
                      "detail": f"{len(identifier.primitives_)} primitives, {seconds:.1f} s"})
-    # beyond the paper: refined every REFINE_EVERY points and at the end (cmaplib.refine)
+    # beyond the paper: refined every REFINE_EVERY points and at the end (cmaplib.method.refine)
     for contact_model in ("stepping", "exact"):
         refined_stream = stream if contact_model == "stepping" else simulate(
             RunSettings("aaai1994", points=n, seed=0, contact_model="exact"))

@@ -5,10 +5,10 @@ Mapping for Mobile Robots": constrained points in, a compact geometric model
 of the constraints on the robot out (Eq. 1-16).
 """
 
-from .identify import ConstraintIdentifier, StepRecord, reference_identifier
-from .model import ConstraintModel, f_err, map_bytes, n_combinations
-from .operations import OPERATION_SETS, OPERATIONS, Operation, expand
-from .primitives import (
+from .method.identify import ConstraintIdentifier, StepRecord, reference_identifier
+from .method.model import ConstraintModel, f_err, map_bytes, n_combinations
+from .method.operations import OPERATION_SETS, OPERATIONS, Operation, expand
+from .method.primitives import (
     PRIMITIVE_SETS,
     PRIMITIVE_TYPES,
     ArcSegment,
@@ -16,8 +16,10 @@ from .primitives import (
     LineSegment,
     Primitive,
 )
+from .version import __version__
 
 __all__ = [
+    "__version__",
     "ConstraintIdentifier",
     "reference_identifier",
     "StepRecord",
@@ -36,5 +38,3 @@ __all__ = [
     "LineSegment",
     "Primitive",
 ]
-
-__version__ = "0.1.0"

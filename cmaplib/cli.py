@@ -41,16 +41,17 @@ import json
 import math
 import sys
 
+from .atomic import atomic_write_text
 from .errors import InputError
-from .experiment import PAPER_DEFAULTS, RunSettings, measure_map, replayed, run_identification, simulate_to
-from .identify import REFINE_EVERY
-from .map_server import write_map_server
-from .mapfile import read_map, write_map
-from .operations import OPERATION_SETS
-from .primitives import PRIMITIVE_SETS
+from .formats.geojson import read_map, write_map
+from .formats.map_server import write_map_server
+from .formats.stream import read_stream
+from .method.identify import REFINE_EVERY
+from .method.operations import OPERATION_SETS
+from .method.primitives import PRIMITIVE_SETS
+from .replication.experiment import PAPER_DEFAULTS, RunSettings, measure_map, replayed, run_identification, simulate_to
 from .sim import load_world, robot_space
 from .sim.controllers import CONTACT_MODELS, CONTROLLERS
-from .stream import atomic_write_text, read_stream
 
 __all__ = ["main", "build_parser"]
 
@@ -359,7 +360,7 @@ def _plot(path: str, space, model, title: str, period=None) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plotting import plot_map, plot_polygons, plot_world
+    from .replication.plotting import plot_map, plot_polygons, plot_world
 
     fig, ax = plt.subplots(figsize=(8, 8))
     if model.primitives and model.primitives[0].dimension == 3:

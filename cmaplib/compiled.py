@@ -10,12 +10,14 @@ values, up to the order of long sums (docs/decisions.md).
 
 from __future__ import annotations
 
+import os
+
 try:
     import numba
 except ImportError:  # pragma: no cover - numba is in requirements.txt
     numba = None
 
-__all__ = ["COMPILED", "kernel"]
+__all__ = ["COMPILED", "kernel", "cached_on_disk"]
 
 #: True when the kernels are compiled by numba.
 COMPILED = numba is not None and not numba.config.DISABLE_JIT
@@ -26,3 +28,15 @@ def kernel(function):
     if numba is None:
         return function
     return numba.njit(cache=True, nogil=True, error_model="numpy")(function)
+
+
+def cached_on_disk(dispatcher) -> bool:
+    """Whether numba's on-disk cache has an index for the kernel ``dispatcher`` (a process would only load it).
+
+    The one place that reads numba's private layout; False without numba or
+    for another numba's layout (then a caller compiles, as after an install).
+    """
+    try:
+        return os.path.exists(dispatcher._cache._cache_file._index_path)
+    except AttributeError:
+        return False

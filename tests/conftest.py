@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import shapely
 
-from cmaplib.synthetic import points_on_curves
+from cmaplib.sim.synthetic import points_on_curves
 
 
 @pytest.fixture

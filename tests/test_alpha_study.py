@@ -4,8 +4,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cmaplib.alpha import estimate_alpha, local_residuals
-from cmaplib.study import knee, summarize
+from cmaplib.method.alpha import estimate_alpha, local_residuals
+from cmaplib.replication.summaries import knee, summarize
 
 
 def test_local_residuals_of_collinear_points_are_zero():

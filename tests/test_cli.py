@@ -33,8 +33,8 @@ def test_identify_json_has_every_key(capsys):
 
 
 def test_identify_json_carries_the_objective_and_the_ground_truth(capsys):
-    from cmaplib.experiment import RunSettings, run_identification
-    from cmaplib.ground_truth import ground_truth_model
+    from cmaplib.evaluation.ground_truth import ground_truth_model
+    from cmaplib.replication.experiment import RunSettings, run_identification
 
     result = _identify(capsys, "--contact-model", "exact")
     settings = RunSettings("fig1_office", points=150, contact_model="exact")
@@ -123,7 +123,7 @@ def test_duplicate_points_are_allowed(capsys, tmp_path):
 
 
 def test_identify_refine_lowers_f_err_and_says_so(capsys):
-    from cmaplib.experiment import RunSettings, run_identification
+    from cmaplib.replication.experiment import RunSettings, run_identification
 
     greedy = _identify(capsys, "--contact-model", "exact", "--points", "600")
     refined = _identify(capsys, "--contact-model", "exact", "--points", "600", "--refine", "200")
@@ -147,8 +147,8 @@ def test_the_boundary_loss_reaches_the_explorer_and_its_rows(capsys):
 def test_the_paper_s_runs_keep_their_cache_names():
     import dataclasses
 
-    from cmaplib.experiment import RunSettings
-    from cmaplib.sweep import settings_key
+    from cmaplib.replication.experiment import RunSettings
+    from cmaplib.replication.sweep import settings_key
 
     settings = RunSettings("aaai1994", points=4000, alpha=0.01)
     assert settings_key(settings) == settings_key({k: v for k, v in dataclasses.asdict(settings).items()
@@ -203,8 +203,8 @@ def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path):
 
 
 def test_simulate_writes_as_it_goes_the_same_file(tmp_path, capsys):
-    from cmaplib.experiment import RunSettings, simulate
-    from cmaplib.stream import write_stream
+    from cmaplib.formats.stream import write_stream
+    from cmaplib.replication.experiment import RunSettings, simulate
 
     assert main(["simulate", "nmah", "--points", "400", "--seed", "5", "--out", str(tmp_path / "a.csv")]) == 0
     write_stream(tmp_path / "b.csv", simulate(RunSettings("nmah", points=400, seed=5)))

@@ -5,11 +5,11 @@ import pandas as pd
 import pytest
 
 from cmaplib.errors import InputError
-from cmaplib.identify import ConstraintIdentifier
-from cmaplib.quality import constraint_samples, coverage_percent
+from cmaplib.evaluation.quality import constraint_samples, coverage_percent
+from cmaplib.method.identify import ConstraintIdentifier
+from cmaplib.replication.summaries import first_reaching
 from cmaplib.sim import Explorer, ExploringController, configuration_space, load_world, make_controller
 from cmaplib.sim.explore import BOUNDARY_LOSS, SPACING_SAFETY
-from cmaplib.study import first_reaching
 
 BUDGET = 3000
 
@@ -101,8 +101,8 @@ def test_the_trace_spacing_follows_eq3():
     explorer = Explorer([0.0, 1.0], 0.5, identifier, boundary_loss=np.inf)  # (the boundaries' cap off)
     assert explorer.min_spacing == pytest.approx(0.02)
     assert identifier.primitives_[identifier.primitive_of(line[-1])].n_points == 4
-    assert explorer._model_spacing(line[-1]) == pytest.approx(SPACING_SAFETY * 0.002 * 4 * 5 / 0.1)  # 0.2 m
-    assert explorer._model_spacing(np.array([9.0, 9.0])) == pytest.approx(0.02)  # not in the model: n = 1
+    assert explorer.spacing_at(line[-1]) == pytest.approx(SPACING_SAFETY * 0.002 * 4 * 5 / 0.1)  # 0.2 m
+    assert explorer.spacing_at(np.array([9.0, 9.0])) == pytest.approx(0.02)  # not in the model: n = 1
     # a large alpha puts Eq. (3)'s least spacing (0.5 m) above 0.4 radii (0.04 m): the radii still cap it
     # (a trace that steps farther steps over doors), and every contact is that far from the last
     large = Explorer([0.0, 1.0], 0.1, ConstraintIdentifier(alpha=0.05, beta=0.1))
@@ -117,13 +117,13 @@ def test_the_boundaries_cap_the_spacing_at_two_eps_plus_the_loss_times_the_mean_
     assert len(identifier.primitives_) == 1
     explorer = Explorer([0.0, 1.0], 0.25, identifier)
     assert explorer.min_spacing == pytest.approx(0.1) and explorer.max_spacing == pytest.approx(0.1)
-    assert explorer._model_spacing(line[-1]) == pytest.approx(0.02)  # nothing traced yet: l = 0, s = 2 eps
+    assert explorer.spacing_at(line[-1]) == pytest.approx(0.02)  # nothing traced yet: l = 0, s = 2 eps
     for a, b in zip(line[:-1], line[1:]):
         explorer.traced.add(a, b, 0.0)
     # 0.3 m traced, one primitive: 0.02 + 0.03 * 0.3 = 0.029 m
-    assert explorer._model_spacing(line[-1]) == pytest.approx(0.02 + BOUNDARY_LOSS * 0.3)
+    assert explorer.spacing_at(line[-1]) == pytest.approx(0.02 + BOUNDARY_LOSS * 0.3)
     explorer.traced.add(line[-1], line[-1] + [10.0, 0.0], 0.3)  # 10.3 m on one primitive: above the cap of 0.1 m
-    assert explorer._model_spacing(line[-1]) == pytest.approx(0.1)
+    assert explorer.spacing_at(line[-1]) == pytest.approx(0.1)
     off = Explorer([0.0, 1.0], 0.25, identifier, boundary_loss=np.inf)
     assert off._model_spacing(line[-1]) == pytest.approx(0.1)
     for bad in (0.0, -0.03, np.nan):
@@ -141,7 +141,7 @@ def test_the_boundaries_cap_binds_only_where_eq3s_least_spacing_is_more_than_two
         assert explorer.caps_boundaries is capped, alpha
         eq3 = float(np.clip(SPACING_SAFETY * alpha * 4 * 5 / 0.1, explorer.min_spacing, explorer.max_spacing))
         expected = min(eq3, 0.02) if capped else eq3  # (nothing traced: the cap is 2 eps)
-        assert explorer._model_spacing(line[-1]) == pytest.approx(expected), alpha
+        assert explorer.spacing_at(line[-1]) == pytest.approx(expected), alpha
     assert not Explorer([0.0, 1.0], 0.5, ConstraintIdentifier(alpha=0.01), boundary_loss=np.inf).caps_boundaries
 
 
@@ -166,7 +166,7 @@ def test_bad_spacing_is_named_and_a_spacing_below_eq3s_least_is_every_spacing():
     identifier.fit(line, np.tile([0.0, -1.0], (4, 1)))
     explorer = Explorer([0.0, 1.0], 0.5, identifier, max_spacing=0.01)
     assert explorer.min_spacing == explorer.max_spacing == 0.01
-    assert explorer._model_spacing(line[-1]) == 0.01 and explorer._model_spacing(np.array([9.0, 9.0])) == 0.01
+    assert explorer.spacing_at(line[-1]) == 0.01 and explorer.spacing_at(np.array([9.0, 9.0])) == 0.01
 
 
 def test_first_reaching_takes_the_first_row_at_the_goal_or_the_budget():
@@ -178,7 +178,7 @@ def test_first_reaching_takes_the_first_row_at_the_goal_or_the_budget():
 
 
 def test_the_exploration_rule_by_hand():
-    from cmaplib.study import exploration_ratios
+    from cmaplib.replication.summaries import exploration_ratios
 
     def run(world, controller, seed, points, coverage, travelled):
         return [{"world": world, "controller": controller, "seed": seed, "points": p, "coverage_percent": c,
@@ -205,14 +205,15 @@ def test_the_exploration_rule_by_hand():
 
 def test_the_planning_marks_of_growing_segments_equal_a_marking_from_nothing():
     # the Explorer marks only the segments added since its last plan, while the grid keeps its origin and shape
-    from cmaplib.sim.explore import GRID, _Grid, _Marks
+    from cmaplib.sim.explore.planning_grid import PlanningGrid, SegmentMarks
+    from cmaplib.sim.explore.planning_map import GRID
 
     rng = np.random.default_rng(3)
     ends = rng.uniform(0.0, 6.0, size=(60, 2))
-    marks = _Marks()
+    marks = SegmentMarks()
     for count in (1, 2, 2, 10, 25, 40, 59):  # a grid that grows with the points, then stays (from 25 on)
-        grid = _Grid(ends if count >= 25 else ends[:count + 1], GRID)
-        mask = marks.of(grid, count, lambda k, n=count: (ends[k:n], ends[k + 1:n + 1]))
+        grid = PlanningGrid(ends if count >= 25 else ends[:count + 1], GRID)
+        mask = marks.marked(grid, count, lambda k, n=count: (ends[k:n], ends[k + 1:n + 1]))
         expected = grid.mark(ends[:count], ends[1:count + 1])
         assert mask.shape == expected.shape and np.array_equal(mask, expected)
         assert mask.sum() > 0
@@ -278,7 +279,7 @@ def test_the_planner_finds_the_least_cost_path_dijkstra_finds_on_the_literal_gra
 
 def test_a_trace_that_turns_all_the_way_round_in_place_is_left():
     # (seen on Willow at alpha = eps = 0.05: a trace in a pocket turned in place for 2000 contacts)
-    from cmaplib.sim.explore import STALL_TURNS
+    from cmaplib.sim.explore.phases import STALL_TURNS
 
     explorer = Explorer([0.0, 0.0], 0.25, ConstraintIdentifier(alpha=0.05, beta=0.1))
     point, direction = np.array([1.0, 0.0]), np.array([1.0, 0.0])
@@ -293,11 +294,11 @@ def test_a_trace_that_turns_all_the_way_round_in_place_is_left():
 def test_the_clearance_cost_stamped_as_walls_come_equals_the_cost_from_a_distance_transform():
     from scipy import ndimage
 
-    from cmaplib.sim.explore import CLEARANCE, CLEARANCE_COST, _Clearance, _Grid
+    from cmaplib.sim.explore.planning_grid import CLEARANCE, CLEARANCE_COST, ClearanceCost, PlanningGrid
 
     rng = np.random.default_rng(11)
-    grid = _Grid(np.array([[0.0, 0.0], [12.0, 9.0]]), 0.125)
-    wall, clearance = np.zeros(grid.shape, dtype=bool), _Clearance()
+    grid = PlanningGrid(np.array([[0.0, 0.0], [12.0, 9.0]]), 0.125)
+    wall, clearance = np.zeros(grid.shape, dtype=bool), ClearanceCost()
     for _ in range(6):  # walls only added, as the Explorer's are while its grid stays
         a = rng.uniform(0.0, [12.0, 9.0], size=(5, 2))
         cells = grid.cells(a, a + rng.normal(size=(5, 2)))
@@ -306,7 +307,7 @@ def test_the_clearance_cost_stamped_as_walls_come_equals_the_cost_from_a_distanc
         distance = ndimage.distance_transform_edt(~wall) * grid.size
         assert np.array_equal(cost, 1.0 + CLEARANCE_COST * np.clip(1.0 - distance / CLEARANCE, 0.0, 1.0))
     assert (cost > 1.0).sum() > wall.sum()
-    other = _Grid(np.array([[0.0, 0.0], [3.0, 3.0]]), 0.125)  # a new grid starts afresh
+    other = PlanningGrid(np.array([[0.0, 0.0], [3.0, 3.0]]), 0.125)  # a new grid starts afresh
     assert np.array_equal(clearance.update(other, np.empty((0, 2), dtype=int)), np.ones(other.shape))
 
 
@@ -314,13 +315,13 @@ def test_the_distances_lowered_as_cells_become_known_are_a_distance_transform_wi
     # the dynamic brushfire's known error: rare cells a fraction of a cell too far, never too near
     from scipy import ndimage
 
-    from cmaplib.sim.explore import _Distance, _Grid
+    from cmaplib.sim.explore.planning_grid import KnownDistance, PlanningGrid
 
     rng = np.random.default_rng(1)
     off, counted = 0, 0
     for _ in range(10):
-        grid = _Grid(np.array([[0.0, 0.0], [20.0, 15.0]]), 0.1)
-        known, distance = np.zeros(grid.shape, dtype=bool), _Distance()
+        grid = PlanningGrid(np.array([[0.0, 0.0], [20.0, 15.0]]), 0.1)
+        known, distance = np.zeros(grid.shape, dtype=bool), KnownDistance()
         for _ in range(6):
             cells = []
             for _ in range(rng.integers(1, 6)):
@@ -335,7 +336,7 @@ def test_the_distances_lowered_as_cells_become_known_are_a_distance_transform_wi
 
 
 def test_the_nearest_cell_is_the_nearest_a_brute_force_finds():
-    from cmaplib.sim.explore import nearest_cell
+    from cmaplib.sim.explore.planning_map import nearest_cell
 
     rng = np.random.default_rng(4)
     for density in (0.0005, 0.01, 0.3):
@@ -360,7 +361,7 @@ def _traced(polygon, spacing):
 def test_traced_walls_on_their_obstacle_side_block_the_planner_and_keep_a_passage_a_cell_wide_open():
     from scipy import ndimage
 
-    from cmaplib.sim.explore import _Grid
+    from cmaplib.sim.explore.planning_grid import PlanningGrid
 
     rng = np.random.default_rng(8)
     size = 0.125
@@ -370,7 +371,7 @@ def test_traced_walls_on_their_obstacle_side_block_the_planner_and_keep_a_passag
         angles = np.linspace(2.0 * np.pi, 0.0, 9, endpoint=False) + rng.uniform(-0.3, 0.3, 9)
         polygon = np.c_[np.cos(angles), np.sin(angles)] * rng.uniform(1.0, 2.5, (9, 1)) + 5.0
         contacts = _traced(polygon if k % 2 else polygon[::-1], rng.uniform(0.05, 2.0 * size))
-        grid = _Grid(np.array([[0.0, 0.0], [10.0, 10.0]]), size)
+        grid = PlanningGrid(np.array([[0.0, 0.0], [10.0, 10.0]]), size)
         wall = grid.mark(contacts, np.roll(contacts, -1, axis=0), sided=True)
         labels, _ = ndimage.label(~wall)  # (4-connected: the planner's 8 steps without corner cuts reach as far)
         inside, outside = labels[grid.cell((5.0, 5.0))], labels[grid.cell((0.5, 0.5))]
@@ -383,7 +384,7 @@ def test_traced_walls_on_their_obstacle_side_block_the_planner_and_keep_a_passag
         near = 5.0 + np.arange(-3.0, 3.0, 0.2)[:, None] * along + rng.uniform(-0.5, 0.5) * size * across
         far = near + 1.5 * size * across
         middle = near + 0.75 * size * across
-        grid = _Grid(np.array([[0.0, 0.0], [10.0, 10.0]]), size)
+        grid = PlanningGrid(np.array([[0.0, 0.0], [10.0, 10.0]]), size)
         for sided in (True, False):
             wall = grid.mark(near[:-1], near[1:], sided=sided) | grid.mark(far[:0:-1], far[-2::-1], sided=sided)
             labels, _ = ndimage.label(~wall)
@@ -399,7 +400,7 @@ def test_traced_walls_on_their_obstacle_side_block_the_planner_and_keep_a_passag
 def test_the_region_filled_from_the_robot_is_the_component_holding_most_of_the_path():
     from scipy import ndimage
 
-    from cmaplib.sim.explore import _majority_region
+    from cmaplib.sim.explore.planning_map import majority_region
 
     rng = np.random.default_rng(6)
     filled = 0
@@ -410,7 +411,7 @@ def test_the_region_filled_from_the_robot_is_the_component_holding_most_of_the_p
         labels, _ = ndimage.label(~wall)
         counts = np.bincount(labels[path], minlength=2)
         counts[0] = 0
-        region = _majority_region(wall, path, seed)
+        region = majority_region(wall, path, seed)
         if counts.max() == 0:
             assert region is None
             continue
@@ -418,7 +419,7 @@ def test_the_region_filled_from_the_robot_is_the_component_holding_most_of_the_p
         filled += bool(labels[seed] and 2 * counts[labels[seed]] > counts.sum())
         # the last plan's region, of the same walls, read for the seed's component (from a seed in it or not)
         for before in (labels == labels[seed], labels == labels[tuple(np.argwhere(labels > 0)[0])]):
-            assert np.array_equal(_majority_region(wall, path, seed, before), region)
+            assert np.array_equal(majority_region(wall, path, seed, before), region)
     assert filled > 5  # (both ways of finding it are exercised)
 
 

@@ -8,9 +8,9 @@ import pytest
 
 from cmaplib.cli import main
 from cmaplib.errors import InputError
-from cmaplib.experiment import RunSettings, controller_of
-from cmaplib.map_server import grid_image, write_grid
-from cmaplib.mapfile import read_map
+from cmaplib.formats.geojson import read_map
+from cmaplib.formats.map_server import grid_image, write_grid
+from cmaplib.replication.experiment import RunSettings, controller_of
 from cmaplib.sim import load_world
 from cmaplib.sim.floorplan import crop, generated_building, remove_specks
 

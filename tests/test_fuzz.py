@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 
 from cmaplib import ConstraintIdentifier
 from cmaplib.errors import InputError
+from cmaplib.formats.stream import read_stream
 from cmaplib.sim import configuration_space, load_world
-from cmaplib.stream import read_stream
 
 FUZZ = settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow,
                                                                           HealthCheck.function_scoped_fixture])

@@ -1,4 +1,4 @@
-"""The gap-anatomy study's helpers (cmaplib.gap_anatomy)."""
+"""The gap-anatomy study's helpers (cmaplib.replication.gap_anatomy)."""
 
 import math
 
@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cmaplib.experiment import RunSettings, simulate
-from cmaplib.gap_anatomy import anatomy_table, ceiling_curve, density_to_reach, optimiser_excess_percent
-from cmaplib.ground_truth import coverage_ceiling_percent
+from cmaplib.evaluation.ground_truth import coverage_ceiling_percent
+from cmaplib.replication.experiment import RunSettings, simulate
+from cmaplib.replication.gap_anatomy import anatomy_table, ceiling_curve, density_to_reach, optimiser_excess_percent
 
 
 def test_density_to_reach_interpolates_between_the_measured_densities():
@@ -44,7 +44,7 @@ def test_anatomy_table_averages_runs_and_the_optimiser_excess():
 
 
 def test_ceiling_curves_in_parallel_are_the_curves_one_by_one():
-    from cmaplib.gap_anatomy import ceiling_curves
+    from cmaplib.replication.gap_anatomy import ceiling_curves
 
     runs = [RunSettings("fig1_office", contact_model="exact", seed=seed) for seed in (0, 1)]
     together = ceiling_curves(runs, [50, 100], n_jobs=2)

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import shapely
 
-from cmaplib.grid_index import GridIndex
-from cmaplib.primitives import LineSegment
+from cmaplib.method.grid_index import GridIndex
+from cmaplib.method.primitives import LineSegment
 
 
 def _segments(rng, count, spread=20.0):

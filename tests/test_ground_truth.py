@@ -1,20 +1,20 @@
-"""The constraint pieces, the ground-truth assignment model and the coverage ceiling (cmaplib.ground_truth)."""
+"""The constraint pieces, the ground-truth assignment model and the coverage ceiling (evaluation.ground_truth)."""
 
 import numpy as np
 import pytest
 import shapely
 
-from cmaplib.experiment import RunSettings, simulate
-from cmaplib.ground_truth import (
+from cmaplib.evaluation.ground_truth import (
     assign_points,
     constraint_pieces,
     coverage_ceiling_percent,
     gap_report,
     ground_truth_model,
 )
-from cmaplib.model import ConstraintModel
-from cmaplib.primitives import ArcSegment, LineSegment
-from cmaplib.quality import constraint_samples
+from cmaplib.evaluation.quality import constraint_samples
+from cmaplib.method.model import ConstraintModel
+from cmaplib.method.primitives import ArcSegment, LineSegment
+from cmaplib.replication.experiment import RunSettings, simulate
 from cmaplib.sim import configuration_space
 from cmaplib.sim.world import World
 
@@ -141,7 +141,7 @@ def test_the_aaai1994_exact_stream_ground_truth_model():
 
 
 def test_the_truth_coverage_is_eq_9_of_the_truth_model(square):
-    from cmaplib.quality import coverage_percent
+    from cmaplib.evaluation.quality import coverage_percent
 
     rng = np.random.default_rng(3)
     points = np.vstack([_wall_points(6), rng.uniform(0.5, 3.5, (5, 2)) * [1, 0] + [0, 0.5]])

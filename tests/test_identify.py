@@ -5,7 +5,7 @@ import pytest
 import shapely
 
 from cmaplib import ConstraintIdentifier, f_err, reference_identifier
-from cmaplib.synthetic import points_on_curves
+from cmaplib.sim.synthetic import points_on_curves
 
 
 @pytest.mark.slow

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 import shapely
 
-from cmaplib import ConstraintIdentifier, reference_identifier, scoring
-from cmaplib.primitives import kernels
+from cmaplib import ConstraintIdentifier, reference_identifier
+from cmaplib.method import scoring
+from cmaplib.method.primitives import kernels
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -75,7 +76,7 @@ def test_error_lower_bound_is_below_every_fit(rng):
 
 
 def test_fit_error_is_the_primitives_eq3(rng):
-    from cmaplib.primitives import PRIMITIVE_TYPES
+    from cmaplib.method.primitives import PRIMITIVE_TYPES
 
     for n in (1, 2, 3, 7, 80):
         points, directions = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
@@ -88,7 +89,7 @@ _FALLBACK = """
 import json, sys
 import numpy as np
 from cmaplib import ConstraintIdentifier
-from cmaplib.primitives import kernels
+from cmaplib.method.primitives import kernels
 data = np.load(sys.argv[1])
 ident = ConstraintIdentifier(record=True).fit(data["points"], paths=list(data["paths"]))
 print(json.dumps({"compiled": kernels.COMPILED, "operations": [s.operation for s in ident.history_],
@@ -182,7 +183,7 @@ def test_the_fits_one_pass_distances_are_the_distance_kernels(rng, n):
 
 @pytest.mark.parametrize("kind", ["line", "arc", "cubic"])
 def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
-    from cmaplib.primitives import PRIMITIVE_TYPES
+    from cmaplib.method.primitives import PRIMITIVE_TYPES
 
     for name, points in _shapes(rng, 120):
         directions = rng.normal(size=points.shape)
@@ -199,13 +200,16 @@ def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
 def test_warm_up_compiles_every_signature_the_runs_use():
     # a signature first met in a notebook's worker is compiled there, once per worker (30 s for an arc
     # fit on a primitive's read-only arrays): warm_up must have met them all
-    from cmaplib import grid_index
-    from cmaplib.experiment import RunSettings, run_identification, warm_up
-    from cmaplib.sim import car, explore, space
+    from cmaplib.method import grid_index
+    from cmaplib.replication.experiment import RunSettings, run_identification
+    from cmaplib.replication.warmup import warm_up
+    from cmaplib.sim import car, space
+    from cmaplib.sim.explore import grid_search, planning_grid, planning_map, traced
 
     def signatures():
         return {(module.__name__, name): set(function.signatures)
-                for module in (kernels, scoring, grid_index, space, car, explore)
+                for module in (kernels, scoring, grid_index, space, car,
+                               grid_search, planning_grid, planning_map, traced)
                 for name, function in vars(module).items()
                 if hasattr(function, "signatures")}
 

@@ -7,13 +7,13 @@ import pytest
 import shapely
 
 from cmaplib.cli import main
-from cmaplib.compact import compact_bytes, decode, encode
 from cmaplib.errors import InputError
-from cmaplib.experiment import RunSettings, run_identification
-from cmaplib.mapfile import FORMAT_VERSION, read_map, write_map
-from cmaplib.model import ConstraintModel
-from cmaplib.primitives import PRIMITIVE_TYPES
-from cmaplib.quality import constraint_samples, coverage_percent
+from cmaplib.evaluation.quality import constraint_samples, coverage_percent
+from cmaplib.formats.compact import compact_bytes, decode, encode
+from cmaplib.formats.geojson import FORMAT_VERSION, read_map, write_map
+from cmaplib.method.model import ConstraintModel
+from cmaplib.method.primitives import PRIMITIVE_TYPES
+from cmaplib.replication.experiment import RunSettings, run_identification
 from cmaplib.sim import load_world
 
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from cmaplib.model import ConstraintModel, f_err, map_bytes, n_combinations
-from cmaplib.primitives import ArcSegment, CubicSegment, LineSegment
+from cmaplib.method.model import ConstraintModel, f_err, map_bytes, n_combinations
+from cmaplib.method.primitives import ArcSegment, CubicSegment, LineSegment
 
 
 def test_eq5_for_twenty_points_is_the_papers_number():

@@ -10,8 +10,8 @@ import nbformat
 import pandas as pd
 import pytest
 
-from cmaplib.reproduce import NOTEBOOK_DIR, NOTEBOOKS, QUICK_PARAMETERS, RUN_LAST, run_notebooks, schedule
-from cmaplib.reproduce import source as notebook_source
+from cmaplib.replication.reproduce import NOTEBOOK_DIR, NOTEBOOKS, QUICK_PARAMETERS, RUN_LAST, run_notebooks, schedule
+from cmaplib.replication.reproduce import source as notebook_source
 
 pytestmark = pytest.mark.slow
 
@@ -198,7 +198,7 @@ def test_memory_table(quick):
 
 
 def test_summary_table(quick):
-    from cmaplib.verdicts import CAUSES, SUMMARY_COLUMNS
+    from cmaplib.replication.verdicts import CAUSES, SUMMARY_COLUMNS
 
     t = table(quick, "summary").fillna("")
     assert list(t.columns) == SUMMARY_COLUMNS
@@ -308,7 +308,7 @@ def test_schedule_starts_the_longest_first_and_the_never_run_before_them(tmp_pat
 def test_output_of_notebooks_running_together_is_prefixed_line_by_line():
     import io
 
-    from cmaplib.reproduce import _Prefixed
+    from cmaplib.replication.reproduce import _Prefixed
 
     sink = io.StringIO()
     stream = _Prefixed(sink, "fig02")
@@ -319,7 +319,7 @@ def test_output_of_notebooks_running_together_is_prefixed_line_by_line():
 
 
 def test_executed_notebooks_hold_no_progress_lines(quick):
-    # a sweep in a notebook shows one line updated in place and emptied at the end (cmaplib.sweep._progress)
+    # a sweep in a notebook shows one line updated in place and emptied at the end (cmaplib.replication.sweep._progress)
     progress = re.compile(r"^\s*(runs|streams): \d+/\d+", re.MULTILINE)
     for name in NOTEBOOKS:
         book = nbformat.read(quick / "notebooks" / f"{name}.ipynb", as_version=4)

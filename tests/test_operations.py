@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from cmaplib.operations import (
+from cmaplib.method.operations import (
     OPERATION_SETS,
     Change,
     apply_change,
@@ -12,7 +12,7 @@ from cmaplib.operations import (
     split_at_deviation,
     split_at_parameter,
 )
-from cmaplib.primitives import ArcSegment, LineSegment
+from cmaplib.method.primitives import ArcSegment, LineSegment
 
 # Table 1 of the paper, row by row: which sets contain the operation.
 TABLE_1 = {

@@ -6,11 +6,11 @@ import shapely
 
 from cmaplib import ConstraintIdentifier
 from cmaplib.errors import InputError
-from cmaplib.model import ModelState, f_err
-from cmaplib.neighbours import BruteNeighbours, GridNeighbours, ScanNeighbours
-from cmaplib.operations import Change, expand
-from cmaplib.primitives import ArcSegment, LineSegment
-from cmaplib.scoring import BuildingScorer, CompiledScorer, LiteralScorer
+from cmaplib.method.model import ModelState, f_err
+from cmaplib.method.neighbours import BruteNeighbours, GridNeighbours, ScanNeighbours
+from cmaplib.method.operations import Change, expand
+from cmaplib.method.primitives import ArcSegment, LineSegment
+from cmaplib.method.scoring import BuildingScorer, CompiledScorer, LiteralScorer
 
 
 def _state(index, rng, count=40):

@@ -8,9 +8,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
-from cmaplib.model import ConstraintModel  # noqa: E402
-from cmaplib.plotting import KIND_COLOURS, plot_model  # noqa: E402
-from cmaplib.primitives import ArcSegment, LineSegment  # noqa: E402
+from cmaplib.method.model import ConstraintModel  # noqa: E402
+from cmaplib.method.primitives import ArcSegment, LineSegment  # noqa: E402
+from cmaplib.replication.plotting import KIND_COLOURS, plot_model  # noqa: E402
 
 
 def test_plot_model_draws_one_artist_per_kind_with_every_primitive():

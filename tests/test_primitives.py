@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import shapely
 
-from cmaplib.primitives import (
+from cmaplib.method.primitives import (
     PRIMITIVE_TYPES,
     ArcSegment,
     CubicSegment,

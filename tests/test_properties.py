@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from cmaplib import ConstraintIdentifier, f_err
-from cmaplib.primitives import ArcSegment, CubicSegment, LineSegment
+from cmaplib.method.primitives import ArcSegment, CubicSegment, LineSegment
 
 coordinate = st.floats(-50, 50, allow_nan=False, allow_infinity=False)
 point_sets = st.lists(st.tuples(coordinate, coordinate), min_size=1, max_size=25).map(np.array)

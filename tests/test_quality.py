@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 import shapely
 
-from cmaplib.model import ConstraintModel
-from cmaplib.primitives import LineSegment
-from cmaplib.quality import constraint_samples, coverage_percent, occupancy_grid_bytes, precision_percent
+from cmaplib.evaluation.quality import constraint_samples, coverage_percent, occupancy_grid_bytes, precision_percent
+from cmaplib.method.model import ConstraintModel
+from cmaplib.method.primitives import LineSegment
 from cmaplib.sim import World, configuration_space
 
 
@@ -67,7 +67,7 @@ def test_occupancy_grid_bytes():
 
 
 def test_strtree_distances_equal_shapely_within_reach(room_space):
-    from cmaplib.quality import _distance_to
+    from cmaplib.evaluation.quality import _distance_to
 
     points = shapely.points(np.random.default_rng(3).uniform(-1, 5, (300, 2)))
     exact = shapely.distance(room_space.constraints, points)
@@ -78,7 +78,7 @@ def test_strtree_distances_equal_shapely_within_reach(room_space):
 
 
 def test_quality_report_shares_one_set_of_model_distances(room_space):
-    from cmaplib.quality import false_joins, quality_report
+    from cmaplib.evaluation.quality import false_joins, quality_report
 
     rng = np.random.default_rng(5)
     lines = tuple(LineSegment.from_points(rng.uniform(0.4, 3.6, (2, 2))) for _ in range(6))
@@ -89,7 +89,7 @@ def test_quality_report_shares_one_set_of_model_distances(room_space):
 
 
 def test_false_joins_count_primitives_through_free_space():
-    from cmaplib.quality import false_joins
+    from cmaplib.evaluation.quality import false_joins
 
     constraints = shapely.MultiLineString([[(0, 0), (1, 0)], [(2, 0), (3, 0)]])
     joined = ConstraintModel((LineSegment.from_points([[0, 0], [3, 0]]),
@@ -102,9 +102,9 @@ def test_a_runs_checkpoints_sharing_a_memo_measure_what_each_would_alone():
     # the memos keep what earlier checkpoints of the same stream measured; the numbers must be those
     # of a report computed from nothing, at every checkpoint (primitives come, change and go between them)
     from cmaplib import ConstraintIdentifier
-    from cmaplib.experiment import RunSettings, simulate
-    from cmaplib.ground_truth import gap_report
-    from cmaplib.quality import quality_report
+    from cmaplib.evaluation.ground_truth import gap_report
+    from cmaplib.evaluation.quality import quality_report
+    from cmaplib.replication.experiment import RunSettings, simulate
 
     settings = RunSettings("fig2_false_join", points=600, seed=3, contact_model="exact")
     space = settings.space()
@@ -125,7 +125,7 @@ def test_a_runs_checkpoints_sharing_a_memo_measure_what_each_would_alone():
 
 
 def test_the_reach_through_passages_by_hand_two_rooms_and_a_corridor():
-    from cmaplib.quality import passage_reach_percent
+    from cmaplib.evaluation.quality import passage_reach_percent
     from cmaplib.sim.world import world_from_grid
 
     # two 4 m rooms joined by a corridor 0.6 m wide and 1 m long; robot radius 0.1 m. In the configuration
@@ -146,7 +146,7 @@ def test_the_reach_through_passages_by_hand_two_rooms_and_a_corridor():
 
 
 def test_contact_reach_by_hand():
-    from cmaplib.quality import contact_reach_percent
+    from cmaplib.evaluation.quality import contact_reach_percent
 
     samples = np.column_stack([np.arange(10.0), np.zeros(10)])
     points = np.array([[0.0, 0.5], [5.0, 0.3]])

@@ -7,9 +7,9 @@ import pytest
 
 from cmaplib import ConstraintIdentifier, f_err, reference_identifier
 from cmaplib.errors import InputError
-from cmaplib.experiment import RunSettings, run_identification, simulate
-from cmaplib.model import ModelState
-from cmaplib.refine import GAIN_TOLERANCE, _ends, _gains, _neighbours, moves
+from cmaplib.method.model import ModelState
+from cmaplib.method.refine import GAIN_TOLERANCE, _ends, _gains, _neighbours, moves
+from cmaplib.replication.experiment import RunSettings, run_identification, simulate
 
 
 def _streams(pillar_stream):
@@ -39,8 +39,8 @@ def test_every_refinement_change_lowers_the_literal_f_err_by_its_computed_gain(p
         for index in range(len(state.primitives)):
             for gain, removed, parts in moves(state, index, identifier._kinds, 0.002, 0.1):
                 if gain < -GAIN_TOLERANCE and index % 7 == 0:  # (a sample: every one is slow literally)
-                    from cmaplib.operations import Change, apply_change
-                    from cmaplib.primitives import PRIMITIVE_TYPES
+                    from cmaplib.method.operations import Change, apply_change
+                    from cmaplib.method.primitives import PRIMITIVE_TYPES
 
                     added = tuple(PRIMITIVE_TYPES[k].from_arrays(p, d) for k, p, d in parts)
                     literal = f_err(apply_change(state.primitives, Change(removed, added)), 0.002, 0.1)

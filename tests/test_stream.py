@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from cmaplib.errors import InputError
+from cmaplib.formats.stream import read_stream, write_stream
 from cmaplib.sim import configuration_space, load_world, make_controller
-from cmaplib.stream import read_stream, write_stream
 
 
 def test_round_trip_is_exact(tmp_path):
@@ -21,7 +21,7 @@ def test_round_trip_is_exact(tmp_path):
 
 def test_a_path_of_many_thousand_moves_reads_back(tmp_path):
     # (an exploring run on nmah recorded 4195 moves between two contacts: 151,131 characters in one field)
-    from cmaplib.stream import Stream
+    from cmaplib.formats.stream import Stream
 
     path = np.cumsum(np.random.default_rng(2).normal(size=(20_000, 2)), axis=0)
     stream = Stream(path[[-1, -1]], np.array([[1.0, 0.0], [0.0, 1.0]]), [path, path[-1:]], np.array([1.0, 2.0]))
@@ -61,7 +61,7 @@ def test_write_is_atomic(tmp_path, monkeypatch):
     stream = make_controller("random", space, seed=4).run(20)
     target = tmp_path / "s.csv"
     target.write_text("x,y\n0,0\n")
-    import cmaplib.stream as module
+    import cmaplib.formats.stream as module
 
     def explode(*args, **kwargs):
         raise OSError("disk full")

@@ -13,8 +13,8 @@ import pandas as pd
 import pytest
 
 from cmaplib.errors import InputError
-from cmaplib.experiment import RunSettings
-from cmaplib.sweep import TIMING_COLUMNS, grid, run_sweep, settings_key
+from cmaplib.replication.experiment import RunSettings
+from cmaplib.replication.sweep import TIMING_COLUMNS, grid, run_sweep, settings_key
 
 BASE = RunSettings("fig1_office", points=120, checkpoints=(60,))
 
@@ -43,8 +43,8 @@ def test_same_grid_same_table_and_streams_shared(tmp_path):
 
 SCRIPT = """
 import sys
-from cmaplib.experiment import RunSettings
-from cmaplib.sweep import grid, run_sweep
+from cmaplib.replication.experiment import RunSettings
+from cmaplib.replication.sweep import grid, run_sweep
 runs = grid(RunSettings("fig1_office", points=300), seed=list(range(8)))
 run_sweep(runs, sys.argv[1], n_jobs=1, progress="none")
 """
@@ -90,7 +90,7 @@ def test_dask_backend_needs_an_address(tmp_path, monkeypatch):
 
 def test_a_sweeps_workers_come_from_the_environment_or_default_to_two(monkeypatch):
     from cmaplib.errors import InputError
-    from cmaplib.sweep import WORKERS_VARIABLE, default_workers
+    from cmaplib.replication.sweep import WORKERS_VARIABLE, default_workers
 
     monkeypatch.delenv(WORKERS_VARIABLE, raising=False)
     assert default_workers() == 2
@@ -103,8 +103,8 @@ def test_a_sweeps_workers_come_from_the_environment_or_default_to_two(monkeypatc
 
 
 def test_run_result_gives_a_sweeps_rows_and_final_model_without_identifying_again(tmp_path):
-    from cmaplib.experiment import run_identification
-    from cmaplib.sweep import run_result
+    from cmaplib.replication.experiment import run_identification
+    from cmaplib.replication.sweep import run_result
 
     runs = grid(BASE, seed=[0, 1])
     table = run_sweep(runs, tmp_path, n_jobs=1, progress="none")
@@ -130,8 +130,8 @@ def test_run_result_gives_a_sweeps_rows_and_final_model_without_identifying_agai
 def test_an_explorer_s_runs_are_keyed_by_its_boundary_loss_and_other_runs_are_not():
     # the exploring controller's streams (and so its runs' rows) depend on the boundaries' cap on its spacing:
     # runs recorded before the cap existed carry no loss in their stream key and are not reused
+    from cmaplib.replication.sweep import _run_path
     from cmaplib.sim.explore import BOUNDARY_LOSS
-    from cmaplib.sweep import _run_path
 
     explore = RunSettings("fig1_office", controller="explore")
     assert explore.stream_key()[-2:] == ("boundary_loss", BOUNDARY_LOSS)
@@ -149,8 +149,8 @@ def test_an_explorer_s_runs_are_keyed_by_its_boundary_loss_and_other_runs_are_no
 
 
 def test_a_replayed_run_takes_its_points_of_the_recording(tmp_path):
-    from cmaplib.experiment import simulate
-    from cmaplib.stream import write_stream
+    from cmaplib.formats.stream import write_stream
+    from cmaplib.replication.experiment import simulate
 
     recording = tmp_path / "s.csv"
     write_stream(recording, simulate(dataclasses.replace(BASE, points=120)))

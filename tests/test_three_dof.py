@@ -8,16 +8,16 @@ import shapely
 from shapely import affinity
 
 from cmaplib.cli import main
-from cmaplib.identify import ConstraintIdentifier, reference_identifier
-from cmaplib.model import ConstraintModel
-from cmaplib.operations import OPERATION_SETS, expand
-from cmaplib.periodic import align, as_period, canonical, image_distance, nearest_image
-from cmaplib.primitives import BoundedPlanarPolygon, PlanarPolygon
-from cmaplib.quality3d import coverage_percent_3d, polygon_samples, surface_distance
+from cmaplib.evaluation.quality3d import coverage_percent_3d, polygon_samples, surface_distance
+from cmaplib.formats.stream import read_stream, write_stream
+from cmaplib.method.identify import ConstraintIdentifier, reference_identifier
+from cmaplib.method.model import ConstraintModel
+from cmaplib.method.operations import OPERATION_SETS, expand
+from cmaplib.method.periodic import align, as_period, canonical, image_distance, nearest_image
+from cmaplib.method.primitives import BoundedPlanarPolygon, PlanarPolygon
 from cmaplib.sim import World, load_world
 from cmaplib.sim.car import THETA_PERIOD, CarSpace, RandomCarController, footprint, to_identification
 from cmaplib.sim.cspace3d import constraint_surface_samples, free_slice
-from cmaplib.stream import read_stream, write_stream
 
 SQUARE = np.array([[0.0, 0.0, 0.5], [1.0, 0.0, 0.5], [1.0, 1.0, 0.5], [0.0, 1.0, 0.5], [0.5, 0.5, 0.5]])
 
@@ -288,7 +288,7 @@ def test_cli_three_dof_json_and_errors(capsys):
 
 def test_three_dof_bad_input_is_named(tmp_path, capsys):
     from cmaplib.errors import InputError
-    from cmaplib.experiment import RunSettings, run_identification
+    from cmaplib.replication.experiment import RunSettings, run_identification
 
     with pytest.raises(InputError, match="controller = 'wall': a 3-coordinate configuration space supports only"):
         RunSettings("room3dof", dof=3, primitives="polygons", controller="wall")

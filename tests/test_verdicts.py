@@ -1,11 +1,11 @@
-"""The verdict rules and the cause rules of the summary (cmaplib.verdicts), on hand-made rows."""
+"""The verdict rules and the cause rules of the summary (cmaplib.replication.verdicts), on hand-made rows."""
 
 import math
 
 import pandas as pd
 import pytest
 
-from cmaplib.verdicts import (
+from cmaplib.replication.verdicts import (
     CAUSES,
     SUMMARY_COLUMNS,
     below_verdict,

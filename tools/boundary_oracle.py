@@ -23,8 +23,8 @@ import dataclasses
 import numpy as np
 import shapely
 
-from cmaplib.experiment import RunSettings, run_identification, simulate
-from cmaplib.stream import Stream
+from cmaplib.formats.stream import Stream
+from cmaplib.replication.experiment import RunSettings, run_identification, simulate
 
 WILLOW = "../shared/maps/willow_garage/willow-full.yaml"
 #: Neighbours farther apart than this [m] are not a gap (they lie on either side of something else).

@@ -14,7 +14,7 @@ import shapely
 
 from ..compiled import kernel
 from ..errors import InputError
-from ..primitives.kernels import point_segment_distance
+from ..method.primitives.kernels import point_segment_distance
 from .controllers import Controller
 from .space import BORDER, _inside, ring_segments
 from .world import World

@@ -21,7 +21,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import InputError
-from ..stream import Stream
+from ..formats.stream import Stream
 from .space import ConfigurationSpace
 
 __all__ = ["Controller", "RandomController", "WallFollowingController", "CONTROLLERS", "CONTACT_MODELS",

@@ -19,7 +19,7 @@ import numpy as np
 from scipy import ndimage
 
 from ..errors import InputError
-from ..map_server import FREE, OCCUPIED, UNKNOWN, grid_image, write_grid
+from ..formats.map_server import FREE, OCCUPIED, UNKNOWN, grid_image, write_grid
 
 __all__ = ["generated_building", "remove_specks", "crop", "building_file", "grid_image", "write_grid", "FREE",
            "OCCUPIED", "UNKNOWN", "FALLBACK"]

@@ -10,7 +10,7 @@ import shapely
 
 from ..compiled import kernel
 from ..errors import InputError
-from ..primitives.kernels import point_segment_distance
+from ..method.primitives.kernels import point_segment_distance
 from .world import World
 
 __all__ = ["ConfigurationSpace", "configuration_space", "quad_segments"]

@@ -1,0 +1,430 @@
+"""The constraint identifier: Eq. (6)-(7) applied point by point (Section 3.2).
+
+:class:`ConstraintIdentifier` is built from three explicit parts:
+
+- a model state (:class:`cmaplib.model.ModelState`): the primitives, their
+  err_j and order keys, changed by one ``apply(change)``;
+- a neighbour index (:mod:`cmaplib.neighbours`): the closest primitives and
+  those a path may cross, by a grid of their bounding boxes (2-D), a scan of
+  the boxes (3-D, periodic axes) or brute force;
+- a scorer (:mod:`cmaplib.scoring`): every candidate's change of Eq. (4),
+  compiled without building the candidates (2-D), by building them, or
+  literally, the whole candidate model's Eq. (4) from scratch.
+
+The default parts are the fast ones. :func:`reference_identifier` is the
+literal parts (brute-force neighbours, literal scorer), the test oracle;
+both make the same choice at every step.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+
+from ..errors import InputError
+from .model import ConstraintModel, ModelState
+from .neighbours import NEIGHBOURS
+from .operations import Change, expand, split_at_parameter
+from .periodic import as_period
+from .primitives import PRIMITIVE_TYPES, primitive_set
+from .refine import refine
+from .scoring import SCORERS, CompiledScorer
+
+__all__ = ["ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
+
+#: Points between two refinements for ``refine=True`` (:mod:`cmaplib.refine`).
+REFINE_EVERY = 500
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """What one ``partial_fit`` did (the per-step log notebooks plot from).
+
+    Attributes
+    ----------
+    step : int
+        Number of points integrated so far, n.
+    point : tuple of float
+        The constrained point x_n.
+    operation : str
+        Name of the chosen operation.
+    f_err : float
+        Eq. (4) of the chosen model G(n).
+    m : int
+        Number of primitives after the step.
+    forced_splits : int
+        Forced splits applied before integrating this point.
+    candidates : dict or None
+        f_err of every applicable operation (when ``record="candidates"``).
+    """
+
+    step: int
+    point: tuple[float, ...]
+    operation: str
+    f_err: float
+    m: int
+    forced_splits: int = 0
+    candidates: dict | None = field(default=None, compare=False)
+
+
+class ConstraintIdentifier:
+    """Identify geometric constraint models from constrained points (Sections 3-4).
+
+    Parameters
+    ----------
+    alpha : float
+        Model complexity penalty of Eq. (4).
+    beta : float
+        Length penalty of Eq. (3).
+    eps : float
+        Positioning uncertainty [m]; a path that passes through a primitive
+        with both ends farther than ``eps`` from it forces a split (4.2.4).
+    primitives : str or sequence of str
+        Primitive set (``"lines"``, ``"lines+arcs"``, ``"lines+arcs+cubics"``)
+        or primitive kinds.
+    operations : str or sequence of str
+        Operation set of Table 1 (``"A"``-``"E"``), ``"table2"``, or names.
+    record : bool or "candidates"
+        Keep a :class:`StepRecord` per point in ``history_``; ``"candidates"``
+        also keeps every candidate's f_err.
+    tie_tolerance : float
+        Candidates whose f_err is within this of the least are tied; a tie
+        goes to the operation listed first (docs/decisions.md).
+    forced_split : bool
+        Split primitives the robot's path passes through (4.2.4); False
+        ignores the paths (to show what the forced split corrects, Fig. 2).
+        Paths are used in 2-D only (docs/decisions.md).
+    period : array_like, optional
+        One entry per coordinate: the period of a periodic axis, 0 for the
+        others (:mod:`cmaplib.periodic`). ``(0, 0, pi)`` treats theta / 2 as
+        periodic, so that primitives are not split at the seam (Fig. 12);
+        None (the paper) keeps every axis ordinary.
+    scoring : {"auto", "compiled", "building", "literal"}
+        The scorer (:mod:`cmaplib.scoring`); ``"auto"`` is the compiled one
+        in 2-D without a periodic axis and the building one otherwise. Every
+        scorer makes the same choices; they differ in speed.
+    neighbours : {"auto", "grid", "scan", "brute"}
+        The neighbour index (:mod:`cmaplib.neighbours`); ``"auto"`` is the
+        grid in 2-D without a periodic axis and the scan otherwise.
+    refine : bool or int
+        Beyond the paper (:mod:`cmaplib.refine`): every ``refine`` points
+        (``True``: ``REFINE_EVERY``) and at the end of ``fit``, apply merges and splits anywhere in the
+        model while they lower f_err, never across a path the robot took
+        (with ``forced_split``). False (the paper) never refines. Not with a
+        periodic axis.
+
+    Attributes
+    ----------
+    primitives_ : list of Primitive
+        The model G(n).
+    n_points_ : int
+    n_forced_splits_ : int
+    history_ : list of StepRecord
+    scoring_, neighbours_ : str
+        The scorer and the neighbour index in use.
+    n_refined_ : int
+        Changes the refinement applied.
+    """
+
+    def __init__(self, alpha=0.002, beta=0.1, eps=0.01, primitives="lines+arcs+cubics",
+                 operations="E", record=False, tie_tolerance=1e-9, forced_split=True, period=None,
+                 scoring="auto", neighbours="auto", refine=False):
+        self.alpha = alpha
+        self.beta = beta
+        self.eps = eps
+        self.primitives = primitives
+        self.operations = operations
+        self.record = record
+        self.tie_tolerance = tie_tolerance
+        self.forced_split = forced_split
+        self.period = period
+        self.scoring = scoring
+        self.neighbours = neighbours
+        self.refine = refine
+
+    # -- the estimator API --------------------------------------------------
+
+    def fit(self, points, directions=None, paths=None):
+        """Integrate a whole stream of constrained points from an empty model.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, d)
+            Constrained points in the order observed: (x, y) [m] for the 2-D
+            primitives, (x, y, theta / 2) for the polygons.
+        directions : array_like, shape (n, d), optional
+            Robot motion direction at each point.
+        paths : sequence of array_like, optional
+            For each point, the path travelled since the previous one (a
+            polyline ending at the point), used for forced splits.
+        """
+        self._reset()
+        points = np.asarray(points, dtype=float).reshape(-1, self._dimension)
+        for i, point in enumerate(points):
+            self.partial_fit(
+                point,
+                None if directions is None else directions[i],
+                None if paths is None else paths[i],
+            )
+        if self._refine_every:  # and at the end of the stream
+            self.refine_model(whole=True)
+        return self
+
+    def partial_fit(self, point, direction=None, path=None):
+        """Integrate one constrained point with the operation that minimises Eq. (7).
+
+        Parameters
+        ----------
+        point : array_like, shape (d,)
+            The constrained point x_n.
+        direction : array_like, shape (d,), optional
+            Unit motion direction of the robot when it became constrained.
+        path : array_like, shape (k, 2), optional
+            Path travelled since the previous constrained point; every
+            primitive it passes through is split first (forced split, 4.2.4).
+        """
+        if not hasattr(self, "_state"):
+            self._reset()
+        d = self._dimension
+        point = np.array(point, dtype=float)  # a copy: the model keeps it
+        if point.size != d or not all(map(math.isfinite, point.ravel().tolist())):
+            raise InputError("stream", "point", point.tolist(), f"need {d} finite coordinates")
+        point = point.reshape(d)
+        direction = np.zeros(d) if direction is None else np.array(direction, dtype=float).reshape(d)
+        if not all(map(math.isfinite, direction.tolist())):
+            direction[~np.isfinite(direction)] = 0.0
+        use_path = path is not None and self.forced_split and d == 2
+        forced = self._forced_splits(path) if use_path else 0
+        if use_path and self._refine_every:
+            self._paths.append(np.array(path, dtype=float).reshape(-1, 2))
+        neighbours = self._closest(point)
+        every = self.record == "candidates"
+        candidates, scores = self._scorer.candidates(self._state, neighbours, point, direction, every)
+        best = _first_least(scores, self.tie_tolerance)
+        offset = self._scorer.offset(self._state) if every else 0.0
+        operation, change = candidates[best]
+        self._state.apply(self._scorer.built(self._state, operation, change, neighbours, point, direction))
+        self.n_points_ += 1
+        if self._refine_every and self.n_points_ % self._refine_every == 0:
+            self.refine_model()
+        if self.record:
+            self.history_.append(StepRecord(
+                step=self.n_points_,
+                point=tuple(float(c) for c in point),
+                operation=candidates[best][0].name,
+                f_err=self.f_err_,
+                m=len(self.primitives_),
+                forced_splits=forced,
+                candidates=(
+                    {op.name: float(s) + offset for (op, _), s in zip(candidates, scores)}
+                    if self.record == "candidates" else None
+                ),
+            ))
+        return self
+
+    # -- what the model is ----------------------------------------------------
+
+    @property
+    def primitives_(self) -> list:
+        """The model G(n): its primitives (the model state's list)."""
+        return self._state.primitives
+
+    @property
+    def f_err_(self) -> float:
+        """Eq. (4) of the current model, from the cached err_j."""
+        return self._state.f_err(self.alpha)
+
+    @property
+    def model_(self) -> ConstraintModel:
+        """The current G(n) as an immutable :class:`ConstraintModel`."""
+        return ConstraintModel(tuple(self.primitives_), self.alpha, self.beta)
+
+    def start_from(self, model, n_points: int | None = None):
+        """Make ``model`` the current G(n), to integrate the rest of a stream with :meth:`partial_fit`.
+
+        ``model`` (a :class:`ConstraintModel`, as :func:`cmaplib.mapfile.read_map`
+        reads it saved with its points) holds what an identifier had after
+        ``n_points`` points (its n by default); the primitives take their
+        places in its order. Continuing the stream from there gives the model
+        the uninterrupted run gives, bit for bit (tested), for the paper's
+        greedy; a refining identifier would lack the paths before the save,
+        so it is refused.
+        """
+        self._reset()
+        if self._refine_every:
+            raise InputError("parameters", "refine", self.refine,
+                             "a model cannot be continued with refinement (the paths before it are not kept)")
+        for index, primitive in enumerate(model.primitives):
+            if primitive.kind not in self._kinds:
+                raise InputError("map", f"features[{index}].properties.kind", primitive.kind,
+                                 f"not in the identifier's primitives {list(self._kinds)}")
+            if len(primitive.points) != primitive.n_points:
+                raise InputError("map", f"features[{index}].properties.points", None,
+                                 "the map was saved without its points: it can be evaluated, not continued "
+                                 "(save it with --with-points)")
+            self._state.apply(Change((), (primitive,)))
+        self.n_points_ = model.n if n_points is None else int(n_points)
+        return self
+
+    def refine_model(self, whole: bool = False) -> int:
+        """Refine the model now (:func:`cmaplib.refine.refine`): the primitives changed since the last refinement.
+
+        The whole model the first time, or with ``whole``. Returns the number of changes applied.
+        """
+        if not hasattr(self, "_state"):
+            self._reset()
+        state, since = self._state, self._refined_at
+        keys = None if since is None or whole else sorted(k for k, stamp in state.stamp.items() if stamp > since)
+        applied = refine(state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps, self._settled,
+                         compiled=self.scoring_ == "compiled")
+        self._refined_at = state.changes
+        self.n_refined_ += applied
+        return applied
+
+    def primitive_of(self, point) -> int | None:
+        """Index in ``primitives_`` of the primitive holding ``point`` (one of its points), or None.
+
+        Searches the closest primitives first, then all of them.
+        """
+        point = np.asarray(point, dtype=float).reshape(self._dimension)
+        closest = self._closest(point)
+        rest = (i for i in range(len(self.primitives_)) if i not in closest)
+        for index in itertools.chain(closest, rest):
+            if np.any(np.all(self.primitives_[index].points == point, axis=1)):
+                return index
+        return None
+
+    # -- internals --------------------------------------------------------------
+
+    def _reset(self) -> None:
+        _check_parameters(self.alpha, self.beta, self.eps)
+        self._kinds = primitive_set(self.primitives)
+        dimensions = sorted({PRIMITIVE_TYPES[kind].dimension for kind in self._kinds})
+        if len(dimensions) > 1:
+            raise InputError("parameters", "primitives", list(self._kinds),
+                             "mixes primitives of different dimensions")
+        self._dimension = dimensions[0]
+        self._period = as_period(self.period, self._dimension)
+        self._operations = expand(self.operations, self._kinds)
+        fast = self._dimension == 2 and self._period is None  # (where the grid and the compiled scoring apply)
+        self.scoring_ = _part("scoring", self.scoring, SCORERS, "compiled" if fast else "building", fast)
+        self.neighbours_ = _part("neighbours", self.neighbours, NEIGHBOURS, "grid" if fast else "scan", fast)
+        scorer = SCORERS[self.scoring_]
+        self._scorer = (scorer(self._operations, self.alpha, self.beta, self._period, self.tie_tolerance)
+                        if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
+        self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
+        self._refine_every = _refine_every(self.refine, self._period)
+        self._refined_at = None  # the model state's changes at the last refinement
+        self._paths = []  # the robot's paths, which the refinement must not merge across (4.2.4)
+        self._settled = {}  # what the refinement need not try again (cmaplib.refine.refine)
+        self.n_points_ = 0
+        self.n_forced_splits_ = 0
+        self.n_refined_ = 0
+        self.history_ = []
+
+    def _closest(self, point: np.ndarray) -> list[int]:
+        """Indices of the closest primitives (up to the third), by (distance, index)."""
+        if not self._state.primitives:
+            return []
+        return self._state.neighbours.closest(self._state, point)
+
+    def _forced_splits(self, path) -> int:
+        """Split every primitive the robot has passed through (4.1.1, 4.2.4).
+
+        The robot passed through a primitive when its path since the previous
+        constrained point intersects the primitive while both of the path's
+        ends lie farther than ``eps`` from it (shapely decides what the
+        neighbour index leaves undecided). The primitive's points are divided at the
+        crossing and each split variant (one per enabled kind) is scored by
+        Eq. (4); the best is kept.
+        """
+        path = np.asarray(path, dtype=float).reshape(-1, 2)
+        primitives = self._state.primitives
+        if len(path) < 2 or not primitives:
+            return 0
+        vertices = path.tolist()  # (Python's checks are quicker than numpy's on a few vertices)
+        if not all(math.isfinite(c) for vertex in vertices for c in vertex) or all(
+                vertex == vertices[0] for vertex in vertices):
+            return 0  # (the last: a path of length 0)
+        passed, undecided = self._state.neighbours.crossings(self._state, path, self.eps)
+        if not passed and not undecided:
+            return 0
+        ends = path[::len(path) - 1]  # the first and the last point
+        travelled = shapely.linestrings(path)
+        if undecided:
+            meets = shapely.intersects([primitives[i].geometry for i in undecided], travelled)
+            passed = sorted(passed + [i for i, meet in zip(undecided, meets.tolist())
+                                      if meet and not np.any(primitives[i].distance(ends) <= self.eps)])
+        count = 0
+        for index in passed:
+            primitive = primitives[index]
+            crossing = travelled.intersection(primitive.geometry)
+            coords = shapely.get_coordinates(crossing)
+            first = coords[np.argmin(shapely.line_locate_point(travelled, shapely.points(coords)))]
+            parts = split_at_parameter(primitive, float(primitive.parameter(first)[0]))
+            if parts is None:
+                continue
+            changes = [
+                Change((int(index),), tuple(
+                    PRIMITIVE_TYPES[kind].from_arrays(primitive.points[p], primitive.directions[p])
+                    for p in parts))
+                for kind in self._kinds
+            ]
+            self._state.apply(changes[_first_least(self._scorer.scores(self._state, changes), self.tie_tolerance)])
+            count += 1
+        self.n_forced_splits_ += count
+        return count
+
+
+def reference_identifier(**parameters) -> ConstraintIdentifier:
+    """The literal reference of Eq. (6)-(7), the test oracle: the identifier with the literal parts.
+
+    It finds the closest primitives by computing the distance to every one
+    (:class:`~cmaplib.neighbours.BruteNeighbours`), tests every primitive for
+    forced splits with shapely, and scores every candidate by building the
+    whole model G_k(n) and evaluating Eq. (4) on it from scratch
+    (:class:`~cmaplib.scoring.LiteralScorer`). It is slow by design.
+    ``parameters`` are the :class:`ConstraintIdentifier`'s others.
+    """
+    return ConstraintIdentifier(**parameters, scoring="literal", neighbours="brute")
+
+
+def _refine_every(value, period) -> int:
+    """Points between refinements (0: never) for the ``refine`` parameter."""
+    if value is True:
+        value = REFINE_EVERY
+    if value is False or value is None or (isinstance(value, (int, np.integer)) and value == 0):
+        return 0
+    if not isinstance(value, (int, np.integer)) or value < 0:
+        raise InputError("parameters", "refine", value, "must be True, False or a whole number of points >= 0")
+    if period is not None:
+        raise InputError("parameters", "refine", value, "does not support a periodic axis")
+    return int(value)
+
+
+def _part(name: str, value, choices: dict, auto: str, fast: bool) -> str:
+    """The part ``value`` names (``"auto"``: ``auto``); the grid and the compiled scoring need ``fast``."""
+    chosen = auto if value == "auto" else value
+    if chosen not in choices:
+        raise InputError("parameters", name, value, f"choose one of {['auto', *choices]}")
+    if chosen in ("grid", "compiled") and not fast:
+        raise InputError("parameters", name, value, "applies to 2-D primitives without a periodic axis only")
+    return chosen
+
+
+def _first_least(scores, tolerance: float) -> int:
+    """Index of the first score within ``tolerance`` of the least (Eq. 7 with ties)."""
+    bound = min(scores) + tolerance
+    return next(i for i, score in enumerate(scores) if score <= bound)
+
+
+def _check_parameters(alpha, beta, eps) -> None:
+    for name, value, strict in (("alpha", alpha, True), ("beta", beta, False), ("eps", eps, True)):
+        ok = isinstance(value, (int, float, np.floating)) and np.isfinite(value) and (
+            value > 0 if strict else value >= 0)
+        if not ok:
+            raise InputError("parameters", name, value, f"must be a finite number {'> 0' if strict else '>= 0'}")

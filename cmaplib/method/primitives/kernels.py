@@ -1,0 +1,666 @@
+"""The arithmetic of the 2-D primitives: fits (Sections 4.1.1-4.1.3) and distances.
+
+Each function is a kernel (:mod:`cmaplib.compiled`: numba-compiled when
+numba is installed, numpy otherwise). The primitive classes call these and
+nothing else does the arithmetic, so the fast identifier, its compiled
+scoring of candidates and the reference share every floating-point
+operation. The compiled and the numpy runs may differ in the last bits
+(numba sums in order, numpy pairwise; docs/decisions.md).
+
+Arrays are float64, points of shape (n, 2) (``segment_distance`` also takes
+(n, 3)). A fit returns a named tuple (``LineFit``, ``ArcFit``, ``CubicFit``),
+read by field. The identifier's scoring of candidates, which calls these
+fits, is :mod:`cmaplib.scoring`.
+"""
+
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+
+from ...compiled import COMPILED, kernel
+
+__all__ = [
+    "COMPILED",
+    "LINE",
+    "ARC",
+    "CUBIC",
+    "LineFit",
+    "ArcFit",
+    "CubicFit",
+    "point_segment_distance",
+    "segment_distance",
+    "hull_vertices",
+    "extreme_candidates",
+    "farthest_pair",
+    "line_fit",
+    "line_parameter",
+    "arc_fit",
+    "arc_distance",
+    "arc_parameter",
+    "cubic_normal_equations",
+    "cubic_fit",
+    "cubic_samples",
+    "circumcenter",
+    "primitive_error",
+    "cubic_distance",
+    "cubic_evaluate",
+    "central_half",
+    "split_order",
+    "deviation_cut",
+]
+
+TWO_PI = 2.0 * np.pi
+#: Relative sagitta below which three points are taken as collinear (arcs, 4.1.2).
+COLLINEAR_TOLERANCE = 1e-9
+#: Samples on a cubic used by its distance function (4.1.3).
+DISTANCE_SAMPLES = 100
+#: Chords used by a cubic's length function (4.1.3).
+LENGTH_CHORDS = 20
+
+#: Codes of the 2-D primitive kinds in the kernels (each class's ``code``).
+LINE, ARC, CUBIC = 0, 1, 2
+#: Rows of a ``LineFit``'s frame.
+CENTROID, DIRECTION, NORMAL, START, END = range(5)
+
+LineFit = namedtuple("LineFit", "frame length residual")
+LineFit.__doc__ = """A line's fit (4.1.1): ``frame`` (5, 2) rows centroid, direction, normal, start, end (one
+array: each array a kernel returns costs a conversion); length and residual (first term of Eq. 3) [m]."""
+ArcFit = namedtuple("ArcFit", "center radius start_angle sweep inside straight ends length residual")
+ArcFit.__doc__ = """An arc's fit (4.1.2); see :func:`arc_fit` for the fields."""
+CubicFit = namedtuple("CubicFit", "coefficients_u x0 scale x_min x_max samples length residual")
+CubicFit.__doc__ = """A cubic's fit (4.1.3); see :func:`cubic_fit` for the fields."""
+
+
+@kernel
+def segment_parameter(p, a, e):
+    """The parameter ``s`` of the point of the segment ``a + s e``, 0 <= s <= 1, nearest to the point ``p``.
+
+    What :func:`point_segment_distance` measures to (and the exploring
+    controller's closing test takes the point itself); 0 for a zero-length
+    segment. The sums run in coordinate order.
+    """
+    length_sq = 0.0
+    along = 0.0
+    for d in range(len(p)):
+        length_sq += e[d] * e[d]
+        along += (p[d] - a[d]) * e[d]
+    return 0.0 if length_sq == 0.0 else min(max(along / length_sq, 0.0), 1.0)
+
+
+@kernel
+def point_segment_distance(p, a, e):
+    """Euclidean distance from the point ``p`` to the segment ``a + s e``, 0 <= s <= 1 [m].
+
+    The one point-to-segment distance: the primitives (``segment_distance``),
+    the grid index, the configuration spaces' membership tests and the
+    exploring controller all call it. ``p``, ``a``, ``e`` are tuples of 2 or 3
+    coordinates; a zero-length segment is a point. The sums run in
+    coordinate order, as ``np.sum`` over a row adds them.
+    """
+    t = segment_parameter(p, a, e)
+    squared = 0.0
+    for d in range(len(p)):
+        foot = (p[d] - a[d]) - t * e[d]
+        squared += foot * foot
+    return np.sqrt(squared)
+
+
+@kernel
+def segment_distance(points, start, end):
+    """Distance from each point to the segment ``start``-``end`` [m] (2 or 3 dimensions): ``point_segment_distance``."""
+    n, dimension = points.shape
+    out = np.empty(n)
+    if dimension == 2:
+        a, e = (start[0], start[1]), (end[0] - start[0], end[1] - start[1])
+        for i in range(n):
+            out[i] = point_segment_distance((points[i, 0], points[i, 1]), a, e)
+    else:
+        a3, e3 = (start[0], start[1], start[2]), (end[0] - start[0], end[1] - start[1], end[2] - start[2])
+        for i in range(n):
+            out[i] = point_segment_distance((points[i, 0], points[i, 1], points[i, 2]), a3, e3)
+    return out
+
+
+@kernel
+def hull_vertices(points):
+    """Sorted indices of the convex hull's corners (Andrew's monotone chain; collinear points left out).
+
+    Of coincident points the first is taken. For collinear points the hull
+    is the two extremes.
+    """
+    n = points.shape[0]
+    order = _lexicographic_order(points)  # by x, then y, then index
+    unique = np.empty(n, dtype=np.int64)
+    count = 0
+    for index in order:
+        if count and points[index, 0] == points[unique[count - 1], 0] and \
+                points[index, 1] == points[unique[count - 1], 1]:
+            continue
+        unique[count] = index
+        count += 1
+    if count <= 2:
+        return _corners(unique[:count], n)
+    chain = np.empty(2 * count, dtype=np.int64)
+    size = 0
+    for sweep in range(2):  # lower hull left to right, then upper hull right to left
+        floor = size
+        for position in range(count):
+            index = unique[position] if sweep == 0 else unique[count - 1 - position]
+            while size >= floor + 2:
+                o, a = chain[size - 2], chain[size - 1]
+                cross = ((points[a, 0] - points[o, 0]) * (points[index, 1] - points[o, 1])
+                         - (points[a, 1] - points[o, 1]) * (points[index, 0] - points[o, 0]))
+                if cross > 0.0:
+                    break
+                size -= 1
+            chain[size] = index
+            size += 1
+        size -= 1  # the last point of each chain starts the other
+    return _corners(chain[:size], n)
+
+
+@kernel
+def _corners(indices, n):
+    """The distinct ``indices`` (each below ``n``) in ascending order."""
+    seen = np.zeros(n, dtype=np.bool_)
+    for index in indices:
+        seen[index] = True
+    return np.flatnonzero(seen)
+
+
+@kernel
+def _lexicographic_order(points):
+    """Indices of the points ordered by x, then y, then index: a bottom-up merge sort, stable on (x, y).
+
+    (The order of two stable ``np.argsort`` passes, by y then by x, in loops
+    numba compiles in a fraction of the time its sorts take.)
+    """
+    n = points.shape[0]
+    order = np.arange(n)
+    spare = np.empty(n, dtype=np.int64)
+    width = 1
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            mid, hi = min(lo + width, n), min(lo + 2 * width, n)
+            i, j, k = lo, mid, lo
+            while i < mid and j < hi:
+                a, b = order[i], order[j]
+                if points[b, 0] < points[a, 0] or (points[b, 0] == points[a, 0] and points[b, 1] < points[a, 1]):
+                    spare[k] = b  # strictly first; equal keys keep the earlier, a
+                    j += 1
+                else:
+                    spare[k] = a
+                    i += 1
+                k += 1
+            spare[k:k + mid - i] = order[i:mid]
+            k += mid - i
+            spare[k:k + hi - j] = order[j:hi]
+        order, spare = spare, order
+        width *= 2
+    return order
+
+
+@kernel
+def extreme_candidates(points):
+    """Sorted indices of the points that can be in a farthest pair: all of them up to 64.
+
+    Past 64, a point stays only if its farthest possible partner, the far
+    corner of the points' bounding box, is at least as far as the farthest
+    of the four extreme points (first of least and greatest x and y) are
+    from each other: every point of a farthest pair does (rounding is
+    monotone, so the bound holds in floating point too). Past 64 survivors,
+    the convex hull's corners of those: every farthest pair is two corners
+    or points coincident with them.
+    """
+    n = points.shape[0]
+    if n <= 64:
+        return np.arange(n)
+    x, y = points[:, 0], points[:, 1]
+    extremes = np.array([np.argmin(x), np.argmax(x), np.argmin(y), np.argmax(y)])
+    reach = 0.0
+    for a in extremes:
+        for b in extremes:
+            reach = max(reach, (x[a] - x[b]) * (x[a] - x[b]) + (y[a] - y[b]) * (y[a] - y[b]))
+    lo_x, hi_x, lo_y, hi_y = x[extremes[0]], x[extremes[1]], y[extremes[2]], y[extremes[3]]
+    keep = np.empty(n, dtype=np.int64)
+    count = 0
+    for i in range(n):
+        far_x = max((x[i] - lo_x) * (x[i] - lo_x), (x[i] - hi_x) * (x[i] - hi_x))
+        far_y = max((y[i] - lo_y) * (y[i] - lo_y), (y[i] - hi_y) * (y[i] - hi_y))
+        if far_x + far_y >= reach:
+            keep[count] = i
+            count += 1
+    kept = keep[:count]
+    return kept if count <= 64 else kept[hull_vertices(points[kept])]
+
+
+@kernel
+def farthest_pair(points):
+    """Indices (i, j), i <= j, of the two points farthest apart.
+
+    Brute force over the candidate pairs (``extreme_candidates``, sorted;
+    of coincident points a tie picks the first, as it would among all
+    points); ties go to the pair that comes first in row-major order.
+    """
+    candidates = extreme_candidates(points)
+    x = points[candidates, 0]
+    y = points[candidates, 1]
+    dx = x[:, None] - x[None, :]
+    dy = y[:, None] - y[None, :]
+    flat = np.argmax(dx * dx + dy * dy)
+    a, b = flat // len(candidates), flat % len(candidates)
+    i, j = candidates[a], candidates[b]
+    return (i, j) if i <= j else (j, i)
+
+
+@kernel
+def _line_fit(points, directions):
+    """``line_fit``, and each point's distance to the segment."""
+    n = points.shape[0]
+    approach_x, approach_y, sum_x, sum_y = 0.0, 0.0, 0.0, 0.0
+    for i in range(n):
+        approach_x += directions[i, 0]
+        approach_y += directions[i, 1]
+        sum_x += points[i, 0]
+        sum_y += points[i, 1]
+    centroid = np.array([sum_x / n, sum_y / n])
+    sxx, syy, sxy = 0.0, 0.0, 0.0
+    for i in range(n):
+        rx, ry = points[i, 0] - centroid[0], points[i, 1] - centroid[1]
+        sxx += rx * rx
+        syy += ry * ry
+        sxy += rx * ry
+    if sxx + syy == 0.0:
+        # coincident points: the wall runs across the motion direction
+        moving = approach_x != 0.0 or approach_y != 0.0
+        theta = np.arctan2(approach_y, approach_x) + np.pi / 2 if moving else 0.0
+    else:
+        # principal axis of the scatter matrix (total least squares)
+        theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+    frame = np.empty((5, 2))
+    frame[0] = centroid
+    direction = frame[1]
+    direction[0], direction[1] = np.cos(theta), np.sin(theta)
+    normal = frame[2]
+    normal[0], normal[1] = -direction[1], direction[0]
+    if normal[0] * approach_x + normal[1] * approach_y < 0.0:
+        normal[0], normal[1] = -normal[0], -normal[1]
+    t_min, t_max = np.inf, -np.inf
+    for i in range(n):
+        t = (points[i, 0] - centroid[0]) * direction[0] + (points[i, 1] - centroid[1]) * direction[1]
+        t_min, t_max = min(t_min, t), max(t_max, t)
+    frame[START] = centroid + t_min * direction
+    frame[END] = centroid + t_max * direction
+    distances = segment_distance(points, frame[START], frame[END])
+    return LineFit(frame, t_max - t_min, np.sum(distances)), distances
+
+
+@kernel
+def line_fit(points, directions):
+    """Total-least-squares segment through the points (4.1.1).
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 2)
+    directions : ndarray, shape (n, 2)
+        The robot's motion at each point; the normal points along their sum
+        (4.2.1), and coincident points give a segment across it (+x when it
+        is zero).
+
+    Returns
+    -------
+    LineFit
+        ``frame`` (5, 2): rows ``CENTROID``, ``DIRECTION``, ``NORMAL``,
+        ``START``, ``END`` (one array: each array a kernel returns costs a
+        conversion); ``length``, the segment's [m]; ``residual``, the sum of
+        the point distances to the segment, first term of Eq. (3) [m].
+    """
+    return _line_fit(points, directions)[0]
+
+
+@kernel
+def circumcenter(a, b, c):
+    """Centre of the circle through three non-collinear points."""
+    b, c = b - a, c - a
+    d = 2.0 * (b[0] * c[1] - b[1] * c[0])
+    bb, cc = b[0] * b[0] + b[1] * b[1], c[0] * c[0] + c[1] * c[1]
+    return a + np.array([(c[1] * bb - b[1] * cc) / d, (b[0] * cc - c[0] * bb) / d])
+
+
+@kernel
+def arc_distance(points, center, radius, start_angle, sweep, straight, ends):
+    """Distance from each point to an arc [m]: radial within the extents, else to the nearer end.
+
+    A straight arc is the segment between its ends.
+    """
+    if straight:
+        return segment_distance(points, ends[0], ends[1])
+    out = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        rx, ry = points[i, 0] - center[0], points[i, 1] - center[1]
+        out[i] = _arc_point_distance(points[i, 0], points[i, 1], np.hypot(rx, ry), np.arctan2(ry, rx),
+                                     radius, start_angle, sweep, ends)
+    return out
+
+
+@kernel
+def _arc_point_distance(px, py, norm, angle, radius, start_angle, sweep, ends):
+    """One point's distance to a curved arc, from its distance ``norm`` to the centre and its ``angle`` there."""
+    if np.mod(angle - start_angle, TWO_PI) <= sweep:
+        return np.abs(norm - radius)
+    return np.minimum(np.hypot(px - ends[0, 0], py - ends[0, 1]), np.hypot(px - ends[1, 0], py - ends[1, 1]))
+
+
+@kernel
+def arc_parameter(points, center, radius, start_angle, straight, ends):
+    """Arc length from the start of an arc to each point's angle [m] (along the chord when straight)."""
+    if straight:
+        cx, cy = ends[1, 0] - ends[0, 0], ends[1, 1] - ends[0, 1]
+        norm = np.hypot(cx, cy)
+        if norm == 0.0:
+            return np.zeros(points.shape[0])
+        return (points[:, 0] - ends[0, 0]) * (cx / norm) + (points[:, 1] - ends[0, 1]) * (cy / norm)
+    return radius * np.mod(np.arctan2(points[:, 1] - center[1], points[:, 0] - center[0]) - start_angle, TWO_PI)
+
+
+@kernel
+def line_parameter(points, start, direction):
+    """Position of each point's projection along a segment from ``start`` [m]."""
+    return (points[:, 0] - start[0]) * direction[0] + (points[:, 1] - start[1]) * direction[1]
+
+
+@kernel
+def _arc_fit(points, directions):
+    """``arc_fit``, each point's distance to the arc and its angle about the centre (0 when straight)."""
+    n = points.shape[0]
+    i, j = farthest_pair(points)
+    p, q = points[i].copy(), points[j].copy()
+    chord = q - p
+    chord_length = np.hypot(chord[0], chord[1])
+    k = 0
+    off = 0.0
+    if chord_length > 0.0:
+        for m in range(n):
+            offset = np.abs(((points[m, 0] - p[0]) * -chord[1] + (points[m, 1] - p[1]) * chord[0]) / chord_length)
+            if offset > off:
+                k, off = m, offset
+    if chord_length == 0.0 or off <= COLLINEAR_TOLERANCE * chord_length:
+        ends = np.empty((2, 2))
+        ends[0], ends[1] = p, q
+        radius = np.inf if chord_length > 0.0 else 0.0
+        distances = segment_distance(points, p, q)
+        return (ArcFit(0.5 * (p + q), radius, 0.0, 0.0, False, True, ends, chord_length, np.sum(distances)),
+                distances, np.zeros(n))
+    r = points[k].copy()
+    center = circumcenter(p, q, r)
+    radius = (np.hypot(p[0] - center[0], p[1] - center[1]) + np.hypot(q[0] - center[0], q[1] - center[1])
+              + np.hypot(r[0] - center[0], r[1] - center[1])) / 3.0
+    raw, norm = np.empty(n), np.empty(n)
+    facing = 0.0
+    for m in range(n):
+        rx, ry = points[m, 0] - center[0], points[m, 1] - center[1]
+        raw[m], norm[m] = np.arctan2(ry, rx), np.hypot(rx, ry)
+        facing += directions[m, 0] * rx / norm[m] + directions[m, 1] * ry / norm[m]
+    angles = np.sort(np.mod(raw, TWO_PI))
+    gaps = np.empty(len(angles))
+    gaps[:-1] = angles[1:] - angles[:-1]
+    gaps[-1] = angles[0] + TWO_PI - angles[-1]
+    widest = np.argmax(gaps)
+    start_angle = angles[(widest + 1) % len(angles)]
+    sweep = TWO_PI - gaps[widest]
+    # moving outwards into the constraint means the robot is inside the circle
+    inside = facing >= 0.0
+    end_angle = start_angle + sweep
+    ends = np.empty((2, 2))
+    ends[0, 0], ends[0, 1] = center[0] + radius * np.cos(start_angle), center[1] + radius * np.sin(start_angle)
+    ends[1, 0], ends[1, 1] = center[0] + radius * np.cos(end_angle), center[1] + radius * np.sin(end_angle)
+    distances = np.empty(n)
+    for m in range(n):
+        distances[m] = _arc_point_distance(points[m, 0], points[m, 1], norm[m], raw[m], radius, start_angle,
+                                           sweep, ends)
+    return (ArcFit(center, radius, start_angle, sweep, inside, False, ends, radius * sweep, np.sum(distances)),
+            distances, raw)
+
+
+@kernel
+def arc_fit(points, directions):
+    """The arc through three characteristic points, with its extents (4.1.2).
+
+    The two points farthest apart, the point farthest
+    from the line through them, the circle through these three; the largest
+    angular gap between neighbouring points is the missing section. When no
+    point lies off the chord by more than ``COLLINEAR_TOLERANCE`` times its
+    length the arc is the straight chord (a point when the chord is empty).
+
+    Returns
+    -------
+    ArcFit
+        ``center`` (2,), the chord's mid-point when straight [m];
+        ``radius``, ``start_angle``, ``sweep``: ``inf`` (0 for a point), 0, 0
+        when straight; ``inside``, ``straight`` (bool); ``ends`` (2, 2), the
+        end-points [m]; ``length``, ``radius * sweep`` (the chord's length when
+        straight) [m]; ``residual``, the sum of the point distances to the
+        arc, first term of Eq. (3) [m].
+    """
+    return _arc_fit(points, directions)[0]
+
+
+@kernel
+def cubic_normal_equations(x, y, degree=3):
+    """The normal equations of Eq. (16) for ``y = a x^3 + b x^2 + c x + d``.
+
+    Row ``r`` of the system is ``sum_i x_i^r (a x_i^3 + b x_i^2 + c x_i + d) =
+    sum_i x_i^r y_i`` for ``r = 0 .. 3``, exactly as Eq. (16) prints it.
+    A lower ``degree`` drops the highest powers (used when fewer than four
+    distinct x values make Eq. (16) singular).
+
+    Returns
+    -------
+    matrix : ndarray, shape (degree + 1, degree + 1)
+    rhs : ndarray, shape (degree + 1,)
+        Unknowns ordered from the highest power down, as in Eq. (16).
+    """
+    size = degree + 1
+    moments = np.empty(2 * degree + 1)
+    power = np.ones_like(x)
+    rhs = np.empty(size)
+    for k in range(2 * degree + 1):  # sum_i x_i^k, and sum_i x_i^k y_i for the rows
+        moments[k] = np.sum(power)
+        if k < size:
+            rhs[k] = np.sum(y * power)
+        power = power * x
+    matrix = np.empty((size, size))
+    for row in range(size):
+        for column in range(size):
+            matrix[row, column] = moments[row + degree - column]
+    return matrix, rhs
+
+
+@kernel
+def cubic_distance(points, samples):
+    """Minimum distance from each point to the sample points of a cubic [m] (4.1.3).
+
+    When the samples' x never decreases (``cubic_fit`` spaces them evenly
+    along x; checked here), the samples are visited outwards from the point's
+    x, each way only while the squared gap in x alone is below the least
+    squared distance found: a sample beyond is at least that far (rounding is
+    monotone), so the minimum is the one over all samples, to the bit.
+    Otherwise every sample is visited.
+    """
+    sx, sy = samples[:, 0], samples[:, 1]
+    m = sx.shape[0]
+    ordered = True
+    for j in range(1, m):
+        if sx[j] < sx[j - 1]:
+            ordered = False
+            break
+    nearest = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        px, py = points[i, 0], points[i, 1]
+        first = np.searchsorted(sx, px) if ordered else 0  # (the first sample with x >= px)
+        least = np.inf
+        for j in range(first, m):
+            dx = px - sx[j]
+            gap = dx * dx
+            if ordered and gap >= least:
+                break
+            dy = py - sy[j]
+            least = min(least, gap + dy * dy)
+        for j in range(first - 1, -1, -1):  # (none unless ordered)
+            dx = px - sx[j]
+            gap = dx * dx
+            if gap >= least:
+                break
+            dy = py - sy[j]
+            least = min(least, gap + dy * dy)
+        nearest[i] = np.sqrt(least)
+    return nearest
+
+
+@kernel
+def cubic_evaluate(coefficients_u, x0, scale, x):
+    """f(x) of Eq. (15) from the coefficients in ``u = (x - x0) / scale`` [m]."""
+    u = (x - x0) / scale
+    a, b, c, d = coefficients_u[0], coefficients_u[1], coefficients_u[2], coefficients_u[3]
+    return ((a * u + b) * u + c) * u + d
+
+
+@kernel
+def _distinct_up_to(values, most):
+    """How many distinct values ``values`` holds, counting no further than ``most``."""
+    seen = np.empty(most)
+    count = 0
+    for value in values:
+        new = True
+        for c in range(count):
+            new = new and seen[c] != value
+        if new:
+            seen[count] = value
+            count += 1
+            if count == most:
+                break
+    return count
+
+
+@kernel
+def cubic_samples(coefficients, x0, scale, x_min, x_max):
+    """The cubic's ``DISTANCE_SAMPLES`` samples (its distance function) and its length by ``LENGTH_CHORDS`` chords.
+
+    Of ``y = cubic_evaluate(coefficients, x0, scale, x)`` between the extents
+    (4.1.3): the samples evenly spaced in x, shape (``DISTANCE_SAMPLES``, 2),
+    and the sum of the chords [m].
+    """
+    samples = np.empty((DISTANCE_SAMPLES, 2))
+    samples[:, 0] = np.linspace(x_min, x_max, DISTANCE_SAMPLES)
+    samples[:, 1] = cubic_evaluate(coefficients, x0, scale, samples[:, 0])
+    cx = np.linspace(x_min, x_max, LENGTH_CHORDS + 1)
+    cy = cubic_evaluate(coefficients, x0, scale, cx)
+    return samples, np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
+
+
+@kernel
+def _cubic_fit(points):
+    """``cubic_fit``, and each point's distance to the samples."""
+    x, y = points[:, 0], points[:, 1]
+    n = points.shape[0]
+    x0 = np.sum(x) / n
+    scale = np.max(np.abs(x - x0))
+    scale = scale if scale > 0.0 else 1.0
+    u = (x - x0) / scale
+    degree = _distinct_up_to(u, 4) - 1
+    coefficients = np.zeros(4)
+    if degree == 0:
+        coefficients[3] = np.sum(y) / n
+    else:
+        matrix, rhs = cubic_normal_equations(u, y, degree)
+        try:
+            solution = np.linalg.solve(matrix, rhs)
+        except Exception:  # distinct x closer than rounding: least squares
+            solution = np.linalg.lstsq(matrix, rhs, -1.0)[0]
+        coefficients[3 - degree:] = solution
+    i, j = farthest_pair(points)
+    x_min, x_max = min(x[i], x[j]), max(x[i], x[j])
+    samples, length = cubic_samples(coefficients, x0, scale, x_min, x_max)
+    distances = cubic_distance(points, samples)
+    return CubicFit(coefficients, x0, scale, x_min, x_max, samples, length, np.sum(distances)), distances
+
+
+@kernel
+def cubic_fit(points):
+    """Least-squares cubic of Eq. (16) in the centred, scaled x, with its extents (4.1.3).
+
+    Returns
+    -------
+    CubicFit
+        ``coefficients_u`` (4,), (a, b, c, d) in ``u = (x - x0) / scale``;
+        ``x0``, ``scale``, ``x_min``, ``x_max``: the mean x, the largest
+        ``|x - x0|`` (1 when 0), and the x of the farthest pair [m];
+        ``samples`` (``DISTANCE_SAMPLES``, 2), evenly spaced points of the segment (the
+        distance function); ``length``, the sum of ``LENGTH_CHORDS`` chords [m];
+        ``residual``, the sum of the point distances to the samples, first
+        term of Eq. (3) [m].
+    """
+    return _cubic_fit(points)[0]
+
+
+@kernel
+def primitive_error(residual, length, n, beta):
+    """Eq. (3): err_j = residual + beta * length / n_j, with the residual the sum of the points' distances.
+
+    The one evaluation of Eq. (3): ``FittedPrimitive.error``, the compiled
+    scoring (``scoring.fit_error``) and the literal ``model.primitive_errors`` all call it.
+    """
+    return residual + beta * length / n
+
+
+@kernel
+def central_half(n):
+    """First and last position, in order along a primitive of n points, of its central half (4.2.4)."""
+    lo = n // 4
+    return lo, max(min(-(-3 * n // 4) - 1, n - 2), lo)
+
+
+@kernel
+def split_order(kind, points, directions):
+    """Where the primitive of ``kind`` fitted to the points divides at its largest deviation (4.2.4).
+
+    One fit gives the order along the primitive (a line's or an arc's
+    parameter, a cubic's x) and each point's distance to it; the cut is at
+    the farthest point of the central half. The one definition of the split
+    for the 2-D kinds: their ``split_order`` method (which
+    ``operations.split_at_deviation`` calls) and the compiled scoring use it.
+
+    Returns
+    -------
+    order : ndarray of int
+        The points in order along the primitive (stable).
+    cut : int
+        Position in ``order`` of the last point of the first part.
+    """
+    if kind == LINE:
+        line, distances = _line_fit(points, directions)
+        along = line_parameter(points, line.frame[START], line.frame[DIRECTION])
+    elif kind == ARC:
+        arc, distances, angles = _arc_fit(points, directions)
+        if arc.straight:
+            along = arc_parameter(points, arc.center, arc.radius, arc.start_angle, arc.straight, arc.ends)
+        else:  # arc_parameter's arithmetic on the angles the fit measured
+            along = arc.radius * np.mod(angles - arc.start_angle, TWO_PI)
+    else:
+        distances = _cubic_fit(points)[1]
+        along = points[:, 0].copy()
+    return deviation_cut(along, distances)
+
+
+@kernel
+def deviation_cut(along, distances):
+    """The points' order by ``along`` (stable) and the position in it of the farthest point of the central half.
+
+    The split of 4.2.4 from each point's position along a primitive and its
+    distance to it: the farthest point toward the middle ends the first part.
+    """
+    order = np.argsort(along, kind="mergesort")
+    lo, hi = central_half(along.shape[0])
+    return order, lo + np.argmax(distances[order[lo:hi + 1]])
