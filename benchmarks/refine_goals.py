@@ -26,7 +26,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 
 from cmaplib.method.identify import REFINE_EVERY  # noqa: E402
-from cmaplib.replication.experiment import RunSettings, run_identification
+from cmaplib.replication.experiment import RunSettings, run_identification  # noqa: E402
 from cmaplib.replication.outputs import save_table  # noqa: E402
 from cmaplib.replication.warmup import warm_up  # noqa: E402
 
