@@ -125,7 +125,7 @@ def test_the_boundaries_cap_the_spacing_at_two_eps_plus_the_loss_times_the_mean_
     explorer.traced.add(line[-1], line[-1] + [10.0, 0.0], 0.3)  # 10.3 m on one primitive: above the cap of 0.1 m
     assert explorer.spacing_at(line[-1]) == pytest.approx(0.1)
     off = Explorer([0.0, 1.0], 0.25, identifier, boundary_loss=np.inf)
-    assert off._model_spacing(line[-1]) == pytest.approx(0.1)
+    assert off.spacing_at(line[-1]) == pytest.approx(0.1)
     for bad in (0.0, -0.03, np.nan):
         with pytest.raises(InputError, match="boundary_loss"):
             Explorer([0.0, 0.0], 0.25, identifier, boundary_loss=bad)

@@ -124,7 +124,7 @@ def test_the_explorer_never_raises_on_generated_buildings(tmp_path, seed):
     space, known = controller.space, controller.explorer.known
     assert all(space.is_free(path).all() for path in stream.paths if path is not None)  # (it stayed inside)
     # at a plan, everything it marks lies on its planning grid: nothing falls outside it
-    known.state(controller.explorer.position, controller.explorer.traced)
+    known.plan_state(controller.explorer.position, controller.explorer.traced)
     grid = known.grid
     for points in (known.moved(), np.array(known.bumps).reshape(-1, 2), np.array(known.given_up).reshape(-1, 2)):
         cells = np.floor((points - grid.origin) / grid.size)

@@ -8,6 +8,7 @@ import pytest
 from cmaplib import ConstraintIdentifier, f_err, reference_identifier
 from cmaplib.errors import InputError
 from cmaplib.method.model import ModelState
+from cmaplib.method.pass_through import PathIndex
 from cmaplib.method.refine import GAIN_TOLERANCE, _ends, _gains, _neighbours, moves
 from cmaplib.replication.experiment import RunSettings, run_identification, simulate
 
@@ -103,7 +104,7 @@ def test_refinement_does_not_merge_across_a_path_the_robot_took():
     # without the path the refinement would join them again
     again = ConstraintIdentifier(alpha=0.5, primitives="lines", refine=1).fit(points)
     again.partial_fit([1.5, -1.0], direction=[0, -1], path=[[1.5, 1.0], [1.5, -1.0]])
-    again._paths.clear()
+    again._paths = PathIndex()
     again._settled.clear()
     again.refine_model(whole=True)
     assert again.model_.distance([[1.5, 0.0]])[0] < 0.01
@@ -144,3 +145,28 @@ def test_the_exploring_controller_refines_as_it_goes():
     assert rows[-1]["refined"] > 0 and identifier.n_refined_ == rows[-1]["refined"]
     assert rows[-1]["f_err"] == pytest.approx(f_err(identifier.primitives_, 0.002, 0.1), abs=1e-9)
     assert len(greedy) == len(rows)
+
+
+def test_the_growing_path_index_answers_as_a_scan_of_every_path_with_the_rule():
+    # the forced split's rule, literally, for each primitive and path: the path meets it, both ends beyond eps
+    import shapely
+
+    from cmaplib.method.primitives import PRIMITIVE_TYPES
+
+    rng = np.random.default_rng(12)
+    paths = [np.cumsum(rng.normal(scale=0.6, size=(rng.integers(2, 5), 2)), axis=0) + rng.uniform(0, 8, 2)
+             for _ in range(70)]
+    index, added = PathIndex(), []
+    for batch in (paths[:1], paths[1:4], paths[4:5], paths[5:40], paths[40:]):  # (levels merged and not)
+        index.extend(batch + [None, np.zeros((1, 2))])  # (a path of fewer than two vertices is left out)
+        added += batch
+        assert len(index) == len(added)
+        for trial in range(25):
+            kind = ("line", "arc", "cubic")[trial % 3]
+            points = rng.uniform(0, 8, 2) + np.c_[np.linspace(0, 1.5, 6), 0.2 * rng.normal(size=6)]
+            primitive = PRIMITIVE_TYPES[kind].from_points(points, np.ones_like(points))
+            eps = float(rng.choice([0.0, 0.05, 0.5]))
+            literal = any(shapely.intersects(primitive.geometry, shapely.linestrings(p))
+                          and not np.any(primitive.distance(p[[0, -1]]) <= eps) for p in added)
+            assert index.passes_any([primitive], eps) == literal
+    assert not index.passes_any([PRIMITIVE_TYPES["line"].from_points(np.zeros((1, 2)), np.ones((1, 2)))], 0.0)

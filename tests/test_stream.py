@@ -61,7 +61,7 @@ def test_write_is_atomic(tmp_path, monkeypatch):
     stream = make_controller("random", space, seed=4).run(20)
     target = tmp_path / "s.csv"
     target.write_text("x,y\n0,0\n")
-    import cmaplib.formats.stream as module
+    import cmaplib.atomic as module
 
     def explode(*args, **kwargs):
         raise OSError("disk full")

@@ -26,9 +26,11 @@ import numpy as np
 import shapely
 
 from ..errors import InputError
+from . import pass_through
 from .model import ConstraintModel, ModelState
 from .neighbours import NEIGHBOURS
 from .operations import Change, expand, split_at_parameter
+from .pass_through import PathIndex, path_ends
 from .periodic import as_period
 from .primitives import PRIMITIVE_TYPES, primitive_set
 from .refine import refine
@@ -200,7 +202,7 @@ class ConstraintIdentifier:
         use_path = path is not None and self.forced_split and d == 2
         forced = self._forced_splits(path) if use_path else 0
         if use_path and self._refine_every:
-            self._paths.append(np.array(path, dtype=float).reshape(-1, 2))
+            self._paths.add(path)
         neighbours = self._closest(point)
         every = self.record == "candidates"
         candidates, scores = self._scorer.candidates(self._state, neighbours, point, direction, every)
@@ -319,7 +321,7 @@ class ConstraintIdentifier:
         self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
         self._refine_every = _refine_every(self.refine, self._period)
         self._refined_at = None  # the model state's changes at the last refinement
-        self._paths = []  # the robot's paths, which the refinement must not merge across (4.2.4)
+        self._paths = PathIndex()  # the robot's paths, which the refinement must not merge across (4.2.4)
         self._settled = {}  # what the refinement need not try again (cmaplib.refine.refine)
         self.n_points_ = 0
         self.n_forced_splits_ = 0
@@ -353,12 +355,9 @@ class ConstraintIdentifier:
         passed, undecided = self._state.neighbours.crossings(self._state, path, self.eps)
         if not passed and not undecided:
             return 0
-        ends = path[::len(path) - 1]  # the first and the last point
         travelled = shapely.linestrings(path)
         if undecided:
-            meets = shapely.intersects([primitives[i].geometry for i in undecided], travelled)
-            passed = sorted(passed + [i for i, meet in zip(undecided, meets.tolist())
-                                      if meet and not np.any(primitives[i].distance(ends) <= self.eps)])
+            passed = sorted(passed + pass_through.passed(primitives, undecided, travelled, path_ends(path), self.eps))
         count = 0
         for index in passed:
             primitive = primitives[index]

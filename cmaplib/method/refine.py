@@ -35,10 +35,10 @@ import heapq
 import itertools
 
 import numpy as np
-import shapely
 
 from ..compiled import kernel
 from .operations import Change
+from .pass_through import PathIndex
 from .primitives import PRIMITIVE_TYPES
 from .scoring import error_lower_bound, fit_error
 
@@ -70,9 +70,9 @@ def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: 
         Order keys of the primitives to start from (the work set; each
         applied change adds its new primitives and their neighbours);
         every primitive by default.
-    paths : sequence of ndarray, optional
+    paths : PathIndex or sequence of ndarray, optional
         The robot's paths so far (polylines); a change whose primitives one
-        passes through is not applied.
+        passes through (:mod:`cmaplib.method.pass_through`) is not applied.
     eps : float
         Of the forced split's rule.
     settled : dict, optional
@@ -96,7 +96,7 @@ def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: 
     start = alive if keys is None else {k for k in keys if k in alive}
     heap = sorted(start)
     queued = set(heap)
-    crossed = _PathTest(paths, eps)
+    recorded = paths if isinstance(paths, PathIndex) else PathIndex(paths)
     applied = 0
     while heap:
         key = heapq.heappop(heap)
@@ -117,7 +117,7 @@ def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: 
             # the steepest first: the k-th proposal built
             removed, parts = next(itertools.islice(_proposals(state, index, kinds, alpha, others, ends), k, None))[2:]
             added = tuple(PRIMITIVE_TYPES[kind].from_arrays(points, directions) for kind, points, directions in parts)
-            if not crossed(added):
+            if not recorded.passes_any(added, eps):
                 change = Change(removed, added)
                 break
         if change is None:
@@ -278,31 +278,6 @@ def move_gains(kinds, code, points, directions, held, ends, order, cut, near_poi
         added += fit_error(kinds[k], points[second], directions[second], beta)
         gains[at + k] = added - held + alpha
     return gains
-
-
-class _PathTest:
-    """Whether a recorded path passes through any of some primitives (the forced split's rule, 4.2.4)."""
-
-    def __init__(self, paths, eps: float):
-        paths = [np.asarray(p, dtype=float) for p in (paths or ()) if p is not None and len(p) >= 2]
-        self.eps = eps
-        self.ends = [p[::len(p) - 1] for p in paths]
-        self.lines = self.tree = None
-        if paths:  # (paths of any lengths: one array of vertices, and the path each belongs to)
-            which = np.repeat(np.arange(len(paths)), [len(p) for p in paths])
-            self.lines = shapely.linestrings(np.vstack(paths), indices=which)
-            self.tree = shapely.STRtree(self.lines)
-
-    def __call__(self, primitives) -> bool:
-        if self.tree is None:
-            return False
-        for primitive in primitives:
-            if primitive.n_points < 2 or primitive.dimension != 2:
-                continue
-            for i in self.tree.query(primitive.geometry, predicate="intersects").tolist():
-                if not np.any(primitive.distance(self.ends[i]) <= self.eps):
-                    return True
-        return False
 
 
 def _lower_bound(kind: str, points: np.ndarray, beta: float) -> float:
