@@ -49,7 +49,8 @@ from .formats.stream import read_stream
 from .method.identify import REFINE_EVERY
 from .method.operations import OPERATION_SETS
 from .method.primitives import PRIMITIVE_SETS
-from .replication.experiment import PAPER_DEFAULTS, RunSettings, measure_map, replayed, run_identification, simulate_to
+from .paper import DEFAULTS
+from .replication.experiment import RunSettings, measure_map, replayed, run_identification, simulate_to
 from .sim import load_world, robot_space
 from .sim.controllers import CONTACT_MODELS, CONTROLLERS
 
@@ -84,9 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--points", type=_positive_int, default=points_default)
         sub.add_argument("--seed", type=int, default=0)
         sub.add_argument("--controller", choices=sorted(CONTROLLERS), default="random")
-        sub.add_argument("--robot-radius", type=float, default=PAPER_DEFAULTS["robot_radius"])
+        sub.add_argument("--robot-radius", type=float, default=DEFAULTS["robot_radius"])
         sub.add_argument("--contact-model", choices=CONTACT_MODELS, default="stepping")
-        sub.add_argument("--step", type=float, default=PAPER_DEFAULTS["step"])
+        sub.add_argument("--step", type=float, default=DEFAULTS["step"])
         sub.add_argument("--start", type=float, nargs=2, metavar=("X", "Y"), default=None)
         sub.add_argument("--min-obstacle-area", type=float, default=0.0, metavar="A",
                          help="map_server maps: make occupied specks smaller than A m^2 free (default 0: keep them)")
@@ -113,9 +114,9 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--operations", choices=sorted(OPERATION_SETS), default=None,
                        help="default: E in 2-D, table2 in 3-D")
     ident.add_argument("--periodic", action="store_true", help="3-D: treat theta as periodic (no seam)")
-    ident.add_argument("--alpha", type=float, default=PAPER_DEFAULTS["alpha"])
-    ident.add_argument("--beta", type=float, default=PAPER_DEFAULTS["beta"])
-    ident.add_argument("--eps", type=float, default=PAPER_DEFAULTS["eps"])
+    ident.add_argument("--alpha", type=float, default=DEFAULTS["alpha"])
+    ident.add_argument("--beta", type=float, default=DEFAULTS["beta"])
+    ident.add_argument("--eps", type=float, default=DEFAULTS["eps"])
     ident.add_argument("--refine", type=_positive_int, nargs="?", const=REFINE_EVERY, default=0, metavar="K",
                        help=f"beyond the paper: refine every K points and at the end (K = {REFINE_EVERY})")
     ident.add_argument("--json", action="store_true", help="print one JSON object")

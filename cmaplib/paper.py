@@ -1,8 +1,8 @@
-"""Every number the paper states, in one place, for the notebooks and the summary."""
+"""Every number the paper states, in one place: its settings (the defaults everywhere) and its results."""
 
 from __future__ import annotations
 
-__all__ = ["PAPER", "PAPER_MAPS", "paper_map"]
+__all__ = ["PAPER", "PAPER_MAPS", "DEFAULTS", "paper_map"]
 
 #: The paper's numbers by key. Values are as printed; "max" means "less than".
 PAPER = {
@@ -24,6 +24,7 @@ PAPER = {
     "beta": {"where": "Section 4.2", "value": 0.1, "text": "beta = 0.1"},
     "eps": {"where": "Section 4.2", "value": 0.01, "text": "eps = 0.01 m (0.01 m steps)"},
     "robot_diameter": {"where": "Section 4.2", "value": 1.0, "text": "robot diameter 1 m"},
+    "step": {"where": "Section 4.2", "value": 0.01, "text": "robot motion simulated in steps of 0.01 m"},
     "alpha_range": {"where": "Eq. (8)", "value": (0.1, 1.0), "text": "0.1 eps <= alpha <= eps"},
     "beta_rule": {"where": "Eq. (14)", "value": 50, "text": "beta ~ 50 alpha"},
     "fig5": {"where": "Fig. 5",
@@ -44,6 +45,11 @@ PAPER = {
     "room3dof_points_3d": {"where": "Section 5.3", "value": 500, "text": "3-D model after 500 points"},
     "room3dof_points_2d": {"where": "Section 5.3", "value": 350, "text": "complete 2-D model after 350 points"},
 }
+
+#: The paper's settings (Section 4.2), the one place they are written: the defaults of the identifier
+#: (``ConstraintIdentifier``), of a run (``RunSettings``) and of the command line.
+DEFAULTS = {"alpha": PAPER["alpha"]["value"], "beta": PAPER["beta"]["value"], "eps": PAPER["eps"]["value"],
+            "robot_radius": PAPER["robot_diameter"]["value"] / 2.0, "step": PAPER["step"]["value"]}
 
 #: The worlds of the paper's two maps (Figs. 3 and 4) and the prefix of their keys in ``PAPER``.
 PAPER_MAPS = {"aaai1994": "aaai", "nmah": "nmah"}

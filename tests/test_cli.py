@@ -86,7 +86,7 @@ def test_replay_gives_the_same_model_as_simulating(capsys, tmp_path):
          "cmap: error: nowhere.csv: file = 'nowhere.csv': cannot read"),
         (["identify", "fig1_office", "--robot-radius", "5"], "robot_radius = 5.0: the robot fits nowhere"),
         (["identify", "fig1_office", "--controller", "explore", "--boundary-loss", "0"],
-         "cmap: error: parameters: boundary_loss = 0.0: must be a positive share (inf: off)"),
+         "cmap: error: parameters: boundary_loss = 0.0: must be a number > 0 (inf: off)"),
     ],
 )
 def test_bad_input_is_one_line_and_status_2(capsys, args, expected):

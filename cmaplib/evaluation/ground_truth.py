@@ -42,6 +42,7 @@ from scipy.spatial import cKDTree
 
 from ..method.model import ConstraintModel, map_bytes, primitive_errors
 from ..method.primitives import PRIMITIVE_TYPES, LineSegment, primitive_set
+from ..paper import DEFAULTS
 from .quality import SAMPLE_SPACING, constraint_samples
 
 __all__ = ["ConstraintPiece", "constraint_pieces", "assign_points", "ground_truth_model",
@@ -304,7 +305,7 @@ def _as_stream(points, directions):
     return points, directions
 
 
-def ground_truth_model(space, points, directions=None, alpha: float = 0.002, beta: float = 0.1,
+def ground_truth_model(space, points, directions=None, alpha: float = DEFAULTS["alpha"], beta: float = DEFAULTS["beta"],
                        primitives="lines+arcs+cubics", assignment=None) -> ConstraintModel:
     """The ground-truth assignment model of a 2-D stream (see the module docstring).
 

@@ -35,6 +35,7 @@ from ..atomic import atomic_write_text
 from ..errors import InputError
 from ..method.model import ConstraintModel
 from ..method.primitives import PRIMITIVE_TYPES
+from ..parameters import admits, check
 from ..version import __version__
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "SavedMap", "write_map", "read_map", "map_document", "model_from_document"]
@@ -156,8 +157,8 @@ def model_from_document(document, source: str = "map") -> SavedMap:
     if document.get("format_version") != FORMAT_VERSION:
         raise InputError(source, "format_version", document.get("format_version"),
                          f"this cmaplib ({__version__}) reads format version {FORMAT_VERSION}")
-    alpha = _number(document, "alpha", source, positive=True)
-    beta = _number(document, "beta", source, positive=True, zero=True)
+    alpha = _number(document, "alpha", source)
+    beta = _number(document, "beta", source)
     features = document.get("features")
     if not isinstance(features, list):
         raise InputError(source, "features", type(features).__name__, "must be a list of Features")
@@ -179,7 +180,7 @@ def model_from_document(document, source: str = "map") -> SavedMap:
     return SavedMap(model=model, eps=_optional_number(document, "eps", source),
                     robot_radius=_optional_number(document, "robot_radius", source),
                     world=document.get("world"),
-                    min_obstacle_area=_optional_number(document, "min_obstacle_area", source, zero=True),
+                    min_obstacle_area=_optional_number(document, "min_obstacle_area", source),
                     period=period, points_seen=points_seen, with_points=with_points,
                     f_err=_number(document, "f_err", source), source=source)
 
@@ -312,12 +313,13 @@ def _is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
-def _number(document, name: str, source: str, positive=False, zero=False) -> float:
+def _number(document, name: str, source: str) -> float:
+    """The map's number ``name`` (decoded: "inf" is inf), checked against ``parameters.CONSTRAINTS``."""
     value = _decode(document.get(name))
-    if not _is_number(value) or not math.isfinite(value) or (positive and (value < 0 or (value == 0 and not zero))):
-        raise InputError(source, name, document.get(name), "must be a finite number" + (" > 0" if positive else ""))
+    if not admits(name, value):
+        check(source, name, document.get(name))  # (raises, naming the value as written)
     return float(value)
 
 
-def _optional_number(document, name: str, source: str, zero: bool = False):
-    return None if document.get(name) is None else _number(document, name, source, positive=True, zero=zero)
+def _optional_number(document, name: str, source: str):
+    return None if document.get(name) is None else _number(document, name, source)

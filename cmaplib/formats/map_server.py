@@ -1,4 +1,9 @@
-"""A saved map as a map_server occupancy grid (PGM + YAML) of the configuration space.
+"""ROS map_server occupancy grids (YAML + image), read and written; a saved map as such a grid.
+
+:func:`read_grid` reads any map_server map (a building's SLAM map: the
+worlds of ``environments/`` and ``cmap identify building.yaml``);
+:func:`write_grid` writes one. A saved map is written as a grid of the
+configuration space (:func:`write_map_server`):
 
 The grid is of the robot's *centre*: a cell is occupied where a constraint
 primitive passes (the primitives are constraints on the centre, not
@@ -25,12 +30,15 @@ import io
 from pathlib import Path
 
 import numpy as np
+import yaml
+from PIL import Image
 from scipy import ndimage
 
 from ..atomic import atomic_write_text
 from ..errors import InputError
+from ..parameters import check
 
-__all__ = ["OCCUPIED", "FREE", "UNKNOWN", "rasterise", "write_map_server", "grid_image", "write_grid"]
+__all__ = ["OCCUPIED", "FREE", "UNKNOWN", "rasterise", "write_map_server", "grid_image", "write_grid", "read_grid"]
 
 #: map_server's trinary grey levels (``mode: trinary``).
 OCCUPIED, FREE, UNKNOWN = 0, 254, 205
@@ -152,3 +160,53 @@ def write_grid(image: np.ndarray, yaml_path, resolution: float, origin=(0.0, 0.0
         f"resolution: {float(resolution)!r}", f"origin: [{float(origin[0])!r}, {float(origin[1])!r}, 0.0]",
         "negate: 0", "occupied_thresh: 0.65", "free_thresh: 0.196", ""]))
     return yaml_path, pgm
+
+
+def read_grid(path) -> tuple[np.ndarray, float, tuple[float, float]]:
+    """A map_server map's free cells (row 0 at the top), its resolution [m] and origin (x, y) [m].
+
+    A cell is free when its occupancy probability is below ``free_thresh``
+    (occupied and unknown cells are not free).
+
+    Raises
+    ------
+    InputError
+        Naming the file, field and value of anything malformed.
+    """
+    path = Path(path)
+    source = str(path)
+    try:
+        meta = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise InputError(source, "file", f"byte {exc.start}", "not UTF-8 text: not a map_server YAML") from None
+    except yaml.YAMLError as exc:
+        raise InputError(source, "file", path.name, f"not valid YAML ({exc})") from None
+    if not isinstance(meta, dict):
+        raise InputError(source, "file", type(meta).__name__, "expected a map_server mapping")
+    for key in ("image", "resolution", "origin", "occupied_thresh", "free_thresh"):
+        if key not in meta:
+            raise InputError(source, key, None, "missing map_server field")
+    resolution = check(source, "resolution", meta["resolution"])
+    occupied = check(source, "occupied_thresh", meta["occupied_thresh"])
+    free = check(source, "free_thresh", meta["free_thresh"])
+    if free >= occupied:
+        raise InputError(source, "free_thresh", free, f"must be below occupied_thresh ({occupied})")
+    origin = meta["origin"]
+    if not isinstance(origin, list) or len(origin) < 2:
+        raise InputError(source, "origin", origin, "expected [x, y, yaw]")
+    ox, oy = (check(source, "origin", origin[i], f"origin[{i}]") for i in range(2))
+    negate = meta.get("negate", 0)
+    if negate not in (0, 1, True, False):
+        raise InputError(source, "negate", negate, "must be 0 or 1")
+    image_path = (path.parent / str(meta["image"])).resolve()
+    try:
+        with Image.open(image_path) as image:
+            pixels = np.asarray(image.convert("L"), dtype=float)
+    except (OSError, ValueError, SyntaxError) as exc:  # PIL reports a bad header as any of these
+        raise InputError(source, "image", str(meta["image"]), f"cannot read the image ({exc})") from None
+    # map_server: p = (255 - value) / 255 is the occupancy probability (inverted when negate)
+    occupancy = pixels / 255.0 if negate else (255.0 - pixels) / 255.0
+    free_mask = occupancy < free
+    if not free_mask.any():
+        raise InputError(source, "image", str(meta["image"]), "no free cell: the map is all occupied or unknown")
+    return free_mask, resolution, (ox, oy)

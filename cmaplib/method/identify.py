@@ -26,6 +26,8 @@ import numpy as np
 import shapely
 
 from ..errors import InputError
+from ..paper import DEFAULTS
+from ..parameters import check
 from . import pass_through
 from .model import ConstraintModel, ModelState
 from .neighbours import NEIGHBOURS
@@ -132,8 +134,8 @@ class ConstraintIdentifier:
         Changes the refinement applied.
     """
 
-    def __init__(self, alpha=0.002, beta=0.1, eps=0.01, primitives="lines+arcs+cubics",
-                 operations="E", record=False, tie_tolerance=1e-9, forced_split=True, period=None,
+    def __init__(self, alpha=DEFAULTS["alpha"], beta=DEFAULTS["beta"], eps=DEFAULTS["eps"],
+                 primitives="lines+arcs+cubics", operations="E", record=False, tie_tolerance=1e-9, forced_split=True, period=None,
                  scoring="auto", neighbours="auto", refine=False):
         self.alpha = alpha
         self.beta = beta
@@ -422,8 +424,5 @@ def _first_least(scores, tolerance: float) -> int:
 
 
 def _check_parameters(alpha, beta, eps) -> None:
-    for name, value, strict in (("alpha", alpha, True), ("beta", beta, False), ("eps", eps, True)):
-        ok = isinstance(value, (int, float, np.floating)) and np.isfinite(value) and (
-            value > 0 if strict else value >= 0)
-        if not ok:
-            raise InputError("parameters", name, value, f"must be a finite number {'> 0' if strict else '>= 0'}")
+    for name, value in (("alpha", alpha), ("beta", beta), ("eps", eps)):
+        check("parameters", name, value)

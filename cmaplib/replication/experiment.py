@@ -15,18 +15,17 @@ from ..evaluation.quality3d import quality_report_3d
 from ..formats.stream import Stream, StreamWriter, read_stream
 from ..method.identify import ConstraintIdentifier
 from ..method.primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
+from ..paper import DEFAULTS
+from ..parameters import check
 from ..sim import CarSpace, ConfigurationSpace, controller_class, load_world, make_controller, robot_space
 from ..sim.cspace3d import constraint_surface_samples
 from ..sim.explore import BOUNDARY_LOSS
 
-__all__ = ["RunSettings", "simulate", "simulate_to", "controller_of", "replayed", "run_identification", "measure_map",
-           "PAPER_DEFAULTS"]
+__all__ = ["RunSettings", "simulate", "simulate_to", "controller_of", "replayed", "run_identification", "measure_map"]
 
 #: Identified points between two calls of ``run_identification``'s ``progress``.
 PROGRESS_EVERY = 250
 
-#: The paper's settings (Section 4.2): alpha, beta, eps, robot radius, step.
-PAPER_DEFAULTS = {"alpha": 0.002, "beta": 0.1, "eps": 0.01, "robot_radius": 0.5, "step": 0.01}
 #: The periodic axes of each robot's space (``RunSettings.dof`` -> ``period``), for ``periodic``.
 _SPACE_PERIODS = {2: ConfigurationSpace.period, 3: CarSpace.period}
 
@@ -59,13 +58,13 @@ class RunSettings:
     seed: int = 0
     controller: str = "random"
     contact_model: str = "stepping"
-    robot_radius: float = PAPER_DEFAULTS["robot_radius"]
-    step: float = PAPER_DEFAULTS["step"]
+    robot_radius: float = DEFAULTS["robot_radius"]
+    step: float = DEFAULTS["step"]
     primitives: str = "lines+arcs+cubics"
     operations: str = "E"
-    alpha: float = PAPER_DEFAULTS["alpha"]
-    beta: float = PAPER_DEFAULTS["beta"]
-    eps: float = PAPER_DEFAULTS["eps"]
+    alpha: float = DEFAULTS["alpha"]
+    beta: float = DEFAULTS["beta"]
+    eps: float = DEFAULTS["eps"]
     start: tuple | None = None
     replay: str | None = None
     sample_spacing: float = SAMPLE_SPACING
@@ -82,10 +81,10 @@ class RunSettings:
     boundary_loss: float | None = None
 
     def __post_init__(self):
-        if self.trace_spacing is not None and not (np.isfinite(self.trace_spacing) and self.trace_spacing > 0):
-            raise InputError("parameters", "trace_spacing", self.trace_spacing, "must be a positive number of radii")
-        if self.boundary_loss is not None and not self.boundary_loss > 0:
-            raise InputError("parameters", "boundary_loss", self.boundary_loss, "must be a positive share (inf: off)")
+        for name in ("alpha", "beta", "eps", "robot_radius", "step", "min_obstacle_area", "trace_spacing",
+                     "boundary_loss"):
+            if getattr(self, name) is not None:
+                check("parameters", name, getattr(self, name))
         if self.dof not in (2, 3):
             raise InputError("parameters", "dof", self.dof, "must be 2 (circular robot) or 3 (rectangular robot)")
         if any(PRIMITIVE_TYPES[k].dimension != self.dof for k in primitive_set(self.primitives)):

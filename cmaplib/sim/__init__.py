@@ -1,5 +1,6 @@
 """The simulator: worlds, their configuration spaces, and the controllers that explore them."""
 
+from ..paper import DEFAULTS
 from .car import CarSpace, RandomCarController
 from .controllers import (
     CONTACT_MODELS,
@@ -15,7 +16,7 @@ from .space import ConfigurationSpace, configuration_space
 from .world import World, load_world, world_from_grid
 
 
-def robot_space(world: World, dof: int = 2, robot_radius: float = 0.5):
+def robot_space(world: World, dof: int = 2, robot_radius: float = DEFAULTS["robot_radius"]):
     """The configuration space of the paper's robots in ``world``, from the start the world holds.
 
     ``dof=2``: the disc of ``robot_radius`` (Sections 2-4,

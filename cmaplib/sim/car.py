@@ -15,6 +15,7 @@ import shapely
 from ..compiled import kernel
 from ..errors import InputError
 from ..method.primitives.kernels import point_segment_distance
+from ..paper import DEFAULTS
 from .controllers import Controller
 from .space import BORDER, _inside, ring_segments
 from .world import World
@@ -185,7 +186,7 @@ class RandomCarController(Controller):
     #: Bisections of the blocked step for the exact contact: 2^-30 of a step.
     BISECTIONS = 30
 
-    def __init__(self, space: CarSpace, seed: int = 0, step: float = 0.01, contact_model: str = "stepping",
+    def __init__(self, space: CarSpace, seed: int = 0, step: float = DEFAULTS["step"], contact_model: str = "stepping",
                  start=None, mean_run: float = 1.0):
         super().__init__(space, seed, step, contact_model, start)
         self.mean_run = float(mean_run)

@@ -22,6 +22,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..formats.stream import Stream
+from ..paper import DEFAULTS
+from ..parameters import check
 from .space import ConfigurationSpace
 
 __all__ = ["Controller", "RandomController", "WallFollowingController", "CONTROLLERS", "CONTACT_MODELS",
@@ -72,13 +74,12 @@ class Controller:
                              f"{registered[cls.dimension].__name__} in {cls.dimension} dimensions")
         registered[cls.dimension] = cls
 
-    def __init__(self, space: ConfigurationSpace, seed: int = 0, step: float = 0.01,
+    def __init__(self, space: ConfigurationSpace, seed: int = 0, step: float = DEFAULTS["step"],
                  contact_model: str = "stepping", start=None, stepping: str = "raycast"):
         if contact_model not in self.contact_models:
             raise InputError("parameters", "contact_model", contact_model,
                              f"must be one of {list(self.contact_models)}")
-        if not (np.isfinite(step) and step > 0):
-            raise InputError("parameters", "step", step, "must be a finite number > 0")
+        check("parameters", "step", step)
         self.space = space
         self.seed = seed
         self.step = float(step)
@@ -232,7 +233,7 @@ class WallFollowingController(Controller):
 
     name = "wall"
 
-    def __init__(self, space, seed=0, step=0.01, contact_model="stepping", start=None,
+    def __init__(self, space, seed=0, step=DEFAULTS["step"], contact_model="stepping", start=None,
                  stepping="raycast", spacing=0.25, heading=None):
         super().__init__(space, seed, step, contact_model, start, stepping)
         self.spacing = float(spacing)

@@ -19,7 +19,8 @@ import numpy as np
 from scipy import ndimage
 
 from ..errors import InputError
-from ..formats.map_server import FREE, OCCUPIED, UNKNOWN, grid_image, write_grid
+from ..formats.map_server import FREE, OCCUPIED, UNKNOWN, grid_image, read_grid, write_grid
+from ..parameters import check
 
 __all__ = ["generated_building", "remove_specks", "crop", "building_file", "grid_image", "write_grid", "FREE",
            "OCCUPIED", "UNKNOWN", "FALLBACK"]
@@ -117,8 +118,7 @@ def remove_specks(free: np.ndarray, resolution: float, min_area: float) -> tuple
     Components are 8-connected non-free cells that do not touch the image
     border (what touches it is the outside of the building, not a speck).
     """
-    if not (np.isfinite(min_area) and min_area >= 0):
-        raise InputError("parameters", "min_obstacle_area", min_area, "must be a finite number >= 0")
+    check("parameters", "min_obstacle_area", min_area)
     labels, count = ndimage.label(~free, structure=np.ones((3, 3), dtype=bool))
     if count == 0 or min_area == 0:
         return free, 0
@@ -161,7 +161,6 @@ def building_file(path, directory, box=None, rooms=(3, 2), seed: int = 0) -> tup
     are data beside the project, not in it), a :func:`generated_building`
     with ``rooms`` (``FALLBACK``'s sizes) is written there instead.
     """
-    from .world import read_grid  # (world imports this module)
 
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)

@@ -11,6 +11,8 @@ import shapely
 from ..compiled import kernel
 from ..errors import InputError
 from ..method.primitives.kernels import point_segment_distance
+from ..paper import DEFAULTS
+from ..parameters import check
 from .world import World
 
 __all__ = ["ConfigurationSpace", "configuration_space", "quad_segments"]
@@ -113,7 +115,7 @@ class ConfigurationSpace:
         return float(self.constraints.length)
 
 
-def configuration_space(world: World, robot_radius: float = 0.5) -> ConfigurationSpace:
+def configuration_space(world: World, robot_radius: float = DEFAULTS["robot_radius"]) -> ConfigurationSpace:
     """The free configuration space of a disc of ``robot_radius`` in ``world``.
 
     The boundary's inside eroded by r, minus the obstacles dilated by r, with
@@ -125,8 +127,7 @@ def configuration_space(world: World, robot_radius: float = 0.5) -> Configuratio
     InputError
         If the robot fits nowhere or its start is not free.
     """
-    if not (isinstance(robot_radius, (int, float)) and np.isfinite(robot_radius) and robot_radius > 0):
-        raise InputError("parameters", "robot_radius", robot_radius, "must be a finite number > 0")
+    check("parameters", "robot_radius", robot_radius)
     q = quad_segments(robot_radius)
     free = shapely.buffer(world.boundary, -robot_radius, quad_segs=q)
     if not world.obstacles.is_empty:

@@ -23,11 +23,10 @@ import numpy as np
 import shapely
 import shapely.affinity
 import shapely.geometry
-import yaml
-from PIL import Image
 from scipy import ndimage
 
 from ..errors import InputError
+from ..formats.map_server import read_grid
 from .floorplan import remove_specks
 
 __all__ = ["World", "load_world", "world_from_grid", "environment_path", "ENVIRONMENTS_DIR",
@@ -212,56 +211,6 @@ def _load_map_server(path: Path, min_obstacle_area: float = 0.0) -> World:
     return dataclasses.replace(world, specks_removed=removed)
 
 
-def read_grid(path) -> tuple[np.ndarray, float, tuple[float, float]]:
-    """A map_server map's free cells (row 0 at the top), its resolution [m] and origin (x, y) [m].
-
-    A cell is free when its occupancy probability is below ``free_thresh``
-    (occupied and unknown cells are not free).
-
-    Raises
-    ------
-    InputError
-        Naming the file, field and value of anything malformed.
-    """
-    path = Path(path)
-    source = str(path)
-    try:
-        meta = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except UnicodeDecodeError as exc:
-        raise InputError(source, "file", f"byte {exc.start}", "not UTF-8 text: not a map_server YAML") from None
-    except yaml.YAMLError as exc:
-        raise InputError(source, "file", path.name, f"not valid YAML ({exc})") from None
-    if not isinstance(meta, dict):
-        raise InputError(source, "file", type(meta).__name__, "expected a map_server mapping")
-    for key in ("image", "resolution", "origin", "occupied_thresh", "free_thresh"):
-        if key not in meta:
-            raise InputError(source, key, None, "missing map_server field")
-    resolution = _number(source, "resolution", meta["resolution"], low=0.0, low_open=True)
-    occupied = _number(source, "occupied_thresh", meta["occupied_thresh"], low=0.0, high=1.0)
-    free = _number(source, "free_thresh", meta["free_thresh"], low=0.0, high=1.0)
-    if free >= occupied:
-        raise InputError(source, "free_thresh", free, f"must be below occupied_thresh ({occupied})")
-    origin = meta["origin"]
-    if not isinstance(origin, list) or len(origin) < 2:
-        raise InputError(source, "origin", origin, "expected [x, y, yaw]")
-    ox, oy = (_number(source, f"origin[{i}]", origin[i]) for i in range(2))
-    negate = meta.get("negate", 0)
-    if negate not in (0, 1, True, False):
-        raise InputError(source, "negate", negate, "must be 0 or 1")
-    image_path = (path.parent / str(meta["image"])).resolve()
-    try:
-        with Image.open(image_path) as image:
-            pixels = np.asarray(image.convert("L"), dtype=float)
-    except (OSError, ValueError, SyntaxError) as exc:  # PIL reports a bad header as any of these
-        raise InputError(source, "image", str(meta["image"]), f"cannot read the image ({exc})") from None
-    # map_server: p = (255 - value) / 255 is the occupancy probability (inverted when negate)
-    occupancy = pixels / 255.0 if negate else (255.0 - pixels) / 255.0
-    free_mask = occupancy < free
-    if not free_mask.any():
-        raise InputError(source, "image", str(meta["image"]), "no free cell: the map is all occupied or unknown")
-    return free_mask, resolution, (ox, oy)
-
-
 def world_from_grid(free_mask: np.ndarray, resolution: float, origin=(0.0, 0.0), name="grid",
                     source="<memory>") -> World:
     """A world whose free region is the union of the free cells of a grid.
@@ -286,13 +235,3 @@ def world_from_grid(free_mask: np.ndarray, resolution: float, origin=(0.0, 0.0),
     row, col = np.unravel_index(int(np.argmax(clearance)), clearance.shape)
     start = shapely.Point(ox + (col + 0.5) * resolution, oy + (height - 1 - row + 0.5) * resolution)
     return World(name, region, shapely.GeometryCollection(), start, source)
-
-
-def _number(source, field, value, low=None, high=None, low_open=False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
-        raise InputError(source, field, value, "must be a finite number")
-    if low is not None and (value < low or (low_open and value == low)):
-        raise InputError(source, field, value, f"must be {'>' if low_open else '>='} {low}")
-    if high is not None and value > high:
-        raise InputError(source, field, value, f"must be <= {high}")
-    return float(value)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...method.identify import ConstraintIdentifier
+from ...paper import DEFAULTS
 from ..controllers import Controller
 from .explorer import Explorer
 from .spacing import BOUNDARY_LOSS
@@ -34,7 +35,7 @@ class ExploringController(Controller):
 
     name = "explore"
 
-    def __init__(self, space, seed=0, step=0.01, contact_model="stepping", start=None,
+    def __init__(self, space, seed=0, step=DEFAULTS["step"], contact_model="stepping", start=None,
                  stepping="raycast", identifier=None, max_spacing=None, boundary_loss=BOUNDARY_LOSS):
         super().__init__(space, seed, step, contact_model, start, stepping)
         self.explorer = Explorer(self.position.copy(), space.robot_radius,

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...errors import InputError
 from ...method.identify import ConstraintIdentifier
+from ...parameters import check
 from .phases import GAP_SPACINGS, MAX_REPLANS, Done, Refine, Seek, Trace, Travel
 from .planning_map import GRID, PlanningMap
 from .spacing import BOUNDARY_LOSS, SPACING_RADII, boundary_spacing, caps_boundaries, joining_spacing, least_spacing
@@ -77,13 +77,9 @@ class Explorer:
         self.rng = np.random.default_rng(seed)
         if max_spacing is None:
             max_spacing = SPACING_RADII * self.robot_radius
-        self.max_spacing = float(max_spacing)
-        if not (np.isfinite(self.max_spacing) and self.max_spacing > 0.0):
-            raise InputError("parameters", "max_spacing", self.max_spacing, "must be a positive length [m]")
+        self.max_spacing = check("parameters", "max_spacing", max_spacing)
         self.min_spacing = least_spacing(identifier.alpha, identifier.beta, self.max_spacing)
-        self.boundary_loss = float(boundary_loss)
-        if not self.boundary_loss > 0.0:
-            raise InputError("parameters", "boundary_loss", boundary_loss, "must be a positive share (inf: off)")
+        self.boundary_loss = check("parameters", "boundary_loss", boundary_loss)
         # the boundaries' cap binds where Eq. (3)'s least spacing leaves every boundary a gap (alpha / beta > 2 eps);
         # at or below it, Eq. (3)'s spacing is short where the primitives are (docs/decisions.md)
         self.caps_boundaries = caps_boundaries(identifier.alpha, identifier.beta, identifier.eps, self.boundary_loss)
