@@ -135,7 +135,8 @@ class ConstraintIdentifier:
     """
 
     def __init__(self, alpha=DEFAULTS["alpha"], beta=DEFAULTS["beta"], eps=DEFAULTS["eps"],
-                 primitives="lines+arcs+cubics", operations="E", record=False, tie_tolerance=1e-9, forced_split=True, period=None,
+                 primitives="lines+arcs+cubics", operations="E", record=False, tie_tolerance=1e-9,
+                 forced_split=True, period=None,
                  scoring="auto", neighbours="auto", refine=False):
         self.alpha = alpha
         self.beta = beta
