@@ -161,7 +161,7 @@ def test_bad_geojson_is_named(tmp_path, data, field, fragment):
         ("image: m.pgm\nresolution: fine\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
          "resolution = 'fine'", "finite number"),
         ("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 1.5\nfree_thresh: 0.2\n",
-         "occupied_thresh = 1.5", "<= 1.0"),
+         "occupied_thresh = 1.5", "<= 1"),
         ("image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
          "image = 'missing.pgm'", "cannot read"),
         ("image: full.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
