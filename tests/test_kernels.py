@@ -12,7 +12,7 @@ import shapely
 
 from cmaplib import ConstraintIdentifier, reference_identifier
 from cmaplib.method import scoring
-from cmaplib.method.primitives import kernels
+from cmaplib.method.primitives import cubic_kernels, kernels, split_kernels
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -126,7 +126,7 @@ def test_cubic_distance_is_the_minimum_over_every_sample_to_the_bit(samples_of):
     points = np.vstack([rng.uniform(-4.0, 5.0, (400, 2)), samples[::7], [[-1e3, 2.0], [1e3, -2.0]]])
     # the literal minimum: every squared distance, the least of them, its root
     d2 = (points[:, :1] - samples[None, :, 0]) ** 2 + (points[:, 1:] - samples[None, :, 1]) ** 2
-    assert np.array_equal(kernels.cubic_distance(points, samples), np.sqrt(d2.min(axis=1)))
+    assert np.array_equal(cubic_kernels.cubic_distance(points, samples), np.sqrt(d2.min(axis=1)))
 
 
 def _shapes(rng, n):
@@ -177,8 +177,8 @@ def test_the_fits_one_pass_distances_are_the_distance_kernels(rng, n):
             # (numpy's arctan2 and hypot may differ from the compiled ones in the last bit)
             assert np.allclose(kernels.arc_distance(points, center, radius, start_angle, sweep, False, ends),
                                literal, rtol=1e-12, atol=1e-14), name
-        cubic = kernels.cubic_fit(points)
-        assert cubic[7] == in_order(kernels.cubic_distance(points, cubic[5])), name
+        cubic = cubic_kernels.cubic_fit(points)
+        assert cubic[7] == in_order(cubic_kernels.cubic_distance(points, cubic[5])), name
 
 
 @pytest.mark.parametrize("kind", ["line", "arc", "cubic"])
@@ -187,11 +187,11 @@ def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
 
     for name, points in _shapes(rng, 120):
         directions = rng.normal(size=points.shape)
-        order, cut = kernels.split_order(scoring.KIND_CODES[kind], points, directions)
+        order, cut = split_kernels.split_order(scoring.KIND_CODES[kind], points, directions)
         primitive = PRIMITIVE_TYPES[kind].from_points(points, directions)
         along = points[:, 0] if kind == "cubic" else primitive.parameter(points)
         assert np.array_equal(order, np.argsort(along, kind="stable")), name
-        lo, hi = kernels.central_half(len(points))
+        lo, hi = split_kernels.central_half(len(points))
         deviation = primitive.distance(points[order[lo:hi + 1]])
         assert cut == lo + int(np.argmax(deviation)), name
 
@@ -208,7 +208,7 @@ def test_warm_up_compiles_every_signature_the_runs_use():
 
     def signatures():
         return {(module.__name__, name): set(function.signatures)
-                for module in (kernels, scoring, grid_index, space, car,
+                for module in (kernels, cubic_kernels, split_kernels, scoring, grid_index, space, car,
                                grid_search, planning_grid, planning_map, traced)
                 for name, function in vars(module).items()
                 if hasattr(function, "signatures")}

@@ -40,7 +40,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..method.model import ConstraintModel
-from ..method.primitives import PRIMITIVE_TYPES, kernels
+from ..method.primitives import PRIMITIVE_TYPES, cubic_kernels, kernels
 
 __all__ = ["VERSION", "KINDS", "encode", "decode", "compact_bytes"]
 
@@ -186,7 +186,7 @@ def _decoded_cubic(points: np.ndarray):
     except np.linalg.LinAlgError:  # (quantised onto one x: the kind's own fit)
         return cls.from_points(points)
     x_min, x_max = float(min(x[0], x[-1])), float(max(x[0], x[-1]))
-    samples, length = kernels.cubic_samples(coefficients, x0, scale, x_min, x_max)
+    samples, length = cubic_kernels.cubic_samples(coefficients, x0, scale, x_min, x_max)
     return cls.from_state({"n_points": 1, "residual": 0.0, "coefficients_u": coefficients, "x0": x0, "scale": scale,
                            "x_min": x_min, "x_max": x_max, "samples": samples, "length": float(length)})
 

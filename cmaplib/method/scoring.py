@@ -28,16 +28,16 @@ from ..compiled import kernel
 from .model import f_err
 from .operations import ACTIONS, Change, apply_change, propose
 from .primitives import PRIMITIVE_TYPES
+from .primitives.cubic_kernels import cubic_fit
 from .primitives.kernels import (
     ARC,
     CUBIC,
     LINE,
     arc_fit,
-    cubic_fit,
     line_fit,
     primitive_error,
-    split_order,
 )
+from .primitives.split_kernels import split_order
 
 __all__ = [
     "KIND_CODES",

@@ -20,7 +20,7 @@ from ..compiled import cached_on_disk
 from ..method import refine, scoring
 from ..method.grid_index import GridIndex
 from ..method.identify import ConstraintIdentifier
-from ..method.primitives import PRIMITIVE_TYPES, kernels
+from ..method.primitives import PRIMITIVE_TYPES, cubic_kernels, kernels, split_kernels
 from ..sim.explore import grid_path, least_segment_distance
 from ..sim.synthetic import points_on_curves
 from .experiment import RunSettings, simulate
@@ -42,7 +42,7 @@ def _compile_shared(stage=lambda name: None) -> None:
     points = np.random.default_rng(0).normal(size=(80, 2))
     kernels.farthest_pair(points)
     stage("farthest_pair")
-    kernels.cubic_fit(points)
+    cubic_kernels.cubic_fit(points)
     stage("cubic_fit")
     ranks = np.array([0, -1])
     scoring.gather_points(points, np.array([0, 40, 80]), ranks[ranks >= 0], points[0])
@@ -135,7 +135,7 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
     kernels.arc_fit(curve, np.ones_like(curve))
     reached("cubic_fit")
     for kind in (kernels.LINE, kernels.ARC, kernels.CUBIC):
-        kernels.split_order(kind, curve, np.ones_like(curve))
+        split_kernels.split_order(kind, curve, np.ones_like(curve))
     reached("gathered")
     # the scoring, on points along a square and a circle, while the helper compiles the simulators
     square_and_circle = shapely.box(0.0, 0.0, 4.0, 4.0).union(shapely.Point(6.0, 2.0).buffer(1.5))

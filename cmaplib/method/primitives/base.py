@@ -12,7 +12,7 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 import shapely
 
-from . import kernels
+from . import split_kernels
 from .kernels import farthest_pair, primitive_error, segment_distance
 
 __all__ = [
@@ -259,7 +259,7 @@ class FittedPrimitive:
         return self._residual
 
     def split_order(self) -> tuple[np.ndarray, int]:
-        """Where the primitive divides at its largest deviation (4.2.4): ``kernels.split_order``'s answer.
+        """Where the primitive divides at its largest deviation (4.2.4): ``split_kernels.split_order``'s answer.
 
         Returns the points' order along the primitive and the position in it
         of the last point of the first part. The 2-D kinds ask the kernel (the
@@ -267,8 +267,8 @@ class FittedPrimitive:
         ``parameter`` and measure by ``distance``.
         """
         if self.code is not None:  # (writable copies: a read-only array is another signature for numba)
-            return kernels.split_order(self.code, np.array(self.points), np.array(self.directions))
-        return kernels.deviation_cut(self.parameter(self.points), self.distance(self.points))
+            return split_kernels.split_order(self.code, np.array(self.points), np.array(self.directions))
+        return split_kernels.deviation_cut(self.parameter(self.points), self.distance(self.points))
 
     def error(self, beta: float) -> float:
         """Eq. (3): sum of point distances plus ``beta * length / n_j`` (``kernels.primitive_error``)."""

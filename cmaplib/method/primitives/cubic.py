@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
-from . import kernels
+from . import cubic_kernels, kernels
 from .base import FittedPrimitive, query_points
-from .kernels import DISTANCE_SAMPLES, LENGTH_CHORDS, cubic_normal_equations
+from .cubic_kernels import DISTANCE_SAMPLES, LENGTH_CHORDS, cubic_normal_equations
 
 __all__ = ["CubicSegment", "cubic_normal_equations", "DISTANCE_SAMPLES", "LENGTH_CHORDS"]
 
@@ -47,7 +47,7 @@ class CubicSegment(FittedPrimitive):
 
     def _fit(self) -> float:
         # every argument given: numba's dispatcher takes a call with an omitted default by its slow path (~90 us)
-        cubic = kernels.cubic_fit(self.points)
+        cubic = cubic_kernels.cubic_fit(self.points)
         self._set(coefficients_u=cubic.coefficients_u, x0=float(cubic.x0), scale=float(cubic.scale),
                   x_min=float(cubic.x_min), x_max=float(cubic.x_max), _samples=cubic.samples,
                   _length=float(cubic.length))
@@ -63,7 +63,7 @@ class CubicSegment(FittedPrimitive):
 
     def evaluate(self, x) -> np.ndarray:
         """f(x) of Eq. (15) [m]."""
-        return kernels.cubic_evaluate(self.coefficients_u, self.x0, self.scale, np.asarray(x, dtype=float))
+        return cubic_kernels.cubic_evaluate(self.coefficients_u, self.x0, self.scale, np.asarray(x, dtype=float))
 
     def evaluate_xy(self, x) -> np.ndarray:
         """Points (x, f(x)) on the cubic, shape (len(x), 2) [m]."""
@@ -72,7 +72,7 @@ class CubicSegment(FittedPrimitive):
 
     def distance(self, points) -> np.ndarray:
         """Minimum distance from each point to the ``DISTANCE_SAMPLES`` samples [m]."""
-        return kernels.cubic_distance(query_points(points), self._samples)
+        return cubic_kernels.cubic_distance(query_points(points), self._samples)
 
     def parameter(self, points) -> np.ndarray:
         """The x coordinate of each point, the cubic's natural parameter [m]."""

@@ -1,4 +1,4 @@
-"""The arithmetic of the 2-D primitives: fits (Sections 4.1.1-4.1.3) and distances.
+"""The arithmetic of the 2-D primitives: distances, hulls, the line's and the arc's fits (4.1.1-4.1.2), Eq. (3).
 
 Each function is a kernel (:mod:`cmaplib.compiled`: numba-compiled when
 numba is installed, numpy otherwise). The primitive classes call these and
@@ -8,8 +8,9 @@ operation. The compiled and the numpy runs may differ in the last bits
 (numba sums in order, numpy pairwise; docs/decisions.md).
 
 Arrays are float64, points of shape (n, 2) (``segment_distance`` also takes
-(n, 3)). A fit returns a named tuple (``LineFit``, ``ArcFit``, ``CubicFit``),
-read by field. The identifier's scoring of candidates, which calls these
+(n, 3)). A fit returns a named tuple (``LineFit``, ``ArcFit``), read by
+field. The cubic's arithmetic is :mod:`.cubic_kernels`, the split at the
+largest deviation (4.2.4) :mod:`.split_kernels`. The identifier's scoring of candidates, which calls these
 fits, is :mod:`cmaplib.scoring`.
 """
 
@@ -28,7 +29,6 @@ __all__ = [
     "CUBIC",
     "LineFit",
     "ArcFit",
-    "CubicFit",
     "point_segment_distance",
     "segment_distance",
     "hull_vertices",
@@ -39,25 +39,13 @@ __all__ = [
     "arc_fit",
     "arc_distance",
     "arc_parameter",
-    "cubic_normal_equations",
-    "cubic_fit",
-    "cubic_samples",
     "circumcenter",
     "primitive_error",
-    "cubic_distance",
-    "cubic_evaluate",
-    "central_half",
-    "split_order",
-    "deviation_cut",
 ]
 
 TWO_PI = 2.0 * np.pi
 #: Relative sagitta below which three points are taken as collinear (arcs, 4.1.2).
 COLLINEAR_TOLERANCE = 1e-9
-#: Samples on a cubic used by its distance function (4.1.3).
-DISTANCE_SAMPLES = 100
-#: Chords used by a cubic's length function (4.1.3).
-LENGTH_CHORDS = 20
 
 #: Codes of the 2-D primitive kinds in the kernels (each class's ``code``).
 LINE, ARC, CUBIC = 0, 1, 2
@@ -69,8 +57,6 @@ LineFit.__doc__ = """A line's fit (4.1.1): ``frame`` (5, 2) rows centroid, direc
 array: each array a kernel returns costs a conversion); length and residual (first term of Eq. 3) [m]."""
 ArcFit = namedtuple("ArcFit", "center radius start_angle sweep inside straight ends length residual")
 ArcFit.__doc__ = """An arc's fit (4.1.2); see :func:`arc_fit` for the fields."""
-CubicFit = namedtuple("CubicFit", "coefficients_u x0 scale x_min x_max samples length residual")
-CubicFit.__doc__ = """A cubic's fit (4.1.3); see :func:`cubic_fit` for the fields."""
 
 
 @kernel
@@ -448,164 +434,6 @@ def arc_fit(points, directions):
 
 
 @kernel
-def cubic_normal_equations(x, y, degree=3):
-    """The normal equations of Eq. (16) for ``y = a x^3 + b x^2 + c x + d``.
-
-    Row ``r`` of the system is ``sum_i x_i^r (a x_i^3 + b x_i^2 + c x_i + d) =
-    sum_i x_i^r y_i`` for ``r = 0 .. 3``, exactly as Eq. (16) prints it.
-    A lower ``degree`` drops the highest powers (used when fewer than four
-    distinct x values make Eq. (16) singular).
-
-    Returns
-    -------
-    matrix : ndarray, shape (degree + 1, degree + 1)
-    rhs : ndarray, shape (degree + 1,)
-        Unknowns ordered from the highest power down, as in Eq. (16).
-    """
-    size = degree + 1
-    moments = np.empty(2 * degree + 1)
-    power = np.ones_like(x)
-    rhs = np.empty(size)
-    for k in range(2 * degree + 1):  # sum_i x_i^k, and sum_i x_i^k y_i for the rows
-        moments[k] = np.sum(power)
-        if k < size:
-            rhs[k] = np.sum(y * power)
-        power = power * x
-    matrix = np.empty((size, size))
-    for row in range(size):
-        for column in range(size):
-            matrix[row, column] = moments[row + degree - column]
-    return matrix, rhs
-
-
-@kernel
-def cubic_distance(points, samples):
-    """Minimum distance from each point to the sample points of a cubic [m] (4.1.3).
-
-    When the samples' x never decreases (``cubic_fit`` spaces them evenly
-    along x; checked here), the samples are visited outwards from the point's
-    x, each way only while the squared gap in x alone is below the least
-    squared distance found: a sample beyond is at least that far (rounding is
-    monotone), so the minimum is the one over all samples, to the bit.
-    Otherwise every sample is visited.
-    """
-    sx, sy = samples[:, 0], samples[:, 1]
-    m = sx.shape[0]
-    ordered = True
-    for j in range(1, m):
-        if sx[j] < sx[j - 1]:
-            ordered = False
-            break
-    nearest = np.empty(points.shape[0])
-    for i in range(points.shape[0]):
-        px, py = points[i, 0], points[i, 1]
-        first = np.searchsorted(sx, px) if ordered else 0  # (the first sample with x >= px)
-        least = np.inf
-        for j in range(first, m):
-            dx = px - sx[j]
-            gap = dx * dx
-            if ordered and gap >= least:
-                break
-            dy = py - sy[j]
-            least = min(least, gap + dy * dy)
-        for j in range(first - 1, -1, -1):  # (none unless ordered)
-            dx = px - sx[j]
-            gap = dx * dx
-            if gap >= least:
-                break
-            dy = py - sy[j]
-            least = min(least, gap + dy * dy)
-        nearest[i] = np.sqrt(least)
-    return nearest
-
-
-@kernel
-def cubic_evaluate(coefficients_u, x0, scale, x):
-    """f(x) of Eq. (15) from the coefficients in ``u = (x - x0) / scale`` [m]."""
-    u = (x - x0) / scale
-    a, b, c, d = coefficients_u[0], coefficients_u[1], coefficients_u[2], coefficients_u[3]
-    return ((a * u + b) * u + c) * u + d
-
-
-@kernel
-def _distinct_up_to(values, most):
-    """How many distinct values ``values`` holds, counting no further than ``most``."""
-    seen = np.empty(most)
-    count = 0
-    for value in values:
-        new = True
-        for c in range(count):
-            new = new and seen[c] != value
-        if new:
-            seen[count] = value
-            count += 1
-            if count == most:
-                break
-    return count
-
-
-@kernel
-def cubic_samples(coefficients, x0, scale, x_min, x_max):
-    """The cubic's ``DISTANCE_SAMPLES`` samples (its distance function) and its length by ``LENGTH_CHORDS`` chords.
-
-    Of ``y = cubic_evaluate(coefficients, x0, scale, x)`` between the extents
-    (4.1.3): the samples evenly spaced in x, shape (``DISTANCE_SAMPLES``, 2),
-    and the sum of the chords [m].
-    """
-    samples = np.empty((DISTANCE_SAMPLES, 2))
-    samples[:, 0] = np.linspace(x_min, x_max, DISTANCE_SAMPLES)
-    samples[:, 1] = cubic_evaluate(coefficients, x0, scale, samples[:, 0])
-    cx = np.linspace(x_min, x_max, LENGTH_CHORDS + 1)
-    cy = cubic_evaluate(coefficients, x0, scale, cx)
-    return samples, np.sum(np.hypot(cx[1:] - cx[:-1], cy[1:] - cy[:-1]))
-
-
-@kernel
-def _cubic_fit(points):
-    """``cubic_fit``, and each point's distance to the samples."""
-    x, y = points[:, 0], points[:, 1]
-    n = points.shape[0]
-    x0 = np.sum(x) / n
-    scale = np.max(np.abs(x - x0))
-    scale = scale if scale > 0.0 else 1.0
-    u = (x - x0) / scale
-    degree = _distinct_up_to(u, 4) - 1
-    coefficients = np.zeros(4)
-    if degree == 0:
-        coefficients[3] = np.sum(y) / n
-    else:
-        matrix, rhs = cubic_normal_equations(u, y, degree)
-        try:
-            solution = np.linalg.solve(matrix, rhs)
-        except Exception:  # distinct x closer than rounding: least squares
-            solution = np.linalg.lstsq(matrix, rhs, -1.0)[0]
-        coefficients[3 - degree:] = solution
-    i, j = farthest_pair(points)
-    x_min, x_max = min(x[i], x[j]), max(x[i], x[j])
-    samples, length = cubic_samples(coefficients, x0, scale, x_min, x_max)
-    distances = cubic_distance(points, samples)
-    return CubicFit(coefficients, x0, scale, x_min, x_max, samples, length, np.sum(distances)), distances
-
-
-@kernel
-def cubic_fit(points):
-    """Least-squares cubic of Eq. (16) in the centred, scaled x, with its extents (4.1.3).
-
-    Returns
-    -------
-    CubicFit
-        ``coefficients_u`` (4,), (a, b, c, d) in ``u = (x - x0) / scale``;
-        ``x0``, ``scale``, ``x_min``, ``x_max``: the mean x, the largest
-        ``|x - x0|`` (1 when 0), and the x of the farthest pair [m];
-        ``samples`` (``DISTANCE_SAMPLES``, 2), evenly spaced points of the segment (the
-        distance function); ``length``, the sum of ``LENGTH_CHORDS`` chords [m];
-        ``residual``, the sum of the point distances to the samples, first
-        term of Eq. (3) [m].
-    """
-    return _cubic_fit(points)[0]
-
-
-@kernel
 def primitive_error(residual, length, n, beta):
     """Eq. (3): err_j = residual + beta * length / n_j, with the residual the sum of the points' distances.
 
@@ -613,54 +441,3 @@ def primitive_error(residual, length, n, beta):
     scoring (``scoring.fit_error``) and the literal ``model.primitive_errors`` all call it.
     """
     return residual + beta * length / n
-
-
-@kernel
-def central_half(n):
-    """First and last position, in order along a primitive of n points, of its central half (4.2.4)."""
-    lo = n // 4
-    return lo, max(min(-(-3 * n // 4) - 1, n - 2), lo)
-
-
-@kernel
-def split_order(kind, points, directions):
-    """Where the primitive of ``kind`` fitted to the points divides at its largest deviation (4.2.4).
-
-    One fit gives the order along the primitive (a line's or an arc's
-    parameter, a cubic's x) and each point's distance to it; the cut is at
-    the farthest point of the central half. The one definition of the split
-    for the 2-D kinds: their ``split_order`` method (which
-    ``operations.split_at_deviation`` calls) and the compiled scoring use it.
-
-    Returns
-    -------
-    order : ndarray of int
-        The points in order along the primitive (stable).
-    cut : int
-        Position in ``order`` of the last point of the first part.
-    """
-    if kind == LINE:
-        line, distances = _line_fit(points, directions)
-        along = line_parameter(points, line.frame[START], line.frame[DIRECTION])
-    elif kind == ARC:
-        arc, distances, angles = _arc_fit(points, directions)
-        if arc.straight:
-            along = arc_parameter(points, arc.center, arc.radius, arc.start_angle, arc.straight, arc.ends)
-        else:  # arc_parameter's arithmetic on the angles the fit measured
-            along = arc.radius * np.mod(angles - arc.start_angle, TWO_PI)
-    else:
-        distances = _cubic_fit(points)[1]
-        along = points[:, 0].copy()
-    return deviation_cut(along, distances)
-
-
-@kernel
-def deviation_cut(along, distances):
-    """The points' order by ``along`` (stable) and the position in it of the farthest point of the central half.
-
-    The split of 4.2.4 from each point's position along a primitive and its
-    distance to it: the farthest point toward the middle ends the first part.
-    """
-    order = np.argsort(along, kind="mergesort")
-    lo, hi = central_half(along.shape[0])
-    return order, lo + np.argmax(distances[order[lo:hi + 1]])

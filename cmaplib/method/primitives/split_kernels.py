@@ -1,0 +1,62 @@
+"""The split at the largest deviation (4.2.4): where a primitive's points divide, for each 2-D kind."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...compiled import kernel
+from .cubic_kernels import _cubic_fit
+from .kernels import ARC, DIRECTION, LINE, START, TWO_PI, _arc_fit, _line_fit, arc_parameter, line_parameter
+
+__all__ = ["central_half", "split_order", "deviation_cut"]
+
+
+@kernel
+def central_half(n):
+    """First and last position, in order along a primitive of n points, of its central half (4.2.4)."""
+    lo = n // 4
+    return lo, max(min(-(-3 * n // 4) - 1, n - 2), lo)
+
+
+@kernel
+def split_order(kind, points, directions):
+    """Where the primitive of ``kind`` fitted to the points divides at its largest deviation (4.2.4).
+
+    One fit gives the order along the primitive (a line's or an arc's
+    parameter, a cubic's x) and each point's distance to it; the cut is at
+    the farthest point of the central half. The one definition of the split
+    for the 2-D kinds: their ``split_order`` method (which
+    ``operations.split_at_deviation`` calls) and the compiled scoring use it.
+
+    Returns
+    -------
+    order : ndarray of int
+        The points in order along the primitive (stable).
+    cut : int
+        Position in ``order`` of the last point of the first part.
+    """
+    if kind == LINE:
+        line, distances = _line_fit(points, directions)
+        along = line_parameter(points, line.frame[START], line.frame[DIRECTION])
+    elif kind == ARC:
+        arc, distances, angles = _arc_fit(points, directions)
+        if arc.straight:
+            along = arc_parameter(points, arc.center, arc.radius, arc.start_angle, arc.straight, arc.ends)
+        else:  # arc_parameter's arithmetic on the angles the fit measured
+            along = arc.radius * np.mod(angles - arc.start_angle, TWO_PI)
+    else:
+        distances = _cubic_fit(points)[1]
+        along = points[:, 0].copy()
+    return deviation_cut(along, distances)
+
+
+@kernel
+def deviation_cut(along, distances):
+    """The points' order by ``along`` (stable) and the position in it of the farthest point of the central half.
+
+    The split of 4.2.4 from each point's position along a primitive and its
+    distance to it: the farthest point toward the middle ends the first part.
+    """
+    order = np.argsort(along, kind="mergesort")
+    lo, hi = central_half(along.shape[0])
+    return order, lo + np.argmax(distances[order[lo:hi + 1]])
