@@ -11,7 +11,7 @@ STAMP := $(VENV)/.installed
 
 all: test
 
-$(STAMP): requirements.txt pyproject.toml
+$(STAMP): requirements.txt pyproject.toml setup.py
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	@# uv installs the wheels in parallel (about 11 s from a cold cache, against about 50 s for pip); pip when uv cannot be had
 	($(BIN)/python -m pip install --quiet uv && $(BIN)/uv pip install --python $(BIN)/python --quiet \

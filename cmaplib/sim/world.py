@@ -32,8 +32,14 @@ from .floorplan import remove_specks
 __all__ = ["World", "load_world", "world_from_grid", "environment_path", "ENVIRONMENTS_DIR",
            "MAX_COORDINATE"]
 
-#: Where the named environments live (the repository's environments/ folder).
-ENVIRONMENTS_DIR = Path(__file__).resolve().parents[2] / "environments"
+def _environments_dir() -> Path:
+    """Where the named worlds are: ``cmaplib/environments`` in an installed wheel, else ``environments/`` of a checkout."""
+    installed, checkout = (Path(__file__).resolve().parents[k] / "environments" for k in (1, 2))
+    return installed if any(installed.glob("*.geojson")) else checkout
+
+
+#: Where the named environments live (``cmap identify aaai1994`` reads ``aaai1994.geojson`` there).
+ENVIRONMENTS_DIR = _environments_dir()
 #: Coordinates beyond this are taken as a unit mistake, not a building [m].
 MAX_COORDINATE = 1.0e5
 
@@ -93,8 +99,8 @@ def environment_path(name_or_path) -> Path:
         if candidate.exists():
             return candidate
     known = sorted(p.stem for p in ENVIRONMENTS_DIR.glob("*.geojson"))
-    raise InputError("arguments", "ENV", str(name_or_path),
-                     f"not an environment name ({', '.join(known)}) nor a .geojson/.yaml path")
+    names = ", ".join(known) if known else f"none found in {ENVIRONMENTS_DIR}: a broken install?"
+    raise InputError("arguments", "ENV", str(name_or_path), f"not an environment name ({names}) nor a .geojson/.yaml path")
 
 
 def load_world(name_or_path, start=None, min_obstacle_area: float = 0.0) -> World:
