@@ -72,6 +72,32 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
     pd.testing.assert_frame_equal(_without_timing(resumed), _without_timing(fresh))
 
 
+def test_a_cache_entry_that_cannot_be_read_is_named_and_computed_again(tmp_path, capsys):
+    # a run's rows cut short, a run's model and a recorded stream damaged: each named on stderr, each computed again,
+    # and the table the same as from an empty cache
+    from cmaplib.replication.sweep import _model_path, _run_path, _stream_path, run_result
+
+    runs = grid(BASE, seed=[0, 1])
+    cache = tmp_path / "cache"
+    first = run_sweep(runs, cache, n_jobs=1, progress="none")
+    rows_file, stream_file = _run_path(cache, runs[0]), _stream_path(cache, runs[1])
+    rows_file.write_text(rows_file.read_text()[:40])  # "Unterminated string" where it stops
+    stream_file.write_text(stream_file.read_text()[:200] + "x")
+    _run_path(cache, runs[1]).unlink()  # (so that the run reads its damaged stream)
+    capsys.readouterr()
+    again = run_sweep(runs, cache, n_jobs=1, progress="none")
+    err = capsys.readouterr().err
+    assert again.attrs["computed"] == 2
+    assert f"the cache entry {rows_file} cannot be read (JSONDecodeError" in err
+    assert f"the cache entry {stream_file} cannot be read (InputError" in err
+    pd.testing.assert_frame_equal(_without_timing(first), _without_timing(again))
+    model_file = _model_path(cache, runs[0])
+    model_file.write_bytes(model_file.read_bytes()[:30])
+    rows, model, stream = run_result(runs[0], cache)
+    assert f"the cache entry {model_file} cannot be read" in capsys.readouterr().err
+    assert len(model.primitives) == rows[-1]["primitives"] and len(stream) == BASE.points
+
+
 def test_dask_backend_on_a_local_cluster(tmp_path):
     distributed = pytest.importorskip("distributed")
     runs = grid(BASE, seed=[0, 1, 2])

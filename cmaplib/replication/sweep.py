@@ -7,7 +7,9 @@ as one JSON file named by the hash of its settings, its final model beside it
 (pickled, for :func:`run_result`); a rerun of the same grid
 loads what is there and computes only what is missing, so an interrupted
 sweep resumes without recomputing and the same grid always gives the same
-table (timing columns aside).
+table (timing columns aside). A cache entry that cannot be read (a file cut
+short or damaged by something other than the sweep, which writes atomically)
+is named on stderr and computed again.
 
 Runs go to joblib's process pool (``backend="loky"``, :func:`default_workers` processes)
 or to a Dask cluster (``backend="dask"``, scheduler address from
@@ -21,6 +23,7 @@ import hashlib
 import json
 import os
 import pickle
+import sys
 import time
 from pathlib import Path
 
@@ -105,6 +108,47 @@ def _record_stream(settings: RunSettings, path: str) -> str:
     return path
 
 
+def _unreadable(path: Path, error: Exception) -> None:
+    """Say on stderr that the cache entry ``path`` cannot be read and will be computed again; remove it."""
+    print(f"sweep: the cache entry {path} cannot be read ({type(error).__name__}: {error}); computing it again",
+          file=sys.stderr, flush=True)
+    path.unlink(missing_ok=True)
+
+
+def _cached_rows(path: Path) -> list[dict] | None:
+    """A finished run's rows from its cache file; None when there is none, or it cannot be read (then removed)."""
+    try:
+        rows = json.loads(path.read_text(encoding="utf-8"))["rows"]
+        if not isinstance(rows, list):
+            raise TypeError(f"rows is a {type(rows).__name__}, not a list")
+        return rows
+    except FileNotFoundError:
+        return None
+    except (ValueError, KeyError, TypeError) as error:  # (JSONDecodeError and UnicodeDecodeError are ValueErrors)
+        _unreadable(path, error)
+        return None
+
+
+def _cached_stream(settings: RunSettings, path: str):
+    """The recorded stream at ``path``; recorded again when it cannot be read."""
+    try:
+        return read_stream(path)
+    except InputError as error:
+        _unreadable(Path(path), error)
+        return read_stream(_record_stream(settings, path))
+
+
+def _cached_model(settings: RunSettings, stream_path: str, path: Path):
+    """The final model kept beside a run's rows; computed again when missing or unreadable."""
+    if path.exists():
+        try:
+            return pickle.loads(path.read_bytes())
+        except (pickle.UnpicklingError, EOFError, ValueError, TypeError, AttributeError, ImportError) as error:
+            _unreadable(path, error)
+    _run(settings, stream_path, str(path))
+    return pickle.loads(path.read_bytes())
+
+
 def _run_path(cache: Path, settings: RunSettings, suffix: str = ".json") -> Path:
     """A finished run's rows (``.json``) or final model (``.model.pickle``) in ``cache``.
 
@@ -124,7 +168,7 @@ def _run(settings: RunSettings, stream_path: str, model_path: str) -> list[dict]
     A replay is the first ``settings.points`` of its file, checked
     (:func:`cmaplib.experiment.replayed`), as on the command line.
     """
-    stream = None if settings.replay else read_stream(stream_path)
+    stream = None if settings.replay else _cached_stream(settings, stream_path)
     rows, identifier, _ = run_identification(settings, stream=stream)
     atomic_write_text(model_path, pickle.dumps(identifier.model_))
     return rows
@@ -148,12 +192,10 @@ def run_result(settings: RunSettings, cache_dir):
     """
     cache = Path(cache_dir)
     run_sweep([settings], cache, n_jobs=1, progress="none")
-    rows = json.loads(_run_path(cache, settings).read_text())["rows"]
+    rows = _cached_rows(_run_path(cache, settings))
     stream_path = str(settings.replay or _stream_path(cache, settings))
-    path = _model_path(cache, settings)
-    if not path.exists():
-        _run(settings, stream_path, str(path))
-    return rows, pickle.loads(path.read_bytes()), read_stream(stream_path)
+    model = _cached_model(settings, stream_path, _model_path(cache, settings))
+    return rows, model, _cached_stream(settings, stream_path)
 
 
 def _progress(total: int, description: str, mode: str):
@@ -266,18 +308,18 @@ def run_sweep(runs, cache_dir, n_jobs: int | None = None, backend: str = "loky",
         update()
     close()
 
+    found = {settings_key(run): _cached_rows(_run_path(cache, run)) for run in runs}
     pending = [(run, run.replay or str(_stream_path(cache, run)), str(_model_path(cache, run)))
-               for run in runs if not _run_path(cache, run).exists()]
+               for run in runs if found[settings_key(run)] is None]
     unique = list({settings_key(task[0]): task for task in pending}.values())
     update, close = _progress(len(unique), "runs", progress)
     for (run, _, _), rows in _map_unordered(_run, unique, n_jobs, backend, scheduler):
         atomic_write_text(_run_path(cache, run), json.dumps({"settings": dataclasses.asdict(run), "rows": rows}))
+        found[settings_key(run)] = json.loads(json.dumps(rows))  # (as a rerun reads them from the file)
         update()
     close()
-    rows = []
-    for run in runs:
-        rows.extend(json.loads(_run_path(cache, run).read_text())["rows"])
-    table = pd.DataFrame(rows)
+    per_run = [found[settings_key(run)] for run in runs]
+    table = pd.DataFrame([row for rows in per_run for row in rows])
     # the paper's greedy runs' rows leave ``refine`` out (their cached files stay valid): 0
     table["refine"] = table["refine"].fillna(0).astype(int) if "refine" in table else 0
     table.attrs["computed"] = len(unique)
