@@ -149,3 +149,33 @@ def test_an_exploration_goal_met_only_at_another_trace_spacing_names_the_spacing
     rows = rows[rows["notebook"] == "exploration"].reset_index(drop=True)
     assert rows.loc[0, "cause"] == "" and rows.loc[1, "cause"] == "trace spacing"
     assert "at most 1 robot radii apart" in rows.loc[1, "why"] and "5.2x fewer points (min 4.3)" in rows.loc[1, "why"]
+
+
+def test_the_real_building_verdict_by_hand():
+    # two settings against a 5 cm grid of 1200 PNG bytes and 5000 bits; the claim holds, holds uncompressed, or not
+    import pandas as pd
+
+    from cmaplib.replication.verdicts import real_building_verdict
+
+    grids = pd.DataFrame({"resolution_m": [0.1, 0.05], "png_bytes": [400.0, 1200.0], "bits_bytes": [1250.0, 5000.0],
+                          "bytes": [10000.0, 40000.0]})
+
+    def table(compact, coverage):
+        return pd.DataFrame({"points": [100, 200], "coverage_percent": coverage, "map_bytes": [2000.0, 900.0],
+                             "map_bytes_compact": compact}, index=pd.Index(["a", "b"], name="setting"))
+
+    holds = real_building_verdict(table([1000.0, 500.0], [95.0, 80.0]), grids, "house")
+    assert holds == ("house: the smallest map at >= 90% coverage is a: 1000 bytes (compact encoding; 2000 in the "
+                     "paper's accounting) at 95.0% coverage after 100 points; the 5 cm grid takes 1200 bytes as a PNG, "
+                     "5000 at one bit a cell and 40000 at one byte (400, 1250 and 10000 at 10 cm). The claim holds "
+                     "against the compressed grid too: the map is no larger than the 5 cm grid's PNG.")
+    # the smaller of two covering maps is the one judged: b (3000) rather than a (4000)
+    uncompressed = real_building_verdict(table([4000.0, 3000.0], [95.0, 91.0]), grids, "house")
+    assert "the smallest map at >= 90% coverage is b: 3000 bytes" in uncompressed
+    assert uncompressed.endswith("The claim holds against an uncompressed grid, not against its PNG: a compressed "
+                                 "grid of a real building is smaller than its geometric map.")
+    # none reaches 90%: the most covering (a, 85%) scaled to every constraint, 4500 / 0.85 = 5294 > 5000 bits
+    short = real_building_verdict(table([4500.0, 100.0], [85.0, 80.0]), grids, "house")
+    assert short.startswith("house: no setting reached 90% coverage; the most covering is a: 4500 bytes")
+    assert "about 5294 bytes (an estimate)" in short
+    assert short.endswith("The claim does not hold here: the grid is smaller, even uncompressed.")

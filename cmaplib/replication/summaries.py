@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["summarize", "METRICS", "knee", "first_reaching", "exploration_ratios", "EXPLORATION_POINTS_RATIO"]
+__all__ = ["summarize", "METRICS", "knee", "first_reaching", "exploration_ratios", "spacing_ratios",
+           "EXPLORATION_POINTS_RATIO"]
 
 #: The quality numbers a reproduction reports (Section 3.4, plus precision and size).
 METRICS = ("primitives", "coverage_percent", "precision_percent", "map_bytes")
@@ -126,3 +127,12 @@ def exploration_ratios(curves: pd.DataFrame, goal: float,
     per_world["goal_met"] = (per_world["explore_all_reached"] & (per_world["points_ratio_min"] >= points_ratio)
                              & (per_world["travelled_ratio_min"] > 1.0))
     return per_seed, per_world
+
+
+def spacing_ratios(random_curves: pd.DataFrame, explored: pd.DataFrame, goal: float, spacing: float) -> pd.DataFrame:
+    """:func:`exploration_ratios` of exploring curves at one trace spacing against the same random runs.
+
+    The summary's rows, with the column ``trace_spacing`` [robot radii].
+    """
+    mixed = pd.concat([random_curves, explored], ignore_index=True)
+    return exploration_ratios(mixed, goal)[1].assign(trace_spacing=spacing)

@@ -41,7 +41,8 @@ from .summaries import knee
 
 __all__ = ["CAUSES", "TOLERANCES", "OPTIMISER_TOLERANCE", "SHARE_OF_GAP", "PAPER_ALPHA", "ALPHA_EPS",
            "count_verdict", "percent_verdict", "below_verdict", "range_verdict", "fig5_verdict", "fig6_verdict",
-           "coverage_causes", "count_causes", "trend_cause", "describe_causes", "summary_table", "SUMMARY_COLUMNS"]
+           "coverage_causes", "count_causes", "trend_cause", "describe_causes", "summary_table", "SUMMARY_COLUMNS",
+           "real_building_verdict", "REAL_BUILDING_COVERAGE"]
 
 #: The fixed list of causes, in the order the module docstring defines them.
 CAUSES = ("objective", "optimiser", "density", "reconstruction", "trace spacing", "not explained")
@@ -102,7 +103,7 @@ def fig6_verdict(lines: float, lines_arcs: float, lines_arcs_cubics: float) -> s
                     and abs(lines_arcs_cubics - lines_arcs) <= TOLERANCES["fig6_cubics"] * lines_arcs)
 
 
-def _get(row, key) -> float:
+def _mean_of(row, key) -> float:
     """``key_mean`` of a summary row, or ``key`` of a run row."""
     value = row.get(f"{key}_mean", row.get(key))
     return float("nan") if value is None else float(value)
@@ -122,7 +123,7 @@ def _applied(shares, gap: float) -> list[tuple[str, float]]:
 
 
 def _optimiser_loses(row) -> bool:
-    return _get(row, "f_err") > (1 + OPTIMISER_TOLERANCE) * _get(row, "truth_f_err")
+    return _mean_of(row, "f_err") > (1 + OPTIMISER_TOLERANCE) * _mean_of(row, "truth_f_err")
 
 
 def coverage_causes(paper: float, row) -> list[tuple[str, float]]:
@@ -132,10 +133,10 @@ def coverage_causes(paper: float, row) -> list[tuple[str, float]]:
     ``coverage_ceiling_percent``, ``f_err``, ``truth_f_err`` and
     ``truth_single_points`` (means of a summary, ``_mean``, or one run's).
     """
-    greedy, truth, ceiling = (_get(row, k) for k in ("coverage_percent", "truth_coverage_percent",
+    greedy, truth, ceiling = (_mean_of(row, k) for k in ("coverage_percent", "truth_coverage_percent",
                                                       "coverage_ceiling_percent"))
     shares = [("density", paper - ceiling, ceiling < paper),
-              ("objective", ceiling - truth, _get(row, "truth_single_points") > 0),
+              ("objective", ceiling - truth, _mean_of(row, "truth_single_points") > 0),
               ("optimiser", truth - greedy, _optimiser_loses(row))]
     return _applied(shares, paper - greedy)
 
@@ -146,10 +147,10 @@ def count_causes(paper: float, row) -> list[tuple[str, float]]:
     ``row`` holds ``primitives``, ``truth_primitives``, ``pieces_reached``,
     ``constraint_pieces``, ``f_err``, ``truth_f_err`` and ``truth_single_points``.
     """
-    greedy, truth, reached, pieces = (_get(row, k) for k in ("primitives", "truth_primitives", "pieces_reached",
+    greedy, truth, reached, pieces = (_mean_of(row, k) for k in ("primitives", "truth_primitives", "pieces_reached",
                                                               "constraint_pieces"))
     shares = [("optimiser", greedy - truth, _optimiser_loses(row)),
-              ("objective", truth - reached, _get(row, "truth_single_points") > 0),
+              ("objective", truth - reached, _mean_of(row, "truth_single_points") > 0),
               ("density", reached - pieces, reached < pieces),
               ("reconstruction", pieces - paper, True)]
     return _applied(shares, greedy - paper)
@@ -189,20 +190,23 @@ class _Rows:
         })
 
 
-def _at(table: pd.DataFrame, alpha: float, **where) -> pd.DataFrame:
+def _rows_at(table: pd.DataFrame, alpha: float, **where) -> pd.DataFrame:
+    """The rows of ``table`` at ``alpha`` (to rounding) whose columns hold the values of ``where``."""
     mask = np.isclose(table["alpha"], alpha)
     for column, value in where.items():
         mask &= table[column] == value
     return table[mask]
 
 
-def _one(table, alpha, **where):
-    part = _at(table, alpha, **where)
+def _row_at(table, alpha, **where):
+    """The first of :func:`_rows_at` as a dict; None when there is none."""
+    part = _rows_at(table, alpha, **where)
     return None if part.empty else part.iloc[0].to_dict()
 
 
-def _pm(row, key, digits=0):
-    return f"{_get(row, key):.{digits}f} +- {row.get(f'{key}_std', 0.0):.{digits}f}"
+def _mean_std_text(row, key, digits=0):
+    """``mean +- std`` of ``key`` in a summary row, to ``digits`` decimals."""
+    return f"{_mean_of(row, key):.{digits}f} +- {row.get(f'{key}_std', 0.0):.{digits}f}"
 
 
 def _map_rows(rows: _Rows, table: pd.DataFrame, environment: str, notebook: str) -> None:
@@ -211,8 +215,8 @@ def _map_rows(rows: _Rows, table: pd.DataFrame, environment: str, notebook: str)
     prefix = {"aaai1994": "aaai", "nmah": "nmah"}[environment]
     table = _greedy(table)
     for contact_model in table["contact_model"].unique():
-        low = _one(table, PAPER_ALPHA, contact_model=contact_model)
-        high = _one(table, ALPHA_EPS, contact_model=contact_model)
+        low = _row_at(table, PAPER_ALPHA, contact_model=contact_model)
+        high = _row_at(table, ALPHA_EPS, contact_model=contact_model)
         if low is None:
             continue
         label = f" ({contact_model})"
@@ -224,39 +228,42 @@ def _map_rows(rows: _Rows, table: pd.DataFrame, environment: str, notebook: str)
             return v(high) if high is not None else "not measured"
 
         count = count_causes(paper["primitives"], low)
-        rows.add(f"{prefix}_primitives", _pm(low, "primitives") + label, eps_text(lambda r: _pm(r, "primitives")),
-                 notebook, count_verdict(_get(low, "primitives"), paper["primitives"]),
-                 verdict_eps(lambda r: count_verdict(_get(r, "primitives"), paper["primitives"])), count,
+        rows.add(f"{prefix}_primitives", _mean_std_text(low, "primitives") + label,
+                 eps_text(lambda r: _mean_std_text(r, "primitives")),
+                 notebook, count_verdict(_mean_of(low, "primitives"), paper["primitives"]),
+                 verdict_eps(lambda r: count_verdict(_mean_of(r, "primitives"), paper["primitives"])), count,
                  _ground_truth_text(low), " primitives")
-        rows.add(f"{prefix}_coverage", _pm(low, "coverage_percent", 1) + label,
-                 eps_text(lambda r: _pm(r, "coverage_percent", 1)), notebook,
-                 percent_verdict(_get(low, "coverage_percent"), paper["coverage_percent"]),
-                 verdict_eps(lambda r: percent_verdict(_get(r, "coverage_percent"), paper["coverage_percent"])),
+        rows.add(f"{prefix}_coverage", _mean_std_text(low, "coverage_percent", 1) + label,
+                 eps_text(lambda r: _mean_std_text(r, "coverage_percent", 1)), notebook,
+                 percent_verdict(_mean_of(low, "coverage_percent"), paper["coverage_percent"]),
+                 verdict_eps(lambda r: percent_verdict(_mean_of(r, "coverage_percent"), paper["coverage_percent"])),
                  coverage_causes(paper["coverage_percent"], low), _ground_truth_text(low), " points")
-        rows.add(f"{prefix}_bytes", f"{_get(low, 'map_kB'):.1f} kB{label}",
-                 eps_text(lambda r: f"{_get(r, 'map_kB'):.1f} kB"), notebook,
-                 below_verdict(1000 * _get(low, "map_kB"), paper["map_bytes_max"]),
-                 verdict_eps(lambda r: below_verdict(1000 * _get(r, "map_kB"), paper["map_bytes_max"])), count,
+        rows.add(f"{prefix}_bytes", f"{_mean_of(low, 'map_kB'):.1f} kB{label}",
+                 eps_text(lambda r: f"{_mean_of(r, 'map_kB'):.1f} kB"), notebook,
+                 below_verdict(1000 * _mean_of(low, "map_kB"), paper["map_bytes_max"]),
+                 verdict_eps(lambda r: below_verdict(1000 * _mean_of(r, "map_kB"), paper["map_bytes_max"])), count,
                  "the bytes follow the primitives (48, 56, 72 a primitive): the primitives' causes", " primitives")
 
 
 def _ground_truth_text(row) -> str:
-    return (f"ground-truth model {_get(row, 'truth_primitives'):.0f} primitives, f_err {_get(row, 'truth_f_err'):.3f} "
-            f"(greedy {_get(row, 'f_err'):.3f}), coverage {_get(row, 'truth_coverage_percent'):.1f}%, ceiling "
-            f"{_get(row, 'coverage_ceiling_percent'):.1f}%, {_get(row, 'pieces_reached'):.0f} of "
-            f"{_get(row, 'constraint_pieces'):.0f} pieces reached")
+    return (f"ground-truth model {_mean_of(row, 'truth_primitives'):.0f} primitives, "
+            f"f_err {_mean_of(row, 'truth_f_err'):.3f} "
+            f"(greedy {_mean_of(row, 'f_err'):.3f}), coverage {_mean_of(row, 'truth_coverage_percent'):.1f}%, ceiling "
+            f"{_mean_of(row, 'coverage_ceiling_percent'):.1f}%, {_mean_of(row, 'pieces_reached'):.0f} of "
+            f"{_mean_of(row, 'constraint_pieces'):.0f} pieces reached")
 
 
-def _final(table: pd.DataFrame) -> pd.DataFrame:
+def _last_checkpoint(table: pd.DataFrame) -> pd.DataFrame:
+    """The rows at each environment's last checkpoint (its most points)."""
     return table[table["points"] == table.groupby("environment")["points"].transform("max")]
 
 
 def _primitive_set_rows(rows: _Rows, table: pd.DataFrame) -> None:
     """Figs. 5 and 6: the primitive-set trends at the last checkpoint, both alphas (the greedy's rows)."""
-    final = _final(_greedy(table))
+    final = _last_checkpoint(_greedy(table))
 
     def counts(environment, alpha, column="primitives_mean"):
-        part = _at(final, alpha, environment=environment).set_index("primitive_set")
+        part = _rows_at(final, alpha, environment=environment).set_index("primitive_set")
         return [part.loc[s, column] if s in part.index else np.nan
                 for s in ("lines", "lines+arcs", "lines+arcs+cubics")]
 
@@ -283,18 +290,19 @@ def _operation_set_rows(rows: _Rows, table: pd.DataFrame) -> None:
     table = _greedy(table)
     paper = PAPER["fig7_coverage_DE"]["value"]
     for key in ("D", "E"):
-        low, high = _one(table, PAPER_ALPHA, operation_set=key), _one(table, ALPHA_EPS, operation_set=key)
+        low, high = _row_at(table, PAPER_ALPHA, operation_set=key), _row_at(table, ALPHA_EPS, operation_set=key)
         if low is None:
             continue
-        rows.add("fig7_coverage_DE", f"set {key}: {_pm(low, 'coverage_percent', 1)}",
-                 f"set {key}: {_pm(high, 'coverage_percent', 1)}" if high else "not measured", "fig07_operation_sets",
-                 percent_verdict(_get(low, "coverage_percent"), paper),
-                 percent_verdict(_get(high, "coverage_percent"), paper) if high else "not measured",
+        rows.add("fig7_coverage_DE", f"set {key}: {_mean_std_text(low, 'coverage_percent', 1)}",
+                 f"set {key}: {_mean_std_text(high, 'coverage_percent', 1)}" if high else "not measured",
+                 "fig07_operation_sets",
+                 percent_verdict(_mean_of(low, "coverage_percent"), paper),
+                 percent_verdict(_mean_of(high, "coverage_percent"), paper) if high else "not measured",
                  coverage_causes(paper, low), _ground_truth_text(low), " points")
-    low, high = _one(table, PAPER_ALPHA, operation_set="E"), _one(table, ALPHA_EPS, operation_set="E")
+    low, high = _row_at(table, PAPER_ALPHA, operation_set="E"), _row_at(table, ALPHA_EPS, operation_set="E")
     if low is not None:
-        text = lambda r: (f"set E: {_get(r, 'forced_splits'):.1f} forced splits, "  # noqa: E731
-                          f"{_get(r, 'false_joins'):.1f} false joins left")
+        text = lambda r: (f"set E: {_mean_of(r, 'forced_splits'):.1f} forced splits, "  # noqa: E731
+                          f"{_mean_of(r, 'false_joins'):.1f} false joins left")
         rows.add("fig7_false_joins", text(low), text(high) if high else "not measured", "fig07_operation_sets",
                  "differs", "differs", [("not explained", float("nan"))],
                  "a different count: the paper's 7 is one run's corrected joins; we count forced splits and the "
@@ -331,7 +339,7 @@ def _beta_rows(rows: _Rows, table: pd.DataFrame) -> None:
     low_beta, high_beta = PAPER["fig9"]["value"]
 
     def best(alpha, column="coverage_percent_mean"):
-        part = _at(table, alpha)
+        part = _rows_at(table, alpha)
         return None if part.empty else float(part.loc[part[column].idxmax(), "beta"])
 
     low, high, truth = best(PAPER_ALPHA), best(ALPHA_EPS), best(PAPER_ALPHA, "truth_coverage_percent_mean")
@@ -350,18 +358,18 @@ def _wall_rows(rows: _Rows, table: pd.DataFrame) -> None:
     at = table[table["points"] == table.loc[(table["points"] - points).abs().idxmin(), "points"]]
     for key, metric, verdict, causes, unit in [
             ("fig10_coverage", "coverage_percent",
-             lambda r: percent_verdict(_get(r, "coverage_percent"), 62.0, TOLERANCES["fig10_percent"]),
+             lambda r: percent_verdict(_mean_of(r, "coverage_percent"), 62.0, TOLERANCES["fig10_percent"]),
              lambda r: coverage_causes(PAPER["fig10_coverage"]["value"], r), " points"),
-            ("fig10_primitives", "primitives", lambda r: count_verdict(_get(r, "primitives"), 42),
+            ("fig10_primitives", "primitives", lambda r: count_verdict(_mean_of(r, "primitives"), 42),
              lambda r: count_causes(PAPER["fig10_primitives"]["value"], r), " primitives")]:
         spacing = at["wall_spacing"].max()
-        low, high = _one(at, PAPER_ALPHA, wall_spacing=spacing), _one(at, ALPHA_EPS, wall_spacing=spacing)
+        low, high = _row_at(at, PAPER_ALPHA, wall_spacing=spacing), _row_at(at, ALPHA_EPS, wall_spacing=spacing)
         if low is None:
             continue
         digits = 1 if metric == "coverage_percent" else 0
 
         def text(r, metric=metric, digits=digits, spacing=spacing):
-            return f"{_pm(r, metric, digits)} at {int(r['points'])} points (contacts every {spacing:g} m)"
+            return f"{_mean_std_text(r, metric, digits)} at {int(r['points'])} points (contacts every {spacing:g} m)"
         rows.add(key, text(low), text(high) if high else "not measured", "fig10_wall_following", verdict(low),
                  verdict(high) if high else "not measured", causes(low), _ground_truth_text(low), unit)
 
@@ -491,3 +499,60 @@ def summary_table(tables_dir) -> pd.DataFrame:
     if exploration is not None:  # beyond the paper: its "future work" controller
         _exploration_rows(rows, exploration, load("exploration_spacing"))
     return pd.DataFrame(rows.rows, columns=SUMMARY_COLUMNS)
+
+
+#: The coverage [%] at which a real building's map is compared with its grid (the claim of Section 1).
+REAL_BUILDING_COVERAGE = 90.0
+
+
+def real_building_verdict(bytes_table: pd.DataFrame, grids: pd.DataFrame, source: str,
+                          coverage: float = REAL_BUILDING_COVERAGE) -> str:
+    """Whether a geometric map of a real building is smaller than its occupancy grid (the paper's Section 1).
+
+    The smallest map (compact encoding) of the settings that reach
+    ``coverage``; when none does, the most covering one, scaled to every
+    constraint at its own bytes per covered sample (an estimate). Against the
+    5 cm grid: the claim holds against the compressed grid when the map is
+    no larger than its PNG, against an uncompressed grid when no larger than
+    one bit a cell, and not at all otherwise.
+
+    Parameters
+    ----------
+    bytes_table : DataFrame
+        One row per setting (its name the index): ``points``,
+        ``coverage_percent``, ``map_bytes``, ``map_bytes_compact``
+        (:func:`cmaplib.replication.real_buildings.bytes_table`).
+    grids : DataFrame
+        ``resolution_m`` (0.1 and 0.05), ``png_bytes``, ``bits_bytes``, ``bytes``
+        (:func:`cmaplib.evaluation.quality.occupancy_grid_storage`).
+    source : str
+        The building, for the sentence.
+    """
+    by_resolution = grids.set_index("resolution_m")
+    five, ten = by_resolution.loc[0.05], by_resolution.loc[0.1]
+    covering = bytes_table[bytes_table["coverage_percent"] >= coverage]
+    reached = len(covering) > 0
+    best = (covering.sort_values("map_bytes_compact").iloc[[0]] if reached
+            else bytes_table.sort_values("coverage_percent").iloc[[-1]])
+    name, row = best.index[0], best.iloc[0]
+    # a map short of full coverage, scaled to all the constraints at its own bytes per covered sample (an estimate)
+    full = row["map_bytes_compact"] / (row["coverage_percent"] / 100.0)
+    grids_text = (f"the 5 cm grid takes {five['png_bytes']:.0f} bytes as a PNG, {five['bits_bytes']:.0f} at one bit "
+                  f"a cell and {five['bytes']:.0f} at one byte ({ten['png_bytes']:.0f}, {ten['bits_bytes']:.0f} and "
+                  f"{ten['bytes']:.0f} at 10 cm)")
+    verdict = (f"{source}: " + (f"the smallest map at >= {coverage:g}% coverage" if reached
+                                else f"no setting reached {coverage:g}% coverage; the most covering")
+               + f" is {name}: {row['map_bytes_compact']:.0f} bytes (compact encoding; {row['map_bytes']:.0f} in the "
+               f"paper's accounting) at {row['coverage_percent']:.1f}% coverage after {row['points']:.0f} points; "
+               f"{grids_text}. ")
+    size = row["map_bytes_compact"] if reached else full
+    if not reached:
+        verdict += f"Scaled to every constraint at its bytes per covered sample, about {full:.0f} bytes (an estimate). "
+    if size <= five["png_bytes"]:
+        verdict += "The claim holds against the compressed grid too: the map is no larger than the 5 cm grid's PNG."
+    elif size <= five["bits_bytes"]:
+        verdict += ("The claim holds against an uncompressed grid, not against its PNG: a compressed grid of a real "
+                    "building is smaller than its geometric map" + ("." if reached else " would be."))
+    else:
+        verdict += "The claim does not hold here: the grid is smaller, even uncompressed."
+    return verdict

@@ -33,7 +33,7 @@ __all__ = ["World", "load_world", "world_from_grid", "environment_path", "ENVIRO
            "MAX_COORDINATE"]
 
 def _environments_dir() -> Path:
-    """Where the named worlds are: ``cmaplib/environments`` in an installed wheel, else ``environments/`` of a checkout."""
+    """Where the named worlds are: ``cmaplib/environments`` in a wheel, else ``environments/`` of a checkout."""
     installed, checkout = (Path(__file__).resolve().parents[k] / "environments" for k in (1, 2))
     return installed if any(installed.glob("*.geojson")) else checkout
 
@@ -100,7 +100,8 @@ def environment_path(name_or_path) -> Path:
             return candidate
     known = sorted(p.stem for p in ENVIRONMENTS_DIR.glob("*.geojson"))
     names = ", ".join(known) if known else f"none found in {ENVIRONMENTS_DIR}: a broken install?"
-    raise InputError("arguments", "ENV", str(name_or_path), f"not an environment name ({names}) nor a .geojson/.yaml path")
+    raise InputError("arguments", "ENV", str(name_or_path),
+                     f"not an environment name ({names}) nor a .geojson/.yaml path")
 
 
 def load_world(name_or_path, start=None, min_obstacle_area: float = 0.0) -> World:

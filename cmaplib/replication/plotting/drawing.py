@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import shapely
 
-from ..sim.car import THETA_SCALE
+from ...sim.car import THETA_SCALE
 
 __all__ = ["plot_gap_anatomy", "plot_world", "plot_constraints", "plot_model", "plot_points", "plot_path", "plot_map",
            "plot_summary", "plot_polygons", "KIND_COLOURS", "METRIC_LABELS"]

@@ -1,0 +1,104 @@
+"""The interactive notebook's parts: identify a stream with every candidate recorded, show one step, the widgets.
+
+:func:`identify_recorded` runs a simulation and identifies it keeping each
+step's candidates (``record="candidates"``); :func:`show_step` draws the model
+after a step and lists the candidate operations with their f_err (Eq. 4, the
+argmin of Eq. 7 marked); :func:`controls` builds the JupyterLab widgets.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pandas as pd
+
+from ..method.identify import ConstraintIdentifier
+from ..method.operations import OPERATION_SETS
+from ..method.primitives import primitive_sets_of_dimension
+from ..sim import CONTACT_MODELS, CONTROLLERS
+from .experiment import RunSettings, simulate
+from .plotting import step_figure
+
+__all__ = ["Recorded", "identify_recorded", "step_candidates", "show_step", "controls"]
+
+#: The worlds the widgets offer.
+WORLDS = ["fig1_office", "fig2_false_join", "aaai1994", "nmah"]
+
+
+@dataclass
+class Recorded:
+    """A simulated stream and its identification with every candidate recorded."""
+
+    settings: RunSettings
+    space: object
+    stream: object
+    identifier: ConstraintIdentifier
+
+
+def identify_recorded(environment, controller, contact_model, points, seed, primitives, operations, alpha,
+                      beta) -> Recorded:
+    """Simulate the settings' stream and identify it, recording each step's candidates and their f_err."""
+    settings = RunSettings(environment, points=points, seed=seed, controller=controller, contact_model=contact_model,
+                           primitives=primitives, operations=operations, alpha=alpha, beta=beta)
+    space = settings.space()
+    stream = simulate(settings, space)
+    identifier = ConstraintIdentifier(alpha=alpha, beta=beta, primitives=primitives, operations=operations,
+                                      record="candidates")
+    identifier.fit(stream.points, stream.directions, stream.paths)
+    return Recorded(settings, space, stream, identifier)
+
+
+def step_candidates(recorded: Recorded, step: int) -> pd.DataFrame:
+    """The candidate operations of step ``step`` (1-based) with their f_err, the chosen one marked, least first."""
+    record = recorded.identifier.history_[step - 1]
+    candidates = pd.DataFrame({"operation": list(record.candidates), "f_err": list(record.candidates.values())})
+    candidates["chosen"] = candidates["operation"] == record.operation
+    return candidates.sort_values("f_err").reset_index(drop=True)
+
+
+def show_step(recorded: Recorded, step: int):
+    """Draw the model after step ``step`` (the stream's first ``step`` points identified again) and list its candidates.
+
+    Returns the figure and the candidates (:func:`step_candidates`).
+    """
+    settings, stream = recorded.settings, recorded.stream
+    replay = ConstraintIdentifier(alpha=settings.alpha, beta=settings.beta, primitives=settings.primitives,
+                                  operations=settings.operations)
+    replay.fit(stream.points[:step], stream.directions[:step], stream.paths[:step])
+    record = recorded.identifier.history_[step - 1]
+    return step_figure(recorded.space, replay.model_, stream.points[:step], record), step_candidates(recorded, step)
+
+
+def controls(recorded: Recorded, step: int):
+    """The widgets: settings and an "identify" button, then a step slider that shows each step (JupyterLab)."""
+    import ipywidgets as widgets
+    import matplotlib.pyplot as plt
+    from IPython.display import display
+
+    state = {"recorded": recorded}
+    settings = recorded.settings
+
+    def identify(**kwargs):
+        state["recorded"] = identify_recorded(**kwargs)
+
+    def show(step):
+        shown = state["recorded"]
+        figure, candidates = show_step(shown, min(step, len(shown.identifier.history_)))
+        display(figure, candidates)
+        plt.close(figure)  # (shown: the next step draws a new one)
+
+    settings_panel = widgets.interactive(
+        identify, {"manual": True, "manual_name": "identify"},
+        environment=widgets.Dropdown(options=WORLDS, value=settings.environment),
+        controller=widgets.Dropdown(options=sorted(CONTROLLERS), value=settings.controller),
+        contact_model=widgets.Dropdown(options=list(CONTACT_MODELS), value=settings.contact_model),
+        points=widgets.IntSlider(value=settings.points, min=10, max=2000, step=10),
+        seed=widgets.IntText(value=settings.seed),
+        primitives=widgets.Dropdown(options=list(primitive_sets_of_dimension(2)), value=settings.primitives),
+        operations=widgets.Dropdown(options=[k for k in OPERATION_SETS if len(k) == 1], value=settings.operations),
+        alpha=widgets.FloatLogSlider(value=settings.alpha, base=10, min=-4, max=-1, step=0.1),
+        beta=widgets.FloatLogSlider(value=settings.beta, base=10, min=-3, max=0, step=0.1),
+    )
+    slider = widgets.interactive(show, step=widgets.IntSlider(value=step, min=1, max=settings.points,
+                                                              description="step"))
+    return widgets.VBox([settings_panel, slider])
