@@ -40,9 +40,11 @@ _ROUNDING = 1e-12
 _UNUSED, _END = -2, -1
 #: What the key arrays hold for a key: not filed, filed by its box, filed with its segment.
 _ABSENT, _BOX, _SEGMENT = -1, 0, 1
-#: Entries of the state array: first free entry, free entries, cells in use, filed keys,
-#: the extent of the cells ever used (it only grows), the last stamp handed out.
-_FREE, _N_FREE, _N_CELLS, _N_KEYS, _X_LO, _Y_LO, _X_HI, _Y_HI, _STAMP = range(9)
+#: The grid's counters, one record (``state[0]``, its fields by name in the kernels too): the first free entry, the
+#: free entries, the cells in use, the filed keys, the extent of the cells ever used (it only grows: x_lo, y_lo,
+#: x_hi, y_hi) and the last stamp handed out.
+STATE = np.dtype([("free", np.int64), ("n_free", np.int64), ("n_cells", np.int64), ("n_keys", np.int64),
+                  ("x_lo", np.int64), ("y_lo", np.int64), ("x_hi", np.int64), ("y_hi", np.int64), ("stamp", np.int64)])
 _FAR = 2 ** 62
 
 
@@ -69,7 +71,7 @@ def _file(key, x0, y0, x1, y1, segment, kind, cell, boxes, spans, segments, kind
     span[0], span[1] = math.floor(x0 / cell), math.floor(y0 / cell)
     span[2], span[3] = math.floor(x1 / cell), math.floor(y1 / cell)
     needed = (span[2] - span[0] + 1) * (span[3] - span[1] + 1)
-    if state[_N_FREE] < needed or 2 * (state[_N_CELLS] + needed) > heads.shape[0]:
+    if state[0].n_free < needed or 2 * (state[0].n_cells + needed) > heads.shape[0]:
         return needed
     boxes[key, 0], boxes[key, 1], boxes[key, 2], boxes[key, 3] = x0, y0, x1, y1
     segments[key, 0], segments[key, 1], segments[key, 2], segments[key, 3] = segment
@@ -79,15 +81,15 @@ def _file(key, x0, y0, x1, y1, segment, kind, cell, boxes, spans, segments, kind
             slot = _slot(cell_x, cell_y, heads, ix, iy)
             if heads[slot] == _UNUSED:
                 cell_x[slot], cell_y[slot], heads[slot] = ix, iy, _END
-                state[_N_CELLS] += 1
-            entry = state[_FREE]
-            state[_FREE] = entry_next[entry]
-            state[_N_FREE] -= 1
+                state[0].n_cells += 1
+            entry = state[0].free
+            state[0].free = entry_next[entry]
+            state[0].n_free -= 1
             entry_key[entry], entry_next[entry] = key, heads[slot]
             heads[slot] = entry
-    state[_X_LO], state[_Y_LO] = min(state[_X_LO], span[0]), min(state[_Y_LO], span[1])
-    state[_X_HI], state[_Y_HI] = max(state[_X_HI], span[2]), max(state[_Y_HI], span[3])
-    state[_N_KEYS] += 1
+    state[0].x_lo, state[0].y_lo = min(state[0].x_lo, span[0]), min(state[0].y_lo, span[1])
+    state[0].x_hi, state[0].y_hi = max(state[0].x_hi, span[2]), max(state[0].y_hi, span[3])
+    state[0].n_keys += 1
     return 0
 
 
@@ -104,10 +106,10 @@ def _unfile(key, span, cell_x, cell_y, heads, entry_key, entry_next, state):
                 heads[slot] = entry_next[entry]
             else:
                 entry_next[previous] = entry_next[entry]
-            entry_next[entry] = state[_FREE]
-            state[_FREE] = entry
-            state[_N_FREE] += 1
-    state[_N_KEYS] -= 1
+            entry_next[entry] = state[0].free
+            state[0].free = entry
+            state[0].n_free += 1
+    state[0].n_keys -= 1
 
 
 @kernel
@@ -141,12 +143,12 @@ def _closest(px, py, cell, boxes, segments, kinds, known, known_at, query, cell_
     key filed without a segment whose distance has not been supplied for this
     ``query`` (``known[key]`` with ``known_at[key] == query``).
     """
-    stamp = state[_STAMP] + 1
-    state[_STAMP] = stamp
+    stamp = state[0].stamp + 1
+    state[0].stamp = stamp
     point = np.empty((1, 2))
     point[0, 0], point[0, 1] = px, py
     cx, cy = int(math.floor(px / cell)), int(math.floor(py / cell))
-    reach = max(cx - state[_X_LO], state[_X_HI] - cx, cy - state[_Y_LO], state[_Y_HI] - cy, 0)
+    reach = max(cx - state[0].x_lo, state[0].x_hi - cx, cy - state[0].y_lo, state[0].y_hi - cy, 0)
     count = best_d.shape[0]
     found = 0
     n_pending = 0
@@ -231,13 +233,13 @@ def _along(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, stat
     rounding) give the keys filed there; of those, the boxes the segment
     itself meets are kept.
     """
-    found_stamp = state[_STAMP] + 1
-    state[_STAMP] = found_stamp
+    found_stamp = state[0].stamp + 1
+    state[0].stamp = found_stamp
     n = 0
     for s in range(path.shape[0] - 1):
         ax, ay, bx, by = path[s, 0], path[s, 1], path[s + 1, 0], path[s + 1, 1]
-        stamp = state[_STAMP] + 1  # keys tested against this segment
-        state[_STAMP] = stamp
+        stamp = state[0].stamp + 1  # keys tested against this segment
+        state[0].stamp = stamp
         meet_slack = 1e-9 * (1.0 + abs(ax) + abs(ay) + abs(bx) + abs(by))
         slack = 1e-9 * (1.0 + abs(ax) + abs(bx))
         for ix in range(math.floor((min(ax, bx) - slack) / cell), math.floor((max(ax, bx) + slack) / cell) + 1):
@@ -349,15 +351,17 @@ class GridIndex:
         self._heads = np.full(64, _UNUSED, dtype=np.int64)
         self._entry_key = np.zeros(0, dtype=np.int64)
         self._entry_next = np.zeros(0, dtype=np.int64)
-        self._state = np.zeros(9, dtype=np.int64)
-        self._state[[_FREE, _X_LO, _Y_LO, _X_HI, _Y_HI]] = (_END, _FAR, _FAR, -_FAR, -_FAR)
+        # a record array: ``state[0].free`` reads and writes a field, compiled or not
+        self._state = np.zeros(1, dtype=STATE).view(np.recarray)
+        counters = self._state[0]
+        counters.free, counters.x_lo, counters.y_lo, counters.x_hi, counters.y_hi = _END, _FAR, _FAR, -_FAR, -_FAR
         for name, (dtype, shape, fill) in self._KEYED.items():
             setattr(self, name, np.full((16, *shape), fill, dtype=dtype))
         self._best_d, self._best_k = np.zeros(0), np.zeros(0, dtype=np.int64)
         self._query = 0
 
     def __len__(self) -> int:
-        return int(self._state[_N_KEYS])
+        return int(self._state[0].n_keys)
 
     def _grow_keys(self, size: int) -> None:
         for name, (dtype, shape, fill) in self._KEYED.items():
@@ -368,19 +372,19 @@ class GridIndex:
 
     def _reserve(self, cells: int) -> None:
         """Room for ``cells`` more entries and cells in use (the pool and the table double as needed)."""
-        state = self._state
-        if state[_N_FREE] < cells:
+        counters = self._state[0]  # (a record: a view, written through)
+        if counters.n_free < cells:
             old = len(self._entry_key)
             size = max(2 * old, old + cells, 256)
             self._entry_key = np.concatenate([self._entry_key, np.zeros(size - old, dtype=np.int64)])
             # the new entries, linked in order, go before the free ones left
             links = np.arange(old + 1, size + 1, dtype=np.int64)
-            links[-1] = state[_FREE]
+            links[-1] = counters.free
             self._entry_next = np.concatenate([self._entry_next, links])
-            state[_FREE] = old
-            state[_N_FREE] += size - old
+            counters.free = old
+            counters.n_free += size - old
         size = len(self._heads)
-        while 2 * (state[_N_CELLS] + cells) > size:
+        while 2 * (counters.n_cells + cells) > size:
             size *= 2
         if size > len(self._heads):
             new = (np.zeros(size, dtype=np.int64), np.zeros(size, dtype=np.int64),

@@ -14,7 +14,7 @@ __all__ = ["build_report", "render_notebook", "source_commit"]
 
 def source_commit(root=None) -> str:
     """The commit the results come from (``+ local changes`` when the tree is dirty)."""
-    root = Path(root or Path(__file__).resolve().parents[1])
+    root = Path(root or Path(__file__).resolve().parents[2])
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True,
                                 check=True).stdout.strip()

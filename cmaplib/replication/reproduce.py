@@ -33,7 +33,7 @@ from .sweep import WORKERS_VARIABLE
 
 __all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME"]
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]  # (the checkout: cmaplib/replication/reproduce.py)
 NOTEBOOK_DIR = ROOT / "notebooks"
 KERNEL_NAME = "cmaplib"
 
