@@ -113,3 +113,34 @@ def test_apply_change_keeps_a_deterministic_order():
     assert apply_change(items, Change((), ("x",))) == ["a", "b", "c", "d", "x"]
     assert apply_change(items, Change((3, 1), ("x",))) == ["a", "x", "c"]
     assert apply_change(items, Change((2,), ("x", "y"))) == ["a", "b", "x", "d", "y"]
+
+
+def test_the_one_table_of_actions_names_both_forms_of_every_action_and_they_exist():
+    # the greedy's four actions and the refinement's three moves: each a pair of a literal and a compiled form
+    import importlib
+
+    from cmaplib.method.operations import ACTIONS, OPERATIONS
+
+    assert {a for a, _ in OPERATIONS.values()} == {k for k, a in ACTIONS.items() if a.scope == "greedy"}
+    assert {k for k, a in ACTIONS.items() if a.scope == "refine"} == {"merge_neighbours", "handover", "split"}
+    for name, action in ACTIONS.items():
+        for form in (action.literal, action.compiled):
+            module, function = form.rsplit(".", 1)
+            assert callable(getattr(importlib.import_module(f"cmaplib.method.{module}"), function)), (name, form)
+        assert (action.code is None) == (action.scope == "refine"), name
+    # the refinement's proposals are named by the table's keys, in its order: merges, handovers, a split
+    from cmaplib import ConstraintIdentifier
+    from cmaplib.method import refine
+
+    points = np.c_[np.linspace(0.0, 1.0, 8), np.zeros(8)]
+    # a line of six points and a point apart from it: the line's moves are merges, handovers and its split
+    identifier = ConstraintIdentifier(alpha=0.01, primitives="lines").fit(np.vstack([points[[0, 1, 2, 5, 6, 7]],
+                                                                                     [[0.5, 1.0]]]))
+    state = identifier._state
+    index = max(range(len(state.primitives)), key=lambda i: state.primitives[i].n_points)
+    others = refine._neighbours(state, index)
+    names = [action for action, *_ in refine._proposals(state, index, ["line"], 0.01, others,
+                                                        refine._ends(state.primitives[index]))]
+    assert state.primitives[index].n_points >= 2 and len(others) >= 1
+    assert set(names) == {"merge_neighbours", "handover", "split"} and names[0] == "merge_neighbours"
+    assert names[-1] == "split"

@@ -8,12 +8,12 @@ from math import fsum
 
 import numpy as np
 
-from .operations import replace_in_place
 from .periodic import image_distance
 from .primitives import Primitive
 from .primitives.kernels import primitive_error
 
-__all__ = ["ConstraintModel", "ModelState", "f_err", "primitive_errors", "n_combinations", "map_bytes"]
+__all__ = ["ConstraintModel", "ModelState", "f_err", "primitive_errors", "n_combinations", "map_bytes",
+           "replace_in_place"]
 
 
 def primitive_errors(primitives, beta: float) -> list[float]:
@@ -179,3 +179,23 @@ class ModelState:
     def f_err(self, alpha: float) -> float:
         """Eq. (4) from the cached err_j."""
         return fsum(self.errors) + alpha * len(self.errors)
+
+
+def replace_in_place(items: list, removed, added) -> None:
+    """Remove the items at the indices ``removed`` and put ``added`` in their place (``operations.Change``'s order).
+
+    The identifier's cached values per primitive (err_j, order keys) follow
+    its model with this.
+    """
+    if not removed:
+        items.extend(added)
+        return
+    first = min(removed)
+    for index in sorted(removed, reverse=True):
+        if index != first:
+            del items[index]
+    if added:
+        items[first] = added[0]
+        items.extend(added[1:])
+    else:
+        del items[first]

@@ -5,9 +5,13 @@ primitives it uses (rank 0 is the closest) and, for the actions that build a
 primitive, the kind it builds. Each operation proposes a :class:`Change` to
 the model; the identifier keeps the change that minimises Eq. (7).
 
-``ACTIONS`` is the one table of the actions: what each adds and builds, and
-its code in the compiled scoring (:mod:`cmaplib.scoring`), which fits what
-:func:`propose` builds without building it (tested equal, to the bit).
+``ACTIONS`` is the one table of the actions, the greedy's (Section 4.2: the
+argmin of Eq. 7 around the newest point) and the refinement's (beyond the
+paper: the same kinds of change anywhere in the model,
+:mod:`cmaplib.method.refine`): what each adds and builds, where it applies,
+and its two forms named as a pair, the literal one that builds the change
+and the compiled one that scores it without building it (tested equal, to
+the bit).
 
 ``OPERATIONS`` lists the operations of Table 1 and Table 2 by name and
 ``OPERATION_SETS`` names the sets A-E of Table 1 and the eight operations of
@@ -23,6 +27,7 @@ import numpy as np
 
 from ..errors import InputError
 from . import periodic
+from .model import replace_in_place
 from .primitives import PRIMITIVE_TYPES, Primitive, primitive_set
 
 __all__ = [
@@ -35,7 +40,6 @@ __all__ = [
     "expand",
     "propose",
     "apply_change",
-    "replace_in_place",
     "split_at_deviation",
     "split_at_parameter",
 ]
@@ -77,31 +81,50 @@ class Change:
 
 @dataclass(frozen=True)
 class Action:
-    """What an operation does to the model, once for both scorings (:func:`propose` and the compiled one).
+    """What an action does to the model, once for both of its forms (the literal and the compiled).
 
     Attributes
     ----------
-    code : int
-        The action's code in the compiled scoring (:mod:`cmaplib.scoring`).
+    code : int or None
+        The action's code in the greedy's compiled scoring
+        (:func:`cmaplib.method.scoring.candidate_scores`); None for the
+        refinement's moves, which :func:`cmaplib.method.refine.move_gains`
+        scores in its own order.
     adds : int
         Primitives it adds (it removes those it uses).
     builds : bool
         Whether it builds a primitive of each enabled kind (one operation
-        variant per kind, :func:`expand`); a join refits the primitive it
-        joins with that primitive's own kind.
+        variant per kind, :func:`expand`); a join (and a handover) refits the
+        primitive it joins with that primitive's own kind.
+    scope : {"greedy", "refine"}
+        Where it applies: to the newest point (Eq. 7) or anywhere in the model.
+    literal, compiled : str
+        The pair of its forms, ``module.function`` below :mod:`cmaplib.method`:
+        the one that builds the change, the one that scores it without building.
     """
 
-    code: int
+    code: int | None
     adds: int
     builds: bool
+    scope: str = "greedy"
+    literal: str = "operations.propose"
+    compiled: str = "scoring.candidate_scores"
 
 
-#: The actions of Section 4.2: add (4.2.1), join (4.2.2), merge (4.2.3), join and split (4.2.4).
+_REFINE = {"scope": "refine", "literal": "refine.moves", "compiled": "refine.move_gains"}
+
+#: The actions of Section 4.2: add (4.2.1), join (4.2.2), merge (4.2.3), join and split (4.2.4); and the
+#: refinement's moves of a primitive (beyond the paper): merged with its nearest neighbours (4.2.3), an end point
+#: handed over to a neighbour (a join, 4.2.2, with the point taken from where it was), split at its largest
+#: deviation (4.2.4).
 ACTIONS = {
     "add": Action(0, 1, True),
     "join": Action(1, 1, False),
     "merge": Action(2, 1, True),
     "join_split": Action(3, 2, True),
+    "merge_neighbours": Action(None, 1, True, **_REFINE),
+    "handover": Action(None, 2, False, **_REFINE),
+    "split": Action(None, 2, True, **_REFINE),
 }
 
 #: The operations of Tables 1 and 2: name -> (action, ranks of the closest primitives used).
@@ -271,23 +294,3 @@ def apply_change(primitives, change: Change) -> list:
     result = list(primitives)
     replace_in_place(result, change.removed, change.added)
     return result
-
-
-def replace_in_place(items: list, removed, added) -> None:
-    """Remove the items at the indices ``removed`` and put ``added`` in their place (see :class:`Change`).
-
-    The identifier's cached values per primitive (err_j, order keys) follow
-    its model with this.
-    """
-    if not removed:
-        items.extend(added)
-        return
-    first = min(removed)
-    for index in sorted(removed, reverse=True):
-        if index != first:
-            del items[index]
-    if added:
-        items[first] = added[0]
-        items.extend(added[1:])
-    else:
-        del items[first]

@@ -155,43 +155,46 @@ def moves(state, index: int, kinds, alpha: float, beta: float, others=None):
     lower f_err (not fitted). The literal scoring of :func:`move_gains`'s
     gains, in the same order.
     """
-    held = state.errors[index]
+    own_error = state.errors[index]
     others = _neighbours(state, index) if others is None else others
     last_kept = kept_error = None  # (an end's handovers share its kept part, fitted once)
-    for how, saved, removed, parts in _proposals(state, index, kinds, alpha, others, _ends(state.primitives[index])):
-        if how == "merge":
+    for action, removed_error, removed, parts in _proposals(state, index, kinds, alpha, others,
+                                                            _ends(state.primitives[index])):
+        if action == "merge_neighbours":
             (kind, points, directions), = parts
-            if _lower_bound(kind, points, beta) - saved >= -GAIN_TOLERANCE:
+            if _lower_bound(kind, points, beta) - removed_error >= -GAIN_TOLERANCE:
                 yield np.inf, removed, parts  # (it cannot lower f_err: not fitted)
             else:
-                yield _error(kind, points, directions, beta) - saved, removed, parts
-        elif how == "handover":
+                yield _error(kind, points, directions, beta) - removed_error, removed, parts
+        elif action == "handover":
             kept, joined = parts if removed[0] == index else parts[::-1]
             if kept is not last_kept:
                 last_kept, kept_error = kept, _error(*kept, beta)
-            yield kept_error + _error(*joined, beta) - held - saved, removed, parts
-        else:
-            yield sum(_error(*part, beta) for part in parts) - held + alpha, removed, parts
+            yield kept_error + _error(*joined, beta) - own_error - removed_error, removed, parts
+        else:  # "split"
+            yield sum(_error(*part, beta) for part in parts) - own_error + alpha, removed, parts
 
 
 def _proposals(state, index: int, kinds, alpha: float, others, ends):
-    """The moves of :func:`moves`, unscored and in its order: (how, saved, removed indices, parts).
+    """The moves of :func:`moves`, unscored and in its order: (action, removed error, removed indices, parts).
 
-    ``saved`` is what the removed primitives' err_j and count save for a
-    merge (their err_j summed, nearest first, plus alpha per primitive
-    fewer), the neighbour's err_j for a handover; ``ends`` are
-    :func:`_ends`'s. The arrays are built as they are reached.
+    ``action`` is the move's key in ``operations.ACTIONS`` (``merge_neighbours``,
+    ``handover``, ``split``). The removed error is what the removed
+    primitives' err_j and count save for a merge (their err_j summed, nearest
+    first, plus alpha per primitive fewer), the neighbour's err_j for a
+    handover, None for a split; ``ends`` are :func:`_ends`'s. The arrays are
+    built as they are reached.
     """
     primitive = state.primitives[index]
-    points, directions, removed, used = primitive.points, primitive.directions, state.errors[index], [index]
+    points, directions, summed, used = primitive.points, primitive.directions, state.errors[index], [index]
     for other in others[:MERGE_MOST]:
         points = np.concatenate([points, state.primitives[other].points])
         directions = np.concatenate([directions, state.primitives[other].directions])
-        removed += state.errors[other]
+        summed += state.errors[other]
         used.append(other)
-        saved = removed + alpha * (len(used) - 1)
+        removed_error = summed + alpha * (len(used) - 1)
         for kind in kinds:
-            yield "merge", saved, tuple(sorted(used)), ((kind, points, directions),)
+            yield "merge_neighbours", removed_error, tuple(sorted(used)), ((kind, points, directions),)
     if primitive.n_points < 2:
         return
     for end in ends:
@@ -229,12 +232,12 @@ def _gains(state, index: int, kinds, alpha: float, beta: float, others, ends, co
 
 
 @kernel
-def move_gains(kinds, code, points, directions, held, ends, order, cut, near_points, near_directions, offsets,
+def move_gains(kinds, code, points, directions, own_error, ends, order, cut, near_points, near_directions, offsets,
                near_codes, near_errors, merge_most, alpha, beta, tolerance):
     """The gains of :func:`moves` (the change of Eq. 4 of each move, inf where not fitted), in its order.
 
     The same floating-point operations as ``moves``, compiled: merges of the
-    primitive (``code``, its points and directions, its err_j ``held``) with
+    primitive (``code``, its points and directions, its err_j ``own_error``) with
     its nearest one, two, ... ``merge_most`` neighbours into each of
     ``kinds``; handovers of each of its two ``ends`` to each neighbour; its
     split (``order``, ``cut``: ``split_order``'s) into two of each kind.
@@ -248,15 +251,15 @@ def move_gains(kinds, code, points, directions, held, ends, order, cut, near_poi
     merged_directions = np.empty((n + offsets[n_merge], 2))
     merged[:n], merged_directions[:n] = points, directions
     merged[n:], merged_directions[n:] = near_points[:offsets[n_merge]], near_directions[:offsets[n_merge]]
-    removed = held
+    summed = own_error
     for j in range(n_merge):
-        removed += near_errors[j]
-        saved = removed + alpha * (j + 1)
+        summed += near_errors[j]
+        removed_error = summed + alpha * (j + 1)
         size = n + offsets[j + 1]
         for k in range(n_kinds):
-            if error_lower_bound(kinds[k], merged[:size], beta) - saved >= -tolerance:
+            if error_lower_bound(kinds[k], merged[:size], beta) - removed_error >= -tolerance:
                 continue
-            gains[j * n_kinds + k] = fit_error(kinds[k], merged[:size], merged_directions[:size], beta) - saved
+            gains[j * n_kinds + k] = fit_error(kinds[k], merged[:size], merged_directions[:size], beta) - removed_error
     if n < 2:
         return gains
     at = n_merge * n_kinds
@@ -270,13 +273,14 @@ def move_gains(kinds, code, points, directions, held, ends, order, cut, near_poi
             joined[:size], joined_directions[:size] = near_points[offsets[r]:offsets[r + 1]], \
                 near_directions[offsets[r]:offsets[r + 1]]
             joined[size], joined_directions[size] = points[end], directions[end]
-            gains[at] = kept_error + fit_error(near_codes[r], joined, joined_directions, beta) - held - near_errors[r]
+            joined_error = fit_error(near_codes[r], joined, joined_directions, beta)
+            gains[at] = kept_error + joined_error - own_error - near_errors[r]
             at += 1
     first, second = order[:cut + 1], order[cut + 1:]
     for k in range(n_kinds):
         added = fit_error(kinds[k], points[first], directions[first], beta)
         added += fit_error(kinds[k], points[second], directions[second], beta)
-        gains[at + k] = added - held + alpha
+        gains[at + k] = added - own_error + alpha
     return gains
 
 

@@ -54,7 +54,7 @@ __all__ = [
 #: The 2-D primitive kinds' codes in the kernels (each class's ``code``).
 KIND_CODES = {kind: cls.code for kind, cls in PRIMITIVE_TYPES.items() if cls.code is not None}
 #: The actions' codes in :func:`candidate_scores` (``operations.ACTIONS``).
-ACTION_CODES = {name: action.code for name, action in ACTIONS.items()}
+ACTION_CODES = {name: action.code for name, action in ACTIONS.items() if action.code is not None}
 # (numba freezes these globals into the compiled scoring and its disk cache: a change to the codes
 # in operations.py must come with a change to this file, which invalidates the cache)
 ADD, JOIN, MERGE = ACTION_CODES["add"], ACTION_CODES["join"], ACTION_CODES["merge"]
