@@ -37,6 +37,7 @@ from scipy import ndimage
 from ..atomic import atomic_write_text
 from ..errors import InputError
 from ..parameters import check
+from .raster import polyline_samples
 
 __all__ = ["OCCUPIED", "FREE", "UNKNOWN", "rasterise", "write_map_server", "grid_image", "write_grid", "read_grid"]
 
@@ -71,7 +72,7 @@ def rasterise(model, resolution: float):
                          f"a grid of {rows} x {cols} cells: choose a coarser resolution")
     occupied = np.zeros((rows, cols), dtype=bool)
     for vertices in lines:
-        occupied[_cells(_densified(vertices, resolution / 2), lo, resolution, rows)] = True
+        occupied[_cells(polyline_samples(vertices, resolution), lo, resolution, rows)] = True
     seeds = _seeds(model, resolution)
     row, col = _cells(seeds, lo, resolution, rows)
     inside = (row >= 0) & (row < rows) & (col >= 0) & (col < cols)
@@ -93,17 +94,6 @@ def write_map_server(model, yaml_path, resolution: float, source: str = "") -> t
         "cmaplib: an occupancy grid of the configuration space (the robot's centre), from " + (source or "a saved map"),
         "occupied cells are the identified constraints on the centre: plan with zero inflation",
         "(robot radius 0); unknown (205) is what the map does not reach"]))
-
-
-def _densified(vertices: np.ndarray, spacing: float) -> np.ndarray:
-    """The polyline's vertices and points between them at most ``spacing`` apart."""
-    if len(vertices) < 2:
-        return vertices
-    out = [vertices[:1]]
-    for a, b in zip(vertices[:-1], vertices[1:]):
-        count = max(int(np.ceil(np.hypot(*(b - a)) / spacing)), 1)
-        out.append(a + np.linspace(0.0, 1.0, count + 1)[1:, None] * (b - a))
-    return np.vstack(out)
 
 
 def _cells(points: np.ndarray, origin, resolution: float, rows: int):

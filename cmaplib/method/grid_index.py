@@ -49,7 +49,7 @@ _FAR = 2 ** 62
 
 
 @kernel
-def _slot(cell_x, cell_y, heads, ix, iy):
+def _table_slot(cell_x, cell_y, heads, ix, iy):
     """Slot of cell (ix, iy) in the hash table, or the unused slot where it would go (linear probing)."""
     mask = heads.shape[0] - 1
     slot = ((ix * 73856093) ^ (iy * 19349663)) & mask
@@ -59,7 +59,7 @@ def _slot(cell_x, cell_y, heads, ix, iy):
 
 
 @kernel
-def _file(key, x0, y0, x1, y1, segment, kind, cell, boxes, spans, segments, kinds, cell_x, cell_y, heads,
+def _insert_key(key, x0, y0, x1, y1, segment, kind, cell, boxes, spans, segments, kinds, cell_x, cell_y, heads,
           entry_key, entry_next, state):
     """File ``key``: push an entry onto the list of every cell its box (x0, y0)-(x1, y1) overlaps.
 
@@ -78,7 +78,7 @@ def _file(key, x0, y0, x1, y1, segment, kind, cell, boxes, spans, segments, kind
     kinds[key] = kind
     for ix in range(span[0], span[2] + 1):
         for iy in range(span[1], span[3] + 1):
-            slot = _slot(cell_x, cell_y, heads, ix, iy)
+            slot = _table_slot(cell_x, cell_y, heads, ix, iy)
             if heads[slot] == _UNUSED:
                 cell_x[slot], cell_y[slot], heads[slot] = ix, iy, _END
                 state[0].n_cells += 1
@@ -94,11 +94,11 @@ def _file(key, x0, y0, x1, y1, segment, kind, cell, boxes, spans, segments, kind
 
 
 @kernel
-def _unfile(key, span, cell_x, cell_y, heads, entry_key, entry_next, state):
+def _remove_key(key, span, cell_x, cell_y, heads, entry_key, entry_next, state):
     """Unlink ``key``'s entry from the list of every cell of ``span`` and free it."""
     for ix in range(span[0], span[2] + 1):
         for iy in range(span[1], span[3] + 1):
-            slot = _slot(cell_x, cell_y, heads, ix, iy)
+            slot = _table_slot(cell_x, cell_y, heads, ix, iy)
             previous, entry = _END, heads[slot]
             while entry_key[entry] != key:
                 previous, entry = entry, entry_next[entry]
@@ -117,7 +117,7 @@ def _rehash(cell_x, cell_y, heads, new_x, new_y, new_heads):
     """Move every cell in use into the larger table (its list of entries stays as it is)."""
     for old in range(heads.shape[0]):
         if heads[old] != _UNUSED:
-            slot = _slot(new_x, new_y, new_heads, cell_x[old], cell_y[old])
+            slot = _table_slot(new_x, new_y, new_heads, cell_x[old], cell_y[old])
             new_x[slot], new_y[slot], new_heads[slot] = cell_x[old], cell_y[old], heads[old]
 
 
@@ -155,7 +155,7 @@ def _closest(px, py, cell, boxes, segments, kinds, known, known_at, query, cell_
     for r in range(reach + 1):
         for t in range(max(8 * r, 1)):
             ix, iy = (cx, cy) if r == 0 else _ring_cell(cx, cy, r, t)
-            slot = _slot(cell_x, cell_y, heads, ix, iy)
+            slot = _table_slot(cell_x, cell_y, heads, ix, iy)
             entry = heads[slot] if heads[slot] != _UNUSED else _END
             while entry != _END:
                 key = entry_key[entry]
@@ -205,7 +205,7 @@ def _closest(px, py, cell, boxes, segments, kinds, known, known_at, query, cell_
 
 
 @kernel
-def _meets(ax, ay, bx, by, box, slack):
+def _segment_meets_box(ax, ay, bx, by, box, slack):
     """Whether the segment a-b meets ``box`` widened by ``slack`` on every side (Liang-Barsky clip)."""
     dx, dy = bx - ax, by - ay
     enter, leave = 0.0, 1.0
@@ -226,7 +226,7 @@ def _meets(ax, ay, bx, by, box, slack):
 
 
 @kernel
-def _along(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, state, seen, hit, out):
+def _keys_along_path(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, state, seen, hit, out):
     """Keys whose box a polyline meets, into ``out``; returns how many.
 
     Column by column, the cells each segment passes through (widened by
@@ -253,7 +253,7 @@ def _along(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, stat
             y_slack = 1e-9 * (1.0 + abs(y0) + abs(y1))
             for iy in range(math.floor((min(y0, y1) - y_slack) / cell),
                             math.floor((max(y0, y1) + y_slack) / cell) + 1):
-                slot = _slot(cell_x, cell_y, heads, ix, iy)
+                slot = _table_slot(cell_x, cell_y, heads, ix, iy)
                 entry = heads[slot] if heads[slot] != _UNUSED else _END
                 while entry != _END:
                     key = entry_key[entry]
@@ -261,7 +261,7 @@ def _along(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, stat
                     if hit[key] == found_stamp or seen[key] == stamp:
                         continue
                     seen[key] = stamp
-                    if _meets(ax, ay, bx, by, boxes[key], meet_slack):
+                    if _segment_meets_box(ax, ay, bx, by, boxes[key], meet_slack):
                         hit[key] = found_stamp
                         out[n] = key
                         n += 1
@@ -274,7 +274,7 @@ _ORIENTATION_BOUND = 1e-14
 
 
 @kernel
-def _side(ax, ay, bx, by, cx, cy):
+def _orientation_sign(ax, ay, bx, by, cx, cy):
     """Sign of the orientation of c against the line a-b (+1 left, -1 right), 0 when not certain."""
     left, right = (ax - cx) * (by - cy), (ay - cy) * (bx - cx)
     determinant = left - right
@@ -284,14 +284,14 @@ def _side(ax, ay, bx, by, cx, cy):
 
 
 @kernel
-def _passes(path, segment):
+def _path_crosses_segment(path, segment):
     """Whether the polyline meets the segment: 1 certainly, 0 certainly not, -1 not certain."""
     p0, p1, p2, p3 = segment[0], segment[1], segment[2], segment[3]
     certain = True
     for s in range(path.shape[0] - 1):
         ax, ay, bx, by = path[s, 0], path[s, 1], path[s + 1, 0], path[s + 1, 1]
-        a, b = _side(p0, p1, p2, p3, ax, ay), _side(p0, p1, p2, p3, bx, by)
-        c, d = _side(ax, ay, bx, by, p0, p1), _side(ax, ay, bx, by, p2, p3)
+        a, b = _orientation_sign(p0, p1, p2, p3, ax, ay), _orientation_sign(p0, p1, p2, p3, bx, by)
+        c, d = _orientation_sign(ax, ay, bx, by, p0, p1), _orientation_sign(ax, ay, bx, by, p2, p3)
         if (a != 0 and a == b) or (c != 0 and c == d):
             continue  # both ends strictly on one side of the other segment
         if a != 0 and b != 0 and c != 0 and d != 0:
@@ -301,15 +301,15 @@ def _passes(path, segment):
 
 
 @kernel
-def _pass_through(path, eps, cell, boxes, segments, kinds, cell_x, cell_y, heads, entry_key, entry_next, state,
+def _passed_through(path, eps, cell, boxes, segments, kinds, cell_x, cell_y, heads, entry_key, entry_next, state,
                   seen, hit, out, status):
-    """``_along`` into ``out`` (sorted), and for each key found a status into ``status``; returns how many.
+    """``_keys_along_path`` into ``out`` (sorted), and for each key found a status into ``status``; returns how many.
 
     Status 1: a forced split (the path meets the key's segment, both of its
     ends farther than ``eps``); 0: none; -1: for the caller to decide (no
     segment filed, or a sign not certain).
     """
-    n = _along(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, state, seen, hit, out)
+    n = _keys_along_path(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, state, seen, hit, out)
     out[:n] = np.sort(out[:n])
     ends = np.empty((2, 2))
     ends[0], ends[1] = path[0], path[path.shape[0] - 1]
@@ -321,7 +321,7 @@ def _pass_through(path, eps, cell, boxes, segments, kinds, cell_x, cell_y, heads
             if near[0] <= eps or near[1] <= eps:
                 status[i] = 0
             else:
-                status[i] = _passes(path, segments[key])
+                status[i] = _path_crosses_segment(path, segments[key])
     return n
 
 
@@ -411,7 +411,7 @@ class GridIndex:
         kind, segment = (_BOX, (x0, y0, x1, y1)) if segment is None else (
             _SEGMENT, tuple(float(c) for c in segment))
         for _ in range(2):  # (once more after growing the arrays)
-            needed = _file(key, x0, y0, x1, y1, segment, kind, self.cell, self._boxes, self._spans,
+            needed = _insert_key(key, x0, y0, x1, y1, segment, kind, self.cell, self._boxes, self._spans,
                            self._segments, self._kinds, self._cell_x, self._cell_y, self._heads,
                            self._entry_key, self._entry_next, self._state)
             if not needed:
@@ -423,7 +423,7 @@ class GridIndex:
         key = int(key)
         if not 0 <= key < len(self._kinds) or self._kinds[key] == _ABSENT:
             raise KeyError(key)
-        _unfile(key, self._spans[key], self._cell_x, self._cell_y, self._heads, self._entry_key,
+        _remove_key(key, self._spans[key], self._cell_x, self._cell_y, self._heads, self._entry_key,
                 self._entry_next, self._state)
         self._kinds[key] = _ABSENT
 
@@ -480,7 +480,7 @@ class GridIndex:
         """
         if not len(self):
             return [], []
-        n = _pass_through(self._path(path), float(eps), self.cell, self._boxes, self._segments, self._kinds,
+        n = _passed_through(self._path(path), float(eps), self.cell, self._boxes, self._segments, self._kinds,
                           self._cell_x, self._cell_y, self._heads, self._entry_key, self._entry_next,
                           self._state, self._seen, self._hit, self._out, self._status)
         if not n:
@@ -501,7 +501,7 @@ class GridIndex:
         """
         if not len(self):
             return set()
-        n = _along(self._path(path), self.cell, self._boxes, self._cell_x, self._cell_y, self._heads,
+        n = _keys_along_path(self._path(path), self.cell, self._boxes, self._cell_x, self._cell_y, self._heads,
                    self._entry_key, self._entry_next, self._state, self._seen, self._hit, self._out)
         return set(self._out[:n].tolist())
 

@@ -249,8 +249,8 @@ def gather_points(points, offsets, ranks, point):
 
 
 @kernel
-def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, neighbour_kinds, neighbours, held,
-                     point, direction, alpha, beta, prune_above):
+def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, neighbour_kinds, neighbours,
+                     neighbour_errors, point, direction, alpha, beta, prune_above):
     """The change of Eq. (4) each candidate operation makes (inf where it cannot apply), without building it.
 
     The primitives are fitted as ``cmaplib.operations.propose`` builds them:
@@ -275,7 +275,7 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
         ``offsets[r]:offsets[r + 1]`` are those of rank r.
     neighbour_kinds, neighbours : ndarray of int
         Their ``KIND_CODES`` and their indices in the model.
-    held : ndarray
+    neighbour_errors : ndarray
         Their err_j.
     point, direction : ndarray, shape (2,)
     alpha, beta : float
@@ -303,7 +303,7 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
         removed_ranks = used[np.argsort(neighbours[used])] if action == MERGE else used  # as the change lists them
         removed = 0.0
         for rank in removed_ranks:
-            removed += held[rank]
+            removed += neighbour_errors[rank]
         penalty = alpha * (adds[k] - len(used))
         gathered = gather_points(points, offsets, used, point)
         gathered_directions = gather_points(directions, offsets, used, direction)

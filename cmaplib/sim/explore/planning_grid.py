@@ -13,6 +13,7 @@ import heapq
 import numpy as np
 
 from ...compiled import kernel
+from ...formats.raster import segment_samples
 from .grid_search import STEPS
 
 __all__ = ["PlanningGrid", "SegmentMarks", "ClearanceCost", "KnownDistance", "CLEARANCE", "CLEARANCE_COST"]
@@ -101,14 +102,7 @@ class PlanningGrid:
         if sided:
             return _cells_right(np.ascontiguousarray(a), np.ascontiguousarray(b), self.origin.astype(np.float64),
                                 self.offset.astype(np.int64), float(self.size), self.shape[0], self.shape[1])
-        length = np.hypot(*(b - a).T)
-        counts = np.maximum(1, np.ceil(2.0 * length / self.size).astype(int)) + 1
-        which = np.repeat(np.arange(len(a)), counts)
-        # np.linspace(0, 1, c) for each segment, in one go: k * (1 / (c - 1)), the last exactly 1
-        ends = np.cumsum(counts)
-        t = (np.arange(ends[-1]) - np.repeat(ends - counts, counts)) * np.repeat(1.0 / (counts - 1), counts)
-        t[ends - 1] = 1.0
-        xy = a[which] + t[:, None] * (b - a)[which]
+        xy = segment_samples(a, b, self.size)  # (the one rasteriser: formats.raster)
         cells = np.floor((xy - self.origin) / self.size).astype(np.int64) - self.offset
         return cells[np.all((cells >= 0) & (cells < np.array(self.shape)), axis=1)]
 
