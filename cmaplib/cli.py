@@ -10,18 +10,18 @@
     cmap export MAP.geojson --map-server OUT.yaml --resolution R
 
 ``--refine`` (beyond the paper) refines the model every K points (500 by
-default) and at the end, keeping Eq. (4) (:mod:`cmaplib.refine`).
+default) and at the end, keeping Eq. (4) (:mod:`cmaplib.method.refine`).
 ``--dof 3`` drives the 0.4 m x 0.2 m car-like robot of Section 5 and
 identifies planar polygons in (x, y, theta / 2) (defaults: ``polygons``,
 operation set ``table2``). ``--replay`` identifies the whole recorded stream
 unless ``--points N`` asks for its first N.
 
-``--map-out`` saves the identified map as GeoJSON (:mod:`cmaplib.mapfile`;
+``--map-out`` saves the identified map as GeoJSON (:mod:`cmaplib.formats.geojson`;
 ``--with-points`` keeps the constrained points, so that ``--continue`` can
 integrate the rest of a replayed stream into it, giving the model the
 uninterrupted run gives). ``evaluate`` measures a saved map against a world:
 the numbers ``identify`` reported for it. ``export`` writes a map_server
-occupancy grid of the configuration space (:mod:`cmaplib.map_server`: plan on
+occupancy grid of the configuration space (:mod:`cmaplib.formats.map_server`: plan on
 it with zero inflation).
 
 ``--json`` prints strict JSON: a number that is not finite (``travelled`` of

@@ -116,7 +116,7 @@ def precision_percent_3d(model: ConstraintModel, world, eps: float, spacing: flo
 
 
 def quality_report_3d(model: ConstraintModel, world, eps: float, samples: np.ndarray | None = None) -> dict:
-    """The 3-D quality numbers, with the keys of :func:`cmaplib.quality.quality_report` where they apply."""
+    """The 3-D quality numbers, with the keys of :func:`cmaplib.evaluation.quality.quality_report` where they apply."""
     if samples is None:
         samples = constraint_surface_samples(world)
     sizes = map_bytes(model.primitives)

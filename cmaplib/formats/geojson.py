@@ -5,7 +5,7 @@ LineString for a line, an arc or a cubic (within ``eps / 10`` of it); a
 Polygon (a LineString when not planar) with z = theta / 2 for the car's
 planar polygons. Its properties hold ``kind``, ``n_points``, ``err`` (err_j,
 Eq. 3) and ``parameters``: everything the fit set
-(:meth:`~cmaplib.primitives.base.FittedPrimitive.state`), each float written
+(:meth:`~cmaplib.method.primitives.base.FittedPrimitive.state`), each float written
 exactly (the shortest text that reads back to the same float64; inf and nan
 as the strings ``"inf"``, ``"-inf"``, ``"nan"``, strict JSON). Reading builds
 the primitives from the parameters, not from the geometry: the same
@@ -66,7 +66,7 @@ class SavedMap:
         (``load_world(min_obstacle_area=...)``, m^2; 0: none; None in maps
         written before it was recorded).
     period : tuple of float or None
-        The identifier's period (:mod:`cmaplib.periodic`), None when no axis is periodic.
+        The identifier's period (:mod:`cmaplib.method.periodic`), None when no axis is periodic.
     points_seen : int or None
         How many points of the stream the model integrated.
     with_points : bool

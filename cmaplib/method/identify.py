@@ -2,12 +2,12 @@
 
 :class:`ConstraintIdentifier` is built from three explicit parts:
 
-- a model state (:class:`cmaplib.model.ModelState`): the primitives, their
+- a model state (:class:`cmaplib.method.model.ModelState`): the primitives, their
   err_j and order keys, changed by one ``apply(change)``;
-- a neighbour index (:mod:`cmaplib.neighbours`): the closest primitives and
+- a neighbour index (:mod:`cmaplib.method.neighbours`): the closest primitives and
   those a path may cross, by a grid of their bounding boxes (2-D), a scan of
   the boxes (3-D, periodic axes) or brute force;
-- a scorer (:mod:`cmaplib.scoring`): every candidate's change of Eq. (4),
+- a scorer (:mod:`cmaplib.method.scoring`): every candidate's change of Eq. (4),
   compiled without building the candidates (2-D), by building them, or
   literally, the whole candidate model's Eq. (4) from scratch.
 
@@ -40,7 +40,7 @@ from .scoring import SCORERS, CompiledScorer
 
 __all__ = ["ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
 
-#: Points between two refinements for ``refine=True`` (:mod:`cmaplib.refine`).
+#: Points between two refinements for ``refine=True`` (:mod:`cmaplib.method.refine`).
 REFINE_EVERY = 500
 
 
@@ -104,18 +104,18 @@ class ConstraintIdentifier:
         Paths are used in 2-D only (docs/decisions.md).
     period : array_like, optional
         One entry per coordinate: the period of a periodic axis, 0 for the
-        others (:mod:`cmaplib.periodic`). ``(0, 0, pi)`` treats theta / 2 as
+        others (:mod:`cmaplib.method.periodic`). ``(0, 0, pi)`` treats theta / 2 as
         periodic, so that primitives are not split at the seam (Fig. 12);
         None (the paper) keeps every axis ordinary.
     scoring : {"auto", "compiled", "building", "literal"}
-        The scorer (:mod:`cmaplib.scoring`); ``"auto"`` is the compiled one
+        The scorer (:mod:`cmaplib.method.scoring`); ``"auto"`` is the compiled one
         in 2-D without a periodic axis and the building one otherwise. Every
         scorer makes the same choices; they differ in speed.
     neighbours : {"auto", "grid", "scan", "brute"}
-        The neighbour index (:mod:`cmaplib.neighbours`); ``"auto"`` is the
+        The neighbour index (:mod:`cmaplib.method.neighbours`); ``"auto"`` is the
         grid in 2-D without a periodic axis and the scan otherwise.
     refine : bool or int
-        Beyond the paper (:mod:`cmaplib.refine`): every ``refine`` points
+        Beyond the paper (:mod:`cmaplib.method.refine`): every ``refine`` points
         (``True``: ``REFINE_EVERY``) and at the end of ``fit``, apply merges and splits anywhere in the
         model while they lower f_err, never across a path the robot took
         (with ``forced_split``). False (the paper) never refines. Not with a
@@ -251,7 +251,7 @@ class ConstraintIdentifier:
     def start_from(self, model, n_points: int | None = None):
         """Make ``model`` the current G(n), to integrate the rest of a stream with :meth:`partial_fit`.
 
-        ``model`` (a :class:`ConstraintModel`, as :func:`cmaplib.mapfile.read_map`
+        ``model`` (a :class:`ConstraintModel`, as :func:`cmaplib.formats.geojson.read_map`
         reads it saved with its points) holds what an identifier had after
         ``n_points`` points (its n by default); the primitives take their
         places in its order. Continuing the stream from there gives the model
@@ -276,7 +276,7 @@ class ConstraintIdentifier:
         return self
 
     def refine_model(self, whole: bool = False) -> int:
-        """Refine the model now (:func:`cmaplib.refine.refine`): the primitives changed since the last refinement.
+        """Refine the model now (:func:`.refine.refine`): the primitives changed since the last refinement.
 
         The whole model the first time, or with ``whole``. Returns the number of changes applied.
         """
@@ -325,7 +325,7 @@ class ConstraintIdentifier:
         self._refine_every = _refine_every(self.refine, self._period)
         self._refined_at = None  # the model state's changes at the last refinement
         self._paths = PathIndex()  # the robot's paths, which the refinement must not merge across (4.2.4)
-        self._settled = {}  # what the refinement need not try again (cmaplib.refine.refine)
+        self._settled = {}  # what the refinement need not try again (cmaplib.method.refine.refine)
         self.n_points_ = 0
         self.n_forced_splits_ = 0
         self.n_refined_ = 0
@@ -386,10 +386,10 @@ def reference_identifier(**parameters) -> ConstraintIdentifier:
     """The literal reference of Eq. (6)-(7), the test oracle: the identifier with the literal parts.
 
     It finds the closest primitives by computing the distance to every one
-    (:class:`~cmaplib.neighbours.BruteNeighbours`), tests every primitive for
+    (:class:`~cmaplib.method.neighbours.BruteNeighbours`), tests every primitive for
     forced splits with shapely, and scores every candidate by building the
     whole model G_k(n) and evaluating Eq. (4) on it from scratch
-    (:class:`~cmaplib.scoring.LiteralScorer`). It is slow by design.
+    (:class:`~cmaplib.method.scoring.LiteralScorer`). It is slow by design.
     ``parameters`` are the :class:`ConstraintIdentifier`'s others.
     """
     return ConstraintIdentifier(**parameters, scoring="literal", neighbours="brute")

@@ -19,7 +19,7 @@ __all__ = ["ConstraintModel", "ModelState", "f_err", "primitive_errors", "n_comb
 def primitive_errors(primitives, beta: float) -> list[float]:
     """Eq. (3) of each primitive, recomputed from its points: ``sum_i dist(prim_j, x_i) + beta * length / n_j``.
 
-    A primitive read from a map saved without its points (:mod:`cmaplib.mapfile`) has its saved residual.
+    A primitive read from a map saved without its points (:mod:`cmaplib.formats.geojson`) has its saved residual.
     """
     return [primitive_error(float(np.sum(p.distance(p.points))) if len(p.points) == p.n_points else p.residual,
                             p.length, p.n_points, beta) for p in primitives]
@@ -102,7 +102,7 @@ class ConstraintModel:
     def distance(self, points, period=None, metric: str = "distance") -> np.ndarray:
         """``min_j dist(prim_j, x)`` for each point (inf for an empty model) [m].
 
-        ``period`` (see :mod:`cmaplib.periodic`) measures through each
+        ``period`` (see :mod:`cmaplib.method.periodic`) measures through each
         point's nearest image on the periodic axes; ``metric`` names the
         primitives' distance method (``"polygon_distance"`` for the bounded
         distance of a planar polygon).
@@ -122,7 +122,7 @@ class ConstraintModel:
 class ModelState:
     """G(n) as the identifier changes it: the primitives, their err_j, order keys, and a neighbour index.
 
-    One :meth:`apply` makes a change (:class:`cmaplib.operations.Change`) to
+    One :meth:`apply` makes a change (:class:`cmaplib.method.operations.Change`) to
     all of them, so they stay in step.
 
     Parameters
@@ -130,7 +130,7 @@ class ModelState:
     beta : float
         Eq. (3)'s length penalty, for the cached err_j.
     neighbours : object
-        A neighbour index (:mod:`cmaplib.neighbours`), told of every change.
+        A neighbour index (:mod:`cmaplib.method.neighbours`), told of every change.
 
     Attributes
     ----------

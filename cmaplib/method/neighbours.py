@@ -1,12 +1,12 @@
 """Finding the primitives an operation uses: the closest ones, and those a path passes through.
 
-The identifier (:mod:`cmaplib.identify`) takes one of three neighbour
+The identifier (:mod:`cmaplib.method.identify`) takes one of three neighbour
 indexes; each follows the model through :meth:`changed` (called by
-:meth:`cmaplib.model.ModelState.apply`) and answers by position in the
+:meth:`cmaplib.method.model.ModelState.apply`) and answers by position in the
 model's list:
 
 - :class:`GridNeighbours` (2-D without a periodic axis): a grid of the
-  primitives' bounding boxes (:mod:`cmaplib.grid_index`), which also decides
+  primitives' bounding boxes (:mod:`cmaplib.method.grid_index`), which also decides
   the crossings of line primitives;
 - :class:`ScanNeighbours` (3-D, periodic axes): a scan of the boxes, exact
   by their lower bounds, on the nearest image of the point;
@@ -36,7 +36,7 @@ class GridNeighbours:
 
     Two grids: of every primitive, and of those of two points or more (the
     ones a forced split can divide, 4.2.4). Primitives are filed by their
-    order keys (:class:`cmaplib.model.ModelState`).
+    order keys (:class:`cmaplib.method.model.ModelState`).
     """
 
     name = "grid"
@@ -152,7 +152,7 @@ def _segment(primitive):
 
 
 def _apply_rows(array: np.ndarray, removed, rows) -> np.ndarray:
-    """:func:`cmaplib.operations.apply_change` on the rows of an array (one row per primitive)."""
+    """:func:`cmaplib.method.operations.apply_change` on the rows of an array (one row per primitive)."""
     rows = np.reshape(np.asarray(rows, dtype=float), (-1, array.shape[1]))
     if not removed:
         return np.vstack([array, rows])

@@ -208,7 +208,7 @@ def propose(operation: Operation, primitives, neighbours, point, direction, memo
         Shared by the operations of one step, so that "join closest" and the
         join-and-split variants fit the joined primitive once.
     period : ndarray, shape (d,), optional
-        Periods of the periodic axes (:mod:`cmaplib.periodic`): the new point
+        Periods of the periodic axes (:mod:`cmaplib.method.periodic`): the new point
         joins through its image nearest the primitive, merged primitives are
         brought next to the closest one, and results are made canonical.
     """

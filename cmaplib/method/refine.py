@@ -151,7 +151,7 @@ def moves(state, index: int, kinds, alpha: float, beta: float, others=None):
     primitives the change adds; the change of f_err is Eq. (4)'s, from the
     model's cached err_j (added err_j summed, minus the removed, plus alpha
     times the change in the number of primitives), inf for a merge whose
-    lower bound (:func:`cmaplib.scoring.error_lower_bound`) shows it cannot
+    lower bound (:func:`cmaplib.method.scoring.error_lower_bound`) shows it cannot
     lower f_err (not fitted). The literal scoring of :func:`move_gains`'s
     gains, in the same order.
     """

@@ -1,9 +1,9 @@
 """Scoring the candidate operations of one step: the change of Eq. (4) each makes (Eq. 6-7).
 
-The identifier (:mod:`cmaplib.identify`) takes one of three scorers:
+The identifier (:mod:`cmaplib.method.identify`) takes one of three scorers:
 
 - :class:`CompiledScorer` (the fast path, 2-D without a periodic axis): the
-  kernel :func:`candidate_scores` fits what :func:`cmaplib.operations.propose`
+  kernel :func:`candidate_scores` fits what :func:`cmaplib.method.operations.propose`
   would build, with the same floating-point operations, and returns every
   candidate's change of f_err without building one; only the chosen change
   is built.
@@ -66,11 +66,11 @@ class BuildingScorer:
     Parameters
     ----------
     operations : sequence of Operation
-        The expanded operations of the step (:func:`cmaplib.operations.expand`).
+        The expanded operations of the step (:func:`cmaplib.method.operations.expand`).
     alpha, beta : float
         Eq. (4) and Eq. (3).
     period : ndarray, optional
-        Periods of the periodic axes (:mod:`cmaplib.periodic`).
+        Periods of the periodic axes (:mod:`cmaplib.method.periodic`).
 
     Notes
     -----
@@ -168,8 +168,8 @@ class CompiledScorer(BuildingScorer):
 class LiteralScorer(BuildingScorer):
     """Scores every candidate by building the whole model G_k(n) and evaluating Eq. (4) on it (the reference).
 
-    Slow by design: :func:`cmaplib.model.f_err` of
-    :func:`cmaplib.operations.apply_change` for every candidate, the add
+    Slow by design: :func:`cmaplib.method.model.f_err` of
+    :func:`cmaplib.method.operations.apply_change` for every candidate, the add
     built like the rest; no cached err_j is used.
     """
 
@@ -253,7 +253,7 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
                      neighbour_errors, point, direction, alpha, beta, prune_above):
     """The change of Eq. (4) each candidate operation makes (inf where it cannot apply), without building it.
 
-    The primitives are fitted as ``cmaplib.operations.propose`` builds them:
+    The primitives are fitted as ``cmaplib.method.operations.propose`` builds them:
     a join refits the neighbour (its own kind) with the new point; a merge
     fits ``kinds[k]`` to the neighbours' points in rank order and the new
     point; a join and split divides the joined closest (``split_order``)

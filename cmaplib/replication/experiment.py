@@ -36,8 +36,8 @@ class RunSettings:
 
     ``dof=3`` runs the rectangular car-like robot of Section 5 (random
     controller only, polygon primitives, points in (x, y, theta / 2));
-    ``periodic`` then treats theta as periodic (:mod:`cmaplib.periodic`).
-    ``refine`` (beyond the paper, :mod:`cmaplib.refine`): refine the model
+    ``periodic`` then treats theta as periodic (:mod:`cmaplib.method.periodic`).
+    ``refine`` (beyond the paper, :mod:`cmaplib.method.refine`): refine the model
     every ``refine`` points and at the end of the stream; 0, the paper, never.
     ``min_obstacle_area`` [m^2]: a map_server world's specks smaller than it
     are made free (:func:`cmaplib.sim.load_world`); 0 keeps them.
@@ -208,7 +208,7 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         The settings' configuration space, when the caller has built it.
     resume : SavedMap, optional
         A map saved with its points after ``points_seen`` points of this
-        stream (:func:`cmaplib.mapfile.read_map`): the identification starts
+        stream (:func:`cmaplib.formats.geojson.read_map`): the identification starts
         from it and integrates the rest (``ConstraintIdentifier.start_from``);
         its alpha and beta must be the settings'.
     progress : callable, optional
@@ -220,9 +220,9 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     rows : list of dict
         One per checkpoint (``settings.checkpoints``, or only the whole
         stream): the settings, the quality report
-        (``cmaplib.quality.quality_report``) of the model after that many
+        (``cmaplib.evaluation.quality.quality_report``) of the model after that many
         points, its f_err and the ground-truth numbers beside it
-        (``cmaplib.ground_truth.gap_report``; None in 3-D), forced splits, distance travelled and timings.
+        (``cmaplib.evaluation.ground_truth.gap_report``; None in 3-D), forced splits, distance travelled and timings.
     identifier : ConstraintIdentifier
     stream : Stream
     """

@@ -1,6 +1,6 @@
 """Where the distance to the paper's numbers comes from: the greedy against the ground-truth model, and density.
 
-For runs of a sweep (rows carrying ``cmaplib.ground_truth.GAP_KEYS``) these
+For runs of a sweep (rows carrying ``cmaplib.evaluation.ground_truth.GAP_KEYS``) these
 functions put the greedy model beside the ground-truth assignment model of the
 same points, against points per metre of constraint, and find the density of
 points the coverage ceiling needs to reach the paper's coverage.
@@ -39,7 +39,7 @@ def anatomy_table(table: pd.DataFrame,
     Adds ``points_per_metre`` (points over the constraint length) and
     ``optimiser_excess_percent`` (per run, then averaged). ``refine`` is 0
     (the paper's greedy) where the table has no such column; the refined
-    runs' (``refine`` > 0, :mod:`cmaplib.refine`) excess is the refined
+    runs' (``refine`` > 0, :mod:`cmaplib.method.refine`) excess is the refined
     model's f_err against the same ground-truth model.
     """
     table = table.copy()
@@ -76,7 +76,7 @@ def ceiling_curve(settings: RunSettings, counts) -> pd.DataFrame:
 def ceiling_curves(runs, counts, n_jobs: int | None = None) -> pd.DataFrame:
     """:func:`ceiling_curve` of each settings object of ``runs``, on ``n_jobs`` worker processes, in their order.
 
-    ``n_jobs``: ``cmaplib.sweep.default_workers()`` by default.
+    ``n_jobs``: ``cmaplib.replication.sweep.default_workers()`` by default.
     """
     from joblib import Parallel, delayed
 

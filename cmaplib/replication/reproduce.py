@@ -1,6 +1,6 @@
 """Run every notebook headless with papermill, then render the report.
 
-    python -m cmaplib.reproduce [--quick] [--out DIR] [--only NAME ...] [--timeout SECONDS] [--jobs N]
+    python -m cmaplib.replication.reproduce [--quick] [--out DIR] [--only NAME ...] [--timeout SECONDS] [--jobs N]
 
 Writes ``DIR/tables/*.csv``, ``DIR/figures/*.png``, executed notebooks in
 ``DIR/notebooks/`` and the HTML report in ``DIR/report/``. ``--quick`` runs
@@ -167,7 +167,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("CMAPLIB_BATCH", "1")
     jobs = default_jobs() if jobs is None else max(1, int(jobs))
-    if jobs > 1:  # a notebook per core: each sweep on one process (cmaplib.sweep.default_workers), unless set
+    if jobs > 1:  # a notebook per core: each sweep on one process (sweep.default_workers), unless set
         os.environ.setdefault(WORKERS_VARIABLE, "1")
     selected = [n for n in names if not only or n in only]
     log(f"reproduce: compiled kernels ready in {warm_up():.0f} s")
@@ -250,7 +250,8 @@ class _Prefixed(io.TextIOBase):
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m cmaplib.reproduce", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m cmaplib.replication.reproduce",
+                                     description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small parameters, into results/quick")
     parser.add_argument("--out", default=None)
     parser.add_argument("--only", nargs="*", default=None, help="run only these notebooks")

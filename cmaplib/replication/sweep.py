@@ -166,7 +166,7 @@ def _run(settings: RunSettings, stream_path: str, model_path: str) -> list[dict]
     """Identify the recorded stream; keep the final model (pickled) for :func:`run_result`; return the rows.
 
     A replay is the first ``settings.points`` of its file, checked
-    (:func:`cmaplib.experiment.replayed`), as on the command line.
+    (:func:`cmaplib.replication.experiment.replayed`), as on the command line.
     """
     stream = None if settings.replay else _cached_stream(settings, stream_path)
     rows, identifier, _ = run_identification(settings, stream=stream)

@@ -3,7 +3,7 @@
 Every number the paper states gets two verdicts, at the paper's alpha (0.002)
 and at alpha = eps (0.01, the top of Eq. 8), and, where the paper-alpha
 verdict is "differs", a cause from ``CAUSES`` decided from measurements of
-the same runs (``cmaplib.ground_truth``):
+the same runs (``cmaplib.evaluation.ground_truth``):
 
 - ``objective``: the ground-truth model of the same points leaves pieces as
   single points: Eq. (3)-(4) itself prices them lower than one primitive;
@@ -464,7 +464,7 @@ def summary_table(tables_dir) -> pd.DataFrame:
         primitive = cls.from_points([[0, 0], [1, 0.2], [2, 0]])
         text = f"{primitive.paper_nbytes} (paper's accounting); {primitive.nbytes} ours"
         verdict = _verdict(primitive.paper_nbytes == PAPER[key]["value"])
-        rows.add(key, text, text, "cmaplib.model.map_bytes", verdict, verdict)
+        rows.add(key, text, text, "cmaplib.method.model.map_bytes", verdict, verdict)
     environments = load("environments")
     if environments is not None:
         for key, name in [("aaai_samples", "aaai1994"), ("nmah_samples", "nmah")]:

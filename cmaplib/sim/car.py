@@ -29,7 +29,7 @@ WHEELBASE = 0.3  # [m], our choice: three quarters of the length
 MAX_STEERING = np.deg2rad(30.0)  # [rad], our choice: minimum turning radius WHEELBASE / tan 30 deg = 0.52 m
 #: theta is scaled by this for identification (Section 5.3: "theta / 2 was used for the third axis").
 THETA_SCALE = 0.5
-#: Periods of (x, y, theta / 2) for the periodic-theta option (cmaplib.periodic): only theta is periodic.
+#: Periods of (x, y, theta / 2) for the periodic-theta option (cmaplib.method.periodic): only theta is periodic.
 THETA_PERIOD = (0.0, 0.0, 2 * np.pi * THETA_SCALE)
 #: Contact models of the car (see RandomCarController).
 CAR_CONTACT_MODELS = ("stepping", "exact")

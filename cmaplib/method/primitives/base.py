@@ -204,7 +204,7 @@ class FittedPrimitive:
 
         With :meth:`from_state` it rebuilds the primitive without fitting it
         again: the same parameters to the bit, hence the same distances
-        (:mod:`cmaplib.mapfile` saves maps so).
+        (:mod:`cmaplib.formats.geojson` saves maps so).
         """
         values = {}
         for slot in self._state_slots():

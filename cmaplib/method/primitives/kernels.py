@@ -11,7 +11,7 @@ Arrays are float64, points of shape (n, 2) (``segment_distance`` also takes
 (n, 3)). A fit returns a named tuple (``LineFit``, ``ArcFit``), read by
 field. The cubic's arithmetic is :mod:`.cubic_kernels`, the split at the
 largest deviation (4.2.4) :mod:`.split_kernels`. The identifier's scoring of candidates, which calls these
-fits, is :mod:`cmaplib.scoring`.
+fits, is :mod:`cmaplib.method.scoring`.
 """
 
 from __future__ import annotations

@@ -163,7 +163,7 @@ def plot_polygons(model, ax=None, axes=(0, 1), period=None, **style):
     """Planar polygons projected on two coordinates: x-y (Fig. 11) or y-theta (Fig. 12).
 
     Coordinate 2 (theta / 2) is drawn as theta in degrees. With ``period``
-    (the identifier's, :mod:`cmaplib.periodic`) a polygon that extends past
+    (the identifier's, :mod:`cmaplib.method.periodic`) a polygon that extends past
     the seam is drawn again one period over, so both of its ends show.
     """
     from matplotlib.collections import PolyCollection
@@ -197,11 +197,11 @@ def plot_gap_anatomy(anatomy, ceiling, environment, axes, paper=None):
     Parameters
     ----------
     anatomy : DataFrame
-        ``cmaplib.gap_anatomy.anatomy_table`` rows; those with ``refine`` > 0
-        (beyond the paper, :mod:`cmaplib.refine`) are drawn dotted, with
+        ``cmaplib.replication.gap_anatomy.anatomy_table`` rows; those with ``refine`` > 0
+        (beyond the paper, :mod:`cmaplib.method.refine`) are drawn dotted, with
         squares, in the colour of the greedy of the same contacts and alpha.
     ceiling : DataFrame
-        ``cmaplib.gap_anatomy.ceiling_curve`` rows, averaged over seeds (``coverage_ceiling_percent``).
+        ``cmaplib.replication.gap_anatomy.ceiling_curve`` rows, averaged over seeds (``coverage_ceiling_percent``).
     environment : str
     axes : three matplotlib Axes
         Primitives, f_err and coverage.
