@@ -1,4 +1,13 @@
-"""The simulator: worlds, their configuration spaces, and the controllers that explore them."""
+"""The simulator: worlds, their configuration spaces, and the controllers that explore them (Sections 4.2, 5.2).
+
+``world`` reads a world (GeoJSON, or a map_server grid of a real building,
+``floorplan`` its grids: generated buildings, windows, specks removed);
+``space`` is the disc's configuration space and ``car`` and ``cspace3d`` the
+rectangular car's; ``controllers`` the random and the wall-following
+controllers and the contact models; ``synthetic`` streams along known curves;
+``explore/`` the exploring controller (beyond the paper), which identifies as
+it goes. The simulator never draws.
+"""
 
 from ..paper import DEFAULTS
 from .car import CarSpace, RandomCarController
