@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from ..compiled import kernel
+from ..compiled import COMPILED, kernel
 from .primitives.kernels import segment_distance
 
 __all__ = ["GridIndex", "CELL_SIZE"]
@@ -351,17 +351,19 @@ class GridIndex:
         self._heads = np.full(64, _UNUSED, dtype=np.int64)
         self._entry_key = np.zeros(0, dtype=np.int64)
         self._entry_next = np.zeros(0, dtype=np.int64)
-        # a record array: ``state[0].free`` reads and writes a field, compiled or not
-        self._state = np.zeros(1, dtype=STATE).view(np.recarray)
-        counters = self._state[0]
-        counters.free, counters.x_lo, counters.y_lo, counters.x_hi, counters.y_hi = _END, _FAR, _FAR, -_FAR, -_FAR
+        # the kernels read and write ``state[0].free``: numba on a structured array, numpy on a record array (a view
+        # of it, whose attribute access numba's dispatch and Python's calls would pay for at every call)
+        self._state = np.zeros(1, dtype=STATE) if COMPILED else np.zeros(1, dtype=STATE).view(np.recarray)
+        counters = self._state[0]  # (a structured scalar: a view, written through)
+        counters["free"], counters["x_lo"], counters["y_lo"], counters["x_hi"], counters["y_hi"] = (
+            _END, _FAR, _FAR, -_FAR, -_FAR)
         for name, (dtype, shape, fill) in self._KEYED.items():
             setattr(self, name, np.full((16, *shape), fill, dtype=dtype))
         self._best_d, self._best_k = np.zeros(0), np.zeros(0, dtype=np.int64)
         self._query = 0
 
     def __len__(self) -> int:
-        return int(self._state[0].n_keys)
+        return int(self._state[0]["n_keys"])
 
     def _grow_keys(self, size: int) -> None:
         for name, (dtype, shape, fill) in self._KEYED.items():
@@ -373,18 +375,18 @@ class GridIndex:
     def _reserve(self, cells: int) -> None:
         """Room for ``cells`` more entries and cells in use (the pool and the table double as needed)."""
         counters = self._state[0]  # (a record: a view, written through)
-        if counters.n_free < cells:
+        if counters["n_free"] < cells:
             old = len(self._entry_key)
             size = max(2 * old, old + cells, 256)
             self._entry_key = np.concatenate([self._entry_key, np.zeros(size - old, dtype=np.int64)])
             # the new entries, linked in order, go before the free ones left
             links = np.arange(old + 1, size + 1, dtype=np.int64)
-            links[-1] = counters.free
+            links[-1] = counters["free"]
             self._entry_next = np.concatenate([self._entry_next, links])
-            counters.free = old
-            counters.n_free += size - old
+            counters["free"] = old
+            counters["n_free"] += size - old
         size = len(self._heads)
-        while 2 * (counters.n_cells + cells) > size:
+        while 2 * (counters["n_cells"] + cells) > size:
             size *= 2
         if size > len(self._heads):
             new = (np.zeros(size, dtype=np.int64), np.zeros(size, dtype=np.int64),
