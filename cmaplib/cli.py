@@ -254,6 +254,9 @@ def _main(args, done) -> int:
     except InputError as error:
         print(f"cmap: error: {error}", file=sys.stderr)
         return 2
+    except RuntimeError as error:  # (a simulation that cannot go on: one line, not a traceback)
+        print(f"cmap: error: {' '.join(str(error).split())}", file=sys.stderr)
+        return 1
     print(json.dumps(strict_json(result), allow_nan=False) if args.json else _summary(result))
     hint = fragmentation_hint(result)
     if hint:

@@ -345,3 +345,54 @@ def test_the_car_is_on_the_controller_and_space_protocols():
     np.testing.assert_array_equal(space.to_identification(point), to_identification(point))
     stream = make_controller("random", space, seed=5).run(4)
     assert stream.points.shape == (4, 3) and stream.points[0].tolist() == point.tolist()
+
+
+# -- a car that never gets stuck (issue 32) ------------------------------------------------------
+
+
+class _Wall:
+    """A stand-in space: a pose is free while its x is below 0.015 m (a wall just ahead of the car's track)."""
+
+    dimension, period, robot_radius = 3, THETA_PERIOD, None
+
+    def __init__(self, space):
+        self.world, self.start = space.world, space.start
+
+    def is_free_pose(self, x, y, theta):
+        return x < 0.015
+
+
+def test_a_wedged_car_reverses_along_its_track_and_draws_again_there():
+    car = RandomCarController(CarSpace(_square_room()), seed=3)
+    track = [np.array([x, 1.0, 0.0]) for x in (0.0, 0.01, 0.02, 0.03)]
+    car.track.clear()
+    car.track.extend(track)
+    car.position, car.space, travelled = track[-1].copy(), _Wall(car.space), car.travelled
+    car._free_controls()  # at x = 0.03 every step (to 0.02 or 0.04) is blocked; at 0.02, reversing is free
+    assert car.reversals == 1 and np.array_equal(car.position, track[2]) and len(car.track) == 3
+    assert car.travelled == pytest.approx(travelled + 0.01)
+    assert car.space.is_free_pose(*car._next(car.position)) and car.sign == -1.0
+
+
+def test_a_car_that_cannot_move_at_all_is_one_line_and_exit_status_one(tmp_path, capsys):
+    # a slot 5 mm longer and wider than the car: every 1 cm step touches a wall, and its track is its start
+    slot = {"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"role": "boundary"},
+         "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [0.405, 0], [0.405, 0.205], [0, 0.205], [0, 0]]]}},
+        {"type": "Feature", "properties": {"role": "start"},
+         "geometry": {"type": "Point", "coordinates": [0.2025, 0.1025]}}]}
+    path = tmp_path / "slot.geojson"
+    path.write_text(json.dumps(slot))
+    assert main(["simulate", str(path), "--dof", "3", "--points", "5", "--out", str(tmp_path / "s.csv")]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("cmap: error: the car is stuck at [0.2025, 0.1025, 0.0]: no pose of its last 1 steps")
+    assert "\n" not in err and not (tmp_path / "s.csv").exists()
+
+
+def test_the_car_keeps_theta_in_a_period():
+    # (seed 0 in room3dof was wedged at theta -258 rad, never wrapped, after some 25,000 points; tools/car_endurance.py
+    # drives seeds 0-9 to 50,000 points in room3dof and a generated building: a minute a run, not a test)
+    car = RandomCarController(CarSpace(load_world("room3dof")), seed=0)
+    stream = car.run(2000)
+    assert 0.0 <= stream.points[:, 2].min() and stream.points[:, 2].max() < 2 * np.pi
+    assert 0.0 <= car.position[2] < 2 * np.pi and all(0.0 <= pose[2] < 2 * np.pi for pose in car.track)

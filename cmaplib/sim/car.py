@@ -9,6 +9,8 @@ its centre, driven as a bicycle: wheelbase ``WHEELBASE``, steering limited to
 
 from __future__ import annotations
 
+from collections import deque
+
 import numpy as np
 import shapely
 
@@ -31,6 +33,8 @@ MAX_STEERING = np.deg2rad(30.0)  # [rad], our choice: minimum turning radius WHE
 THETA_SCALE = 0.5
 #: Periods of (x, y, theta / 2) for the periodic-theta option (cmaplib.method.periodic): only theta is periodic.
 THETA_PERIOD = (0.0, 0.0, 2 * np.pi * THETA_SCALE)
+#: A full turn [rad]: theta is kept in [0, TWO_PI).
+TWO_PI = 2 * np.pi
 #: Contact models of the car (see RandomCarController).
 CAR_CONTACT_MODELS = ("stepping", "exact")
 
@@ -87,6 +91,11 @@ def _covered(segments, corners, border):
         if inside:
             return 0
     return 1
+
+
+def _turn(delta: np.ndarray) -> np.ndarray:
+    """A difference of configurations with its theta as the turn in (-pi, pi] (across the wrap at 2 pi)."""
+    return np.array([delta[0], delta[1], np.mod(delta[2] + np.pi, 2 * np.pi) - np.pi])
 
 
 def to_identification(configurations) -> np.ndarray:
@@ -158,8 +167,14 @@ class RandomCarController(Controller):
     keeps a speed sign (forward or reverse) and a steering angle for a
     geometric number of steps (mean ``mean_run`` metres), then draws new ones.
     When the next step would make the rectangle touch a wall, the current
-    configuration is a constrained point (theta wrapped to [0, 2 pi)) and
-    new controls are drawn until the next step is free.
+    configuration is a constrained point and new controls are drawn until
+    the next step is free. theta is kept in [0, 2 pi) at every step.
+
+    When ``REDRAWS`` draws of the controls all leave the next step blocked
+    (wedged, every 1 cm move touching a wall: seen after some 40,000 points
+    of room3dof), the car reverses along its own track, to where it was
+    1, 2, 4, ... steps before (poses it has held, so free), and draws again
+    there (docs/decisions.md, "The car that never gets stuck").
 
     A :class:`~cmaplib.sim.controllers.Controller` of the 3-coordinate
     space: ``make_controller("random", car_space)`` builds it; its
@@ -185,11 +200,18 @@ class RandomCarController(Controller):
     contact_models = CAR_CONTACT_MODELS
     #: Bisections of the blocked step for the exact contact: 2^-30 of a step.
     BISECTIONS = 30
+    #: Draws of the controls at a pose before the car reverses along its track.
+    REDRAWS = 1000
+    #: Poses of its track the car keeps to reverse along [steps].
+    TRACK = 512
 
     def __init__(self, space: CarSpace, seed: int = 0, step: float = DEFAULTS["step"], contact_model: str = "stepping",
                  start=None, mean_run: float = 1.0):
         super().__init__(space, seed, step, contact_model, start)
+        self.position[2] = np.mod(self.position[2], 2 * np.pi)
         self.mean_run = float(mean_run)
+        self.track = deque([self.position.copy()], maxlen=self.TRACK)  # the poses it held, the newest last
+        self.reversals = 0  # times it reversed along its track (wedged)
         self._draw_controls()
 
     def _draw_controls(self):
@@ -201,7 +223,7 @@ class RandomCarController(Controller):
         x, y, theta = state
         ds = self.sign * self.step
         return np.array([x + ds * np.cos(theta), y + ds * np.sin(theta),
-                         theta + ds * np.tan(self.steering) / WHEELBASE])
+                         (theta + ds * np.tan(self.steering) / WHEELBASE) % TWO_PI])  # (np.mod's result, quicker)
 
     def next_contact(self):
         """Drive until the next step would collide; return (configuration, direction, None): no path.
@@ -213,25 +235,46 @@ class RandomCarController(Controller):
             if not self.space.is_free_pose(*candidate):
                 contact = self._contact(candidate) if self.contact_model == "exact" else self.position
                 point = np.array([*contact[:2], np.mod(contact[2], 2 * np.pi)])
-                motion = to_identification(candidate - self.position)[0]
+                motion = to_identification(_turn(candidate - self.position))[0]
                 direction = motion / np.linalg.norm(motion)
-                for _ in range(1000):
-                    self._draw_controls()
-                    if self.space.is_free_pose(*self._next(self.position)):
-                        break
-                else:
-                    raise RuntimeError(f"the car is stuck at {self.position.tolist()}")
+                self._free_controls()
                 return point, direction, None
             self.position = candidate
+            self.track.append(candidate)
             self.travelled += self.step
             self.steps_left -= 1
             if self.steps_left <= 0:
                 self._draw_controls()
 
+    def _free_controls(self) -> None:
+        """Draw controls until the next step is free; wedged, reverse along the track first (1, 2, 4, ... steps).
+
+        Raises
+        ------
+        RuntimeError
+            When no pose of the track has a free step (never seen: the pose
+            before the first contact always has one).
+        """
+        back = 1
+        while True:
+            for _ in range(self.REDRAWS):
+                self._draw_controls()
+                if self.space.is_free_pose(*self._next(self.position)):
+                    return
+            if back >= len(self.track):
+                raise RuntimeError(f"the car is stuck at {self.position.tolist()}: no pose of its last "
+                                   f"{len(self.track)} steps has a free step")
+            self.reversals += 1
+            self.travelled += back * self.step  # (each step of the track is one step long)
+            for _ in range(back):
+                self.track.pop()
+            self.position = self.track[-1].copy()
+            back *= 2
+
     def _contact(self, blocked):
         """The last free configuration on the straight blend from the state to ``blocked``."""
         free, hit = 0.0, 1.0
-        delta = blocked - self.position
+        delta = _turn(blocked - self.position)
         for _ in range(self.BISECTIONS):
             middle = 0.5 * (free + hit)
             if self.space.is_free_pose(*(self.position + middle * delta)):
