@@ -396,3 +396,12 @@ def test_the_car_keeps_theta_in_a_period():
     stream = car.run(2000)
     assert 0.0 <= stream.points[:, 2].min() and stream.points[:, 2].max() < 2 * np.pi
     assert 0.0 <= car.position[2] < 2 * np.pi and all(0.0 <= pose[2] < 2 * np.pi for pose in car.track)
+
+
+def test_a_car_wedged_again_soon_after_goes_back_farther_and_leaves_the_pocket():
+    # seed 5 of room3dof drove back into one pocket when it reversed a step only: the same contact 11,818 times in
+    # 15,000 points; going back twice as far each time it is wedged again soon after, it leaves
+    car = RandomCarController(CarSpace(load_world("room3dof")), seed=5)
+    stream = car.run(12000)
+    assert 0 < car.reversals < 50
+    assert len(np.unique(stream.points, axis=0)) > 0.99 * len(stream)

@@ -171,10 +171,10 @@ class RandomCarController(Controller):
     the next step is free. theta is kept in [0, 2 pi) at every step.
 
     When ``REDRAWS`` draws of the controls all leave the next step blocked
-    (wedged, every 1 cm move touching a wall: seen after some 40,000 points
-    of room3dof), the car reverses along its own track, to where it was
-    1, 2, 4, ... steps before (poses it has held, so free), and draws again
-    there (docs/decisions.md, "The car that never gets stuck").
+    (wedged, every 1 cm move touching a wall: seen after some 25,000 points
+    of room3dof), the car reverses along its own track to a pose it has
+    held (so free) and draws again there; wedged again soon after, it goes
+    back twice as far (docs/decisions.md, "The car that never gets stuck").
 
     A :class:`~cmaplib.sim.controllers.Controller` of the 3-coordinate
     space: ``make_controller("random", car_space)`` builds it; its
@@ -212,6 +212,7 @@ class RandomCarController(Controller):
         self.mean_run = float(mean_run)
         self.track = deque([self.position.copy()], maxlen=self.TRACK)  # the poses it held, the newest last
         self.reversals = 0  # times it reversed along its track (wedged)
+        self._back, self._wedged_at = 1, -np.inf  # the last reversal's steps, and the distance travelled then
         self._draw_controls()
 
     def _draw_controls(self):
@@ -247,21 +248,26 @@ class RandomCarController(Controller):
                 self._draw_controls()
 
     def _free_controls(self) -> None:
-        """Draw controls until the next step is free; wedged, reverse along the track first (1, 2, 4, ... steps).
+        """Draw controls until the next step is free; wedged, reverse along the track first.
+
+        The first reversal goes back one step; wedged again within twice that
+        distance of travel, the car goes back twice as far (1, 2, 4, ... steps,
+        at most the track), so that a pocket it drives back into is left.
 
         Raises
         ------
         RuntimeError
-            When no pose of the track has a free step (never seen: the pose
-            before the first contact always has one).
+            When no pose of the track has a free step (its track is its start).
         """
-        back = 1
         while True:
             for _ in range(self.REDRAWS):
                 self._draw_controls()
                 if self.space.is_free_pose(*self._next(self.position)):
                     return
-            if back >= len(self.track):
+            recent = self.travelled - self._wedged_at <= 2 * self._back * self.step
+            self._back = min(2 * self._back, self.TRACK // 2) if recent else 1
+            back = min(self._back, len(self.track) - 1)
+            if back < 1:
                 raise RuntimeError(f"the car is stuck at {self.position.tolist()}: no pose of its last "
                                    f"{len(self.track)} steps has a free step")
             self.reversals += 1
@@ -269,7 +275,7 @@ class RandomCarController(Controller):
             for _ in range(back):
                 self.track.pop()
             self.position = self.track[-1].copy()
-            back *= 2
+            self._wedged_at = self.travelled
 
     def _contact(self, blocked):
         """The last free configuration on the straight blend from the state to ``blocked``."""
