@@ -35,3 +35,20 @@ def test_plot_model_draws_one_artist_per_kind_with_every_primitive():
     x0, x1 = ax.get_xlim()
     assert x0 <= 0.0 and x1 >= 6.0  # the view holds every primitive
     plt.close(fig)
+
+
+def test_the_interactive_notebook_s_parts_show_a_step_and_build_their_widgets():
+    import ipywidgets
+
+    from cmaplib.replication.interactive import controls, identify_recorded, show_step
+
+    recorded = identify_recorded("fig1_office", "random", "stepping", 30, 0, "lines", "E", 0.002, 0.1)
+    figure, candidates = show_step(recorded, 12)
+    record = recorded.identifier.history_[11]
+    chosen = candidates.loc[candidates["chosen"], "operation"]
+    assert len(chosen) == 1 and chosen.item() == record.operation
+    assert candidates["f_err"].is_monotonic_increasing and len(candidates) == len(record.candidates)
+    assert figure.axes[0].get_title().startswith(f"after point 12: {record.operation}, m = {record.m}")
+    panel = controls(recorded, 12)
+    assert isinstance(panel, ipywidgets.VBox) and len(panel.children) == 2
+    plt.close("all")
