@@ -30,7 +30,7 @@ from ..sim.cspace3d import constraint_surface_samples, free_slice
 from ..sim.world import World
 from .quality import occupancy_grid_bytes
 
-__all__ = ["coverage_percent_3d", "precision_percent_3d", "polygon_samples", "surface_distance",
+__all__ = ["coverage_percent_3d", "covered_samples_3d", "precision_percent_3d", "polygon_samples", "surface_distance",
            "quality_report_3d", "PRECISION_GRID", "SLICE_STEP", "GRID_ANGLE_STEP"]
 
 #: Spacing of the samples on each polygon for precision, in identification units.
@@ -42,7 +42,15 @@ GRID_ANGLE_STEP = 10
 
 
 def coverage_percent_3d(model: ConstraintModel, samples: np.ndarray, eps: float) -> float:
-    """Eq. (9)-(10) on the constraint surface: samples within eps of a polygon, periodic in theta.
+    """Eq. (9)-(10) on the constraint surface: the percentage of samples within eps of a polygon, periodic in theta.
+
+    See :func:`covered_samples_3d`.
+    """
+    return 100.0 * float(np.mean(covered_samples_3d(model, samples, eps)))
+
+
+def covered_samples_3d(model: ConstraintModel, samples: np.ndarray, eps: float) -> np.ndarray:
+    """Eq. (9) on the constraint surface: True for each sample within eps of a polygon, periodic in theta.
 
     A sample is covered when some image of it (theta shifted by 0, -2 pi,
     +2 pi) is within eps of some polygon (``polygon_distance``). Only the
@@ -65,7 +73,7 @@ def coverage_percent_3d(model: ConstraintModel, samples: np.ndarray, eps: float)
             near = np.abs(primitive.plane_distance(images)) < eps * (1.0 + 1e-9)
             if near.any():
                 covered[rows[near]] = primitive.polygon_distance(images[near]) < eps
-    return 100.0 * float(np.mean(covered))
+    return covered
 
 
 def polygon_samples(primitive, spacing: float = PRECISION_GRID) -> np.ndarray:
@@ -74,7 +82,7 @@ def polygon_samples(primitive, spacing: float = PRECISION_GRID) -> np.ndarray:
         ends = primitive.vertices[[0, -1]]
         count = max(1, int(np.ceil(primitive.length / spacing)))
         return ends[0] + ((np.arange(count) + 0.5) / count)[:, None] * (ends[1] - ends[0])
-    hull = primitive._hull2d
+    hull = primitive.hull2d
     minx, miny, maxx, maxy = hull.bounds
     u, v = np.meshgrid(np.arange(minx + spacing / 2, maxx, spacing), np.arange(miny + spacing / 2, maxy, spacing))
     flat = np.c_[u.ravel(), v.ravel()]

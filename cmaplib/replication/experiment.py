@@ -9,7 +9,8 @@ import numpy as np
 import shapely
 
 from ..errors import InputError
-from ..evaluation.ground_truth import GAP_KEYS, assign_points, constraint_pieces, gap_report, single_points
+from ..evaluation.ground_truth import assign_points, constraint_pieces, gap_report, single_points
+from ..evaluation.ground_truth3d import contact_pieces, gap_report_3d
 from ..evaluation.quality import SAMPLE_SPACING, constraint_samples, quality_report
 from ..evaluation.quality3d import quality_report_3d
 from ..formats.stream import Stream, StreamWriter, read_stream
@@ -18,6 +19,7 @@ from ..method.primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_o
 from ..paper import DEFAULTS
 from ..parameters import check
 from ..sim import CarSpace, ConfigurationSpace, controller_class, load_world, make_controller, robot_space
+from ..sim.car import THETA_SCALE
 from ..sim.cspace3d import constraint_surface_samples
 from ..sim.explore import BOUNDARY_LOSS
 
@@ -26,6 +28,8 @@ __all__ = ["RunSettings", "simulate", "simulate_to", "controller_of", "replayed"
 #: Identified points between two calls of ``run_identification``'s ``progress``.
 PROGRESS_EVERY = 250
 
+#: The car's driving, revised when its streams change: 2, theta kept in [0, 2 pi) and the reversal when wedged.
+CAR_REVISION = 2
 #: The periodic axes of each robot's space (``RunSettings.dof`` -> ``period``), for ``periodic``.
 _SPACE_PERIODS = {2: ConfigurationSpace.period, 3: CarSpace.period}
 
@@ -126,7 +130,8 @@ class RunSettings:
                 self.robot_radius, self.step, self.start, self.replay, self.scale, self.heading,
                 self.wall_spacing, self.dof, *explorer,
                 *((self.min_obstacle_area,) if self.min_obstacle_area else ()),  # (0: the keys of before)
-                *(("trace_spacing", self.trace_spacing) if self.trace_spacing is not None else ()))
+                *(("trace_spacing", self.trace_spacing) if self.trace_spacing is not None else ()),
+                *(("car", CAR_REVISION) if self.dof == 3 else ()))
 
 
 def simulate(settings: RunSettings, space=None) -> Stream:
@@ -329,17 +334,27 @@ class _DiscMeasures:
 
 
 class _CarMeasures:
-    """What a run of the car measures at a checkpoint: the 3-D quality report (no ground truth, None)."""
+    """What a run of the car measures at a checkpoint: the 3-D quality report and the ground truth beside it.
+
+    Each point's and each surface sample's contact piece are found once for the
+    run (``cmaplib.evaluation.ground_truth3d``); the memo keeps the strips of
+    the pieces whose points did not change since an earlier checkpoint.
+    """
 
     def __init__(self, settings: RunSettings, space, stream: Stream, points: np.ndarray):
-        self.settings = settings
+        self.settings, self.stream, self.points = settings, stream, points
         self.columns = {"dof": 3, "periodic": settings.periodic}
         self.surface = constraint_surface_samples(space.world)
         self.world = space.world
+        self.surface_pieces = contact_pieces(space.world, self.surface / [1.0, 1.0, THETA_SCALE])
+        self.owner = contact_pieces(space.world, stream.points) if len(stream) else np.empty(0, int)
+        self.truth_memo = {}
 
     def report(self, model, checkpoint: int) -> dict:
         report = quality_report_3d(model, self.world, self.settings.eps, self.surface)
-        report.update({key: None for key in GAP_KEYS}, f_err=model.f_err, single_points=single_points(model))
+        report.update(gap_report_3d(model, self.points[:checkpoint], self.stream.directions[:checkpoint],
+                                    self.owner[:checkpoint], self.surface, self.surface_pieces, self.settings.eps,
+                                    self.settings.primitives, self.truth_memo))
         return report
 
 

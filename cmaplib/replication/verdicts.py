@@ -392,28 +392,35 @@ def _three_dof_rows(rows: _Rows, compare: pd.DataFrame, curves: pd.DataFrame | N
             return _verdict(pd.notna(r[done_col]) and r[done_col] <= goal)
         low = pair[PAPER_ALPHA].iloc[0]
         high = pair[ALPHA_EPS].iloc[0] if not pair[ALPHA_EPS].empty else None
-        causes, why = [("not explained", float("nan"))], ""
-        if curves is not None:
-            run = curves[curves["configuration"] == low["configuration"]]
-            run = run.loc[(run["points"] - goal).abs().sort_values().index[:1]]
-            if len(run) and "truth_coverage_percent_mean" in run:
-                causes = coverage_causes(TOLERANCES["complete_coverage"], run.iloc[0].to_dict())
-                why = _ground_truth_text(run.iloc[0].to_dict()) + f" at {int(run['points'].iloc[0])} points"
+        causes, why = _curve_causes(curves, low["configuration"], goal)
         rows.add("room3dof_points_2d", text(low), text(high) if high is not None else "not measured",
                  "fig11_12_three_dof", verdict(low), verdict(high) if high is not None else "not measured",
                  causes, why, " points")
-    best_2d = two["coverage_percent"].max() if len(two) else float("nan")
     three = compare[compare["configuration"].str.startswith("3-D")]
+    goal_3d = PAPER["room3dof_points_3d"]["value"]
     for _, r in three.iterrows():
         ok = _verdict(r["coverage_percent"] >= TOLERANCES["complete_coverage"])
         paper_alpha = f"alpha {PAPER_ALPHA:g}," in r["configuration"]
         text = (f"{r['configuration']}: {r['primitives']:.0f} polygons, {r['coverage_percent']:.1f}% coverage, "
                 f"{r['precision_percent']:.1f}% precision at {int(r['ours: at points'])}")
+        causes, why = _curve_causes(curves, r["configuration"], goal_3d)
         rows.add("room3dof_points_3d", text if paper_alpha else "not measured", "not measured" if paper_alpha else text,
                  "fig11_12_three_dof", ok if paper_alpha else "not measured", "not measured" if paper_alpha else ok,
-                 [("not explained", float("nan"))],
-                 "no ground-truth model in 3-D; the paper judges its 3-D model by eye, we measure it on the exact "
-                 f"constraint surface ({r['coverage_percent']:.1f}% against {best_2d:.1f}% for the best 2-D run)")
+                 causes, why, " points")
+
+
+def _curve_causes(curves: pd.DataFrame | None, configuration: str, points: int):
+    """The coverage causes of a Section 5.3 configuration at the checkpoint nearest ``points``, and their text."""
+    if curves is None:
+        return [("not explained", float("nan"))], ""
+    run = curves[curves["configuration"] == configuration]
+    run = run.loc[(run["points"] - points).abs().sort_values().index[:1]]
+    if not len(run) or "truth_coverage_percent_mean" not in run or run["truth_coverage_percent_mean"].isna().all():
+        return [("not explained", float("nan"))], ""
+    row = run.iloc[0].to_dict()
+    joins = f", {_mean_of(row, 'false_joins'):.0f} false joins" if np.isfinite(_mean_of(row, "false_joins")) else ""
+    return (coverage_causes(TOLERANCES["complete_coverage"], row),
+            _ground_truth_text(row) + joins + f" at {int(row['points'])} points")
 
 
 def _exploration_rows(rows: _Rows, table: pd.DataFrame, spacing: pd.DataFrame | None = None) -> None:
