@@ -12,7 +12,7 @@ import shapely
 
 from cmaplib import ConstraintIdentifier, reference_identifier
 from cmaplib.method import scoring
-from cmaplib.method.primitives import cubic_kernels, kernels, split_kernels
+from cmaplib.method.primitives import PRIMITIVE_TYPES, cubic_kernels, kernels, split_kernels
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -66,9 +66,10 @@ def test_error_lower_bound_is_below_every_fit(rng):
     for n in (1, 2, 3, 5, 12, 70):
         for scale in (0.01, 1.0, 30.0):
             for _ in range(20):
-                points = rng.normal(size=(n, 2)) * scale * rng.uniform(0.1, 1.0, 2)
-                directions = rng.normal(size=(n, 2))
-                for code in scoring.KIND_CODES.values():
+                for kind, code in scoring.KIND_CODES.items():
+                    d = PRIMITIVE_TYPES[kind].dimension
+                    points = rng.normal(size=(n, d)) * scale * rng.uniform(0.1, 1.0, d)
+                    directions = rng.normal(size=(n, d))
                     bound = scoring.error_lower_bound(code, points, 0.1)
                     assert bound <= scoring.fit_error(code, points, directions, 0.1)
     # and it is not trivial: two points 1 m apart cost at least beta / 2 * 1 m
@@ -76,11 +77,10 @@ def test_error_lower_bound_is_below_every_fit(rng):
 
 
 def test_fit_error_is_the_primitives_eq3(rng):
-    from cmaplib.method.primitives import PRIMITIVE_TYPES
-
     for n in (1, 2, 3, 7, 80):
-        points, directions = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
-        for kind, code in scoring.KIND_CODES.items():
+        for kind, code in scoring.KIND_CODES.items():  # (the polygons' too, in 3-D)
+            d = PRIMITIVE_TYPES[kind].dimension
+            points, directions = rng.normal(size=(n, d)), rng.normal(size=(n, d))
             primitive = PRIMITIVE_TYPES[kind].from_points(points, directions)
             assert scoring.fit_error(code, points, directions, 0.1) == primitive.error(0.1)
 

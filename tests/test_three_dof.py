@@ -58,7 +58,7 @@ def test_polygon_in_a_tilted_plane_by_hand():
     assert polygon.distance([0.0, 0.0, 1.0])[0] == pytest.approx(1 / np.sqrt(6))
     assert len(polygon.vertices) == 4
     # the hull of the projections has the area of the square seen through the tilt, |n_z|^-1 = sqrt 6
-    assert polygon._hull2d.area == pytest.approx(np.sqrt(6.0))
+    assert polygon.hull2d.area == pytest.approx(np.sqrt(6.0))
     # a saddle of +-1 cm along the normal is orthogonal to every plane: the fit stays, residual 4 cm
     noisy = points + np.outer([0.01, -0.01, -0.01, 0.01, 0.0], polygon.normal)
     assert PlanarPolygon.from_points(noisy).residual == pytest.approx(0.04, abs=1e-9)
@@ -233,7 +233,6 @@ def test_the_seam_splits_a_primitive_unless_theta_is_periodic():
     assert one.residual == pytest.approx(0.0, abs=1e-9)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("primitives", ["polygons", "bounded_polygons"])
 @pytest.mark.parametrize("period", [None, THETA_PERIOD])
 def test_fast_identifier_matches_the_reference_in_3d(primitives, period):
@@ -244,6 +243,19 @@ def test_fast_identifier_matches_the_reference_in_3d(primitives, period):
     reference = reference_identifier(**kwargs).fit(points, stream.directions)
     assert [h.operation for h in fast.history_] == [h.operation for h in reference.history_]
     assert fast.f_err_ == pytest.approx(reference.model_.f_err, rel=1e-12)
+
+
+@pytest.mark.parametrize("primitives", ["polygons", "bounded_polygons"])
+def test_compiled_scores_of_polygons_equal_the_built_candidates_bit_for_bit(primitives):
+    stream = RandomCarController(CarSpace(load_world("room3dof")), seed=3).run(150)
+    points = to_identification(stream.points)
+    kwargs = dict(alpha=0.01, primitives=primitives, operations="table2", record="candidates")
+    compiled = ConstraintIdentifier(**kwargs).fit(points, stream.directions)
+    built = ConstraintIdentifier(**kwargs, scoring="building").fit(points, stream.directions)
+    assert (compiled.scoring_, built.scoring_) == ("compiled", "building")
+    assert [s.candidates for s in compiled.history_] == [s.candidates for s in built.history_]
+    assert compiled.f_err_ == built.f_err_
+    assert len(compiled.history_[-1].candidates) == 8  # joins, merges and the split scored, not only adds
 
 
 # -- 3-D quality -------------------------------------------------------------------------------

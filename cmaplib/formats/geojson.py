@@ -210,6 +210,8 @@ def _primitive(feature, where: str, source: str):
     if not isinstance(parameters, dict):
         raise InputError(source, f"{where}.properties.parameters", parameters, "must be an object")
     reference = _reference_state(cls)
+    if cls.dimension == 3 and "corners" not in parameters and isinstance(parameters.get("hull2d"), dict):
+        parameters = {**parameters, "corners": _legacy_corners(parameters["hull2d"], source, where)}
     state = {}
     for name, expected in reference.items():
         field = f"{where}.properties.parameters.{name}"
@@ -227,10 +229,18 @@ def _primitive(feature, where: str, source: str):
     return cls.from_state(state, points, directions)
 
 
+def _legacy_corners(hull, source: str, where: str):
+    """A polygon's corners from the shapely hull that older maps saved instead (``hull2d``, WKB): they stay readable."""
+    geometry = _decode(hull)
+    if not isinstance(geometry, shapely.Polygon):
+        raise InputError(source, f"{where}.properties.parameters.hull2d", hull, "must be a polygon's WKB")
+    return _encode(np.asarray(geometry.exterior.coords)[:-1])
+
+
 _REFERENCES: dict = {}
 
 #: Parameters whose first length varies from one primitive to another (a polygon's vertices).
-_VARIABLE_LENGTH = {"vertices"}
+_VARIABLE_LENGTH = {"vertices", "corners"}
 
 
 def _reference_state(cls) -> dict:

@@ -109,7 +109,7 @@ class ConstraintIdentifier:
         None (the paper) keeps every axis ordinary.
     scoring : {"auto", "compiled", "building", "literal"}
         The scorer (:mod:`cmaplib.method.scoring`); ``"auto"`` is the compiled one
-        in 2-D without a periodic axis and the building one otherwise. Every
+        without a periodic axis (any dimension) and the building one otherwise. Every
         scorer makes the same choices; they differ in speed.
     neighbours : {"auto", "grid", "scan", "brute"}
         The neighbour index (:mod:`cmaplib.method.neighbours`); ``"auto"`` is the
@@ -315,9 +315,10 @@ class ConstraintIdentifier:
         self._dimension = dimensions[0]
         self._period = as_period(self.period, self._dimension)
         self._operations = expand(self.operations, self._kinds)
-        fast = self._dimension == 2 and self._period is None  # (where the grid and the compiled scoring apply)
-        self.scoring_ = _part("scoring", self.scoring, SCORERS, "compiled" if fast else "building", fast)
-        self.neighbours_ = _part("neighbours", self.neighbours, NEIGHBOURS, "grid" if fast else "scan", fast)
+        compiled = self._period is None  # (where the compiled scoring applies; the grid in 2-D only)
+        planar = compiled and self._dimension == 2
+        self.scoring_ = _part("scoring", self.scoring, SCORERS, "compiled" if compiled else "building", compiled)
+        self.neighbours_ = _part("neighbours", self.neighbours, NEIGHBOURS, "grid" if planar else "scan", planar)
         scorer = SCORERS[self.scoring_]
         self._scorer = (scorer(self._operations, self.alpha, self.beta, self._period, self.tie_tolerance)
                         if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
@@ -409,12 +410,13 @@ def _refine_every(value, period) -> int:
 
 
 def _part(name: str, value, choices: dict, auto: str, fast: bool) -> str:
-    """The part ``value`` names (``"auto"``: ``auto``); the grid and the compiled scoring need ``fast``."""
+    """The part ``value`` names (``"auto"``: ``auto``); ``fast`` says whether the grid or compiled one applies."""
     chosen = auto if value == "auto" else value
     if chosen not in choices:
         raise InputError("parameters", name, value, f"choose one of {['auto', *choices]}")
     if chosen in ("grid", "compiled") and not fast:
-        raise InputError("parameters", name, value, "applies to 2-D primitives without a periodic axis only")
+        where = "2-D primitives" if chosen == "grid" else "primitives"
+        raise InputError("parameters", name, value, f"applies to {where} without a periodic axis only")
     return chosen
 
 

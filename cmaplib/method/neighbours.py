@@ -23,12 +23,10 @@ import numpy as np
 from .grid_index import GridIndex
 from .periodic import image_distance, image_offsets
 
-__all__ = ["N_NEIGHBOURS", "FIRST_VISITS", "GridNeighbours", "ScanNeighbours", "BruteNeighbours"]
+__all__ = ["N_NEIGHBOURS", "GridNeighbours", "ScanNeighbours", "BruteNeighbours"]
 
 #: Neighbours any operation of Tables 1-2 needs (up to the third closest).
 N_NEIGHBOURS = 3
-#: Primitives whose exact distance the box scan computes before it checks the bound.
-FIRST_VISITS = 8
 
 
 class GridNeighbours:
@@ -76,23 +74,30 @@ class GridNeighbours:
 
 
 class ScanNeighbours:
-    """The closest primitives by a scan of their bounding boxes (any dimension, periodic axes).
+    """The closest primitives by a scan of lower bounds of their distances (any dimension, periodic axes).
 
-    Exact: a primitive's distance is at least its bounding box's, so after
-    the ``FIRST_VISITS`` smallest lower bounds only the boxes whose lower
-    bound does not exceed the third-best exact distance can be closer, and
-    those are visited too. On a periodic axis the nearest image of the point
-    is used.
+    Exact: a primitive's distance is at least its bounding box's and, for a
+    primitive with a plane (``lower_plane``: a polygon), at least its plane's.
+    Primitives are visited by increasing lower bound until the next one's
+    exceeds the ``count``-th best exact distance: none after it can be closer.
+    For Eq. (18)'s polygon the plane's bound is its distance (its box is
+    unbounded) and for a single point its box is, so few beyond ``count`` are
+    visited. On a periodic axis the nearest image of the point is used.
     """
 
     name = "scan"
+    #: Taken off the lower bounds: they are computed in another order than the distances (rounding) [m].
+    SLACK = 1e-12
 
     def __init__(self, dimension: int = 2, period=None):
         self._dimension, self._period = dimension, period
         self._bounds = np.empty((0, 2 * dimension))
+        self._planes = np.empty((0, dimension + 1))  # unit normal and offset; zeros: no plane bound
 
     def changed(self, removed, old, added) -> None:
         self._bounds = _apply_rows(self._bounds, removed, [primitive.bounds for _, primitive in added])
+        self._planes = _apply_rows(self._planes, removed, [_plane(primitive, self._dimension)
+                                                           for _, primitive in added])
 
     def closest(self, state, point, count: int = N_NEIGHBOURS) -> list[int]:
         if not state.primitives:
@@ -101,20 +106,17 @@ class ScanNeighbours:
         lo, hi = self._bounds[:, :d], self._bounds[:, d:]
         images = point[None, :] if self._period is None else point + image_offsets(self._period)
         gap = np.maximum(np.maximum(lo[None] - images[:, None], images[:, None] - hi[None]), 0.0)
-        lower = np.sqrt(np.sum(gap * gap, axis=-1)).min(axis=0)
-        found: dict[int, float] = {}
-
-        def visit(indices):
-            for index in indices:
-                found[int(index)] = float(image_distance(state.primitives[index].distance, point, self._period)[0])
-
-        # the few smallest lower bounds first; then every box that could still beat the third best
-        first = min(len(lower), max(FIRST_VISITS, count))
-        visit(np.argpartition(lower, first - 1)[:first] if first < len(lower) else range(len(lower)))
-        best = sorted((dist, i) for i, dist in found.items())[:count]
-        if len(best) == count:  # (with fewer primitives every one was visited)
-            visit(i for i in np.flatnonzero(lower <= best[-1][0]) if int(i) not in found)
-        return [i for _, i in sorted((dist, i) for i, dist in found.items())[:count]]
+        height = np.abs(images @ self._planes[:, :d].T - self._planes[:, d])  # (images, primitives)
+        lower = np.maximum(np.sqrt(np.sum(gap * gap, axis=-1)), height).min(axis=0) - self.SLACK
+        # by increasing lower bound, until the next cannot beat the count-th best (ties by index kept)
+        best: list[tuple[float, int]] = []
+        for index in np.argsort(lower, kind="stable").tolist():
+            if len(best) == count and lower[index] > best[-1][0]:
+                break
+            distance = float(image_distance(state.primitives[index].distance, point, self._period)[0])
+            if len(best) < count or (distance, index) < best[-1]:
+                best = sorted([*best, (distance, index)])[:count]
+        return [index for _, index in best]
 
     def crossings(self, state, path, eps) -> tuple[list[int], list[int]]:
         """Every primitive of two points or more whose box meets the path's, left for the caller to test."""
@@ -144,6 +146,12 @@ class BruteNeighbours:
 
 #: The neighbour indexes by name (``ConstraintIdentifier(neighbours=...)``).
 NEIGHBOURS = {index.name: index for index in (GridNeighbours, ScanNeighbours, BruteNeighbours)}
+
+
+def _plane(primitive, dimension: int) -> np.ndarray:
+    """(normal, offset) of the plane a primitive's distance is at least (``lower_plane``), or zeros."""
+    plane = getattr(primitive, "lower_plane", None)
+    return np.zeros(dimension + 1) if plane is None else np.asarray(plane, dtype=float)
 
 
 def _segment(primitive):

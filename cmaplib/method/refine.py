@@ -221,10 +221,11 @@ def _gains(state, index: int, kinds, alpha: float, beta: float, others, ends, co
     if not compiled or any(code is None for code in codes):
         return np.array([gain for gain, _, _ in moves(state, index, kinds, alpha, beta, others)])
     order, cut = primitive.split_order() if primitive.n_points >= 2 else (np.zeros(1, dtype=np.int64), 0)
+    empty = np.empty((0, primitive.dimension))
     return move_gains(np.array(codes[:len(kinds)], dtype=np.int64), primitive.code, np.array(primitive.points),
                       np.array(primitive.directions), state.errors[index], np.array(ends, dtype=np.int64), order,
-                      int(cut), np.concatenate([p.points for p in used] or [np.empty((0, 2))]),
-                      np.concatenate([p.directions for p in used] or [np.empty((0, 2))]),
+                      int(cut), np.concatenate([p.points for p in used] or [empty]),
+                      np.concatenate([p.directions for p in used] or [empty]),
                       np.array([0, *itertools.accumulate(p.n_points for p in used)], dtype=np.int64),
                       np.array(codes[len(kinds) + 1:], dtype=np.int64),
                       np.array([state.errors[i] for i in others], dtype=float),
@@ -247,8 +248,9 @@ def move_gains(kinds, code, points, directions, own_error, ends, order, cut, nea
     n_kinds, n_near, n = kinds.shape[0], near_codes.shape[0], points.shape[0]
     n_merge = min(merge_most, n_near)
     gains = np.full(n_merge * n_kinds + ((2 * n_near + n_kinds) if n >= 2 else 0), np.inf)
-    merged = np.empty((n + offsets[n_merge], 2))
-    merged_directions = np.empty((n + offsets[n_merge], 2))
+    d = points.shape[1]
+    merged = np.empty((n + offsets[n_merge], d))
+    merged_directions = np.empty((n + offsets[n_merge], d))
     merged[:n], merged_directions[:n] = points, directions
     merged[n:], merged_directions[n:] = near_points[:offsets[n_merge]], near_directions[:offsets[n_merge]]
     summed = own_error
@@ -268,8 +270,8 @@ def move_gains(kinds, code, points, directions, own_error, ends, order, cut, nea
         kept_error = fit_error(code, points[rest], directions[rest], beta)
         for r in range(n_near):
             size = offsets[r + 1] - offsets[r]
-            joined = np.empty((size + 1, 2))
-            joined_directions = np.empty((size + 1, 2))
+            joined = np.empty((size + 1, d))
+            joined_directions = np.empty((size + 1, d))
             joined[:size], joined_directions[:size] = near_points[offsets[r]:offsets[r + 1]], \
                 near_directions[offsets[r]:offsets[r + 1]]
             joined[size], joined_directions[size] = points[end], directions[end]

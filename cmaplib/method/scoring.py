@@ -37,6 +37,7 @@ from .primitives.kernels import (
     line_fit,
     primitive_error,
 )
+from .primitives.polygon_kernels import POLYGON, POLYGON_BOUNDED, polygon_error
 from .primitives.split_kernels import split_order
 
 __all__ = [
@@ -155,8 +156,9 @@ class CompiledScorer(BuildingScorer):
         # one integer array: the offsets of the neighbours' points, their kind codes, their indices
         codes = np.array([0, *itertools.accumulate(p.n_points for p in used),
                           *(KIND_CODES[p.kind] for p in used), *neighbours], dtype=np.int64)
-        points = np.concatenate([p.points for p in used]) if used else np.empty((0, 2))
-        directions = np.concatenate([p.directions for p in used]) if used else np.empty((0, 2))
+        empty = np.empty((0, len(point)))
+        points = np.concatenate([p.points for p in used]) if used else empty
+        directions = np.concatenate([p.directions for p in used]) if used else empty
         scores = candidate_scores(
             *self._codes, points, directions, codes[:k + 1], codes[k + 1:2 * k + 1], codes[2 * k + 1:],
             np.array([state.errors[i] for i in neighbours]), point, direction, self.alpha, self.beta,
@@ -209,6 +211,8 @@ def fit_error(kind, points, directions, beta):
     if kind == ARC:
         arc = arc_fit(points, directions)
         return primitive_error(arc.residual, arc.length, n, beta)
+    if kind == POLYGON or kind == POLYGON_BOUNDED:
+        return polygon_error(points, directions, kind == POLYGON_BOUNDED, beta)
     cubic = cubic_fit(points)
     return primitive_error(cubic.residual, cubic.length, n, beta)
 

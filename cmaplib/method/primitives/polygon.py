@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
-from scipy.spatial.distance import pdist
 
-from .base import FittedPrimitive, query_points, segment_distance
+from .base import FittedPrimitive, query_points
+from .polygon_kernels import (
+    POLYGON,
+    POLYGON_BOUNDED,
+    fit_polygon,
+    plane_distances,
+    polygon_distances,
+    polygon_parameter,
+    segment_distances,
+)
 
 __all__ = ["PlanarPolygon", "BoundedPlanarPolygon"]
-
-#: Relative singular value below which points are taken as collinear (no plane through them).
-COLLINEAR_TOLERANCE = 1e-9
 
 
 class PlanarPolygon(FittedPrimitive):
@@ -41,44 +46,26 @@ class PlanarPolygon(FittedPrimitive):
     kind = "polygon"
     paper_nbytes = 0  # the paper gives no size for polygons
     dimension = 3
+    code = POLYGON
 
-    __slots__ = ("centroid", "normal", "axes", "vertices", "is_planar", "_hull2d", "_ends", "_length")
+    __slots__ = ("centroid", "normal", "axes", "vertices", "is_planar", "_corners", "_ends", "_length")
+
+    #: Whether the distance (and so the residual) is to the polygon rather than its plane.
+    _bounded = False
 
     def _fit(self) -> float:
-        points = self.points
-        centroid = points.mean(axis=0)
-        rel = points - centroid
-        if len(points) > 1:
-            _, singular, vt = np.linalg.svd(rel, full_matrices=False)
-            distances = pdist(points)
-            flat = int(np.argmax(distances))
-            length = float(distances[flat])
-        else:
-            singular, vt, length, flat = np.zeros(1), np.eye(3), 0.0, 0
-        planar = len(points) >= 3 and singular[1] > COLLINEAR_TOLERANCE * max(singular[0], 1e-300)
-        normal = vt[2] if planar else np.array([0.0, 0.0, 1.0])
-        if normal @ self.directions.sum(axis=0) < 0.0:
-            normal = -normal
-        axes = vt[:2] if planar else np.eye(3)[:2]
-        i, j = _pair_from_flat(flat, len(points))
-        ends = points[[i, j]]
-        if planar:
-            hull = shapely.convex_hull(shapely.multipoints(rel @ axes.T))
-            if hull.geom_type != "Polygon":  # numerically flat: fall back to the segment
-                planar = False
-        if planar:
-            hull = shapely.orient_polygons(hull)
-            corners = np.asarray(hull.exterior.coords)[:-1]
-            vertices = centroid + corners @ axes
-        else:
-            hull, vertices = None, ends.copy()
-        self._set(centroid=centroid, normal=normal, axes=axes, vertices=vertices, is_planar=planar,
-                  _hull2d=hull, _ends=ends, _length=length)
-        return float(np.sum(self.distance(points)))
+        centroid, normal, axes, planar, corners, i, j, length, _, residual = fit_polygon(
+            self.points, self.directions, self._bounded)
+        ends = self.points[[i, j]]
+        vertices = centroid + corners @ axes if planar else ends.copy()
+        self._set(centroid=centroid, normal=normal, axes=axes, vertices=vertices, is_planar=bool(planar),
+                  _corners=corners, _ends=ends, _length=float(length))
+        return residual  # (the distances summed in row order, as the compiled scoring sums them)
 
-    def _to_plane(self, points):
-        rel = np.reshape(points, (-1, 3)).astype(float) - self.centroid
-        return rel @ self.normal, rel @ self.axes.T
+    @property
+    def hull2d(self) -> shapely.Polygon | None:
+        """The polygon in the plane's axes (counter-clockwise), None when not planar."""
+        return shapely.Polygon(self._corners) if self.is_planar else None
 
     def distance(self, points) -> np.ndarray:
         """Eq. (18): perpendicular distance from each point to the plane [scaled units]."""
@@ -87,23 +74,18 @@ class PlanarPolygon(FittedPrimitive):
     def plane_distance(self, points) -> np.ndarray:
         """Eq. (18)'s distance to the plane (to the segment when not planar), at most the polygon distance."""
         if not self.is_planar:
-            return segment_distance(query_points(points, 3), *self._ends)
-        height, _ = self._to_plane(points)
-        return np.abs(height)
+            return segment_distances(query_points(points, 3), *self._ends)
+        return plane_distances(query_points(points, 3), self.centroid, self.normal)
 
     def polygon_distance(self, points) -> np.ndarray:
         """Distance from each point to the polygon itself (the plane distance inside it)."""
         if not self.is_planar:
-            return segment_distance(query_points(points, 3), *self._ends)
-        height, flat = self._to_plane(points)
-        in_plane = shapely.distance(self._hull2d, shapely.points(flat))
-        return np.hypot(height, in_plane)
+            return segment_distances(query_points(points, 3), *self._ends)
+        return polygon_distances(query_points(points, 3), self.centroid, self.normal, self.axes, self._corners)
 
     def parameter(self, points) -> np.ndarray:
         """Position along the polygon's principal in-plane axis (orders points for a split)."""
-        rel = np.reshape(points, (-1, 3)).astype(float) - self.centroid
-        axis = self.axes[0] if self.is_planar else _unit(self._ends[1] - self._ends[0])
-        return rel @ axis
+        return polygon_parameter(query_points(points, 3), self.centroid, self.axes, self.is_planar, *self._ends)
 
     @property
     def length(self) -> float:
@@ -116,6 +98,11 @@ class PlanarPolygon(FittedPrimitive):
         if self.is_planar and type(self).distance is PlanarPolygon.distance:
             return (-np.inf,) * 3 + (np.inf,) * 3
         return tuple(self.vertices.min(axis=0)) + tuple(self.vertices.max(axis=0))
+
+    @property
+    def lower_plane(self) -> np.ndarray | None:
+        """(normal, offset) of the plane: every distance of this polygon is at least the plane's (None: no plane)."""
+        return np.concatenate([self.normal, [self.normal @ self.centroid]]) if self.is_planar else None
 
     @property
     def params(self) -> np.ndarray:
@@ -135,22 +122,11 @@ class BoundedPlanarPolygon(PlanarPolygon):
     """A planar polygon whose distance is to the polygon, not to its plane (an option beyond Eq. 18)."""
 
     kind = "polygon_bounded"
+    code = POLYGON_BOUNDED
     __slots__ = ()
+    _bounded = True
 
     def distance(self, points) -> np.ndarray:
         """Distance from each point to the polygon [scaled units]."""
         return self.polygon_distance(points)
 
-
-def _pair_from_flat(flat: int, n: int) -> tuple[int, int]:
-    """(i, j) of the condensed-distance index ``flat`` of ``pdist`` over n points."""
-    if n < 2:
-        return 0, 0
-    i = int(n - 2 - np.floor(np.sqrt(-8 * flat + 4 * n * (n - 1) - 7) / 2.0 - 0.5))
-    j = int(flat + i + 1 - n * (n - 1) // 2 + (n - i) * ((n - i) - 1) // 2)
-    return i, j
-
-
-def _unit(vector):
-    norm = np.linalg.norm(vector)
-    return vector / norm if norm else np.array([1.0, 0.0, 0.0])

@@ -1,4 +1,4 @@
-"""The split at the largest deviation (4.2.4): where a primitive's points divide, for each 2-D kind."""
+"""The split at the largest deviation (4.2.4): where a primitive's points divide, for each compiled kind."""
 
 from __future__ import annotations
 
@@ -6,7 +6,8 @@ import numpy as np
 
 from ...compiled import kernel
 from .cubic_kernels import _cubic_fit
-from .kernels import ARC, DIRECTION, LINE, START, TWO_PI, _arc_fit, _line_fit, arc_parameter, line_parameter
+from .kernels import ARC, CUBIC, DIRECTION, LINE, START, TWO_PI, _arc_fit, _line_fit, arc_parameter, line_parameter
+from .polygon_kernels import POLYGON_BOUNDED, fit_polygon, polygon_parameter
 
 __all__ = ["central_half", "split_order", "deviation_cut"]
 
@@ -23,9 +24,9 @@ def split_order(kind, points, directions):
     """Where the primitive of ``kind`` fitted to the points divides at its largest deviation (4.2.4).
 
     One fit gives the order along the primitive (a line's or an arc's
-    parameter, a cubic's x) and each point's distance to it; the cut is at
-    the farthest point of the central half. The one definition of the split
-    for the 2-D kinds: their ``split_order`` method (which
+    parameter, a cubic's x, a polygon's first in-plane axis) and each point's
+    distance to it; the cut is at the farthest point of the central half. The
+    one definition of the split for the compiled kinds: their ``split_order`` method (which
     ``operations.split_at_deviation`` calls) and the compiled scoring use it.
 
     Returns
@@ -44,9 +45,13 @@ def split_order(kind, points, directions):
             along = arc_parameter(points, arc.center, arc.radius, arc.start_angle, arc.straight, arc.ends)
         else:  # arc_parameter's arithmetic on the angles the fit measured
             along = arc.radius * np.mod(angles - arc.start_angle, TWO_PI)
-    else:
+    elif kind == CUBIC:
         distances = _cubic_fit(points)[1]
         along = points[:, 0].copy()
+    else:  # a polygon (3-D): along its first in-plane axis, distances as its kind measures them
+        fit = fit_polygon(points, directions, kind == POLYGON_BOUNDED)
+        along = polygon_parameter(points, fit[0], fit[2], fit[3], points[fit[5]], points[fit[6]])
+        distances = fit[8]
     return deviation_cut(along, distances)
 
 
