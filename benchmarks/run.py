@@ -9,7 +9,8 @@ only (set E); the fast identifier against the literal reference on the same
 stream in the same run;
 the random controller's simulation rate; 100,000 points on a world that
 grows with the stream (aaai1994 tiled along x, one tile per 4000 points);
-a fixed world from 4000 to 40,000 points; and the exploring controller on
+a fixed world from 4000 to 40,000 points; the car (room3dof, 8000 points:
+each polygon variant, periodic theta and the refinement); and the exploring controller on
 Willow Garage (``../shared/maps``, skipped when absent). Each row gives the measured
 value, the goal and whether it is met. Timings are wall-clock on this
 machine; nothing here is asserted by a test.
@@ -201,8 +202,39 @@ def real_building(quick: bool):
     return rows
 
 
+def three_dof(quick: bool):
+    """The car (Section 5): room3dof's constrained points identified with each polygon variant, and refined."""
+    n = 2000 if quick else 8000
+    base = RunSettings("room3dof", dof=3, points=n, seed=0, alpha=0.01, primitives="polygons", operations="table2")
+    space = base.space()
+    started = time.perf_counter()
+    stream = simulate(base, space)
+    seconds = time.perf_counter() - started
+    rows = [{"workload": f"random car, room3dof, {n} constrained points (stepping contact)",
+             "measured": n / seconds, "unit": "points/s", "goal": float("nan"), "met": None,
+             "detail": f"{seconds:.1f} s, collision tests included"}]
+    points = space.to_identification(stream.points)
+    variants = (("polygons", {}, 3000.0), ("bounded_polygons", {}, 3000.0), ("polygons", {"periodic": True}, 3000.0),
+                ("polygons", {"refine": REFINE_EVERY}, 1000.0), ("bounded_polygons", {"refine": REFINE_EVERY}, 1000.0))
+    for primitives, extra, goal in variants:
+        settings = RunSettings("room3dof", dof=3, points=n, seed=0, alpha=0.01, primitives=primitives,
+                               operations="table2", **extra)
+        started = time.perf_counter()
+        identifier = ConstraintIdentifier(**settings.identifier_options()).fit(points, stream.directions)
+        seconds = time.perf_counter() - started
+        named = ", ".join([primitives] + [{"periodic": "periodic theta",
+                                           "refine": f"refined every {REFINE_EVERY} points and at the end"}[k]
+                                          for k in extra])
+        rows.append({"workload": f"identify room3dof (the car), {n} random points, alpha 0.01, Table 2, {named}",
+                     "measured": n / seconds, "unit": "points/s", "goal": goal, "met": n / seconds >= goal,
+                     "detail": f"{len(identifier.primitives_)} polygons, f_err {identifier.f_err_:.3f}, "
+                               f"scoring {identifier.scoring_}, {seconds:.1f} s"})
+    return rows
+
+
 WORKLOADS = {"warm_up": warm_up, "identification": identification, "reference": reference_ratio,
-             "simulation": simulation, "scale": scale, "fixed_world": fixed_world, "real_building": real_building}
+             "simulation": simulation, "three_dof": three_dof, "scale": scale, "fixed_world": fixed_world,
+             "real_building": real_building}
 
 
 def main(argv=None) -> pd.DataFrame:

@@ -204,3 +204,15 @@ def test_bad_features_name_the_feature_and_field(tmp_path, capsys, edit, field):
     assert main(["export", str(path), "--map-server", str(tmp_path / "x.yaml")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith(f"cmap: error: {path}: {field}")
+
+
+def test_a_polygon_without_a_plane_has_no_corners_and_a_planar_one_needs_three(tmp_path, rng):
+    flat, planar = _primitives(rng)[-1], _primitives(rng)[-3]
+    assert (flat.is_planar, flat.state()["corners"].shape, planar.is_planar) == (False, (0, 2), True)
+    path = write_map(ConstraintModel((planar, flat), 0.01, 0.1), tmp_path / "m.geojson", eps=0.01)
+    assert read_map(path).model.primitives[1].state()["corners"].shape == (0, 2)
+    document = json.loads(path.read_text())
+    document["features"][0]["properties"]["parameters"]["corners"] = []
+    path.write_text(json.dumps(document))
+    with pytest.raises(InputError, match=r"features\[0\]\.properties\.parameters\.corners = 0: a planar polygon needs"):
+        read_map(path)

@@ -258,6 +258,50 @@ def test_compiled_scores_of_polygons_equal_the_built_candidates_bit_for_bit(prim
     assert len(compiled.history_[-1].candidates) == 8  # joins, merges and the split scored, not only adds
 
 
+def _two_walls(primitives):
+    """Wall B (on x = 4.1) then wall A (y = 0, x in [0, 1]), 100 points each; a point on A's plane 3 m off A."""
+    grid = [g.ravel() for g in np.meshgrid(np.linspace(0, 1, 10), np.linspace(0, 0.5, 10))]
+    wall_a = np.c_[grid[0], np.zeros(100), grid[1]]
+    wall_b = np.c_[np.full(100, 4.1), 0.05 + 0.95 * grid[0], grid[1]]
+    directions = np.repeat([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0]], 100, axis=0)
+    identifier = ConstraintIdentifier(alpha=0.01, primitives=primitives, record="candidates")
+    return identifier.fit(np.vstack([wall_b, wall_a]), directions), np.array([4.0, 0.0, 0.25])
+
+
+def test_a_far_point_on_a_polygons_plane_joins_it_at_the_price_of_its_length():
+    # Eq. (3) of the refitted polygon: the point is inside its new hull (residual 0), so the join costs
+    # beta * (4.008 / 101 - 1.118 / 100) only, against alpha for an add: both kinds join wall A across 3 m
+    for primitives in ("polygons", "bounded_polygons"):
+        identifier, point = _two_walls(primitives)
+        assert [p.n_points for p in identifier.primitives_] == [100, 100]
+        identifier.partial_fit(point, np.array([0.0, -1.0, 0.0]))
+        joined = identifier.primitives_[1]
+        assert joined.n_points == 101 and joined.vertices[:, 0].max() == pytest.approx(4.0)  # A spans the gap
+        expected = 0.1 * (np.hypot(4.0, 0.25) / 101 - np.hypot(1.0, 0.5) / 100)  # (length_p: the farthest pair)
+        assert min(identifier.history_[-1].candidates.values()) - identifier.history_[-2].f_err == \
+            pytest.approx(expected, abs=1e-12)
+
+
+def test_eq18s_plane_distance_ranks_the_far_polygon_first():
+    # the unbounded plane: A at 0, B at 0.1; the bounded polygon: B at hypot(0.1, 0.05), A at 3 m. With
+    # three primitives nearer than A in the bounded metric, the bounded kind would not try the join at all
+    polygons, point = _two_walls("polygons")
+    bounded, _ = _two_walls("bounded_polygons")
+    assert polygons._closest(point) == [1, 0]
+    assert bounded._closest(point) == [0, 1]
+    assert polygons.primitives_[1].distance(point)[0] == pytest.approx(0.0, abs=1e-12)
+    assert bounded.primitives_[1].distance(point)[0] == pytest.approx(3.0)
+
+
+def test_no_forced_split_in_3d():
+    # a path through wall A's polygon (y from 1 to -1 at x 0.5, theta / 2 = 0.25) splits nothing in 3-D
+    identifier, _ = _two_walls("polygons")
+    identifier.partial_fit(np.array([0.5, -1.0, 0.25]), np.array([0.0, -1.0, 0.0]),
+                           np.array([[0.5, 1.0, 0.25], [0.5, -1.0, 0.25]]))
+    assert identifier.n_forced_splits_ == 0
+    assert sorted(p.n_points for p in identifier.primitives_)[-2:] == [100, 100]
+
+
 # -- 3-D quality -------------------------------------------------------------------------------
 
 
@@ -399,6 +443,30 @@ def test_a_car_that_cannot_move_at_all_is_one_line_and_exit_status_one(tmp_path,
     err = capsys.readouterr().err.strip()
     assert err.startswith("cmap: error: the car is stuck at [0.2025, 0.1025, 0.0]: no pose of its last 1 steps")
     assert "\n" not in err and not (tmp_path / "s.csv").exists()
+
+
+def test_the_compiled_drive_is_the_step_by_step_loop_to_the_bit(rng):
+    from cmaplib.sim.car import BORDER, WHEELBASE, _drive
+
+    space = CarSpace(load_world("room3dof"))
+    car = RandomCarController(space, seed=4)
+    stops = set()
+    for _ in range(200):
+        car._draw_controls()
+        car.position = np.array([*rng.uniform([0.2, 0.2], [3.8, 3.8]), rng.uniform(0.0, 2 * np.pi)])
+        if not space.is_free_pose(*car.position):
+            continue
+        ds = car.sign * car.step
+        poses, stopped = _drive(*car.position.tolist(), ds, ds * np.tan(car.steering) / WHEELBASE, 300,
+                                space._segments, space.length, space.width, BORDER)
+        literal, state = [], car.position
+        while len(literal) < 300 and space.is_free_pose(*car._next(state)):
+            state = car._next(state)
+            literal.append(state)
+        assert np.array_equal(poses, np.reshape(literal, (-1, 3)))
+        assert stopped == (0 if len(literal) == 300 else 1 if not space.is_free_pose(*car._next(state)) else -1)
+        stops.add(stopped)
+    assert stops >= {0, 1}  # both ends seen
 
 
 def test_the_car_keeps_theta_in_a_period():

@@ -217,7 +217,14 @@ def _primitive(feature, where: str, source: str):
         field = f"{where}.properties.parameters.{name}"
         if name not in parameters:
             raise InputError(source, field, None, f"missing: a {kind} needs {', '.join(reference)}")
-        state[name] = _checked(_decode(parameters[name]), expected, field, source, name not in _VARIABLE_LENGTH)
+        value = _decode(parameters[name])
+        if name in _MAY_BE_EMPTY and isinstance(value, list) and not value:
+            state[name] = np.empty((0, *expected.shape[1:]))
+            continue
+        state[name] = _checked(value, expected, field, source, name not in _VARIABLE_LENGTH)
+    if state.get("is_planar") and len(state["corners"]) < 3:
+        raise InputError(source, f"{where}.properties.parameters.corners", len(state["corners"]),
+                         "a planar polygon needs at least 3 corners")
     if state["n_points"] < 1:
         raise InputError(source, f"{where}.properties.parameters.n_points", state["n_points"], "must be >= 1")
     points = directions = None
@@ -241,6 +248,8 @@ _REFERENCES: dict = {}
 
 #: Parameters whose first length varies from one primitive to another (a polygon's vertices).
 _VARIABLE_LENGTH = {"vertices", "corners"}
+#: Parameters that may be empty: a polygon whose points are collinear has no plane, so no corners in it.
+_MAY_BE_EMPTY = {"corners"}
 
 
 def _reference_state(cls) -> dict:

@@ -52,6 +52,33 @@ def _corners(x, y, theta, length, width) -> np.ndarray:
 
 
 @kernel
+def _drive(x, y, theta, ds, turn, steps, segments, length, width, border):
+    """Up to ``steps`` steps of ``ds`` turning by ``turn``, while each next pose is free (the car's hot loop).
+
+    The poses as :meth:`RandomCarController._next` computes them; each is
+    decided by :func:`_covered` of its corners (as :func:`_corners` places
+    them). Returns the free poses taken, shape (k, 3), and what stopped it:
+    0 after ``steps`` free steps, 1 when the next pose is blocked, -1 when
+    :func:`_covered` cannot decide it (left to shapely).
+    """
+    poses = np.empty((steps, 3))
+    half = np.array([[length, width], [-length, width], [-length, -width], [length, -width]]) / 2.0
+    corners = np.empty((4, 2))
+    for k in range(steps):
+        nx, ny, nt = x + ds * np.cos(theta), y + ds * np.sin(theta), (theta + turn) % TWO_PI
+        c, s = np.cos(nt), np.sin(nt)
+        for j in range(4):
+            corners[j, 0] = half[j, 0] * c + half[j, 1] * -s + nx
+            corners[j, 1] = half[j, 0] * s + half[j, 1] * c + ny
+        covered = _covered(segments, corners, border)
+        if covered != 1:
+            return poses[:k], 1 if covered == 0 else -1
+        x, y, theta = nx, ny, nt
+        poses[k, 0], poses[k, 1], poses[k, 2] = x, y, theta
+    return poses, 0
+
+
+@kernel
 def _covered(segments, corners, border):
     """1 if the region bounded by ``segments`` covers the convex polygon ``corners``, 0 if not,
     -1 if some corner or edge lies within ``border`` of the region's boundary (undecided).
@@ -231,19 +258,30 @@ class RandomCarController(Controller):
 
         The path is left out: forced splits use paths in 2-D only (docs/decisions.md).
         """
+        space = self.space
         while True:
-            candidate = self._next(self.position)
-            if not self.space.is_free_pose(*candidate):
-                contact = self._contact(candidate) if self.contact_model == "exact" else self.position
-                point = np.array([*contact[:2], np.mod(contact[2], 2 * np.pi)])
-                motion = to_identification(_turn(candidate - self.position))[0]
-                direction = motion / np.linalg.norm(motion)
-                self._free_controls()
-                return point, direction, None
-            self.position = candidate
-            self.track.append(candidate)
-            self.travelled += self.step
-            self.steps_left -= 1
+            ds = self.sign * self.step
+            poses, stopped = _drive(*self.position.tolist(), ds, ds * np.tan(self.steering) / WHEELBASE,
+                                    self.steps_left, space._segments, space.length, space.width, BORDER)
+            for pose in poses:  # (each free step as one: the track, the distance summed step by step)
+                self.track.append(pose)
+                self.travelled += self.step
+            if len(poses):
+                self.position = poses[-1].copy()
+            self.steps_left -= len(poses)
+            if stopped != 0:
+                candidate = self._next(self.position)
+                if stopped == 1 or not space.is_free_pose(*candidate):
+                    contact = self._contact(candidate) if self.contact_model == "exact" else self.position
+                    point = np.array([*contact[:2], np.mod(contact[2], 2 * np.pi)])
+                    motion = to_identification(_turn(candidate - self.position))[0]
+                    direction = motion / np.linalg.norm(motion)
+                    self._free_controls()
+                    return point, direction, None
+                self.position = candidate  # (free, shapely says, near the boundary)
+                self.track.append(candidate)
+                self.travelled += self.step
+                self.steps_left -= 1
             if self.steps_left <= 0:
                 self._draw_controls()
 
