@@ -21,6 +21,7 @@ dependencies:
   - ipywidgets>=8.1,<9
   - papermill>=2.6,<3
   - nbconvert>=7.16,<8
+  - plotly>=7.1,<8
   - dask>=2024.1,<2027
   - distributed>=2024.1,<2027
   - pytest>=8.0,<10

@@ -200,7 +200,8 @@ def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
 def test_warm_up_compiles_every_signature_the_runs_use():
     # a signature first met in a notebook's worker is compiled there, once per worker (30 s for an arc
     # fit on a primitive's read-only arrays): warm_up must have met them all
-    from cmaplib.method import grid_index
+    from cmaplib.method import grid_index, refine
+    from cmaplib.method.primitives import polygon_kernels
     from cmaplib.replication.experiment import RunSettings, run_identification
     from cmaplib.replication.warmup import warm_up
     from cmaplib.sim import car, space
@@ -208,8 +209,8 @@ def test_warm_up_compiles_every_signature_the_runs_use():
 
     def signatures():
         return {(module.__name__, name): set(function.signatures)
-                for module in (kernels, cubic_kernels, split_kernels, scoring, grid_index, space, car,
-                               grid_search, planning_grid, planning_map, traced)
+                for module in (kernels, cubic_kernels, split_kernels, polygon_kernels, scoring, refine, grid_index,
+                               space, car, grid_search, planning_grid, planning_map, traced)
                 for name, function in vars(module).items()
                 if hasattr(function, "signatures")}
 
@@ -222,7 +223,10 @@ def test_warm_up_compiles_every_signature_the_runs_use():
     run_identification(RunSettings("aaai1994", points=150, seed=1, controller="explore", contact_model="exact"))
     run_identification(RunSettings("aaai1994", points=40, seed=1, controller="wall", contact_model="exact"))
     run_identification(RunSettings("nmah", points=300, seed=2, contact_model="exact", refine=100))
-    run_identification(RunSettings("room3dof", points=60, seed=1, dof=3, primitives="polygons"))
+    for primitives in ("polygons", "bounded_polygons"):  # (the car: each kind, periodic and refined)
+        for options in ({}, {"periodic": True}, {"refine": 30}):
+            run_identification(RunSettings("room3dof", points=60, seed=1, dof=3, primitives=primitives,
+                                           operations="table2", alpha=0.01, **options))
     new = {key: found - before.get(key, set()) for key, found in signatures().items()}
     assert not {key: found for key, found in new.items() if found}
 

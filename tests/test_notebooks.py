@@ -136,17 +136,22 @@ def test_sweep_tables(quick):
 def test_three_dof_tables(quick):
     t = table(quick, "fig11_12_three_dof")
     configurations = list(dict.fromkeys(t["configuration"]))
-    assert len(configurations) == 2 + 4 + 4  # paper alpha x seam, ours x polygon kind x seam, 2-D x contact x alpha
-    assert sum(c.startswith("3-D") and "periodic" in c for c in configurations) == 3
-    assert set(t["points"]) == {100, 200, 300}
+    assert len(configurations) == 2 + 3 + 4  # paper alpha x seam; ours: each polygon kind, bounded periodic; 2-D
+    assert sum(c.startswith("3-D") and "periodic" in c for c in configurations) == 2
+    long = t["configuration"].str.contains("3-D .*alpha 0.01")  # (to `points`; the others to `short_points`)
+    assert set(t.loc[long, "points"]) == {100, 200, 300, 600} and set(t.loc[~long, "points"]) == {100, 200, 300}
     assert t["coverage_percent_mean"].between(0, 100).all() and t["precision_percent_mean"].between(0, 100).all()
+    goal = table(quick, "fig11_12_points_to_goal")
+    assert len(goal) == 5 and sorted(goal["within"]) == [300] * 2 + [600] * 3
+    reached = goal.iloc[:, 1].notna()  # (a run that reaches the goal says where; QUICK's 600 points do not)
+    assert not reached.any() and (goal["final coverage_percent"] < 90).all()
     compare = table(quick, "fig11_12_paper_comparison")
     assert set(compare["paper: points for its model"]) == {350, 500}
     seam = table(quick, "fig12_seam")
     assert list(seam["periodic"]) == [False, True]
     assert seam.loc[0, "polygons_across_the_seam"] == 0  # without the option nothing can cross theta = 0
     summary = table(quick, "summary")
-    assert (summary["where"] == "Section 5.3").sum() == 2 + 6  # 2-D: one row per contact model, both alphas
+    assert (summary["where"] == "Section 5.3").sum() == 2 + 5  # 2-D: one row per contact model, both alphas
 
 
 def test_exploration_tables(quick):

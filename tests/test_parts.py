@@ -65,8 +65,7 @@ def test_every_scorer_ranks_the_candidates_alike(rng):
 
 
 @pytest.mark.parametrize("parameters", [dict(scoring="fast"), dict(neighbours="kd"),
-                                        dict(scoring="compiled", primitives="polygons", period=(0.0, 0.0, np.pi)),
-                                            dict(neighbours="grid", primitives="polygons"),
+                                        dict(neighbours="grid", primitives="polygons"),
                                         dict(neighbours="grid", period=(0.0, np.pi))])
 def test_a_part_that_does_not_exist_or_apply_is_an_input_error(parameters):
     with pytest.raises(InputError, match="scoring|neighbours"):

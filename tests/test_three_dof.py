@@ -246,10 +246,11 @@ def test_fast_identifier_matches_the_reference_in_3d(primitives, period):
 
 
 @pytest.mark.parametrize("primitives", ["polygons", "bounded_polygons"])
-def test_compiled_scores_of_polygons_equal_the_built_candidates_bit_for_bit(primitives):
+@pytest.mark.parametrize("period", [None, THETA_PERIOD])
+def test_compiled_scores_of_polygons_equal_the_built_candidates_bit_for_bit(primitives, period):
     stream = RandomCarController(CarSpace(load_world("room3dof")), seed=3).run(150)
     points = to_identification(stream.points)
-    kwargs = dict(alpha=0.01, primitives=primitives, operations="table2", record="candidates")
+    kwargs = dict(alpha=0.01, primitives=primitives, operations="table2", record="candidates", period=period)
     compiled = ConstraintIdentifier(**kwargs).fit(points, stream.directions)
     built = ConstraintIdentifier(**kwargs, scoring="building").fit(points, stream.directions)
     assert (compiled.scoring_, built.scoring_) == ("compiled", "building")

@@ -109,8 +109,8 @@ class ConstraintIdentifier:
         None (the paper) keeps every axis ordinary.
     scoring : {"auto", "compiled", "building", "literal"}
         The scorer (:mod:`cmaplib.method.scoring`); ``"auto"`` is the compiled one
-        without a periodic axis (any dimension) and the building one otherwise. Every
-        scorer makes the same choices; they differ in speed.
+        (every kind, periodic axes too). Every scorer makes the same choices; they
+        differ in speed.
     neighbours : {"auto", "grid", "scan", "brute"}
         The neighbour index (:mod:`cmaplib.method.neighbours`); ``"auto"`` is the
         grid in 2-D without a periodic axis and the scan otherwise.
@@ -315,9 +315,8 @@ class ConstraintIdentifier:
         self._dimension = dimensions[0]
         self._period = as_period(self.period, self._dimension)
         self._operations = expand(self.operations, self._kinds)
-        compiled = self._period is None  # (where the compiled scoring applies; the grid in 2-D only)
-        planar = compiled and self._dimension == 2
-        self.scoring_ = _part("scoring", self.scoring, SCORERS, "compiled" if compiled else "building", compiled)
+        planar = self._period is None and self._dimension == 2  # (where the grid applies)
+        self.scoring_ = _part("scoring", self.scoring, SCORERS, "compiled", True)
         self.neighbours_ = _part("neighbours", self.neighbours, NEIGHBOURS, "grid" if planar else "scan", planar)
         scorer = SCORERS[self.scoring_]
         self._scorer = (scorer(self._operations, self.alpha, self.beta, self._period, self.tie_tolerance)
@@ -410,13 +409,12 @@ def _refine_every(value, period) -> int:
 
 
 def _part(name: str, value, choices: dict, auto: str, fast: bool) -> str:
-    """The part ``value`` names (``"auto"``: ``auto``); ``fast`` says whether the grid or compiled one applies."""
+    """The part ``value`` names (``"auto"``: ``auto``); ``fast`` says whether the grid applies."""
     chosen = auto if value == "auto" else value
     if chosen not in choices:
         raise InputError("parameters", name, value, f"choose one of {['auto', *choices]}")
-    if chosen in ("grid", "compiled") and not fast:
-        where = "2-D primitives" if chosen == "grid" else "primitives"
-        raise InputError("parameters", name, value, f"applies to {where} without a periodic axis only")
+    if chosen == "grid" and not fast:
+        raise InputError("parameters", name, value, "applies to 2-D primitives without a periodic axis only")
     return chosen
 
 

@@ -23,10 +23,12 @@ import numpy as np
 from .grid_index import GridIndex
 from .periodic import image_distance, image_offsets
 
-__all__ = ["N_NEIGHBOURS", "GridNeighbours", "ScanNeighbours", "BruteNeighbours"]
+__all__ = ["N_NEIGHBOURS", "FIRST_VISITS", "GridNeighbours", "ScanNeighbours", "BruteNeighbours"]
 
 #: Neighbours any operation of Tables 1-2 needs (up to the third closest).
 N_NEIGHBOURS = 3
+#: Least lower bounds the scan partitions out first; the rest is sorted only when they do not settle the query.
+FIRST_VISITS = 8
 
 
 class GridNeighbours:
@@ -108,15 +110,24 @@ class ScanNeighbours:
         gap = np.maximum(np.maximum(lo[None] - images[:, None], images[:, None] - hi[None]), 0.0)
         height = np.abs(images @ self._planes[:, :d].T - self._planes[:, d])  # (images, primitives)
         lower = np.maximum(np.sqrt(np.sum(gap * gap, axis=-1)), height).min(axis=0) - self.SLACK
-        # by increasing lower bound, until the next cannot beat the count-th best (ties by index kept)
+        # by increasing lower bound, until the next cannot beat the count-th best: the FIRST_VISITS least
+        # bounds first (a partition, linear in the model), the rest sorted only if those did not settle it
         best: list[tuple[float, int]] = []
-        for index in np.argsort(lower, kind="stable").tolist():
-            if len(best) == count and lower[index] > best[-1][0]:
-                break
-            distance = float(image_distance(state.primitives[index].distance, point, self._period)[0])
-            if len(best) < count or (distance, index) < best[-1]:
-                best = sorted([*best, (distance, index)])[:count]
-        return [index for _, index in best]
+        first = min(len(lower), max(FIRST_VISITS, count))
+        head = np.argpartition(lower, first - 1)[:first] if first < len(lower) else np.arange(len(lower))
+        for group in (head[np.argsort(lower[head], kind="stable")], None):
+            if group is None:  # (every bound left is at least the head's greatest)
+                if first == len(lower) or (len(best) == count and lower[head].max() > best[-1][0]):
+                    break
+                rest = np.setdiff1d(np.arange(len(lower)), head, assume_unique=True)
+                group = rest[np.argsort(lower[rest], kind="stable")]
+            for index in group.tolist():
+                if len(best) == count and lower[index] > best[-1][0]:
+                    return [i for _, i in best]
+                distance = float(image_distance(state.primitives[index].distance, point, self._period)[0])
+                if len(best) < count or (distance, index) < best[-1]:
+                    best = sorted([*best, (distance, index)])[:count]
+        return [i for _, i in best]
 
     def crossings(self, state, path, eps) -> tuple[list[int], list[int]]:
         """Every primitive of two points or more whose box meets the path's, left for the caller to test."""

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["as_period", "image_offsets", "image_distance", "nearest_image", "align", "canonical"]
+__all__ = ["as_period", "image_offsets", "image_distance", "nearest_image", "align_shift", "align", "canonical"]
 
 
 def as_period(period, dimension: int) -> np.ndarray | None:
@@ -69,16 +69,24 @@ def _whole_periods(value: np.ndarray, period: np.ndarray) -> np.ndarray:
     return np.where(period > 0, value / safe, 0.0)
 
 
+def align_shift(mean: np.ndarray, reference_mean: np.ndarray, period: np.ndarray) -> np.ndarray:
+    """The whole periods (one per axis) :func:`align` moves points of mean ``mean`` by (the means as numpy's)."""
+    return np.round(_whole_periods(reference_mean - mean, period))
+
+
 def align(points: np.ndarray, reference: np.ndarray, period) -> np.ndarray:
     """``points`` moved by whole periods so that their mean is nearest the mean of ``reference``."""
     if period is None:
         return points
-    k = np.round(_whole_periods(reference.mean(axis=0) - points.mean(axis=0), period))
+    k = align_shift(points.mean(axis=0), reference.mean(axis=0), period)
     return points + k * period if np.any(k) else points
 
 
 def canonical(points: np.ndarray, period) -> np.ndarray:
-    """``points`` moved by whole periods so that their mean lies in [0, period)."""
+    """``points`` moved by whole periods so that their mean lies in [0, period).
+
+    ``cmaplib.method.scoring.canonical_points`` is its compiled twin (the same arithmetic, tested equal).
+    """
     if period is None:
         return points
     k = np.floor(_whole_periods(points.mean(axis=0), period))

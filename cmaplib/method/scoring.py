@@ -2,14 +2,14 @@
 
 The identifier (:mod:`cmaplib.method.identify`) takes one of three scorers:
 
-- :class:`CompiledScorer` (the fast path, 2-D without a periodic axis): the
+- :class:`CompiledScorer` (the fast path, any primitive, periodic axes too): the
   kernel :func:`candidate_scores` fits what :func:`cmaplib.method.operations.propose`
   would build, with the same floating-point operations, and returns every
   candidate's change of f_err without building one; only the chosen change
   is built.
 - :class:`BuildingScorer`: builds each candidate with ``propose`` and scores
   the change of f_err of the primitives it touches, from the model's cached
-  err_j (the path for polygons and periodic axes).
+  err_j (the oracle the compiled scores are tested against, to the bit).
 - :class:`LiteralScorer` (the reference): builds each candidate model
   G_k(n) whole and evaluates Eq. (4) on it from scratch.
 
@@ -25,6 +25,7 @@ import itertools
 import numpy as np
 
 from ..compiled import kernel
+from . import periodic
 from .model import f_err
 from .operations import ACTIONS, Change, apply_change, propose
 from .primitives import PRIMITIVE_TYPES
@@ -130,7 +131,7 @@ class BuildingScorer:
 
 
 class CompiledScorer(BuildingScorer):
-    """Scores the candidates with the kernel :func:`candidate_scores`, building none (2-D, no periodic axis).
+    """Scores the candidates with the kernel :func:`candidate_scores`, building none (any kind, periodic axes too).
 
     Unless every candidate's score is asked for, merges and splits that
     provably cannot be chosen are not fitted (exact: :func:`error_lower_bound`).
@@ -153,6 +154,7 @@ class CompiledScorer(BuildingScorer):
     def candidates(self, state, neighbours, point, direction, every=False):
         used = [state.primitives[i] for i in neighbours]
         k = len(used)
+        images, shifts, period = _periodic_inputs(used, point, self.period)
         # one integer array: the offsets of the neighbours' points, their kind codes, their indices
         codes = np.array([0, *itertools.accumulate(p.n_points for p in used),
                           *(KIND_CODES[p.kind] for p in used), *neighbours], dtype=np.int64)
@@ -162,9 +164,29 @@ class CompiledScorer(BuildingScorer):
         scores = candidate_scores(
             *self._codes, points, directions, codes[:k + 1], codes[k + 1:2 * k + 1], codes[2 * k + 1:],
             np.array([state.errors[i] for i in neighbours]), point, direction, self.alpha, self.beta,
-            np.inf if every else self.tie_tolerance).tolist()
+            np.inf if every else self.tie_tolerance, period, images, shifts).tolist()
         applicable = [k for k, score in enumerate(scores) if score != np.inf]  # (and those that cannot win)
         return [(self.operations[k], None) for k in applicable], [scores[k] for k in applicable]
+
+
+def _periodic_inputs(used, point, period):
+    """What a periodic axis adds to :func:`candidate_scores`: each neighbour's image of the point, the alignments.
+
+    ``images[r]`` is ``periodic.nearest_image`` of the point to the neighbour
+    of rank r; ``shifts[a, b]`` (a < b) the whole periods ``periodic.align``
+    moves the neighbour of rank b by to bring it next to rank a. Without a period: the
+    point itself, no shift, and a period of zeros (nothing is moved).
+    """
+    d, k = len(point), len(used)
+    if period is None:
+        return np.tile(point, (max(k, 1), 1)), np.zeros((max(k, 1), max(k, 1))), np.zeros(d)
+    images = np.array([periodic.nearest_image(p, point, period) for p in used] or [point])
+    shifts = np.zeros((max(k, 1), max(k, 1), d))
+    means = [p.points.mean(axis=0) for p in used]
+    for a in range(k):
+        for b in range(a + 1, k):  # (a merge aligns each later rank to its first, the least)
+            shifts[a, b] = periodic.align_shift(means[b], means[a], period)
+    return images, shifts, np.asarray(period, dtype=float)
 
 
 class LiteralScorer(BuildingScorer):
@@ -253,8 +275,56 @@ def gather_points(points, offsets, ranks, point):
 
 
 @kernel
+def canonical_points(points, period):
+    """``periodic.canonical`` compiled: the points moved by whole periods so that their mean lies in [0, period).
+
+    The same arithmetic: the mean as numpy takes it along the first axis (the
+    rows summed in order, then divided by their number), floor of mean /
+    period on the periodic axes, the shifts times the period subtracted.
+    """
+    n, d = points.shape
+    shift = np.zeros(d)
+    moved = False
+    for c in range(d):
+        if period[c] > 0.0:
+            total = points[0, c]
+            for m in range(1, n):
+                total += points[m, c]
+            shift[c] = np.floor((total / n) / period[c])
+            moved = moved or shift[c] != 0.0
+    if not moved:
+        return points
+    step = shift * period
+    out = np.empty_like(points)
+    for m in range(n):
+        for c in range(d):
+            out[m, c] = points[m, c] - step[c]
+    return out
+
+
+@kernel
+def gather_aligned(points, offsets, ranks, image, shifts, period):
+    """:func:`gather_points` as ``operations.propose`` combines them on a periodic axis.
+
+    Every neighbour after the first moved by its whole periods ``shifts[r0, r]``
+    (``periodic.align`` to the first, rank r0), then ``image`` (the point's
+    image nearest the first). With no shift it is :func:`gather_points`.
+    """
+    out = gather_points(points, offsets, ranks, image)
+    at = offsets[ranks[0] + 1] - offsets[ranks[0]]
+    for j in range(1, len(ranks)):
+        rank = ranks[j]
+        size = offsets[rank + 1] - offsets[rank]
+        step = shifts[ranks[0], rank] * period
+        if np.any(step != 0.0):
+            out[at:at + size] = points[offsets[rank]:offsets[rank + 1]] + step
+        at += size
+    return out
+
+
+@kernel
 def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, neighbour_kinds, neighbours,
-                     neighbour_errors, point, direction, alpha, beta, prune_above):
+                     neighbour_errors, point, direction, alpha, beta, prune_above, period, images, shifts):
     """The change of Eq. (4) each candidate operation makes (inf where it cannot apply), without building it.
 
     The primitives are fitted as ``cmaplib.method.operations.propose`` builds them:
@@ -289,6 +359,14 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
         so far (by ``error_lower_bound``, with 1e-9 to spare for rounding)
         is not fitted, and scores inf: it cannot be chosen. ``inf`` fits
         every candidate.
+    period : ndarray, shape (d,)
+        The periods of the periodic axes, zeros for none (nothing is then moved).
+    images : ndarray, shape (k, d)
+        The point's image nearest each neighbour (the point without a period).
+    shifts : ndarray, shape (k, k, d)
+        The whole periods that bring neighbour b next to neighbour a
+        (``periodic.align``); every fitted point set is then made canonical,
+        as ``operations.propose`` fits them (:func:`canonical_points`).
     """
     count = actions.shape[0]
     scores = np.full(count, np.inf)
@@ -309,7 +387,7 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
         for rank in removed_ranks:
             removed += neighbour_errors[rank]
         penalty = alpha * (adds[k] - len(used))
-        gathered = gather_points(points, offsets, used, point)
+        gathered = canonical_points(gather_aligned(points, offsets, used, images[used[0]], shifts, period), period)
         gathered_directions = gather_points(directions, offsets, used, direction)
         if action == JOIN:
             added = 0.0 + fit_error(neighbour_kinds[used[0]], gathered, gathered_directions, beta)
@@ -320,13 +398,13 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
         else:  # join and split
             if cut < 0:
                 order, cut = split_order(neighbour_kinds[used[0]], gathered, gathered_directions)
-            first, second = order[:cut + 1], order[cut + 1:]
-            bound = (error_lower_bound(kinds[k], gathered[first], beta)
-                     + error_lower_bound(kinds[k], gathered[second], beta))
+            first = canonical_points(gathered[order[:cut + 1]], period)
+            second = canonical_points(gathered[order[cut + 1:]], period)
+            bound = error_lower_bound(kinds[k], first, beta) + error_lower_bound(kinds[k], second, beta)
             if bound - removed + penalty > best + prune_above + 1e-9:
                 continue
-            added = 0.0 + fit_error(kinds[k], gathered[first], gathered_directions[first], beta)
-            added += fit_error(kinds[k], gathered[second], gathered_directions[second], beta)
+            added = 0.0 + fit_error(kinds[k], first, gathered_directions[order[:cut + 1]], beta)
+            added += fit_error(kinds[k], second, gathered_directions[order[cut + 1:]], beta)
         scores[k] = added - removed + penalty
         best = min(best, scores[k])
     return scores

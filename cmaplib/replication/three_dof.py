@@ -12,7 +12,8 @@ from ..paper import PAPER
 from .experiment import RunSettings, run_identification
 from .sweep import run_result
 
-__all__ = ["configuration_name", "first_complete", "paper_comparison", "model_after", "in_box", "seam_study"]
+__all__ = ["configuration_name", "first_complete", "points_to_goal", "paper_comparison", "model_after", "in_box",
+           "seam_study"]
 
 
 def configuration_name(row: dict) -> str:
@@ -27,6 +28,27 @@ def first_complete(rows, coverage: float) -> int | None:
     """The fewest points at which a configuration's mean coverage reaches ``coverage`` [%]; None if it never does."""
     done = rows[rows["coverage_percent_mean"] >= coverage]
     return int(done["points"].min()) if len(done) else None
+
+
+def points_to_goal(summary, coverage: float, precision: float) -> pd.DataFrame:
+    """The fewest points at which each 3-D configuration's mean coverage and mean precision both reach the goal.
+
+    One row per configuration of the car: the first checkpoint where
+    ``coverage_percent_mean >= coverage`` and ``precision_percent_mean >=
+    precision`` (None where none does: ``within`` then says how far it ran),
+    and the means at its last checkpoint.
+    """
+    table = []
+    for name, rows in summary[summary["configuration"].str.startswith("3-D")].groupby("configuration", sort=False):
+        rows = rows.sort_values("points")
+        met = rows[(rows["coverage_percent_mean"] >= coverage) & (rows["precision_percent_mean"] >= precision)]
+        last = rows.iloc[-1]
+        table.append({"configuration": name, f"points to {coverage:g}% coverage at {precision:g}% precision":
+                      int(met["points"].iloc[0]) if len(met) else None, "within": int(last["points"]),
+                      "runs": int(last["runs"]), "final coverage_percent": round(last["coverage_percent_mean"], 1),
+                      "final precision_percent": round(last["precision_percent_mean"], 1),
+                      "final coverage_ceiling_percent": round(last["coverage_ceiling_percent_mean"], 1)})
+    return pd.DataFrame(table)
 
 
 def paper_comparison(summary, complete_coverage: float) -> pd.DataFrame:

@@ -8,6 +8,7 @@ two processes where the cache is empty, for every signature the runs use
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 import time
@@ -21,6 +22,7 @@ from ..method import refine, scoring
 from ..method.grid_index import GridIndex
 from ..method.identify import ConstraintIdentifier
 from ..method.primitives import PRIMITIVE_TYPES, cubic_kernels, kernels, split_kernels
+from ..sim.car import THETA_PERIOD
 from ..sim.explore import grid_path, least_segment_distance
 from ..sim.synthetic import points_on_curves
 from .experiment import RunSettings, simulate
@@ -115,8 +117,9 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
 
     Identifies ``points`` points along a square and a circle, simulates
     ``points`` random points of aaai1994 (and a few of the wall follower and
-    the car) and identifies them, greedy and refined, and puts each 2-D
-    primitive class through its fit and queries. After an install numba
+    the car) and identifies them, greedy and refined (the car's with each
+    polygon kind, periodic too), and puts each primitive class through its
+    fit and queries. After an install numba
     compiles the kernels here and caches them on disk; later processes load
     the cache (:mod:`cmaplib.compiled`). With ``processes`` > 1 and the
     scoring not yet on disk, a second process (:func:`_compile_shared`)
@@ -146,15 +149,30 @@ def warm_up(points: int = 100, seed: int = 99, processes: int = 2) -> float:
     stream = _compile_simulation(seed, points)
     ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
     ConstraintIdentifier(refine=len(stream) // 2).fit(stream.points, stream.directions, stream.paths)  # (its fits)
-    # each 2-D primitive through its class, whose arrays are read-only (another signature for numba
-    # than the scoring's), queried with read-only and writable points: whatever a short stream chose
-    writable = np.array(stream.points[:12])
-    readonly = writable.copy()
-    readonly.setflags(write=False)
-    for kind in (k for k, cls in PRIMITIVE_TYPES.items() if cls.dimension == 2):
-        primitive = PRIMITIVE_TYPES[kind].from_points(writable, stream.directions[:12])
-        for query in (writable, readonly):
-            primitive.distance(query)
-            primitive.parameter(query)
-        primitive.split_order()  # (the built join and split's, from Python)
+    car = _compile_car(seed)
+    # each primitive through its class, whose arrays are read-only (another signature for numba than the
+    # scoring's), queried with read-only and writable points: whatever a short stream chose
+    for recorded in (stream, car):
+        writable = np.array(recorded.points[:12])
+        readonly = writable.copy()
+        readonly.setflags(write=False)
+        for kind in (k for k, cls in PRIMITIVE_TYPES.items() if cls.dimension == writable.shape[1]):
+            primitive = PRIMITIVE_TYPES[kind].from_points(writable, recorded.directions[:12])
+            for query in (writable, readonly):
+                primitive.distance(query)
+                primitive.parameter(query)
+            primitive.split_order()  # (the built join and split's, from Python)
     return time.perf_counter() - started
+
+
+def _compile_car(seed: int, points: int = 60):
+    """Identify a short stream of the car with each polygon kind, greedy, periodic and refined; return it."""
+    settings = RunSettings("room3dof", points=points, seed=seed, dof=3, primitives="polygons", operations="table2")
+    space = settings.space()
+    car = simulate(settings, space)
+    identified = space.to_identification(car.points)
+    for primitives in ("polygons", "bounded_polygons"):
+        for options in ({}, {"period": THETA_PERIOD}, {"refine": points // 2}):
+            ConstraintIdentifier(alpha=0.01, primitives=primitives, operations="table2", **options).fit(
+                identified, car.directions)
+    return dataclasses.replace(car, points=identified)

@@ -3,7 +3,7 @@
 The simulator never draws; the notebooks call these, one call a figure.
 :mod:`.drawing` draws onto an ``ax`` (a new one when omitted) and returns it;
 :mod:`.paper_figures` and :mod:`.study_figures` build whole figures and
-return them.
+return them; :mod:`.view3d` the car's surface as a plotly view that rotates.
 """
 
 from .drawing import (
@@ -41,10 +41,12 @@ from .study_figures import (
     real_building_figure,
     step_figure,
 )
+from .view3d import View3D, polygon_mesh, surface_view
 
 __all__ = ["KIND_COLOURS", "METRIC_LABELS", "plot_constraints", "plot_gap_anatomy", "plot_map", "plot_model",
            "plot_path", "plot_points", "plot_polygons", "plot_summary", "plot_world", "alpha_figure", "beta_figure",
            "environment_figure", "false_joining_figure", "map_study_figure", "operation_sets_figure",
            "primitive_sets_figure", "seam_figure", "three_dof_curves_figure", "three_dof_map_figure",
            "wall_following_figure", "exploration_figure", "exploration_map_figure", "gap_anatomy_figure",
-           "memory_figure", "passages_figure", "real_building_figure", "step_figure"]
+           "memory_figure", "passages_figure", "real_building_figure", "step_figure", "View3D", "polygon_mesh",
+           "surface_view"]

@@ -149,15 +149,33 @@ def wall_following_figure(settings: RunSettings, rows, model, stream, summary, t
 
 
 def three_dof_curves_figure(summary, metrics):
-    """Section 5.3: the 2-D disc against the 3-D rectangle, each metric against points (the paper's 350 and 500)."""
-    fig, axes = plt.subplots(1, 3, figsize=(18, 5))
-    for ax, metric in zip(axes, metrics):
-        plot_summary(summary, "points", metric, hue="configuration", ax=ax)
+    """Section 5.3 against points (log scale), the paper's 350 and 500 dotted: each metric, then f_err.
+
+    The coverage panel adds the 3-D coverage ceiling (black dashed, of the
+    longest 3-D configuration: it depends on the streams and eps only), the
+    f_err panel each 3-D configuration's ground-truth model (dashed, its colour).
+    """
+    rows = (len(metrics) + 2) // 2
+    fig, axes = plt.subplots(rows, 2, figsize=(16, 5.5 * rows))
+    axes = axes.ravel()
+    three = summary[summary["configuration"].str.startswith("3-D")]
+    for ax, metric in zip(axes, [*metrics, "f_err"]):
+        shown = three if metric == "f_err" else summary
+        plot_summary(shown, "points", metric, hue="configuration", ax=ax, logx=True)
+        if metric == "f_err" and "truth_f_err_mean" in shown:
+            plot_summary(shown, "points", "truth_f_err", hue="configuration", ax=ax, logx=True, marker="",
+                         linestyle="--", label=": ground-truth model")
+            ax.set_ylabel("f_err (Eq. 4)")
+        if metric == "coverage_percent" and "coverage_ceiling_percent_mean" in three:
+            longest = three.loc[three["points"].idxmax(), "configuration"]
+            ceiling = three[three["configuration"] == longest].sort_values("points")
+            ax.plot(ceiling["points"], ceiling["coverage_ceiling_percent_mean"], "k--", label="3-D coverage ceiling")
         for key in ("room3dof_points_2d", "room3dof_points_3d"):
             ax.axvline(PAPER[key]["value"], color="tab:red", linestyle=":")
         ax.legend(fontsize="x-small")
     axes[0].set_yscale("log")
-    fig.suptitle("room3dof: 2-D disc against the 3-D rectangle (dotted: the paper's 350 and 500 points)")
+    fig.suptitle("room3dof: the 2-D disc against the 3-D rectangle (dotted: the paper's 350 and 500 points; "
+                 "dashed: the ground truth and the ceiling)")
     fig.tight_layout()
     return fig
 
