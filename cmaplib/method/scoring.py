@@ -39,7 +39,7 @@ from .primitives.kernels import (
     primitive_error,
 )
 from .primitives.polygon_kernels import POLYGON, POLYGON_BOUNDED, polygon_error
-from .primitives.split_kernels import split_order
+from .primitives.split_kernels import fitted_split, split_order
 
 __all__ = [
     "KIND_CODES",
@@ -59,7 +59,8 @@ KIND_CODES = {kind: cls.code for kind, cls in PRIMITIVE_TYPES.items() if cls.cod
 ACTION_CODES = {name: action.code for name, action in ACTIONS.items() if action.code is not None}
 # (numba freezes these globals into the compiled scoring and its disk cache: a change to the codes
 # in operations.py must come with a change to this file, which invalidates the cache)
-ADD, JOIN, MERGE = ACTION_CODES["add"], ACTION_CODES["join"], ACTION_CODES["merge"]
+ADD, JOIN, MERGE, JOIN_SPLIT = (ACTION_CODES["add"], ACTION_CODES["join"], ACTION_CODES["merge"],
+                                ACTION_CODES["join_split"])
 
 
 class BuildingScorer:
@@ -373,6 +374,7 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
     available = len(neighbour_kinds)
     best = np.inf
     order, cut = np.empty(0, dtype=np.int64), -1  # the split of the joined closest, once per step
+    splits = np.any(actions == JOIN_SPLIT)  # (then the join of the closest fits once for both)
     for k in range(count):
         used = ranks[k][ranks[k] >= 0]
         action = actions[k]
@@ -389,7 +391,10 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
         penalty = alpha * (adds[k] - len(used))
         gathered = canonical_points(gather_aligned(points, offsets, used, images[used[0]], shifts, period), period)
         gathered_directions = gather_points(directions, offsets, used, direction)
-        if action == JOIN:
+        if action == JOIN and used[0] == 0 and splits and cut < 0:  # (the joined closest, which the split divides)
+            residual, length, order, cut = fitted_split(neighbour_kinds[0], gathered, gathered_directions)
+            added = 0.0 + primitive_error(residual, length, gathered.shape[0], beta)
+        elif action == JOIN:
             added = 0.0 + fit_error(neighbour_kinds[used[0]], gathered, gathered_directions, beta)
         elif action == MERGE:
             if error_lower_bound(kinds[k], gathered, beta) - removed + penalty > best + prune_above + 1e-9:

@@ -12,8 +12,13 @@ from ..paper import PAPER
 from .experiment import RunSettings, run_identification
 from .sweep import run_result
 
-__all__ = ["configuration_name", "first_complete", "points_to_goal", "paper_comparison", "model_after", "in_box",
-           "seam_study"]
+__all__ = ["checkpoints_of", "configuration_name", "first_complete", "points_to_goal", "paper_comparison",
+           "model_after", "in_box", "seam_study"]
+
+
+def checkpoints_of(checkpoints, points: int) -> tuple:
+    """The checkpoints of a run of ``points`` points: those it reaches, and its end."""
+    return tuple(sorted({int(c) for c in checkpoints if c <= points} | {int(points)}))
 
 
 def configuration_name(row: dict) -> str:

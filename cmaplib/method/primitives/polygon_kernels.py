@@ -31,6 +31,19 @@ COLLINEAR_TOLERANCE = 1e-7
 
 
 @kernel
+def _centroid(points):
+    """The mean of the (n, 3) points: the rows summed in order, then divided by n."""
+    n = points.shape[0]
+    centroid = np.zeros(3)
+    for k in range(n):
+        for c in range(3):
+            centroid[c] += points[k, c]
+    for c in range(3):
+        centroid[c] /= n
+    return centroid
+
+
+@kernel
 def farthest_pair_3d(points):
     """(i, j, distance) of the two points farthest apart, i < j; the first such pair in (i, j) order on ties.
 
@@ -41,12 +54,7 @@ def farthest_pair_3d(points):
     n = points.shape[0]
     if n < 2:
         return 0, 0, 0.0
-    centroid = np.zeros(3)
-    for k in range(n):
-        for c in range(3):
-            centroid[c] += points[k, c]
-    for c in range(3):
-        centroid[c] /= n
+    centroid = _centroid(points)
     radius = np.empty(n)
     for k in range(n):
         dx, dy, dz = points[k, 0] - centroid[0], points[k, 1] - centroid[1], points[k, 2] - centroid[2]
@@ -108,12 +116,7 @@ def fit_plane(points):
     singular value is below ``COLLINEAR_TOLERANCE`` of the greatest.
     """
     n = points.shape[0]
-    centroid = np.zeros(3)
-    for k in range(n):
-        for c in range(3):
-            centroid[c] += points[k, c]
-    for c in range(3):
-        centroid[c] /= n
+    centroid = _centroid(points)
     scatter = np.zeros((3, 3))
     for k in range(n):
         for a in range(3):
