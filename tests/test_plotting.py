@@ -52,3 +52,18 @@ def test_the_interactive_notebook_s_parts_show_a_step_and_build_their_widgets():
     panel = controls(recorded, 12)
     assert isinstance(panel, ipywidgets.VBox) and len(panel.children) == 2
     plt.close("all")
+
+
+def test_the_interactive_parts_step_the_car_too():
+    from cmaplib.replication.interactive import controls, identify_recorded, show_step
+
+    recorded = identify_recorded("room3dof", "random", "stepping", 40, 1, "bounded_polygons", "table2", 0.01, 0.1,
+                                 dof=3)
+    assert recorded.identifier.primitives_[0].kind == "polygon_bounded"
+    figure, candidates = show_step(recorded, 30)
+    record = recorded.identifier.history_[29]
+    assert candidates.loc[candidates["chosen"], "operation"].item() == record.operation
+    assert figure.axes[0].get_title() == (f"after point 30: {record.operation}, m = {record.m}, "
+                                          f"f_err = {record.f_err:.5f} (x-y projection)")
+    assert len(controls(recorded, 30).children) == 2
+    plt.close("all")

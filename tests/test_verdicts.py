@@ -179,3 +179,24 @@ def test_the_real_building_verdict_by_hand():
     assert short.startswith("house: no setting reached 90% coverage; the most covering is a: 4500 bytes")
     assert "about 5294 bytes (an estimate)" in short
     assert short.endswith("The claim does not hold here: the grid is smaller, even uncompressed.")
+
+
+def test_a_3d_row_at_alpha_eps_carries_its_own_cause(tmp_path):
+    # a configuration of the car runs at one alpha: its row at alpha = eps says why it differs (before, a cause
+    # was written only under the paper alpha's verdict, so these rows had none)
+    tables = tmp_path / "tables"
+    tables.mkdir()
+    name = "3-D bounded_polygons, alpha 0.01, theta in [0, 2 pi)"
+    pd.DataFrame([{"configuration": name, "paper: points for its model": 500, "ours: points to 95% coverage": None,
+                   "ours: at points": 500, "primitives": 102.3, "coverage_percent": 14.9, "precision_percent": 65.1}]
+                 ).to_csv(tables / "fig11_12_paper_comparison.csv", index=False)
+    pd.DataFrame([{"configuration": name, "points": 500, "coverage_percent_mean": 14.9,
+                   "truth_coverage_percent_mean": 29.2, "coverage_ceiling_percent_mean": 29.3, "f_err_mean": 2.3,
+                   "truth_f_err_mean": 2.5, "truth_single_points_mean": 10, "truth_primitives_mean": 65,
+                   "pieces_reached_mean": 36, "constraint_pieces_mean": 40, "false_joins_mean": 45}]
+                 ).to_csv(tables / "fig11_12_three_dof.csv", index=False)
+    row = summary_table(tables).set_index("where").loc["Section 5.3"]
+    assert (row["verdict_paper_alpha"], row["verdict_alpha_eps"]) == ("not measured", "differs")
+    # 95 - 29.3 is the density's; the optimiser is not blamed (greedy f_err below the ground truth's)
+    assert row["cause"] == "density" and row["why"].startswith("density +65.7 points")
+    assert "45 false joins at 500 points" in row["why"]

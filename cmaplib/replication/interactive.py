@@ -1,9 +1,11 @@
 """The interactive notebook's parts: identify a stream with every candidate recorded, show one step, the widgets.
 
-:func:`identify_recorded` runs a simulation and identifies it keeping each
-step's candidates (``record="candidates"``); :func:`show_step` draws the model
-after a step and lists the candidate operations with their f_err (Eq. 4, the
-argmin of Eq. 7 marked); :func:`controls` builds the JupyterLab widgets.
+:func:`identify_recorded` runs a simulation (the disc's, or the car's in
+room3dof) and identifies it keeping each step's candidates
+(``record="candidates"``); :func:`show_step` draws the model after a step (the
+car's polygons projected on x-y) and lists the candidate operations with their
+f_err (Eq. 4, the argmin of Eq. 7 marked); :func:`controls` builds the
+JupyterLab widgets.
 """
 
 from __future__ import annotations
@@ -21,8 +23,9 @@ from .plotting import step_figure
 
 __all__ = ["Recorded", "identify_recorded", "step_candidates", "show_step", "controls"]
 
-#: The worlds the widgets offer.
+#: The worlds the widgets offer, and the car's (Section 5), where a polygon kind takes it.
 WORLDS = ["fig1_office", "fig2_false_join", "aaai1994", "nmah"]
+CAR_WORLD = "room3dof"
 
 
 @dataclass
@@ -36,15 +39,17 @@ class Recorded:
 
 
 def identify_recorded(environment, controller, contact_model, points, seed, primitives, operations, alpha,
-                      beta) -> Recorded:
-    """Simulate the settings' stream and identify it, recording each step's candidates and their f_err."""
+                      beta, dof: int = 2) -> Recorded:
+    """Simulate the settings' stream and identify it, recording each step's candidates and their f_err.
+
+    ``dof=3`` drives the car (Section 5; ``primitives`` a polygon kind, ``operations`` ``"table2"``).
+    """
     settings = RunSettings(environment, points=points, seed=seed, controller=controller, contact_model=contact_model,
-                           primitives=primitives, operations=operations, alpha=alpha, beta=beta)
+                           primitives=primitives, operations=operations, alpha=alpha, beta=beta, dof=dof)
     space = settings.space()
     stream = simulate(settings, space)
-    identifier = ConstraintIdentifier(alpha=alpha, beta=beta, primitives=primitives, operations=operations,
-                                      record="candidates")
-    identifier.fit(stream.points, stream.directions, stream.paths)
+    identifier = ConstraintIdentifier(**settings.identifier_options(), record="candidates")
+    identifier.fit(space.to_identification(stream.points), stream.directions, stream.paths)
     return Recorded(settings, space, stream, identifier)
 
 
@@ -62,11 +67,11 @@ def show_step(recorded: Recorded, step: int):
     Returns the figure and the candidates (:func:`step_candidates`).
     """
     settings, stream = recorded.settings, recorded.stream
-    replay = ConstraintIdentifier(alpha=settings.alpha, beta=settings.beta, primitives=settings.primitives,
-                                  operations=settings.operations)
-    replay.fit(stream.points[:step], stream.directions[:step], stream.paths[:step])
+    points = recorded.space.to_identification(stream.points[:step])
+    replay = ConstraintIdentifier(**settings.identifier_options())
+    replay.fit(points, stream.directions[:step], stream.paths[:step])
     record = recorded.identifier.history_[step - 1]
-    return step_figure(recorded.space, replay.model_, stream.points[:step], record), step_candidates(recorded, step)
+    return step_figure(recorded.space, replay.model_, points, record), step_candidates(recorded, step)
 
 
 def controls(recorded: Recorded, step: int):
@@ -78,8 +83,10 @@ def controls(recorded: Recorded, step: int):
     state = {"recorded": recorded}
     settings = recorded.settings
 
-    def identify(**kwargs):
-        state["recorded"] = identify_recorded(**kwargs)
+    def identify(environment, primitives, operations, **kwargs):
+        dof = 3 if primitives in primitive_sets_of_dimension(3) else 2  # (the car's: its world and Table 2)
+        state["recorded"] = identify_recorded(CAR_WORLD if dof == 3 else environment, primitives=primitives,
+                                              operations="table2" if dof == 3 else operations, dof=dof, **kwargs)
 
     def show(step):
         shown = state["recorded"]
@@ -89,13 +96,15 @@ def controls(recorded: Recorded, step: int):
 
     settings_panel = widgets.interactive(
         identify, {"manual": True, "manual_name": "identify"},
-        environment=widgets.Dropdown(options=WORLDS, value=settings.environment),
+        environment=widgets.Dropdown(options=WORLDS, value=settings.environment if settings.dof == 2 else WORLDS[0]),
         controller=widgets.Dropdown(options=sorted(CONTROLLERS), value=settings.controller),
         contact_model=widgets.Dropdown(options=list(CONTACT_MODELS), value=settings.contact_model),
         points=widgets.IntSlider(value=settings.points, min=10, max=2000, step=10),
         seed=widgets.IntText(value=settings.seed),
-        primitives=widgets.Dropdown(options=list(primitive_sets_of_dimension(2)), value=settings.primitives),
-        operations=widgets.Dropdown(options=[k for k in OPERATION_SETS if len(k) == 1], value=settings.operations),
+        primitives=widgets.Dropdown(options=[*primitive_sets_of_dimension(2), *primitive_sets_of_dimension(3)],
+                                    value=settings.primitives, description="primitives (a polygon kind: the car)"),
+        operations=widgets.Dropdown(options=[k for k in OPERATION_SETS if len(k) == 1],
+                                    value=settings.operations if settings.dof == 2 else "E"),
         alpha=widgets.FloatLogSlider(value=settings.alpha, base=10, min=-4, max=-1, step=0.1),
         beta=widgets.FloatLogSlider(value=settings.beta, base=10, min=-3, max=0, step=0.1),
     )

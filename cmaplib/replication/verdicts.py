@@ -178,9 +178,10 @@ class _Rows:
     def __init__(self):
         self.rows = []
 
-    def add(self, key, ours, ours_eps, notebook, verdict, verdict_eps, causes=(), why="", unit=""):
+    def add(self, key, ours, ours_eps, notebook, verdict, verdict_eps, causes=(), why="", unit="", explains=None):
+        """One row; ``causes`` explain the ``explains`` verdict (the paper alpha's unless given)."""
         paper = PAPER[key]
-        cause, shares = describe_causes(causes, unit) if verdict == "differs" else ("", "")
+        cause, shares = describe_causes(causes, unit) if (explains or verdict) == "differs" else ("", "")
         self.rows.append({
             "where": paper["where"], "paper says": paper["text"],
             "paper": paper.get("value", f"< {paper['max']}" if "max" in paper else ""),
@@ -406,7 +407,7 @@ def _three_dof_rows(rows: _Rows, compare: pd.DataFrame, curves: pd.DataFrame | N
         causes, why = _curve_causes(curves, r["configuration"], goal_3d)
         rows.add("room3dof_points_3d", text if paper_alpha else "not measured", "not measured" if paper_alpha else text,
                  "fig11_12_three_dof", ok if paper_alpha else "not measured", "not measured" if paper_alpha else ok,
-                 causes, why, " points")
+                 causes, why, " points", explains=ok)  # (a configuration runs at one alpha: its causes are its own)
 
 
 def _curve_causes(curves: pd.DataFrame | None, configuration: str, points: int):

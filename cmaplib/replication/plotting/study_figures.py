@@ -9,7 +9,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .drawing import plot_gap_anatomy, plot_map, plot_path
+from .drawing import plot_gap_anatomy, plot_map, plot_path, plot_points, plot_polygons, plot_world
 
 __all__ = ["memory_figure", "exploration_figure", "exploration_map_figure", "gap_anatomy_figure",
            "real_building_figure", "passages_figure", "step_figure"]
@@ -136,9 +136,18 @@ def passages_figure(passages, final, robot_radius: float, source: str):
 
 
 def step_figure(space, model, points, record):
-    """One step of an identification: the model after it, the points so far, the new point starred."""
+    """One step of an identification: the model after it, the points so far, the new point starred.
+
+    The car's (3-D) model is drawn as Fig. 11 draws it: its polygons projected on x-y.
+    """
     fig, ax = plt.subplots(figsize=(8, 5.5))
-    plot_map(space, model, ax, f"after point {record.step}: {record.operation}, m = {record.m}, "
-                               f"f_err = {record.f_err:.5f}", points=points)
-    ax.plot(*points[-1], "r*", markersize=14)
+    title = f"after point {record.step}: {record.operation}, m = {record.m}, f_err = {record.f_err:.5f}"
+    if space.dimension == 3:
+        plot_world(space.world, ax, color="0.55", linewidth=0.8)
+        plot_points(points[:, :2], ax, color="orange", markersize=1)
+        plot_polygons(model, ax)
+        ax.set_title(title + " (x-y projection)")
+    else:
+        plot_map(space, model, ax, title, points=points)
+    ax.plot(*points[-1, :2], "r*", markersize=14)
     return fig
