@@ -229,6 +229,20 @@ def three_dof(quick: bool):
                      "measured": n / seconds, "unit": "points/s", "goal": goal, "met": n / seconds >= goal,
                      "detail": f"{len(identifier.primitives_)} polygons, f_err {identifier.f_err_:.3f}, "
                                f"scoring {identifier.scoring_}, {seconds:.1f} s"})
+    # the compiled scoring against building every candidate (the oracle it equals), same stream, same run
+    settings = RunSettings("room3dof", dof=3, points=n, seed=0, alpha=0.01, primitives="polygons", operations="table2")
+    timed = {}
+    for scoring in ("compiled", "building"):
+        started = time.perf_counter()
+        timed[scoring] = ConstraintIdentifier(**settings.identifier_options(), scoring=scoring).fit(
+            points, stream.directions)
+        timed[scoring + " seconds"] = time.perf_counter() - started
+    same = timed["compiled"].f_err_ == timed["building"].f_err_
+    ratio = timed["building seconds"] / timed["compiled seconds"]
+    rows.append({"workload": f"identify room3dof, {n} points, polygons: building each candidate over the compiled "
+                             "scoring", "measured": ratio, "unit": "x", "goal": float("nan"), "met": None,
+                 "detail": f"building {timed['building seconds']:.1f} s, compiled {timed['compiled seconds']:.1f} s, "
+                           f"the same f_err to the bit: {same}"})
     return rows
 
 

@@ -200,7 +200,7 @@ def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
 def test_warm_up_compiles_every_signature_the_runs_use():
     # a signature first met in a notebook's worker is compiled there, once per worker (30 s for an arc
     # fit on a primitive's read-only arrays): warm_up must have met them all
-    from cmaplib.method import grid_index, refine
+    from cmaplib.method import grid_index, neighbours, refine
     from cmaplib.method.primitives import polygon_kernels
     from cmaplib.replication.experiment import RunSettings, run_identification
     from cmaplib.replication.warmup import warm_up
@@ -210,7 +210,7 @@ def test_warm_up_compiles_every_signature_the_runs_use():
     def signatures():
         return {(module.__name__, name): set(function.signatures)
                 for module in (kernels, cubic_kernels, split_kernels, polygon_kernels, scoring, refine, grid_index,
-                               space, car, grid_search, planning_grid, planning_map, traced)
+                               neighbours, space, car, grid_search, planning_grid, planning_map, traced)
                 for name, function in vars(module).items()
                 if hasattr(function, "signatures")}
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..compiled import kernel
 from .grid_index import GridIndex
 from .periodic import image_distance, image_offsets
 
@@ -104,12 +105,8 @@ class ScanNeighbours:
     def closest(self, state, point, count: int = N_NEIGHBOURS) -> list[int]:
         if not state.primitives:
             return []
-        d = self._dimension
-        lo, hi = self._bounds[:, :d], self._bounds[:, d:]
         images = point[None, :] if self._period is None else point + image_offsets(self._period)
-        gap = np.maximum(np.maximum(lo[None] - images[:, None], images[:, None] - hi[None]), 0.0)
-        height = np.abs(images @ self._planes[:, :d].T - self._planes[:, d])  # (images, primitives)
-        lower = np.maximum(np.sqrt(np.sum(gap * gap, axis=-1)), height).min(axis=0) - self.SLACK
+        lower = lower_bounds(self._bounds, self._planes, np.ascontiguousarray(images, dtype=float), self.SLACK)
         # by increasing lower bound, until the next cannot beat the count-th best: the FIRST_VISITS least
         # bounds first (a partition, linear in the model), the rest sorted only if those did not settle it
         best: list[tuple[float, int]] = []
@@ -157,6 +154,29 @@ class BruteNeighbours:
 
 #: The neighbour indexes by name (``ConstraintIdentifier(neighbours=...)``).
 NEIGHBOURS = {index.name: index for index in (GridNeighbours, ScanNeighbours, BruteNeighbours)}
+
+
+@kernel
+def lower_bounds(bounds, planes, images, slack):
+    """A lower bound of each primitive's distance to the nearest of the point's images, less ``slack``.
+
+    The larger of the distance to the primitive's box (``bounds``: its lows,
+    then its highs) and to its plane (``planes``: unit normal and offset;
+    zeros give 0), the least over the images.
+    """
+    m, d = bounds.shape[0], images.shape[1]
+    lower = np.empty(m)
+    for i in range(m):
+        least = np.inf
+        for r in range(images.shape[0]):
+            gap2, dot = 0.0, 0.0
+            for c in range(d):
+                gap = max(bounds[i, c] - images[r, c], images[r, c] - bounds[i, d + c], 0.0)
+                gap2 += gap * gap
+                dot += images[r, c] * planes[i, c]
+            least = min(least, max(np.sqrt(gap2), abs(dot - planes[i, d])))
+        lower[i] = least - slack
+    return lower
 
 
 def _plane(primitive, dimension: int) -> np.ndarray:
