@@ -211,10 +211,13 @@ def test_summary_table(quick):
     assert set(t["verdict_paper_alpha"]) <= verdicts and set(t["verdict_alpha_eps"]) <= verdicts
     assert len(t) >= 25
     assert t.loc[t["paper says"].str.contains("3.23e11"), "verdict_paper_alpha"].item() == "reproduced"
-    differs = t[t["verdict_paper_alpha"] == "differs"]
-    causes = differs["cause"].str.split("; ").explode()
-    assert (differs["cause"] != "").all() and set(causes) <= set(CAUSES)  # every "differs" has a cause
-    assert (t.loc[t["verdict_paper_alpha"] != "differs", "cause"] == "").all()
+    # a cause explains the paper alpha's "differs", or the alpha = eps one of a row measured at that alpha only
+    # (the car's configurations: each runs at one alpha)
+    explained = (t["verdict_paper_alpha"] == "differs") | ((t["verdict_paper_alpha"] == "not measured")
+                                                           & (t["verdict_alpha_eps"] == "differs"))
+    causes = t.loc[explained, "cause"].str.split("; ").explode()
+    assert (t.loc[explained, "cause"] != "").all() and set(causes) <= set(CAUSES)  # every "differs" has a cause
+    assert (t.loc[~explained, "cause"] == "").all()
 
 
 def test_gap_anatomy_tables(quick):
