@@ -223,13 +223,13 @@ def ground_truth_model_3d(points, directions, owner, eps: float, alpha: float, b
     return kept, np.concatenate(single or [np.empty(0, int)]).astype(int), strips
 
 
-def _covered_by_points(samples, points, eps, periodic=True) -> np.ndarray:
+def _covered_by_points(samples, points, eps) -> np.ndarray:
     """Samples within eps of a point (Eq. 9 for one-point primitives), theta periodic."""
     covered = np.zeros(len(samples), dtype=bool)
     if len(points) == 0:
         return covered
     tree = cKDTree(points)
-    for offset in image_offsets(np.asarray(THETA_PERIOD)) if periodic else [np.zeros(3)]:
+    for offset in image_offsets(np.asarray(THETA_PERIOD)):
         distance, _ = tree.query(samples + offset, distance_upper_bound=eps)
         covered |= distance < eps
     return covered

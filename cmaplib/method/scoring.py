@@ -179,10 +179,10 @@ def _periodic_inputs(used, point, period):
     point itself, no shift, and a period of zeros (nothing is moved).
     """
     d, k = len(point), len(used)
+    shifts = np.zeros((max(k, 1), max(k, 1), d))  # (one shape with and without a period: one compiled kernel)
     if period is None:
-        return np.tile(point, (max(k, 1), 1)), np.zeros((max(k, 1), max(k, 1))), np.zeros(d)
+        return np.tile(point, (max(k, 1), 1)), shifts, np.zeros(d)
     images = np.array([periodic.nearest_image(p, point, period) for p in used] or [point])
-    shifts = np.zeros((max(k, 1), max(k, 1), d))
     means = [p.points.mean(axis=0) for p in used]
     for a in range(k):
         for b in range(a + 1, k):  # (a merge aligns each later rank to its first, the least)
@@ -403,13 +403,14 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
         else:  # join and split
             if cut < 0:
                 order, cut = split_order(neighbour_kinds[used[0]], gathered, gathered_directions)
-            first = canonical_points(gathered[order[:cut + 1]], period)
-            second = canonical_points(gathered[order[cut + 1:]], period)
+            first_rows, second_rows = order[:cut + 1], order[cut + 1:]
+            first = canonical_points(gathered[first_rows], period)
+            second = canonical_points(gathered[second_rows], period)
             bound = error_lower_bound(kinds[k], first, beta) + error_lower_bound(kinds[k], second, beta)
             if bound - removed + penalty > best + prune_above + 1e-9:
                 continue
-            added = 0.0 + fit_error(kinds[k], first, gathered_directions[order[:cut + 1]], beta)
-            added += fit_error(kinds[k], second, gathered_directions[order[cut + 1:]], beta)
+            added = 0.0 + fit_error(kinds[k], first, gathered_directions[first_rows], beta)
+            added += fit_error(kinds[k], second, gathered_directions[second_rows], beta)
         scores[k] = added - removed + penalty
         best = min(best, scores[k])
     return scores

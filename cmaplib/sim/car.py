@@ -247,11 +247,16 @@ class RandomCarController(Controller):
         self.steering = self.rng.uniform(-MAX_STEERING, MAX_STEERING)
         self.steps_left = int(self.rng.geometric(self.step / self.mean_run))
 
+    def _controls(self) -> tuple[float, float]:
+        """One step under the current controls: its signed length and its turn [m, rad]."""
+        ds = self.sign * self.step
+        return ds, ds * np.tan(self.steering) / WHEELBASE
+
     def _next(self, state):
         x, y, theta = state
-        ds = self.sign * self.step
+        ds, turn = self._controls()
         return np.array([x + ds * np.cos(theta), y + ds * np.sin(theta),
-                         (theta + ds * np.tan(self.steering) / WHEELBASE) % TWO_PI])  # (np.mod's result, quicker)
+                         (theta + turn) % TWO_PI])  # (np.mod's result, quicker)
 
     def next_contact(self):
         """Drive until the next step would collide; return (configuration, direction, None): no path.
@@ -260,9 +265,8 @@ class RandomCarController(Controller):
         """
         space = self.space
         while True:
-            ds = self.sign * self.step
-            poses, stopped = _drive(*self.position.tolist(), ds, ds * np.tan(self.steering) / WHEELBASE,
-                                    self.steps_left, space._segments, space.length, space.width, BORDER)
+            poses, stopped = _drive(*self.position.tolist(), *self._controls(), self.steps_left, space._segments,
+                                    space.length, space.width, BORDER)
             for pose in poses:  # (each free step as one: the track, the distance summed step by step)
                 self.track.append(pose)
                 self.travelled += self.step
