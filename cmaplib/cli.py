@@ -9,8 +9,9 @@
     cmap evaluate ENV MAP.geojson [--json] [--plot FILE.png|svg]
     cmap export MAP.geojson --map-server OUT.yaml --resolution R
 
-``--refine`` (beyond the paper) refines the model every K points (500 by
-default) and at the end, keeping Eq. (4) (:mod:`cmaplib.method.refine`).
+``--refine`` (beyond the paper) refines the model at the end, keeping Eq. (4)
+(:mod:`cmaplib.method.refine`); ``--refine K`` every K points too, keeping the
+lower f_err of the two schedules: never worse than the greedy.
 ``--dof 3`` drives the 0.4 m x 0.2 m car-like robot of Section 5 and
 identifies planar polygons in (x, y, theta / 2) (defaults: ``polygons``,
 operation set ``table2``). ``--replay`` identifies the whole recorded stream
@@ -69,10 +70,15 @@ def _positive_int(text):
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"--points = {text!r}: must be a whole number > 0") from None
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number > 0") from None
     if value <= 0:
-        raise argparse.ArgumentTypeError(f"--points = {value}: must be a whole number > 0")
+        raise argparse.ArgumentTypeError(f"{value}: must be a whole number > 0")
     return value
+
+
+def _schedule(text):
+    """``--refine``'s value: K points, or "end" (the flag alone)."""
+    return text if text == "end" else _positive_int(text)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -117,8 +123,9 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--alpha", type=float, default=DEFAULTS["alpha"])
     ident.add_argument("--beta", type=float, default=DEFAULTS["beta"])
     ident.add_argument("--eps", type=float, default=DEFAULTS["eps"])
-    ident.add_argument("--refine", type=_positive_int, nargs="?", const=REFINE_EVERY, default=0, metavar="K",
-                       help=f"beyond the paper: refine every K points and at the end (K = {REFINE_EVERY})")
+    ident.add_argument("--refine", type=_schedule, nargs="?", const="end", default=0, metavar="K",
+                       help="beyond the paper: refine at the end; with K, every K points too (the studies use "
+                            f"{REFINE_EVERY}), keeping the lower f_err of the two schedules")
     ident.add_argument("--json", action="store_true", help="print one JSON object")
     ident.add_argument("--quiet", action="store_true", help="no progress bar on a terminal")
     ident.add_argument("--map-out", default=None, metavar="MAP.geojson", help="save the identified map")
@@ -159,7 +166,7 @@ def _settings(args) -> RunSettings:
                   operations=getattr(args, "operations", None) or ("table2" if three else "E"))
     if args.command == "identify":
         fields.update(alpha=args.alpha, beta=args.beta, eps=args.eps, replay=args.replay, periodic=args.periodic,
-                      refine=args.refine)
+                      refine=args.points if args.refine == "end" else args.refine)  # (K >= points: the end)
     return RunSettings(**fields)
 
 

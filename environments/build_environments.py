@@ -118,6 +118,16 @@ def room3dof():
           "added on one side", shapely.normalize(boundary), [], (1.0, 1.0))
 
 
+def round_hall():
+    """Beyond the paper: the generated round hall of seed 0 (cmaplib.sim.halls), long curved walls."""
+    from cmaplib.sim.halls import round_hall as generated
+
+    world = generated(0)
+    write("round_hall", "Beyond the paper: a round hall of radius 6 m (a concave circular wall), a 4 m x 3 m annex "
+          "and a square pillar turned 30 degrees (cmaplib.sim.halls.round_hall(0))", world.boundary,
+          [("pillar", world.obstacles)], (world.start.x, world.start.y))
+
+
 if __name__ == "__main__":
-    for build in (fig1_office, fig2_false_join, aaai1994, nmah, room3dof):
+    for build in (fig1_office, fig2_false_join, aaai1994, nmah, room3dof, round_hall):
         build()

@@ -79,7 +79,7 @@ def test_replay_gives_the_same_model_as_simulating(capsys, tmp_path):
         (["identify", "atlantis"], "cmap: error: arguments: ENV = 'atlantis': not an environment name"),
         (["identify", "fig1_office", "--alpha", "-1"],
          "cmap: error: parameters: alpha = -1.0: must be a finite number > 0"),
-        (["identify", "fig1_office", "--points", "0"], "cmap: error: arguments: argument --points: --points = 0"),
+        (["identify", "fig1_office", "--points", "0"], "cmap: error: arguments: argument --points: 0: must be a whole number > 0"),
         (["identify", "fig1_office", "--operations", "Q"],
          "cmap: error: arguments: argument --operations: invalid choice"),
         (["identify", "fig1_office", "--replay", "nowhere.csv"],
@@ -132,7 +132,8 @@ def test_identify_refine_lowers_f_err_and_says_so(capsys):
     assert refined["truth_f_err"] == greedy["truth_f_err"]  # the same points
     _, identifier, _ = run_identification(RunSettings("fig1_office", points=600, contact_model="exact", refine=200))
     assert refined["f_err"] == identifier.model_.f_err
-    assert _identify(capsys, "--points", "100", "--refine")["refine"] == 500  # --refine alone: REFINE_EVERY
+    alone = _identify(capsys, "--points", "100", "--refine")  # --refine alone: once, at the end
+    assert (alone["refine"], alone["schedule"]) == (100, "end")
 
 
 def test_the_boundary_loss_reaches_the_explorer_and_its_rows(capsys):

@@ -40,7 +40,12 @@ from .scoring import SCORERS, CompiledScorer
 
 __all__ = ["ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
 
-#: Points between two refinements for ``refine=True`` (:mod:`cmaplib.method.refine`).
+#: The constructor's parameters, in its order (``ConstraintIdentifier.get_params``).
+_PARAMETERS = ("alpha", "beta", "eps", "primitives", "operations", "record", "tie_tolerance", "forced_split",
+               "period", "scoring", "neighbours", "refine")
+
+#: Points between two refinements of the studies' periodic schedule (``refine=REFINE_EVERY``,
+#: :mod:`cmaplib.method.refine`).
 REFINE_EVERY = 500
 
 
@@ -114,12 +119,17 @@ class ConstraintIdentifier:
     neighbours : {"auto", "grid", "scan", "brute"}
         The neighbour index (:mod:`cmaplib.method.neighbours`); ``"auto"`` is the
         grid in 2-D without a periodic axis and the scan otherwise.
-    refine : bool or int
-        Beyond the paper (:mod:`cmaplib.method.refine`): every ``refine`` points
-        (``True``: ``REFINE_EVERY``) and at the end of ``fit``, apply merges and splits anywhere in the
-        model while they lower f_err, never across a path the robot took
-        (with ``forced_split``). False (the paper) never refines. Not with a
-        periodic axis.
+    refine : bool, "end" or int
+        Beyond the paper (:mod:`cmaplib.method.refine`): apply merges and
+        splits anywhere in the model while they lower f_err, never across a
+        path the robot took (with ``forced_split``). ``"end"`` (or ``True``)
+        refines once, at the end of the stream (:meth:`finish`); an integer K
+        refines every K points as well, the schedule of a run that uses the
+        model as it goes. A batch run (:meth:`fit`, or :meth:`keep_greedy`
+        then :meth:`finish`) with K keeps the lower f_err of the two
+        schedules, so that its model is never worse than the greedy's (the
+        greedy's model refined at the end is at most the greedy's).
+        False (the paper) never refines. Not with a periodic axis.
 
     Attributes
     ----------
@@ -132,6 +142,9 @@ class ConstraintIdentifier:
         The scorer and the neighbour index in use.
     n_refined_ : int
         Changes the refinement applied.
+    schedule_ : str or None
+        After :meth:`finish`: the schedule whose model was kept, ``"every K"``
+        or ``"end"`` (None without refinement).
     """
 
     def __init__(self, alpha=DEFAULTS["alpha"], beta=DEFAULTS["beta"], eps=DEFAULTS["eps"],
@@ -169,15 +182,60 @@ class ConstraintIdentifier:
         """
         self._reset()
         points = np.asarray(points, dtype=float).reshape(-1, self._dimension)
+        if self._refine_every < len(points):  # (a schedule that never fires before the end is the end's)
+            self.keep_greedy()
         for i, point in enumerate(points):
             self.partial_fit(
                 point,
                 None if directions is None else directions[i],
                 None if paths is None else paths[i],
             )
-        if self._refine_every:  # and at the end of the stream
-            self.refine_model(whole=True)
+        return self.finish()
+
+    def keep_greedy(self):
+        """Run the greedy beside a periodic refinement, so that :meth:`finish` can keep the lower (a batch run).
+
+        A second identifier with the end-of-stream schedule takes every point
+        :meth:`partial_fit` takes from here; call it before the first point.
+        Nothing to do without a periodic schedule.
+        """
+        if not hasattr(self, "_state"):
+            self._reset()
+        if self._refine_every and self._greedy is None:
+            if self.n_points_:
+                raise InputError("parameters", "refine", self.refine,
+                                 "keep_greedy must be called before the first point of a batch")
+            self._greedy = ConstraintIdentifier(**{**self.get_params(), "refine": "end", "record": False})
+            self._greedy._reset()
         return self
+
+    def finish(self):
+        """The end of a batch stream: refine the whole model, keep the lower f_err of the schedules (Eq. 4).
+
+        With ``refine="end"`` the model is refined once; with K it is refined
+        (the whole model) and, if :meth:`keep_greedy` ran the greedy beside
+        it, the greedy's model refined once is kept instead when its f_err is
+        lower (ties keep the periodic one). Each refinement only lowers
+        f_err, so the model kept is never worse than the greedy's.
+        ``schedule_`` names the one kept. Without refinement nothing changes.
+        """
+        if not hasattr(self, "_state"):
+            self._reset()
+        if not self._refines:
+            return self
+        self.refine_model(whole=True)
+        greedy, self._greedy = self._greedy, None
+        self.schedule_ = f"every {self._refine_every}" if self._refine_every else "end"
+        if greedy is not None and greedy.finish().f_err_ < self.f_err_:
+            # its model, counts and paths; this run's parameters and record
+            kept = {name: getattr(self, name) for name in ("refine", "record", "history_", "_refine_every")}
+            self.__dict__.update(greedy.__dict__)
+            self.__dict__.update(kept)
+        return self
+
+    def get_params(self) -> dict:
+        """The constructor's parameters by name (as scikit-learn's estimators give them)."""
+        return {name: getattr(self, name) for name in _PARAMETERS}
 
     def partial_fit(self, point, direction=None, path=None):
         """Integrate one constrained point with the operation that minimises Eq. (7).
@@ -204,8 +262,10 @@ class ConstraintIdentifier:
             direction[~np.isfinite(direction)] = 0.0
         use_path = path is not None and self.forced_split and d == 2
         forced = self._forced_splits(path) if use_path else 0
-        if use_path and self._refine_every:
+        if use_path and self._refines:
             self._paths.add(path)
+        if self._greedy is not None:
+            self._greedy.partial_fit(point, direction, path)
         neighbours = self._closest(point)
         every = self.record == "candidates"
         candidates, scores = self._scorer.candidates(self._state, neighbours, point, direction, every)
@@ -260,7 +320,7 @@ class ConstraintIdentifier:
         so it is refused.
         """
         self._reset()
-        if self._refine_every:
+        if self._refines:
             raise InputError("parameters", "refine", self.refine,
                              "a model cannot be continued with refinement (the paths before it are not kept)")
         for index, primitive in enumerate(model.primitives):
@@ -322,7 +382,9 @@ class ConstraintIdentifier:
         self._scorer = (scorer(self._operations, self.alpha, self.beta, self._period, self.tie_tolerance)
                         if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
         self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
-        self._refine_every = _refine_every(self.refine, self._period)
+        self._refine_every, self._refines = _refine_every(self.refine, self._period)
+        self._greedy = None  # the greedy run beside a periodic refinement (keep_greedy)
+        self.schedule_ = None
         self._refined_at = None  # the model state's changes at the last refinement
         self._paths = PathIndex()  # the robot's paths, which the refinement must not merge across (4.2.4)
         self._settled = {}  # what the refinement need not try again (cmaplib.method.refine.refine)
@@ -395,17 +457,20 @@ def reference_identifier(**parameters) -> ConstraintIdentifier:
     return ConstraintIdentifier(**parameters, scoring="literal", neighbours="brute")
 
 
-def _refine_every(value, period) -> int:
-    """Points between refinements (0: never) for the ``refine`` parameter."""
-    if value is True:
-        value = REFINE_EVERY
-    if value is False or value is None or (isinstance(value, (int, np.integer)) and value == 0):
-        return 0
-    if not isinstance(value, (int, np.integer)) or value < 0:
-        raise InputError("parameters", "refine", value, "must be True, False or a whole number of points >= 0")
+def _refine_every(value, period) -> tuple[int, bool]:
+    """Points between refinements (0: none before the end) and whether to refine at all, for ``refine``."""
+    whole = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+    if value is False or value is None or (whole and value == 0):
+        return 0, False
+    if value is True or (isinstance(value, str) and value == "end"):
+        every = 0
+    elif whole and value > 0:
+        every = int(value)
+    else:
+        raise InputError("parameters", "refine", value, 'must be False, True, "end" or a whole number of points >= 0')
     if period is not None:
         raise InputError("parameters", "refine", value, "does not support a periodic axis")
-    return int(value)
+    return every, True
 
 
 def _part(name: str, value, choices: dict, auto: str, fast: bool) -> str:

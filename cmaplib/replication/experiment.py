@@ -42,7 +42,10 @@ class RunSettings:
     controller only, polygon primitives, points in (x, y, theta / 2));
     ``periodic`` then treats theta as periodic (:mod:`cmaplib.method.periodic`).
     ``refine`` (beyond the paper, :mod:`cmaplib.method.refine`): refine the model
-    every ``refine`` points and at the end of the stream; 0, the paper, never.
+    every ``refine`` points and at the end of the stream, keeping the lower
+    f_err of that and of the greedy's model refined at the end (never worse
+    than the greedy: ``ConstraintIdentifier.finish``); ``refine`` at or above
+    ``points`` refines at the end only; 0, the paper, never.
     ``min_obstacle_area`` [m^2]: a map_server world's specks smaller than it
     are made free (:func:`cmaplib.sim.load_world`); 0 keeps them.
     ``trace_spacing`` [robot radii]: the exploring controller's largest
@@ -113,7 +116,9 @@ class RunSettings:
         """Keyword arguments of the run's :class:`ConstraintIdentifier`."""
         options = {"alpha": self.alpha, "beta": self.beta, "eps": self.eps, "primitives": self.primitives,
                    "operations": self.operations, "forced_split": self.forced_split, "period": self.period}
-        return {**options, "refine": self.refine} if self.refine else options  # (the paper's: as before)
+        if not self.refine:
+            return options  # (the paper's: as before)
+        return {**options, "refine": "end" if self.points is not None and self.refine >= self.points else self.refine}
 
     @property
     def period(self):
@@ -243,6 +248,8 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
     done = 0
     if resume is not None:
         done = _resume(identifier, resume, settings, len(stream))
+    if settings.refine:
+        identifier.keep_greedy()  # (a batch run: never worse than the greedy, finish below)
     points = space.to_identification(stream.points)
     measure = _MEASURES[space.dimension](settings, space, stream, points)
     checkpoints = sorted({min(int(c), len(stream)) for c in settings.checkpoints if c > done} | {len(stream)})
@@ -253,8 +260,8 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             identifier.partial_fit(points[i], stream.directions[i], stream.paths[i])
             if progress is not None and (i + 1) % PROGRESS_EVERY == 0:
                 progress(i + 1, len(stream))
-        if settings.refine and checkpoint == len(stream):  # (the end of the stream: every earlier checkpoint
-            identifier.refine_model(whole=True)            # is the model the later steps start from)
+        if checkpoint == len(stream):  # (the end of the stream: every earlier checkpoint is the model the
+            identifier.finish()          # later steps start from)
         seconds_identify += time.perf_counter() - started
         done = checkpoint
         report = measure.report(identifier.model_, checkpoint)
@@ -272,7 +279,8 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
             "eps": settings.eps,
             "forced_split": settings.forced_split,
             **measure.columns,
-            **({"refine": settings.refine, "refined": identifier.n_refined_} if settings.refine else {}),
+            **({"refine": settings.refine, "refined": identifier.n_refined_, "schedule": identifier.schedule_}
+               if settings.refine else {}),
             **({"boundary_loss": settings.boundary_loss} if settings.boundary_loss is not None else {}),
             **report,
             "sample_spacing": settings.sample_spacing,
