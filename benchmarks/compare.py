@@ -12,7 +12,9 @@ over ``REV``; above 1 is slower). Both sides identify the same stream, and
 the script checks they build the same model. Nothing here is asserted by a
 test.
 
-Workloads: identification of 4000 recorded random points of aaai1994, all
+Workloads: identification of 3000 exact points of the round hall (long curved walls:
+``environments/round_hall.geojson``, a world older commits lack: pass one that has it);
+identification of 4000 recorded random points of aaai1994, all
 primitives and lines only (set E); the random controller's simulation of
 20,000 points (configuration space included); 20,000 points of aaai1994
 tiled four times (the growing world of ``run.py``, shorter); the refined
@@ -81,8 +83,10 @@ def _simulate(package, points):
     return time.perf_counter() - started, (stream.points.tobytes(),)
 
 
-def workloads(stream, tiled, refined):
+def workloads(stream, tiled, refined, hall):
     return {
+        "identify round_hall, 3000 exact points (long curved walls), lines+arcs+cubics, set E":
+            lambda package: _identify(package, hall, "lines+arcs+cubics"),
         "identify aaai1994, 4000 random points, lines+arcs+cubics, set E":
             lambda package: _identify(package, stream, "lines+arcs+cubics"),
         "identify aaai1994, 4000 random points, lines, set E": lambda package: _identify(package, stream, "lines"),
@@ -121,7 +125,8 @@ def main(argv=None) -> pd.DataFrame:
         stream = experiment.simulate(experiment.RunSettings("aaai1994", points=4000, seed=0))
         tiled = tiled_stream(4, 5000)
         rows = []
-        for name, workload in workloads(stream, tiled, refined_streams()).items():
+        hall = experiment.simulate(experiment.RunSettings("round_hall", points=3000, seed=0, contact_model="exact"))
+        for name, workload in workloads(stream, tiled, refined_streams(), hall).items():
             if args.only not in name:
                 continue
             seconds = {args.rev: [], "this": []}

@@ -9,7 +9,8 @@ only (set E); the fast identifier against the literal reference on the same
 stream in the same run;
 the random controller's simulation rate; 100,000 points on a world that
 grows with the stream (aaai1994 tiled along x, one tile per 4000 points);
-a fixed world from 4000 to 40,000 points; the car (room3dof, 8000 points:
+a fixed world from 4000 to 40,000 points; long curved walls (the round hall, greedy and
+refined; aaai1994 at alpha = eps to 40,000 points); the car (room3dof, 8000 points:
 each polygon variant, periodic theta and the refinement); and the exploring controller on
 Willow Garage (``../shared/maps``, skipped when absent). Each row gives the measured
 value, the goal and whether it is met. Timings are wall-clock on this
@@ -79,7 +80,8 @@ def identification(quick: bool):
         rows.append({"workload": f"identify aaai1994, {n} random points, {primitives}, set E",
                      "measured": n / seconds, "unit": "points/s", "goal": goal, "met": n / seconds >= goal,
                      "detail": f"{len(identifier.primitives_)} primitives, {seconds:.1f} s"})
-    # beyond the paper: refined every REFINE_EVERY points and at the end (cmaplib.method.refine)
+    # beyond the paper: refined every REFINE_EVERY points and at the end, the lower of that and of the greedy's
+    # model refined at the end kept (cmaplib.method.refine; the greedy runs beside it)
     for contact_model in ("stepping", "exact"):
         refined_stream = stream if contact_model == "stepping" else simulate(
             RunSettings("aaai1994", points=n, seed=0, contact_model="exact"))
@@ -88,7 +90,7 @@ def identification(quick: bool):
                                                                     refined_stream.paths)
         seconds = time.perf_counter() - started
         rows.append({"workload": f"identify aaai1994, {n} random points ({contact_model} contact), lines+arcs+cubics, "
-                                 f"set E, refined every {REFINE_EVERY} points and at the end",
+                                 f"set E, refined every {REFINE_EVERY} points (guarded: the greedy beside it)",
                      "measured": n / seconds, "unit": "points/s", "goal": 1000.0, "met": n / seconds >= 1000.0,
                      "detail": f"{len(identifier.primitives_)} primitives, f_err {identifier.f_err_:.3f}, "
                                f"{identifier.n_refined_} refinement changes, {seconds:.1f} s"})
@@ -166,6 +168,38 @@ def fixed_world(quick: bool):
              "detail": f"{1e3 * head:.2f} ms -> {1e3 * tail:.2f} ms per point; points per primitive "
                        f"{points_per_primitive[0]:.1f} -> {points_per_primitive[-1]:.1f} "
                        f"({blocks[0][2]} -> {blocks[-1][2]} primitives)"}]
+
+
+def long_walls(quick: bool):
+    """Long curved walls (issue 34): the round hall (``cmaplib.sim.halls``), exact contacts, primitives of hundreds
+    of points, greedy and refined (at the end; every REFINE_EVERY points, guarded); and aaai1994 at alpha = eps with
+    stepping contacts over a long run (few primitives, long ones)."""
+    rows = []
+    for n in (3000,) if quick else (3000, 20000):
+        stream = simulate(RunSettings("round_hall", points=n, seed=0, contact_model="exact"))
+        for refine, goal in ((False, 1500.0), ("end", 1000.0), (REFINE_EVERY, 1000.0)):
+            started = time.perf_counter()
+            identifier = ConstraintIdentifier(refine=refine).fit(stream.points, stream.directions, stream.paths)
+            seconds = time.perf_counter() - started
+            goal = goal if n == 3000 else float("nan")
+            named = {False: "greedy", "end": "refined at the end",
+                     REFINE_EVERY: f"refined every {REFINE_EVERY} points (guarded)"}[refine]
+            longest = max(p.n_points for p in identifier.primitives_)
+            rows.append({"workload": f"identify round_hall, {n} random points (exact contact), all primitives, set E, "
+                                     f"{named}",
+                         "measured": n / seconds, "unit": "points/s", "goal": goal,
+                         "met": None if np.isnan(goal) else n / seconds >= goal,
+                         "detail": f"{len(identifier.primitives_)} primitives (the longest {longest} points), "
+                                   f"f_err {identifier.f_err_:.4f}, {seconds:.1f} s"})
+    n = 8000 if quick else 40000
+    stream = simulate(RunSettings("aaai1994", points=n, seed=0, alpha=0.01))
+    identifier, seconds, _ = _identify(stream, alpha=0.01)
+    longest = max(p.n_points for p in identifier.primitives_)
+    goal = 2500.0
+    rows.append({"workload": f"identify aaai1994 at alpha = eps = 0.01, {n} random points (stepping contact), greedy",
+                 "measured": n / seconds, "unit": "points/s", "goal": goal, "met": n / seconds >= goal,
+                 "detail": f"{len(identifier.primitives_)} primitives (the longest {longest} points), {seconds:.1f} s"})
+    return rows
 
 
 #: The real building of the exploring controller's workload (data beside the project; skipped when absent).
@@ -247,8 +281,8 @@ def three_dof(quick: bool):
 
 
 WORKLOADS = {"warm_up": warm_up, "identification": identification, "reference": reference_ratio,
-             "simulation": simulation, "three_dof": three_dof, "scale": scale, "fixed_world": fixed_world,
-             "real_building": real_building}
+             "simulation": simulation, "three_dof": three_dof, "long_walls": long_walls, "scale": scale,
+             "fixed_world": fixed_world, "real_building": real_building}
 
 
 def main(argv=None) -> pd.DataFrame:

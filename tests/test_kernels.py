@@ -62,6 +62,35 @@ def test_pruned_scoring_makes_the_same_choices(pillar_stream):
     assert pruned.f_err_ == proposed.f_err_
 
 
+def test_a_fit_within_a_budget_is_the_fit_or_abandoned_only_above_it(rng):
+    abandoned = 0
+    for n in (1, 3, 12, 70, 400):
+        for _ in range(15):
+            arc = rng.uniform(0.5, 5.0) * np.c_[np.cos(t := rng.uniform(0, rng.uniform(0.5, 6.0), n)), np.sin(t)]
+            for points in (rng.normal(size=(n, 2)), arc + rng.normal(scale=0.02, size=(n, 2))):
+                directions = rng.normal(size=(n, 2))
+                for kind, code in scoring.KIND_CODES.items():
+                    if PRIMITIVE_TYPES[kind].dimension != 2:
+                        continue
+                    whole = scoring.fit_error(code, points, directions, 0.1)
+                    for budget in (0.0, 0.3 * whole, 0.999 * whole, whole, 2.0 * whole, np.inf):
+                        within = scoring.fit_error_within(code, points, directions, 0.1, budget)
+                        assert within == whole or (within == np.inf and whole > budget), (kind, n, budget)
+                        abandoned += int(within == np.inf)
+    assert abandoned > 100  # (it does abandon fits)
+
+
+def test_pruned_scoring_makes_the_same_choices_on_long_curved_walls():
+    # the round hall's arcs hold hundreds of points: most merges and splits are abandoned part-way
+    from cmaplib.replication.experiment import RunSettings, simulate
+
+    stream = simulate(RunSettings("round_hall", points=700, seed=0, contact_model="exact"))
+    pruned = ConstraintIdentifier(record=True).fit(stream.points, stream.directions, stream.paths)
+    proposed = proposing_identifier(record=True).fit(stream.points, stream.directions, stream.paths)
+    assert [s.operation for s in pruned.history_] == [s.operation for s in proposed.history_]
+    assert pruned.f_err_ == proposed.f_err_ and max(p.n_points for p in pruned.primitives_) > 150
+
+
 def test_error_lower_bound_is_below_every_fit(rng):
     for n in (1, 2, 3, 5, 12, 70):
         for scale in (0.01, 1.0, 30.0):

@@ -29,12 +29,12 @@ from . import periodic
 from .model import f_err
 from .operations import ACTIONS, Change, apply_change, propose
 from .primitives import PRIMITIVE_TYPES
-from .primitives.cubic_kernels import cubic_fit
+from .primitives.cubic_kernels import _cubic_fit_within
 from .primitives.kernels import (
     ARC,
     CUBIC,
     LINE,
-    arc_fit,
+    _arc_fit_within,
     line_fit,
     primitive_error,
 )
@@ -227,16 +227,29 @@ def fit_error(kind, points, directions, beta):
 
     ``primitive_error`` of the fit the class makes, as ``FittedPrimitive.error`` computes it.
     """
+    return fit_error_within(kind, points, directions, beta, np.inf)
+
+
+@kernel
+def fit_error_within(kind, points, directions, beta, budget):
+    """:func:`fit_error`, or ``inf`` once it is sure to exceed ``budget`` (exact: a bound, never a guess).
+
+    An arc's or a cubic's fit is abandoned when a lower bound of its residual
+    (the distances to the circle; the distances of the points taken so far)
+    exceeds the budget (``kernels._arc_fit_within``, ``cubic_kernels._cubic_fit_within``);
+    err_j >= the residual. Lines and polygons are fitted whole (their fit is cheap
+    beside the distances). Below the budget the value is :func:`fit_error`'s, to the bit.
+    """
     n = points.shape[0]
     if kind == LINE:
         line = line_fit(points, directions)
         return primitive_error(line.residual, line.length, n, beta)
     if kind == ARC:
-        arc = arc_fit(points, directions)
+        arc = _arc_fit_within(points, directions, budget)[0]
         return primitive_error(arc.residual, arc.length, n, beta)
     if kind == POLYGON or kind == POLYGON_BOUNDED:
         return polygon_error(points, directions, kind == POLYGON_BOUNDED, beta)
-    cubic = cubic_fit(points)
+    cubic = _cubic_fit_within(points, budget)[0]
     return primitive_error(cubic.residual, cubic.length, n, beta)
 
 
@@ -358,8 +371,10 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
     prune_above : float
         A merge or a split whose score cannot come within this of the least
         so far (by ``error_lower_bound``, with 1e-9 to spare for rounding)
-        is not fitted, and scores inf: it cannot be chosen. ``inf`` fits
-        every candidate.
+        is not fitted, and scores inf: it cannot be chosen; nor is a fit
+        finished once its residual is sure to put it there
+        (:func:`fit_error_within`: joins but the closest's, merges, the
+        split's parts). ``inf`` fits every candidate whole.
     period : ndarray, shape (d,)
         The periods of the periodic axes, zeros for none (nothing is then moved).
     images : ndarray, shape (k, d)
@@ -395,11 +410,13 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
             residual, length, order, cut = fitted_split(neighbour_kinds[0], gathered, gathered_directions)
             added = 0.0 + primitive_error(residual, length, gathered.shape[0], beta)
         elif action == JOIN:
-            added = 0.0 + fit_error(neighbour_kinds[used[0]], gathered, gathered_directions, beta)
+            added = 0.0 + fit_error_within(neighbour_kinds[used[0]], gathered, gathered_directions, beta,
+                                           best + prune_above + 1e-9 + removed - penalty)
         elif action == MERGE:
             if error_lower_bound(kinds[k], gathered, beta) - removed + penalty > best + prune_above + 1e-9:
                 continue
-            added = 0.0 + fit_error(kinds[k], gathered, gathered_directions, beta)
+            added = 0.0 + fit_error_within(kinds[k], gathered, gathered_directions, beta,
+                                           best + prune_above + 1e-9 + removed - penalty)
         else:  # join and split
             if cut < 0:
                 order, cut = split_order(neighbour_kinds[used[0]], gathered, gathered_directions)
@@ -409,8 +426,13 @@ def candidate_scores(actions, ranks, kinds, adds, points, directions, offsets, n
             bound = error_lower_bound(kinds[k], first, beta) + error_lower_bound(kinds[k], second, beta)
             if bound - removed + penalty > best + prune_above + 1e-9:
                 continue
-            added = 0.0 + fit_error(kinds[k], first, gathered_directions[first_rows], beta)
-            added += fit_error(kinds[k], second, gathered_directions[second_rows], beta)
+            budget = best + prune_above + 1e-9 + removed - penalty
+            added = 0.0 + fit_error_within(kinds[k], first, gathered_directions[first_rows], beta, budget)
+            if added == np.inf:
+                continue
+            added += fit_error_within(kinds[k], second, gathered_directions[second_rows], beta, budget - added)
+        if added == np.inf:
+            continue  # (abandoned: it cannot be chosen)
         scores[k] = added - removed + penalty
         best = min(best, scores[k])
     return scores

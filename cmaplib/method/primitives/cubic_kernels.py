@@ -142,6 +142,20 @@ def cubic_samples(coefficients, x0, scale, x_min, x_max):
 @kernel
 def _cubic_fit(points):
     """``cubic_fit``, and each point's distance to the samples."""
+    return _cubic_fit_within(points, np.inf)
+
+
+#: Points whose distances :func:`_cubic_fit_within` takes at a time before it checks its budget.
+BUDGET_BLOCK = 32
+
+
+@kernel
+def _cubic_fit_within(points, budget):
+    """``_cubic_fit``, abandoned (residual ``inf``) once the distances taken so far exceed ``budget``.
+
+    The distances are taken a block of points at a time (each point's the
+    same as in one call); a fit that is not abandoned is ``_cubic_fit``'s, to the bit.
+    """
     x, y = points[:, 0], points[:, 1]
     n = points.shape[0]
     x0 = np.sum(x) / n
@@ -162,7 +176,16 @@ def _cubic_fit(points):
     i, j = farthest_pair(points)
     x_min, x_max = min(x[i], x[j]), max(x[i], x[j])
     samples, length = cubic_samples(coefficients, x0, scale, x_min, x_max)
-    distances = cubic_distance(points, samples)
+    if budget == np.inf:
+        distances = cubic_distance(points, samples)
+    else:
+        distances, below = np.empty(n), 0.0
+        for start in range(0, n, BUDGET_BLOCK):
+            block = cubic_distance(points[start:start + BUDGET_BLOCK], samples)
+            distances[start:start + BUDGET_BLOCK] = block
+            below += np.sum(block)
+            if below > budget:
+                return CubicFit(coefficients, x0, scale, x_min, x_max, samples, length, np.inf), distances
     return CubicFit(coefficients, x0, scale, x_min, x_max, samples, length, np.sum(distances)), distances
 
 

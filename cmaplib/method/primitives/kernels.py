@@ -360,6 +360,18 @@ def line_parameter(points, start, direction):
 @kernel
 def _arc_fit(points, directions):
     """``arc_fit``, each point's distance to the arc and its angle about the centre (0 when straight)."""
+    return _arc_fit_within(points, directions, np.inf)
+
+
+@kernel
+def _arc_fit_within(points, directions, budget):
+    """``_arc_fit``, abandoned (residual ``inf``) once the residual is sure to exceed ``budget``.
+
+    Each point's distance to the circle, ``|norm - radius|``, is at most its
+    distance to the arc (radial within the extents; to an end on the circle
+    outside them); their running sum is a lower bound of the residual, taken
+    before the extents. A fit that is not abandoned is ``_arc_fit``'s, to the bit.
+    """
     n = points.shape[0]
     i, j = farthest_pair(points)
     p, q = points[i].copy(), points[j].copy()
@@ -384,10 +396,16 @@ def _arc_fit(points, directions):
     radius = (np.hypot(p[0] - center[0], p[1] - center[1]) + np.hypot(q[0] - center[0], q[1] - center[1])
               + np.hypot(r[0] - center[0], r[1] - center[1])) / 3.0
     raw, norm = np.empty(n), np.empty(n)
-    facing = 0.0
+    facing, below = 0.0, 0.0
     for m in range(n):
         rx, ry = points[m, 0] - center[0], points[m, 1] - center[1]
-        raw[m], norm[m] = np.arctan2(ry, rx), np.hypot(rx, ry)
+        norm[m] = np.hypot(rx, ry)
+        below += np.abs(norm[m] - radius)
+        if below > budget:
+            return (ArcFit(center, radius, 0.0, 0.0, False, False, np.zeros((2, 2)), 0.0, np.inf), norm, raw)
+    for m in range(n):
+        rx, ry = points[m, 0] - center[0], points[m, 1] - center[1]
+        raw[m] = np.arctan2(ry, rx)
         facing += directions[m, 0] * rx / norm[m] + directions[m, 1] * ry / norm[m]
     angles = np.sort(np.mod(raw, TWO_PI))
     gaps = np.empty(len(angles))
