@@ -40,7 +40,7 @@ from ..compiled import kernel
 from .operations import Change
 from .pass_through import PathIndex
 from .primitives import PRIMITIVE_TYPES
-from .scoring import error_lower_bound, fit_error
+from .scoring import error_lower_bound, fit_error, fit_error_within
 
 __all__ = ["GAIN_TOLERANCE", "NEIGHBOURS", "refine", "moves", "move_gains"]
 
@@ -51,6 +51,9 @@ GAIN_TOLERANCE = 1e-12
 NEIGHBOURS = 4
 #: Most neighbours merged with a primitive at once (the nearest first).
 MERGE_MOST = 4
+#: Slack of a fit's budget for rounding [m]: a fit is abandoned (the move scored inf) only when its err_j
+#: is sure to exceed, by this much, what would still let the move lower f_err.
+BUDGET_SLACK = 1e-9
 
 
 def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: float = 0.0,
@@ -165,14 +168,19 @@ def moves(state, index: int, kinds, alpha: float, beta: float, others=None):
             if _lower_bound(kind, points, beta) - removed_error >= -GAIN_TOLERANCE:
                 yield np.inf, removed, parts  # (it cannot lower f_err: not fitted)
             else:
-                yield _error(kind, points, directions, beta) - removed_error, removed, parts
+                budget = removed_error - GAIN_TOLERANCE + BUDGET_SLACK
+                yield _error(kind, points, directions, beta, budget) - removed_error, removed, parts
         elif action == "handover":
             kept, joined = parts if removed[0] == index else parts[::-1]
             if kept is not last_kept:
                 last_kept, kept_error = kept, _error(*kept, beta)
-            yield kept_error + _error(*joined, beta) - own_error - removed_error, removed, parts
+            budget = own_error + removed_error - kept_error - GAIN_TOLERANCE + BUDGET_SLACK
+            yield kept_error + _error(*joined, beta, budget) - own_error - removed_error, removed, parts
         else:  # "split"
-            yield sum(_error(*part, beta) for part in parts) - own_error + alpha, removed, parts
+            budget = own_error - alpha - GAIN_TOLERANCE + BUDGET_SLACK
+            added = _error(*parts[0], beta, budget)
+            added = added + _error(*parts[1], beta, budget - added) if added != np.inf else np.inf
+            yield added - own_error + alpha, removed, parts
 
 
 def _proposals(state, index: int, kinds, alpha: float, others, ends):
@@ -243,7 +251,9 @@ def move_gains(kinds, code, points, directions, own_error, ends, order, cut, nea
     ``kinds``; handovers of each of its two ``ends`` to each neighbour; its
     split (``order``, ``cut``: ``split_order``'s) into two of each kind.
     The neighbours' points are ``near_points[offsets[r]:offsets[r + 1]]``,
-    nearest first, with their kind codes and err_j.
+    nearest first, with their kind codes and err_j. A fit is abandoned (the
+    move inf) once it is sure not to lower f_err (``fit_error_within``, with
+    ``BUDGET_SLACK``).
     """
     n_kinds, n_near, n = kinds.shape[0], near_codes.shape[0], points.shape[0]
     n_merge = min(merge_most, n_near)
@@ -261,7 +271,9 @@ def move_gains(kinds, code, points, directions, own_error, ends, order, cut, nea
         for k in range(n_kinds):
             if error_lower_bound(kinds[k], merged[:size], beta) - removed_error >= -tolerance:
                 continue
-            gains[j * n_kinds + k] = fit_error(kinds[k], merged[:size], merged_directions[:size], beta) - removed_error
+            budget = removed_error - tolerance + BUDGET_SLACK
+            gains[j * n_kinds + k] = fit_error_within(kinds[k], merged[:size], merged_directions[:size], beta,
+                                                      budget) - removed_error
     if n < 2:
         return gains
     at = n_merge * n_kinds
@@ -275,13 +287,16 @@ def move_gains(kinds, code, points, directions, own_error, ends, order, cut, nea
             joined[:size], joined_directions[:size] = near_points[offsets[r]:offsets[r + 1]], \
                 near_directions[offsets[r]:offsets[r + 1]]
             joined[size], joined_directions[size] = points[end], directions[end]
-            joined_error = fit_error(near_codes[r], joined, joined_directions, beta)
+            budget = own_error + near_errors[r] - kept_error - tolerance + BUDGET_SLACK
+            joined_error = fit_error_within(near_codes[r], joined, joined_directions, beta, budget)
             gains[at] = kept_error + joined_error - own_error - near_errors[r]
             at += 1
     first, second = order[:cut + 1], order[cut + 1:]
+    budget = own_error - alpha - tolerance + BUDGET_SLACK
     for k in range(n_kinds):
-        added = fit_error(kinds[k], points[first], directions[first], beta)
-        added += fit_error(kinds[k], points[second], directions[second], beta)
+        added = fit_error_within(kinds[k], points[first], directions[first], beta, budget)
+        if added != np.inf:
+            added = added + fit_error_within(kinds[k], points[second], directions[second], beta, budget - added)
         gains[at + k] = added - own_error + alpha
     return gains
 
@@ -292,12 +307,15 @@ def _lower_bound(kind: str, points: np.ndarray, beta: float) -> float:
     return 0.0 if code is None else float(error_lower_bound(code, points, beta))
 
 
-def _error(kind: str, points: np.ndarray, directions: np.ndarray, beta: float) -> float:
-    """err_j (Eq. 3) of a primitive of ``kind`` fitted to the points, without building it where compiled."""
+def _error(kind: str, points: np.ndarray, directions: np.ndarray, beta: float, budget: float = np.inf) -> float:
+    """err_j (Eq. 3) of a primitive of ``kind`` fitted to the points, without building it where compiled.
+
+    ``inf`` where the compiled fit is sure to exceed ``budget`` (``scoring.fit_error_within``).
+    """
     code = PRIMITIVE_TYPES[kind].code
     points, directions = np.ascontiguousarray(points), np.ascontiguousarray(directions)
     if code is not None:
-        return float(fit_error(code, points, directions, beta))
+        return float(fit_error_within(code, points, directions, beta, budget))
     return PRIMITIVE_TYPES[kind].from_arrays(points, directions).error(beta)
 
 
