@@ -8,6 +8,7 @@
                       [--map-out MAP.geojson [--with-points]] [--continue MAP.geojson] [--plot FILE.png|svg]
     cmap evaluate ENV MAP.geojson [--json] [--plot FILE.png|svg]
     cmap export MAP.geojson --map-server OUT.yaml --resolution R
+    cmap plan MAP.geojson --from X Y --to X Y [--clearance C] [--gap D] [--out PATH.geojson] [--plot FILE]
 
 ``--refine`` (beyond the paper) refines the model at the end, keeping Eq. (4)
 (:mod:`cmaplib.method.refine`); ``--refine K`` every K points too, keeping the
@@ -41,6 +42,7 @@ import argparse
 import json
 import math
 import sys
+import time
 
 from .atomic import atomic_write_text
 from .errors import InputError
@@ -145,6 +147,17 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.add_argument("--plot", default=None, metavar="FILE.png|svg", help="draw the map over the world")
 
+    planner = commands.add_parser("plan", help="a shortest path for the robot's centre on a saved map")
+    planner.add_argument("map", metavar="MAP.geojson")
+    planner.add_argument("--from", dest="start", type=float, nargs=2, required=True, metavar=("X", "Y"))
+    planner.add_argument("--to", dest="goal", type=float, nargs=2, required=True, metavar=("X", "Y"))
+    planner.add_argument("--clearance", type=float, default=None, help="least distance to a constraint [m] "
+                         "(default: the map's eps)")
+    planner.add_argument("--gap", type=float, default=0.0, metavar="D",
+                         help="ends of primitives nearer than D count as joined [m] (0: none)")
+    planner.add_argument("--out", default=None, metavar="PATH.geojson", help="write the path as a GeoJSON LineString")
+    planner.add_argument("--plot", default=None, metavar="FILE.png|svg", help="draw the map and the path")
+    planner.add_argument("--json", action="store_true", help="print one JSON object")
     export = commands.add_parser("export", help="write a saved map for other tools")
     export.add_argument("map", metavar="MAP.geojson")
     export.add_argument("--map-server", required=True, metavar="OUT.yaml",
@@ -219,6 +232,8 @@ def _main(args, done) -> int:
             return _evaluate(args)
         if args.command == "export":
             return _export(args)
+        if args.command == "plan":
+            return _plan(args)
         recorded = None
         if args.command == "identify" and args.replay:  # the whole stream unless --points asks for fewer
             recorded = read_stream(args.replay)
@@ -358,14 +373,87 @@ def _export(args) -> int:
     return 0
 
 
-def _plot(path: str, space, model, title: str, period=None) -> None:
-    """Draw the map over the world into ``path`` (.png or .svg), atomically."""
-    import io
+def _plan(args) -> int:
+    """``cmap plan``: the shortest path on a saved map (:mod:`cmaplib.planning`); exit 1 when there is none."""
+    from .planning import planner_for
+
+    saved = read_map(args.map)
+    if args.plot:
+        _check_plot_path(args.plot)
+    started = time.perf_counter()
+    planner = planner_for(saved, args.clearance, args.gap)
+    built = time.perf_counter() - started
+    path = planner.plan(args.start, args.goal)
+    seconds = time.perf_counter() - started - built
+    if path is None:
+        print(f"cmap: no path from {args.start} to {args.goal} on {args.map}: "
+              f"the map's constraints (and gaps under --gap {args.gap:g}) enclose one of them", file=sys.stderr)
+        return 1
+    if args.out:
+        feature = {"type": "Feature", "properties": {"length": path.length, "clearance": planner.clearance,
+                                                     "gap": planner.gap, "map": args.map},
+                   "geometry": {"type": "LineString", "coordinates": path.points.tolist()}}
+        atomic_write_text(args.out, json.dumps({"type": "FeatureCollection", "features": [feature]}) + "\n")
+    if args.plot:
+        _draw_path(args.plot, saved.model, path, f"{args.map}: a path of {path.length:.2f} m")
+    result = {"map": args.map, "from": list(args.start), "to": list(args.goal), "length": path.length,
+              "vertices": len(path.points), "clearance": planner.clearance, "gap": planner.gap,
+              "nodes": len(planner.nodes), "edges": len(planner.edges), "planner_bytes": planner.nbytes,
+              "seconds_build": built, "seconds_query": seconds}
+    if args.json:
+        print(json.dumps(strict_json(result), allow_nan=False))
+    else:
+        print(f"{args.map}: a path of {path.length:.2f} m through {len(path.points) - 2} corners "
+              f"(clearance {planner.clearance:g} m; {len(planner.nodes)} nodes, {len(planner.edges)} edges, "
+              f"built in {built:.2f} s, found in {1e3 * seconds:.1f} ms)")
+    return 0
+
+
+def _check_plot_path(path: str) -> str:
+    """The suffix of a ``--plot`` path, which must be .png or .svg."""
     from pathlib import Path
 
     suffix = Path(path).suffix.lower()
     if suffix not in (".png", ".svg"):
         raise InputError("arguments", "--plot", path, "must end in .png or .svg")
+    return suffix
+
+
+def _save_figure(fig, path: str) -> None:
+    """Write a figure into ``path`` (.png or .svg) atomically, without the date or the software's name."""
+    import io
+
+    import matplotlib.pyplot as plt
+
+    suffix = _check_plot_path(path)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=suffix[1:], dpi=110, bbox_inches="tight",
+                metadata={"Software": None} if suffix == ".png" else {"Date": None})
+    plt.close(fig)
+    atomic_write_text(path, buffer.getvalue())
+
+
+def _draw_path(path: str, model, planned, title: str) -> None:
+    """Draw the map's primitives and the planned path into ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .replication.plotting import plot_model
+
+    fig, ax = plt.subplots(figsize=(8, 8))
+    plot_model(model, ax)
+    ax.plot(*planned.points.T, color="tab:red", linewidth=2, label="path")
+    ax.plot(*planned.points[[0, -1]].T, "o", color="tab:red")
+    ax.set_aspect("equal")
+    ax.set_title(title)
+    _save_figure(fig, path)
+
+
+def _plot(path: str, space, model, title: str, period=None) -> None:
+    """Draw the map over the world into ``path`` (.png or .svg), atomically."""
+    _check_plot_path(path)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -381,11 +469,7 @@ def _plot(path: str, space, model, title: str, period=None) -> None:
     else:
         plot_map(space, model, ax, title=title)
     ax.set_aspect("equal")
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format=suffix[1:], dpi=110, bbox_inches="tight",
-                metadata={"Software": None} if suffix == ".png" else {"Date": None})
-    plt.close(fig)
-    atomic_write_text(path, buffer.getvalue())
+    _save_figure(fig, path)
 
 
 def strict_json(value):

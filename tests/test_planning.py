@@ -1,0 +1,133 @@
+"""Planning on the constraint map: hand cases with paths computed by hand, validity with shapely, bad input."""
+
+import json
+
+import numpy as np
+import pytest
+import shapely
+
+from cmaplib import ConstraintIdentifier
+from cmaplib.errors import InputError
+from cmaplib.method.model import ConstraintModel
+from cmaplib.method.primitives import ArcSegment, LineSegment
+from cmaplib.planning import VisibilityPlanner, plan
+
+
+def _wall(a, b, n=20):
+    points = np.linspace(a, b, n)
+    return LineSegment.from_points(points, np.tile([0.0, 1.0], (n, 1)))
+
+
+def _keeps_off(path, primitives, clearance):
+    return all(path.geometry.distance(p.geometry) >= clearance - 1e-9 for p in primitives)
+
+
+def test_a_gap_in_a_wall_is_taken_unless_it_is_closed():
+    walls = [_wall((-5.0, 0.0), (-0.5, 0.0)), _wall((0.5, 0.0), (5.0, 0.0))]
+    through = VisibilityPlanner(walls, 0.01).plan((0.0, -2.0), (0.0, 2.0))
+    assert through.length == pytest.approx(4.0) and len(through.points) == 2  # straight through the gap
+    around = VisibilityPlanner(walls, 0.01, gap=1.5).plan((0.0, -2.0), (0.0, 2.0))
+    by_hand = 2 * np.hypot(5.0, 2.0)  # around one end of the wall, (5, 0) or (-5, 0)
+    assert around.length == pytest.approx(by_hand, rel=0.01) and around.length > by_hand
+    assert _keeps_off(around, walls, 0.01)
+    assert not around.geometry.intersects(shapely.LineString([(-0.5, 0.0), (0.5, 0.0)]))
+
+
+def test_a_corridor_with_a_baffle():
+    walls = [_wall((0.0, -1.0), (10.0, -1.0)), _wall((0.0, 1.0), (10.0, 1.0)), _wall((5.0, -1.0), (5.0, 0.5))]
+    path = plan(ConstraintModel(tuple(walls), 0.002, 0.1), (1.0, 0.0), (9.0, 0.0), clearance=0.01)
+    by_hand = 2 * np.hypot(4.0, 0.5)  # over the baffle's end at (5, 0.5)
+    assert path.length == pytest.approx(by_hand, rel=0.005) and path.length > by_hand
+    assert _keeps_off(path, walls, 0.01) and len(path.points) == 3
+
+
+def test_around_a_round_pillar_the_path_hugs_the_arc():
+    angles = np.linspace(0.05, 2 * np.pi - 0.05, 200) + np.pi / 2  # (the missing section at the top)
+    ring = np.c_[np.cos(angles), np.sin(angles)]
+    pillar = ArcSegment.from_points(ring, -ring)  # (the robot moved toward the centre: outside the circle)
+    clearance = 0.01
+    path = plan(ConstraintModel((pillar,), 0.002, 0.1), (-3.0, -0.2), (3.0, -0.2), clearance=clearance)
+    d, r = np.hypot(3.0, 0.2), 1.0 + clearance
+    # tangent from each end, then along the circle between the tangent points (by hand)
+    below = np.arctan2(0.2, 3.0)  # (the ends lie 0.2 below the centre: the shorter way is under the pillar)
+    wrapped = np.pi - 2 * below - 2 * np.arccos(r / d)  # (the angle between the tangent points)
+    by_hand = 2 * np.sqrt(d * d - r * r) + r * wrapped
+    assert path.length == pytest.approx(by_hand, rel=0.002)
+    assert _keeps_off(path, [pillar], clearance) and len(path.points) > 4
+
+
+def test_no_path_is_none_and_bad_points_are_refused():
+    box = [_wall((0.0, 0.0), (4.0, 0.0)), _wall((4.0, 0.0), (4.0, 4.0)), _wall((4.0, 4.0), (0.0, 4.0)),
+           _wall((0.0, 4.0), (0.0, 0.0))]
+    planner = VisibilityPlanner(box, 0.01, gap=0.05)
+    assert planner.plan((2.0, 2.0), (6.0, 2.0)) is None  # (the goal is outside a closed room)
+    assert planner.plan((1.0, 1.0), (3.0, 3.0)).length == pytest.approx(np.hypot(2.0, 2.0))
+    with pytest.raises(InputError, match="within the clearance"):
+        planner.plan((2.0, 0.005), (3.0, 3.0))
+    with pytest.raises(InputError, match="finite"):
+        planner.plan((np.nan, 1.0), (3.0, 3.0))
+    with pytest.raises(InputError, match="clearance"):
+        VisibilityPlanner(box, 0.0)
+
+
+def test_a_planned_path_on_an_identified_map_stays_in_the_true_free_space():
+    from cmaplib.replication.experiment import RunSettings, simulate
+
+    settings = RunSettings("fig1_office", points=1500, seed=0, contact_model="exact", alpha=0.01)
+    space = settings.space()
+    stream = simulate(settings, space)
+    model = ConstraintIdentifier(alpha=0.01).fit(stream.points, stream.directions, stream.paths).model_
+    free = space.free  # (the world grown by the robot radius, its complement: where the centre may be)
+    planner = VisibilityPlanner(model.primitives, 0.01, gap=0.3)
+    path = planner.plan((1.0, 1.0), (8.5, 5.5))
+    assert path is not None
+    assert free.buffer(1e-6).contains(path.geometry)
+    assert json.dumps(path.points.tolist())  # (plain numbers)
+
+
+def _box_map(tmp_path):
+    from cmaplib.formats.geojson import write_map
+
+    box = [_wall((0.0, 0.0), (4.0, 0.0)), _wall((4.0, 0.0), (4.0, 4.0)), _wall((4.0, 4.0), (0.0, 4.0)),
+           _wall((0.0, 4.0), (0.0, 0.0)), _wall((2.0, 0.0), (2.0, 3.0))]
+    path = tmp_path / "box.geojson"
+    write_map(ConstraintModel(tuple(box), 0.002, 0.1), path, eps=0.01, robot_radius=0.5)
+    return path, box
+
+
+def test_cmap_plan_writes_the_path_as_geojson_and_says_when_there_is_none(tmp_path, capsys):
+    from cmaplib.cli import main
+
+    path, box = _box_map(tmp_path)
+    out, plot = tmp_path / "p.geojson", tmp_path / "p.png"
+    assert main(["plan", str(path), "--from", "1", "1", "--to", "3", "1", "--gap", "0.05", "--out", str(out),
+                 "--plot", str(plot), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    written = json.loads(out.read_text())["features"][0]
+    line = shapely.LineString(written["geometry"]["coordinates"])
+    by_hand = 2 * np.hypot(1.0, 2.0)  # over the end of the inner wall at (2, 3)
+    assert result["length"] == pytest.approx(by_hand, rel=0.01) == line.length
+    assert all(line.distance(p.geometry) >= 0.01 - 1e-9 for p in box) and plot.stat().st_size > 1000
+    assert main(["plan", str(path), "--from", "1", "1", "--to", "6", "1", "--gap", "0.05"]) == 1
+    assert "no path" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args, expected", [
+    (["--from", "1", "1", "--to", "2", "0.001"], "--to = [2.0, 0.001]: lies within the clearance"),
+    (["--from", "1", "1", "--to", "3", "1", "--clearance", "-1"], "clearance = -1.0: must be a finite number > 0"),
+    (["--from", "1", "1", "--to", "3", "1", "--plot", "p.jpg"], "--plot = 'p.jpg': must end in .png or .svg"),
+    (["--from", "1", "--to", "3", "1"], "argument --from: expected 2 arguments"),
+])
+def test_cmap_plan_bad_input_is_one_line_and_status_2(tmp_path, capsys, args, expected):
+    from cmaplib.cli import main
+
+    path, _ = _box_map(tmp_path)
+    try:
+        code = main(["plan", str(path), *args])
+    except SystemExit as stop:
+        code = stop.code
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and expected in err, err
+    missing = tmp_path / "missing.geojson"
+    assert main(["plan", str(missing), "--from", "1", "1", "--to", "3", "1"]) == 2
+    assert "missing.geojson" in capsys.readouterr().err
