@@ -131,3 +131,26 @@ def test_cmap_plan_bad_input_is_one_line_and_status_2(tmp_path, capsys, args, ex
     missing = tmp_path / "missing.geojson"
     assert main(["plan", str(missing), "--from", "1", "1", "--to", "3", "1"]) == 2
     assert "missing.geojson" in capsys.readouterr().err
+
+
+def test_the_baselines_a_grid_and_the_optimum_on_a_room_with_a_baffle():
+    from cmaplib.evaluation.planning_baselines import GridPlanner, optimum_planner, path_is_valid
+    from cmaplib.sim.space import configuration_space
+    from cmaplib.sim.world import World
+
+    # a 10 m x 4 m room, a thin wall from the floor to y = 2.5 at x = 5; robot radius 0.5
+    world = World("baffle", shapely.box(0, 0, 10, 4), shapely.LineString([(5, 0), (5, 2.5)]), shapely.Point(1, 1))
+    space = configuration_space(world, 0.5)
+    start, goal = (1.0, 1.0), (9.0, 1.0)
+    # by hand: tangent to the grown wall's end cap, a circle of radius 0.5 about (5, 2.5)
+    d, r = np.hypot(4.0, 1.5), 0.5
+    over = 2 * np.pi - 2 * np.arctan2(4.0, 1.5)  # (the angle at the cap's centre between start and goal, over it)
+    by_hand = 2 * np.sqrt(d * d - r * r) + r * (over - 2 * np.arccos(r / d))
+    optimum = optimum_planner(space).plan(start, goal)
+    assert optimum.length == pytest.approx(by_hand, rel=1e-3) and path_is_valid(optimum, space)
+    for resolution, slack in ((0.1, 1.10), (0.05, 1.10)):
+        grid = GridPlanner(space, resolution)
+        path = grid.plan(start, goal)
+        assert by_hand < path.length < slack * by_hand and path_is_valid(path, space, tolerance=resolution)
+        assert grid.nbytes == grid.passable.size
+    assert GridPlanner(space, 0.1).plan(start, (5.0, 1.0)) is None  # (inside the grown wall)

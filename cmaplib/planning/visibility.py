@@ -15,8 +15,10 @@ more than the clearance) off them: two beyond each end of a primitive
 (outward along it, one to each side), two at each bend of its polyline (one
 to each side, on the bisector), four around a single point. An edge joins
 two nodes when the segment between them keeps the clearance off every
-primitive (shapely's STRtree, ``dwithin``); the start and the goal join the
-nodes they see, and each other. Dijkstra's search (scipy) finds the
+primitive (it misses the barriers grown by a little more than the
+clearance, one prepared shapely geometry) and touches each node's corner
+(the reduced visibility graph: only such edges lie on shortest paths); the
+start and the goal join the nodes they see, and each other. Dijkstra's search (scipy) finds the
 shortest path. Polylines of arcs and cubics are taken within a quarter of
 the clearance of the curve, so that the nodes on their bends approximate
 the tangent points and the path hugs a curve within that.
@@ -29,7 +31,6 @@ count as joined, a barrier between them.
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +40,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from ..errors import InputError
 
-__all__ = ["PlannedPath", "VisibilityPlanner", "barrier_lines", "MARGIN_FACTOR"]
+__all__ = ["PlannedPath", "VisibilityPlanner", "barrier_lines", "primitive_polylines", "MARGIN_FACTOR"]
 
 #: The nodes' offset from the primitives over the clearance (and the curves' polyline tolerance).
 MARGIN_FACTOR = 1.1
@@ -47,6 +48,18 @@ MARGIN_FACTOR = 1.1
 CURVE_TOLERANCE = 0.25
 #: Bends of a polyline sharper than this get nodes [rad]; straighter ones are never a shortest path's corner.
 LEAST_TURN = 1e-6
+#: Segments per quarter circle of the grown barriers' round caps (each grown to keep its chords outside).
+ZONE_QUAD_SEGMENTS = 4
+#: Nodes whose pairs are formed at a time (memory: about PAIR_BLOCK x nodes pairs).
+PAIR_BLOCK = 256
+
+
+def _pairs_from(first: int, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """The pairs (i, j), i < j, of ``count`` nodes with i in [first, first + PAIR_BLOCK)."""
+    rows = np.arange(first, min(first + PAIR_BLOCK, count))
+    a = np.repeat(rows, count - rows - 1)
+    b = np.concatenate([np.arange(i + 1, count) for i in rows] or [np.empty(0, dtype=np.int64)])
+    return a, b.astype(np.int64)
 
 
 @dataclass(frozen=True)
@@ -61,17 +74,23 @@ class PlannedPath:
         return shapely.linestrings(self.points)
 
 
-def barrier_lines(primitives, tolerance: float, gap: float = 0.0) -> list:
-    """The map's primitives as shapely geometries the path must keep off, and the gaps closed under ``gap``.
+def primitive_polylines(primitives, tolerance: float) -> list[np.ndarray]:
+    """Each primitive's vertices along it: a line's two ends, an arc's or a cubic's polyline within ``tolerance``.
 
-    A line is its segment, an arc or a cubic its polyline within
-    ``tolerance``, a single point a point; with ``gap`` > 0, a segment joins
-    each end of a primitive to the nearest end of every other primitive
+    One row for a single point.
+    """
+    return [_polyline(primitive, tolerance) for primitive in primitives]
+
+
+def barrier_lines(polylines, gap: float = 0.0) -> list:
+    """The polylines as shapely geometries the path must keep off, and the gaps closed under ``gap``.
+
+    A polyline of one vertex (a single point) is a point; with ``gap`` > 0,
+    a segment joins each end of a polyline to every end of another polyline
     nearer than ``gap`` (a gap the planner must not take).
     """
     barriers, ends = [], []
-    for primitive in primitives:
-        vertices = _polyline(primitive, tolerance)
+    for vertices in polylines:
         if len(vertices) == 1 or np.all(vertices == vertices[0]):
             barriers.append(shapely.points(vertices[0]))
             ends.append(vertices[:1])
@@ -98,31 +117,55 @@ def _polyline(primitive, tolerance: float) -> np.ndarray:
     return np.asarray(primitive.polyline(tolerance), dtype=float)
 
 
-def _corner_nodes(vertices: np.ndarray, margin: float) -> np.ndarray:
-    """Nodes a ``margin`` off the corners of one polyline (beyond its ends, on its bends; around a point)."""
+def _corner_nodes(vertices: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes a ``margin`` off the corners of one polyline, and each node's corner with its neighbours.
+
+    Beyond each end, one to each side; at each bend, on the outer side only
+    (a shortest path turns around a corner with the constraint inside the
+    turn); four around a single point. The second array, shape (k, 3, 2),
+    is each node's vertex and the vertices before and after it (the vertex
+    itself where there is none): what :func:`_tangent` tests.
+    """
     if len(vertices) == 1 or np.all(vertices == vertices[0]):
         diagonal = margin * np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=float)
-        return vertices[0] + diagonal
+        return vertices[0] + diagonal, np.repeat(vertices[:1][None], 4, axis=0).repeat(3, axis=1)
     steps = np.diff(vertices, axis=0)
     lengths = np.hypot(*steps.T)
     keep = lengths > 0
     vertices = np.concatenate([vertices[:1], vertices[1:][keep]])
     tangents = steps[keep] / lengths[keep, None]
     normal = lambda t: np.c_[-t[:, 1], t[:, 0]]  # noqa: E731
-    nodes = []
-    for end, outward in ((vertices[0], -tangents[0]), (vertices[-1], tangents[-1])):
+    nodes, corners = [], []
+    for end, outward, inner in ((vertices[0], -tangents[0], vertices[1]), (vertices[-1], tangents[-1], vertices[-2])):
         side = normal(outward[None])[0]
         nodes += [end + margin * (outward + side), end + margin * (outward - side)]
+        corners += [(end, inner, end)] * 2
     if len(tangents) > 1:
         before, after = tangents[:-1], tangents[1:]
         turn = np.arccos(np.clip(np.sum(before * after, axis=1), -1.0, 1.0))
+        left = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0] > 0  # (turns left: its outer side is right)
         bent = turn > LEAST_TURN
         bisector = normal(before + after)
         bisector /= np.maximum(np.hypot(*bisector.T), 1e-300)[:, None]
         reach = margin / np.maximum(np.cos(turn / 2), 1.0 / 3.0)
-        for side in (1.0, -1.0):
-            nodes.extend(vertices[1:-1][bent] + side * (reach[bent, None] * bisector[bent]))
-    return np.asarray(nodes, dtype=float).reshape(-1, 2)
+        outer = np.where(left, -1.0, 1.0)
+        nodes.extend((vertices[1:-1] + (outer * reach)[:, None] * bisector)[bent])
+        corners.extend(np.stack([vertices[1:-1], vertices[:-2], vertices[2:]], axis=1)[bent])
+    return np.asarray(nodes, dtype=float).reshape(-1, 2), np.asarray(corners, dtype=float).reshape(-1, 3, 2)
+
+
+def _tangent(nodes: np.ndarray, corners: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """Whether each segment from a node to its target leaves the node's corner on one side (a tangent there).
+
+    The reduced visibility graph: a shortest path bends at a corner only
+    along a line that touches it, with the corner's vertex and its two
+    neighbours all on one side (or on the line); other edges are never on it.
+    """
+    direction = targets - nodes
+    relative = corners - nodes[:, None, :]
+    cross = direction[:, None, 0] * relative[:, :, 1] - direction[:, None, 1] * relative[:, :, 0]
+    scale = 1e-12 * np.maximum(np.abs(direction).sum(axis=1), 1.0)[:, None]
+    return np.all(cross >= -scale, axis=1) | np.all(cross <= scale, axis=1)
 
 
 class VisibilityPlanner:
@@ -130,8 +173,9 @@ class VisibilityPlanner:
 
     Parameters
     ----------
-    primitives : sequence of Primitive
-        The map's 2-D primitives (a model's ``primitives``).
+    primitives : sequence of Primitive or of ndarray
+        The map's 2-D primitives (a model's ``primitives``), or polylines
+        (arrays (k, 2) of vertices: the true constraints, for the optimum).
     clearance : float
         The least distance from a path to a primitive [m] (> 0): eps, the
         identification's tolerance, by default in :func:`cmaplib.planning.plan`.
@@ -156,12 +200,20 @@ class VisibilityPlanner:
         self.clearance, self.gap = float(clearance), float(gap)
         tolerance = CURVE_TOLERANCE * self.clearance
         margin = MARGIN_FACTOR * self.clearance + tolerance
-        self._barriers = barrier_lines(primitives, tolerance, self.gap)
-        self._tree = shapely.STRtree(self._barriers)
-        polylines = [_polyline(p, tolerance) for p in primitives]
-        nodes = np.concatenate([_corner_nodes(v, margin) for v in polylines] or [np.empty((0, 2))])
-        self.nodes = nodes[self._clear_points(nodes)]
-        self.edges, self._lengths = self._visible_pairs(self.nodes)
+        polylines = [np.asarray(p, dtype=float).reshape(-1, 2) if isinstance(p, np.ndarray) else _polyline(p, tolerance)
+                     for p in primitives]
+        self._barriers = barrier_lines(polylines, self.gap)
+        # where a path may not go: the barriers grown by the clearance, as polygons whose every chord lies
+        # outside the true round caps (so a path that avoids them keeps the clearance), prepared for the tests
+        grown = self.clearance / np.cos(np.pi / (4 * ZONE_QUAD_SEGMENTS))
+        self._zone = shapely.union_all(shapely.buffer(self._barriers, grown, quad_segs=ZONE_QUAD_SEGMENTS))
+        shapely.prepare(self._zone)
+        corners = [_corner_nodes(vertices, margin) for vertices in polylines]
+        nodes = np.concatenate([c[0] for c in corners] or [np.empty((0, 2))])
+        anchors = np.concatenate([c[1] for c in corners] or [np.empty((0, 3, 2))])
+        clear = self._clear_points(nodes)
+        self.nodes, self._corners = nodes[clear], anchors[clear]
+        self.edges, self._lengths = self._visible_pairs()
 
     @property
     def nbytes(self) -> int:
@@ -171,27 +223,26 @@ class VisibilityPlanner:
         """Which points lie farther than the clearance from every primitive."""
         if not len(points) or not self._barriers:
             return np.ones(len(points), dtype=bool)
-        near = self._tree.query(shapely.points(points), predicate="dwithin", distance=self.clearance)[0]
-        clear = np.ones(len(points), dtype=bool)
-        clear[near] = False
-        return clear
+        return ~shapely.intersects(self._zone, shapely.points(points))
 
     def _clear_segments(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
         """Which segments keep farther than the clearance from every primitive."""
         if not len(starts) or not self._barriers:
             return np.ones(len(starts), dtype=bool)
-        segments = shapely.linestrings(np.stack([starts, ends], axis=1))
-        near = self._tree.query(segments, predicate="dwithin", distance=self.clearance)[0]
-        clear = np.ones(len(starts), dtype=bool)
-        clear[near] = False
-        return clear
+        return ~shapely.intersects(self._zone, shapely.linestrings(np.stack([starts, ends], axis=1)))
 
-    def _visible_pairs(self, nodes: np.ndarray):
-        pairs = np.array(list(itertools.combinations(range(len(nodes)), 2)), dtype=np.int64).reshape(-1, 2)
-        if not len(pairs):
-            return pairs, np.empty(0)
-        clear = self._clear_segments(nodes[pairs[:, 0]], nodes[pairs[:, 1]])
-        pairs = pairs[clear]
+    def _visible_pairs(self):
+        """The node pairs tangent at both ends (:func:`_tangent`) that keep the clearance, and their lengths."""
+        nodes, corners, found = self.nodes, self._corners, []
+        for first in range(0, len(nodes), PAIR_BLOCK):
+            a, b = _pairs_from(first, len(nodes))
+            if not len(a):
+                continue
+            tangent = _tangent(nodes[a], corners[a], nodes[b]) & _tangent(nodes[b], corners[b], nodes[a])
+            a, b = a[tangent], b[tangent]
+            clear = self._clear_segments(nodes[a], nodes[b])
+            found.append(np.c_[a[clear], b[clear]])
+        pairs = np.concatenate(found or [np.empty((0, 2), dtype=np.int64)]).astype(np.int64)
         return pairs, np.hypot(*(nodes[pairs[:, 1]] - nodes[pairs[:, 0]]).T)
 
     def plan(self, start, goal) -> PlannedPath | None:
@@ -214,7 +265,8 @@ class VisibilityPlanner:
         k = len(self.nodes)
         rows, cols, weights = [self.edges[:, 0]], [self.edges[:, 1]], [self._lengths]
         for index, point in enumerate(ends):  # the start is node k, the goal node k + 1
-            seen = np.flatnonzero(self._clear_segments(np.repeat(point[None], k, axis=0), self.nodes))
+            tangent = np.flatnonzero(_tangent(self.nodes, self._corners, np.repeat(point[None], k, axis=0)))
+            seen = tangent[self._clear_segments(np.repeat(point[None], len(tangent), axis=0), self.nodes[tangent])]
             rows.append(np.full(len(seen), k + index))
             cols.append(seen)
             weights.append(np.hypot(*(self.nodes[seen] - point).T))
