@@ -44,6 +44,12 @@ PAPER = {
     "grid_3dof_factor": {"where": "Section 1", "value": 36, "text": "10 degree steps: 36 x the memory of 2-D"},
     "room3dof_points_3d": {"where": "Section 5.3", "value": 500, "text": "3-D model after 500 points"},
     "room3dof_points_2d": {"where": "Section 5.3", "value": 350, "text": "complete 2-D model after 350 points"},
+    "planning_facilitated": {"where": "Abstract, Section 1", "value": "facilitates path planning",
+                             "text": "geometric maps are a compact alternative to grids which facilitates path "
+                                     "planning"},
+    "planning_less_computation": {"where": "Section 6", "value": "less memory, less computation",
+                                  "text": "considerably less memory and hence less computation for path planning "
+                                          "than a grid"},
 }
 
 #: The paper's settings (Section 4.2), the one place they are written: the defaults of the identifier

@@ -13,9 +13,10 @@ from cmaplib.method.primitives import ArcSegment, LineSegment
 from cmaplib.planning import VisibilityPlanner, plan
 
 
-def _wall(a, b, n=20):
+def _wall(a, b, toward=(0.0, 1.0), n=20):
+    """A line from a to b whose constrained side is ``toward`` (the robot's motion into it)."""
     points = np.linspace(a, b, n)
-    return LineSegment.from_points(points, np.tile([0.0, 1.0], (n, 1)))
+    return LineSegment.from_points(points, np.tile(toward, (n, 1)))
 
 
 def _keeps_off(path, primitives, clearance):
@@ -56,6 +57,26 @@ def test_around_a_round_pillar_the_path_hugs_the_arc():
     assert _keeps_off(path, [pillar], clearance) and len(path.points) > 4
 
 
+def test_the_disc_behind_each_constraint_closes_a_thin_walls_unseen_end():
+    from cmaplib.planning import planner_for
+    from cmaplib.planning.implied import implied_obstacle
+
+    # a thin wall along y = 0 from x = 0 to 6, robot radius 0.5: its constraints are the lines y = +-0.5 (their
+    # constrained sides facing the wall) and round caps, here unseen at x = 6: a point robot slips in between
+    sides = [_wall((0.0, 0.5), (6.0, 0.5), (0, -1)), _wall((0.0, -0.5), (6.0, -0.5), (0, 1))]
+    model = ConstraintModel(tuple(sides), 0.002, 0.1)
+    band = implied_obstacle(sides[0], 0.5, 0.01, 0.0025)
+    assert band.area == pytest.approx(6.0 * 0.98 + np.pi * 0.49 ** 2, rel=0.02)  # (a stadium of radius 0.49)
+    assert band.contains(shapely.Point(6.3, 0.0)) and not band.intersects(shapely.Point(3.0, 0.6))
+    start, goal = (7.0, 0.0), (3.0, 0.0)  # (the goal inside the wall: reachable only through the gap)
+    assert planner_for(model, 0.01, implied=False).plan(start, goal).length == pytest.approx(4.0)
+    with pytest.raises(InputError, match="within the clearance"):
+        planner_for(model, 0.01, robot_radius=0.5).plan(start, goal)  # (the bands fill the wall)
+    around = planner_for(model, 0.01, robot_radius=0.5).plan((5.0, 1.5), (5.0, -1.5))
+    assert around.length > 2 * np.hypot(1.49, 1.5)  # (around the wall's unseen end, the bands' caps: x > 6.49)
+    assert np.max(around.points[:, 0]) > 6.49
+
+
 def test_no_path_is_none_and_bad_points_are_refused():
     box = [_wall((0.0, 0.0), (4.0, 0.0)), _wall((4.0, 0.0), (4.0, 4.0)), _wall((4.0, 4.0), (0.0, 4.0)),
            _wall((0.0, 4.0), (0.0, 0.0))]
@@ -88,10 +109,11 @@ def test_a_planned_path_on_an_identified_map_stays_in_the_true_free_space():
 def _box_map(tmp_path):
     from cmaplib.formats.geojson import write_map
 
-    box = [_wall((0.0, 0.0), (4.0, 0.0)), _wall((4.0, 0.0), (4.0, 4.0)), _wall((4.0, 4.0), (0.0, 4.0)),
-           _wall((0.0, 4.0), (0.0, 0.0)), _wall((2.0, 0.0), (2.0, 3.0))]
+    box = [_wall((0.0, 0.0), (4.0, 0.0), (0, -1)), _wall((4.0, 0.0), (4.0, 4.0), (1, 0)),
+           _wall((4.0, 4.0), (0.0, 4.0), (0, 1)), _wall((0.0, 4.0), (0.0, 0.0), (-1, 0)),
+           _wall((2.0, 0.0), (2.0, 3.0), (1, 0))]  # (the inner wall: its constrained side toward +x)
     path = tmp_path / "box.geojson"
-    write_map(ConstraintModel(tuple(box), 0.002, 0.1), path, eps=0.01, robot_radius=0.5)
+    write_map(ConstraintModel(tuple(box), 0.002, 0.1), path, eps=0.01)  # (no robot radius: no implied bands)
     return path, box
 
 

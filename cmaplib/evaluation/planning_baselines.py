@@ -24,8 +24,10 @@ import shapely
 from ..planning import PlannedPath, VisibilityPlanner
 from ..sim.explore.grid_search import grid_path
 
-__all__ = ["GridPlanner", "optimum_planner", "path_is_valid", "OPTIMUM_CLEARANCE"]
+__all__ = ["GridPlanner", "optimum_planner", "path_is_valid", "path_depth", "OPTIMUM_CLEARANCE", "DEPTH_SAMPLES"]
 
+#: Points along a path at which :func:`path_depth` measures how far it is outside the free space.
+DEPTH_SAMPLES = 1000
 #: How far the optimum keeps off the true constraints [m]: its length is the optimum's to about this per corner.
 OPTIMUM_CLEARANCE = 1e-3
 
@@ -82,3 +84,14 @@ def optimum_planner(space, clearance: float = OPTIMUM_CLEARANCE) -> VisibilityPl
 def path_is_valid(path: PlannedPath, space, tolerance: float = 1e-9) -> bool:
     """Whether the path lies in the true free configuration space (``space.free``, within ``tolerance``)."""
     return bool(space.free.buffer(tolerance).contains(path.geometry))
+
+
+def path_depth(path: PlannedPath, space) -> float:
+    """How far the path goes into the true configuration-space obstacle [m] (0 inside the free space).
+
+    The largest distance to ``space.free`` of ``DEPTH_SAMPLES`` points evenly along it and its vertices.
+    """
+    line = path.geometry
+    samples = shapely.line_interpolate_point(line, np.linspace(0.0, line.length, DEPTH_SAMPLES))
+    vertices = shapely.points(path.points)
+    return float(max(np.max(shapely.distance(space.free, samples)), np.max(shapely.distance(space.free, vertices))))

@@ -8,27 +8,37 @@ from __future__ import annotations
 
 from ..errors import InputError
 from ..paper import DEFAULTS
-from .visibility import PlannedPath, VisibilityPlanner
+from .implied import implied_obstacles
+from .visibility import CURVE_TOLERANCE, PlannedPath, VisibilityPlanner
 
 __all__ = ["plan", "planner_for", "PlannedPath", "VisibilityPlanner"]
 
 
-def planner_for(map_or_model, clearance: float | None = None, gap: float = 0.0) -> VisibilityPlanner:
+def planner_for(map_or_model, clearance: float | None = None, gap: float = 0.0,
+                robot_radius: float | None = None, implied: bool = True) -> VisibilityPlanner:
     """The planner of a model or a saved map (:class:`cmaplib.formats.geojson.SavedMap`).
 
     ``clearance`` defaults to the map's eps (the paper's, 0.01 m, for a model
-    or a map that does not record one).
+    or a map that does not record one). With ``implied`` and a robot radius
+    (``robot_radius``, else the map's), the disc behind every constraint is
+    blocked too (:mod:`cmaplib.planning.implied`).
     """
     model = getattr(map_or_model, "model", map_or_model)
     if clearance is None:
         clearance = getattr(map_or_model, "eps", None) or DEFAULTS["eps"]
+    if robot_radius is None:
+        robot_radius = getattr(map_or_model, "robot_radius", None)
     primitives = list(model.primitives)
     if any(p.dimension != 2 for p in primitives):
         raise InputError(getattr(map_or_model, "source", "map"), "kind", primitives[0].kind,
                          "planning needs a 2-D map (lines, arcs, cubics)")
-    return VisibilityPlanner(primitives, clearance, gap)
+    blocked = None
+    if implied and robot_radius is not None:
+        blocked = implied_obstacles(primitives, robot_radius, clearance, CURVE_TOLERANCE * clearance)
+    return VisibilityPlanner(primitives, clearance, gap, blocked)
 
 
-def plan(map_or_model, start, goal, clearance: float | None = None, gap: float = 0.0) -> PlannedPath | None:
+def plan(map_or_model, start, goal, clearance: float | None = None, gap: float = 0.0,
+         robot_radius: float | None = None, implied: bool = True) -> PlannedPath | None:
     """The shortest path from ``start`` to ``goal`` that keeps ``clearance`` off every primitive; None if none."""
-    return planner_for(map_or_model, clearance, gap).plan(start, goal)
+    return planner_for(map_or_model, clearance, gap, robot_radius, implied).plan(start, goal)

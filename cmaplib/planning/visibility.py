@@ -117,6 +117,16 @@ def _polyline(primitive, tolerance: float) -> np.ndarray:
     return np.asarray(primitive.polyline(tolerance), dtype=float)
 
 
+def _rings(region) -> list[np.ndarray]:
+    """The boundary rings of a polygon or a multipolygon, as vertex arrays."""
+    rings = []
+    for polygon in getattr(region, "geoms", [region]):
+        if polygon.is_empty or polygon.geom_type != "Polygon":
+            continue
+        rings += [np.asarray(polygon.exterior.coords)] + [np.asarray(r.coords) for r in polygon.interiors]
+    return rings
+
+
 def _corner_nodes(vertices: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
     """Nodes a ``margin`` off the corners of one polyline, and each node's corner with its neighbours.
 
@@ -181,18 +191,22 @@ class VisibilityPlanner:
         identification's tolerance, by default in :func:`cmaplib.planning.plan`.
     gap : float
         Ends of different primitives nearer than this count as joined (0: none).
+    blocked : shapely geometry, optional
+        Regions no path may enter, kept the clearance off too (the bands of
+        :func:`cmaplib.planning.implied.implied_obstacles`; the true obstacles
+        for the optimum); their corners get nodes as well.
 
     Attributes
     ----------
     nodes : ndarray, shape (k, 2)
         The graph's nodes (a margin off the corners, each at least the clearance off every primitive).
-    edges : ndarray, shape (e, 2) of int
-        The node pairs that see each other (i < j).
+    edges : ndarray, shape (e, 2) of int32
+        The node pairs that see each other and touch both corners (i < j).
     nbytes : int
         The planner's structure in memory: nodes, edges and their lengths.
     """
 
-    def __init__(self, primitives, clearance: float, gap: float = 0.0):
+    def __init__(self, primitives, clearance: float, gap: float = 0.0, blocked=None):
         if not (np.isfinite(clearance) and clearance > 0):
             raise InputError("parameters", "clearance", clearance, "must be a finite number > 0 [m]")
         if not (np.isfinite(gap) and gap >= 0):
@@ -206,7 +220,11 @@ class VisibilityPlanner:
         # where a path may not go: the barriers grown by the clearance, as polygons whose every chord lies
         # outside the true round caps (so a path that avoids them keeps the clearance), prepared for the tests
         grown = self.clearance / np.cos(np.pi / (4 * ZONE_QUAD_SEGMENTS))
-        self._zone = shapely.union_all(shapely.buffer(self._barriers, grown, quad_segs=ZONE_QUAD_SEGMENTS))
+        zones = list(shapely.buffer(self._barriers, grown, quad_segs=ZONE_QUAD_SEGMENTS))
+        if blocked is not None and not blocked.is_empty:
+            zones.append(shapely.buffer(blocked, grown, quad_segs=ZONE_QUAD_SEGMENTS))
+            polylines = polylines + _rings(blocked)
+        self._zone = shapely.union_all(zones) if zones else shapely.Polygon()
         shapely.prepare(self._zone)
         corners = [_corner_nodes(vertices, margin) for vertices in polylines]
         nodes = np.concatenate([c[0] for c in corners] or [np.empty((0, 2))])
@@ -221,13 +239,13 @@ class VisibilityPlanner:
 
     def _clear_points(self, points: np.ndarray) -> np.ndarray:
         """Which points lie farther than the clearance from every primitive."""
-        if not len(points) or not self._barriers:
+        if not len(points) or self._zone.is_empty:
             return np.ones(len(points), dtype=bool)
         return ~shapely.intersects(self._zone, shapely.points(points))
 
     def _clear_segments(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
         """Which segments keep farther than the clearance from every primitive."""
-        if not len(starts) or not self._barriers:
+        if not len(starts) or self._zone.is_empty:
             return np.ones(len(starts), dtype=bool)
         return ~shapely.intersects(self._zone, shapely.linestrings(np.stack([starts, ends], axis=1)))
 
@@ -242,8 +260,10 @@ class VisibilityPlanner:
             a, b = a[tangent], b[tangent]
             clear = self._clear_segments(nodes[a], nodes[b])
             found.append(np.c_[a[clear], b[clear]])
-        pairs = np.concatenate(found or [np.empty((0, 2), dtype=np.int64)]).astype(np.int64)
-        return pairs, np.hypot(*(nodes[pairs[:, 1]] - nodes[pairs[:, 0]]).T)
+        # (stored small: node indices as int32, lengths as float32 for the search; a path's length is
+        # measured again from its vertices in float64)
+        pairs = np.concatenate(found or [np.empty((0, 2), dtype=np.int64)]).astype(np.int32)
+        return pairs, np.hypot(*(nodes[pairs[:, 1]] - nodes[pairs[:, 0]]).T).astype(np.float32)
 
     def plan(self, start, goal) -> PlannedPath | None:
         """The shortest path from ``start`` to ``goal`` through the graph; None when the graph has none.
@@ -263,7 +283,7 @@ class VisibilityPlanner:
         if self._clear_segments(ends[:1], ends[1:])[0]:
             return PlannedPath(ends, float(np.hypot(*(ends[1] - ends[0]))))
         k = len(self.nodes)
-        rows, cols, weights = [self.edges[:, 0]], [self.edges[:, 1]], [self._lengths]
+        rows, cols, weights = [self.edges[:, 0]], [self.edges[:, 1]], [self._lengths.astype(float)]
         for index, point in enumerate(ends):  # the start is node k, the goal node k + 1
             tangent = np.flatnonzero(_tangent(self.nodes, self._corners, np.repeat(point[None], k, axis=0)))
             seen = tangent[self._clear_segments(np.repeat(point[None], len(tangent), axis=0), self.nodes[tangent])]
@@ -280,5 +300,5 @@ class VisibilityPlanner:
             order.append(at)
             at = predecessors[at]
         order.append(k)
-        everything = np.concatenate([self.nodes, ends])
-        return PlannedPath(everything[order[::-1]], float(distances[k + 1]))
+        points = np.concatenate([self.nodes, ends])[order[::-1]]
+        return PlannedPath(points, float(np.sum(np.hypot(*np.diff(points, axis=0).T))))

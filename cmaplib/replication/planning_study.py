@@ -18,8 +18,8 @@ import numpy as np
 import shapely
 
 from ..errors import InputError
-from ..evaluation.planning_baselines import GridPlanner, optimum_planner, path_is_valid
-from ..planning import VisibilityPlanner
+from ..evaluation.planning_baselines import GridPlanner, optimum_planner, path_depth, path_is_valid
+from ..planning import planner_for
 
 __all__ = ["query_pairs", "build_planners", "planning_rows", "INSET"]
 
@@ -52,18 +52,22 @@ def query_pairs(space, count: int, seed: int = 0) -> np.ndarray:
     return pairs
 
 
-def build_planners(model, space, clearance: float, gaps=(0.0,), resolutions=(0.1, 0.05)) -> tuple[dict, list]:
+def build_planners(model, space, clearance: float, gaps=(0.0,), resolutions=(0.1, 0.05),
+                   implied=(False, True)) -> tuple[dict, list]:
     """The planners of one map and world, and a row each: build time and memory.
 
-    ``map (gap D)`` for each D of ``gaps`` (:class:`cmaplib.planning.VisibilityPlanner`
-    on the model's primitives, the map's own bytes added to the planner's);
-    ``grid R m`` for each resolution (:class:`GridPlanner`); ``optimum``.
+    ``map (gap D m)`` and ``map + discs (gap D m)`` for each D of ``gaps`` and
+    each of ``implied`` (:func:`cmaplib.planning.planner_for` on the model,
+    the discs behind the constraints blocked or not, with the world's robot
+    radius; the map's own bytes added to the planner's); ``grid R m`` for
+    each resolution (:class:`GridPlanner`); ``optimum``.
     """
     from ..method.model import map_bytes
 
     planners, rows = {}, []
-    builders = {f"map (gap {gap:g} m)": (lambda g=gap: VisibilityPlanner(model.primitives, clearance, g))
-                for gap in gaps}
+    builders = {f"map{' + discs' if discs else ''} (gap {gap:g} m)":
+                (lambda g=gap, d=discs: planner_for(model, clearance, g, space.robot_radius, d))
+                for discs in implied for gap in gaps}
     builders.update({f"grid {r:g} m": (lambda r=r: GridPlanner(space, r)) for r in resolutions})
     builders["optimum"] = lambda: optimum_planner(space)
     for name, build in builders.items():
@@ -93,6 +97,70 @@ def planning_rows(planners: dict, pairs: np.ndarray, space) -> list[dict]:
             seconds = time.perf_counter() - started
             rows.append({"planner": name, "pair": k, "exists": best is not None, "found": path is not None,
                          "refused": refused, "valid": bool(path is not None and path_is_valid(path, space)),
+                         "depth": np.nan if path is None else path_depth(path, space),
                          "length": np.nan if path is None else path.length,
                          "optimum_length": np.nan if best is None else best.length, "seconds": seconds})
     return rows
+
+
+def study(runs, pairs: int, seed: int, cache_dir, clearance: float | None = None, implied=(False, True)):
+    """Plan ``pairs`` queries on the map of each run (``RunSettings``) and on its world's grids; the tables.
+
+    The maps come from :func:`cmaplib.replication.sweep.run_result` (cached);
+    the map planners keep ``clearance`` (the run's eps by default) off the
+    primitives, with and without the discs behind them (``implied``, as
+    :func:`build_planners`). Returns the per-pair
+    table, the planners' table (build time, bytes) and, per run, the first
+    pair's paths (for the figure).
+    """
+    import pandas as pd
+
+    from .sweep import run_result
+
+    per_pair, built, examples = [], [], {}
+    for run in runs:
+        rows, model, _ = run_result(run, cache_dir)
+        space = run.space()
+        label = {"map": f"{run.environment}, {run.controller}, alpha {run.alpha:g}",
+                 "environment": run.environment, "controller": run.controller, "alpha": run.alpha,
+                 "contact_model": run.contact_model, "points": rows[-1]["points"],
+                 "coverage_percent": rows[-1]["coverage_percent"], "primitives": rows[-1]["primitives"]}
+        planners, planner_rows = build_planners(model, space, run.eps if clearance is None else clearance,
+                                                implied=implied)
+        queries = query_pairs(space, pairs, seed)
+        per_pair += [{**label, **row} for row in planning_rows(planners, queries, space)]
+        built += [{**label, **row} for row in planner_rows]
+        start, goal = queries[0]
+        examples[label["map"]] = (run, model, {name: _quiet_plan(p, start, goal) for name, p in planners.items()})
+    return pd.DataFrame(per_pair), pd.DataFrame(built), examples
+
+
+def _quiet_plan(planner, start, goal):
+    try:
+        return planner.plan(start, goal)
+    except InputError:
+        return None
+
+
+def summarize(per_pair, built, tolerance: float = 0.01):
+    """Per map and planner: found, valid (strictly; within ``tolerance``), length over the optimum, query ms,
+    build s and bytes; and beside each map planner, the 5 cm grid's query time and bytes over its."""
+    import pandas as pd
+
+    table = per_pair[per_pair["exists"]].copy()
+    table["valid_within"] = table["depth"] <= tolerance
+    table["over_optimum"] = table["length"] / table["optimum_length"]
+    keys = ["map", "environment", "controller", "alpha", "coverage_percent", "primitives", "planner"]
+    summary = table.groupby(keys, sort=False).agg(
+        pairs=("pair", "size"), found_percent=("found", lambda v: 100 * v.mean()),
+        valid_percent=("valid", lambda v: 100 * v.mean()),
+        valid_within_eps_percent=("valid_within", lambda v: 100 * v.mean()),
+        query_ms=("seconds", lambda v: 1e3 * v.mean())).reset_index()
+    valid = table[table["valid_within"]].groupby(keys, sort=False)["over_optimum"].mean().rename("length_over_optimum")
+    summary = summary.merge(valid.reset_index(), on=keys, how="left")
+    planners = built[["map", "planner", "seconds_build", "bytes", "nodes", "edges"]]
+    summary = summary.merge(planners, on=["map", "planner"])
+    grid = summary[summary["planner"] == "grid 0.05 m"].set_index("map")
+    summary["grid5_query_over_this"] = summary["map"].map(grid["query_ms"]) / summary["query_ms"]
+    summary["grid5_bytes_over_this"] = summary["map"].map(grid["bytes"]) / summary["bytes"]
+    return pd.DataFrame(summary)

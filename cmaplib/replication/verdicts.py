@@ -449,6 +449,34 @@ def _exploration_rows(rows: _Rows, table: pd.DataFrame, spacing: pd.DataFrame | 
                  causes, why)
 
 
+def _planning_rows(rows: _Rows, table: pd.DataFrame) -> None:
+    """Beyond the paper's figures: its planning claims, on the maps of ``planning`` (the default planner's rows)."""
+    ours = table[table["planner"].str.startswith("map + discs")]
+    text, verdicts = {}, {}
+    for alpha, at in ((PAPER_ALPHA, "paper"), (ALPHA_EPS, "eps")):
+        maps = ours[np.isclose(ours["alpha"], alpha)]
+        if not len(maps):
+            text[at], verdicts[at] = ("not measured", "not measured"), ("not measured", "not measured")
+            continue
+        valid, over = maps["valid_within_eps_percent"].min(), maps["length_over_optimum"].max()
+        faster, smaller = maps["grid5_query_over_this"].min(), maps["grid5_bytes_over_this"].min()
+        text[at] = (f"valid (within eps) {valid:.0f}-{maps['valid_within_eps_percent'].max():.0f}% of paths, length "
+                    f"<= {over:.3f} x the optimum, on maps of {maps['coverage_percent'].min():.0f}-"
+                    f"{maps['coverage_percent'].max():.0f}% coverage",
+                    f"A* on the 5 cm grid over ours: query time {faster:.1f}-{maps['grid5_query_over_this'].max():.1f}"
+                    f" x, bytes {smaller:.1f}-{maps['grid5_bytes_over_this'].max():.1f} x (the map and its graph)")
+        verdicts[at] = (_verdict(valid >= 99 and over <= 1.02), _verdict(faster >= 1 and smaller >= 1))
+    why = ("paths through the map's gaps (coverage below 100%) and cut corners leave the true free space: the "
+           "planner takes the map's primitives, and the discs behind them, for all the constraints")
+    rows.add("planning_facilitated", text["paper"][0], text["eps"][0], "planning", verdicts["paper"][0],
+             verdicts["eps"][0], [("density", float("nan"))], why,
+             explains="differs" if "differs" in (verdicts["paper"][0], verdicts["eps"][0]) else None)
+    rows.add("planning_less_computation", text["paper"][1], text["eps"][1], "planning", verdicts["paper"][1],
+             verdicts["eps"][1], [("not explained", float("nan"))],
+             "a query connects the start and the goal to every node they see: shapely tests each segment",
+             explains="differs" if "differs" in (verdicts["paper"][1], verdicts["eps"][1]) else None)
+
+
 def summary_table(tables_dir) -> pd.DataFrame:
     """Every number the paper states beside ours, with both verdicts and the measured causes.
 
@@ -506,6 +534,9 @@ def summary_table(tables_dir) -> pd.DataFrame:
     exploration = load("exploration")
     if exploration is not None:  # beyond the paper: its "future work" controller
         _exploration_rows(rows, exploration, load("exploration_spacing"))
+    planning = load("planning")
+    if planning is not None:  # beyond the paper's figures: its motivation
+        _planning_rows(rows, planning)
     return pd.DataFrame(rows.rows, columns=SUMMARY_COLUMNS)
 
 

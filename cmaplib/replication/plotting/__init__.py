@@ -38,6 +38,7 @@ from .study_figures import (
     gap_anatomy_figure,
     memory_figure,
     passages_figure,
+    planning_figure,
     real_building_figure,
     step_figure,
 )
@@ -48,5 +49,6 @@ __all__ = ["KIND_COLOURS", "METRIC_LABELS", "plot_constraints", "plot_gap_anatom
            "environment_figure", "false_joining_figure", "map_study_figure", "operation_sets_figure",
            "primitive_sets_figure", "seam_figure", "three_dof_curves_figure", "three_dof_map_figure",
            "wall_following_figure", "exploration_figure", "exploration_map_figure", "gap_anatomy_figure",
+           "planning_figure",
            "memory_figure", "passages_figure", "real_building_figure", "step_figure", "View3D", "polygon_mesh",
            "surface_view"]

@@ -12,7 +12,7 @@ import numpy as np
 from .drawing import plot_gap_anatomy, plot_map, plot_path, plot_points, plot_polygons, plot_world
 
 __all__ = ["memory_figure", "exploration_figure", "exploration_map_figure", "gap_anatomy_figure",
-           "real_building_figure", "passages_figure", "step_figure"]
+           "real_building_figure", "passages_figure", "step_figure", "planning_figure"]
 
 #: The controllers' colours in the exploration figures.
 CONTROLLER_COLOURS = {"random": "tab:blue", "wall": "tab:green", "explore": "tab:red"}
@@ -150,4 +150,24 @@ def step_figure(space, model, points, record):
     else:
         plot_map(space, model, ax, title, points=points)
     ax.plot(*points[-1, :2], "r*", markersize=14)
+    return fig
+
+
+#: Colours of the planners' paths in the planning figure.
+PLANNER_COLOURS = {"map": "tab:red", "map + discs": "tab:purple", "grid": "tab:green", "optimum": "black"}
+
+
+def planning_figure(examples, shown=("map (gap 0 m)", "map + discs (gap 0 m)", "grid 0.05 m", "optimum")):
+    """One panel per map: the world, the identified map and the paths of one start / goal pair by each planner."""
+    fig, axes = plt.subplots(len(examples), 1, figsize=(12, 7 * len(examples)), squeeze=False)
+    for ax, (label, (run, model, paths)) in zip(axes[:, 0], examples.items()):
+        plot_map(run.space(), model, ax, label)
+        for name in shown:
+            path = paths.get(name)
+            if path is not None:
+                colour = PLANNER_COLOURS[name.split(" (")[0].split(" 0")[0]]
+                ax.plot(*path.points.T, color=colour, linewidth=2.2 if name == "optimum" else 1.6,
+                        linestyle="--" if name == "optimum" else "-", label=f"{name}: {path.length:.2f} m")
+        ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
     return fig
