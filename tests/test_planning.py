@@ -176,3 +176,22 @@ def test_the_baselines_a_grid_and_the_optimum_on_a_room_with_a_baffle():
         assert by_hand < path.length < slack * by_hand and path_is_valid(path, space, tolerance=resolution)
         assert grid.nbytes == grid.passable.size
     assert GridPlanner(space, 0.1).plan(start, (5.0, 1.0)) is None  # (inside the grown wall)
+
+
+def test_the_planning_study_measures_every_planner_against_the_optimum(tmp_path):
+    from cmaplib.replication.experiment import RunSettings
+    from cmaplib.replication.planning_study import study, summarize
+
+    run = RunSettings("fig1_office", points=800, seed=1, contact_model="exact", alpha=0.01)
+    per_pair, built, examples = study([run], 12, 0, tmp_path)
+    assert set(per_pair["planner"]) == {"map (gap 0 m)", "map + discs (gap 0 m)", "grid 0.1 m", "grid 0.05 m",
+                                        "optimum"}
+    assert per_pair["exists"].all()  # (the pairs are drawn in one connected part of the free space)
+    valid = per_pair[per_pair["valid"]]
+    assert (valid["length"] >= valid["optimum_length"] - 1e-6).all()  # (nothing valid beats the optimum)
+    optimum = per_pair[per_pair["planner"] == "optimum"]
+    assert optimum["valid"].all() and (optimum["depth"] == 0).all()
+    summary = summarize(per_pair, built)
+    grid = summary[summary["planner"] == "grid 0.05 m"].iloc[0]
+    assert grid["grid5_query_over_this"] == 1.0 and grid["bytes"] == int(np.ceil(9.0 / 0.05) * np.ceil(6.0 / 0.05))
+    assert list(examples) == ["fig1_office, random, alpha 0.01"]
