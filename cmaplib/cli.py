@@ -1,4 +1,4 @@
-"""The ``cmap`` command line: simulate streams, identify maps, save, evaluate and export them.
+"""The ``cmap`` command line: simulate streams, identify maps, save, evaluate, export and plan on them.
 
     cmap simulate ENV --points N --seed S [--controller random|wall|explore] [--robot-radius R]
                       [--contact-model M] [--dof 2|3] --out FILE.csv
@@ -8,7 +8,8 @@
                       [--map-out MAP.geojson [--with-points]] [--continue MAP.geojson] [--plot FILE.png|svg]
     cmap evaluate ENV MAP.geojson [--json] [--plot FILE.png|svg]
     cmap export MAP.geojson --map-server OUT.yaml --resolution R
-    cmap plan MAP.geojson --from X Y --to X Y [--clearance C] [--gap D] [--out PATH.geojson] [--plot FILE]
+    cmap plan MAP.geojson --from X Y --to X Y [--clearance C] [--gap D] [--no-discs] [--out PATH.geojson]
+              [--plot FILE]
 
 ``--refine`` (beyond the paper) refines the model at the end, keeping Eq. (4)
 (:mod:`cmaplib.method.refine`); ``--refine K`` every K points too, keeping the
@@ -155,6 +156,8 @@ def build_parser() -> argparse.ArgumentParser:
                          "(default: the map's eps)")
     planner.add_argument("--gap", type=float, default=0.0, metavar="D",
                          help="ends of primitives nearer than D count as joined [m] (0: none)")
+    planner.add_argument("--no-discs", action="store_true",
+                         help="do not block the robot's disc behind each constraint (the primitives alone)")
     planner.add_argument("--out", default=None, metavar="PATH.geojson", help="write the path as a GeoJSON LineString")
     planner.add_argument("--plot", default=None, metavar="FILE.png|svg", help="draw the map and the path")
     planner.add_argument("--json", action="store_true", help="print one JSON object")
@@ -381,7 +384,7 @@ def _plan(args) -> int:
     if args.plot:
         _check_plot_path(args.plot)
     started = time.perf_counter()
-    planner = planner_for(saved, args.clearance, args.gap)
+    planner = planner_for(saved, args.clearance, args.gap, implied=not args.no_discs)
     built = time.perf_counter() - started
     path = planner.plan(args.start, args.goal)
     seconds = time.perf_counter() - started - built
