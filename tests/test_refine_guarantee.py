@@ -65,19 +65,19 @@ def _unguarded(alpha, every, stream):
 
 
 def test_the_guard_keeps_the_end_schedule_where_the_periodic_one_ends_above_the_greedy():
-    # round_hall seed 1, exact contacts, 3000 points: refined every 500 points the model ends above the
+    # round_hall, exact contacts, seed 0, 1000 points: refined every 250 points the model ends above the
     # greedy's (the refinements change what the greedy does with the points after them)
-    stream = _stream(load_world("round_hall"), 1, 3000, "exact")  # (the committed world, as the study's run)
+    stream = _stream(load_world("round_hall"), 0, 1000, "exact")  # (the committed world, as the study's run)
     greedy = ConstraintIdentifier().fit(stream.points, stream.directions, stream.paths)
-    periodic = _unguarded(0.002, 500, stream)
+    periodic = _unguarded(0.002, 250, stream)
     assert periodic.f_err_ > greedy.f_err_  # (what the guard is for)
     end = ConstraintIdentifier(refine="end").fit(stream.points, stream.directions, stream.paths)
-    guarded = ConstraintIdentifier(refine=500).fit(stream.points, stream.directions, stream.paths)
+    guarded = ConstraintIdentifier(refine=250).fit(stream.points, stream.directions, stream.paths)
     assert guarded.schedule_ == "end" and end.schedule_ == "end"
     assert _model_bytes(guarded) == _model_bytes(end) and guarded.f_err_ <= greedy.f_err_
     # the same guard in a study's run, and its row says which schedule was kept
-    rows, identifier, _ = run_identification(RunSettings("round_hall", points=3000, seed=1, contact_model="exact",
-                                                         refine=500))
+    rows, identifier, _ = run_identification(RunSettings("round_hall", points=1000, seed=0, contact_model="exact",
+                                                         refine=250))
     assert rows[-1]["schedule"] == "end" and rows[-1]["f_err"] == guarded.model_.f_err
 
 
