@@ -195,3 +195,67 @@ def test_the_planning_study_measures_every_planner_against_the_optimum(tmp_path)
     grid = summary[summary["planner"] == "grid 0.05 m"].iloc[0]
     assert grid["grid5_query_over_this"] == 1.0 and grid["bytes"] == int(np.ceil(9.0 / 0.05) * np.ceil(6.0 / 0.05))
     assert list(examples) == ["fig1_office, random, alpha 0.01"]
+
+
+def _random_walls(seed, count=40):
+    rng = np.random.default_rng(seed)
+    walls = []
+    for _ in range(count):
+        a = rng.uniform(0.0, 20.0, 2)
+        b = a + rng.normal(0.0, 2.0, 2)
+        walls.append(_wall(a, b, toward=rng.normal(size=2)))
+    return walls
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_crossing_grid_agrees_with_shapely(seed):
+    # the planner's compiled tests against shapely's on the same zone: segments between points outside it,
+    # points anywhere (random, so that no segment touches an edge within rounding)
+    from cmaplib.planning.crossing import EdgeGrid
+
+    zone = shapely.union_all(shapely.buffer([w.geometry for w in _random_walls(seed)], 0.3, quad_segs=4))
+    grid = EdgeGrid(zone)
+    rng = np.random.default_rng(seed + 10)
+    points = rng.uniform(-2.0, 22.0, (4000, 2))
+    assert np.array_equal(grid.inside(points), shapely.intersects_xy(zone, *points.T))
+    outside = points[~shapely.intersects_xy(zone, *points.T)]
+    a, b = outside[:1000], outside[1000:2000]
+    lines = shapely.linestrings(np.stack([a, b], axis=1))
+    expected = shapely.intersects(zone, lines)
+    assert 0.2 < expected.mean() < 0.999 and np.array_equal(grid.blocked(a, b), expected)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_compiled_search_finds_scipys_shortest_path(seed):
+    # the oracle: scipy's Dijkstra on the same graph with both ends joined to every node they see
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from cmaplib.planning.search import tangent
+
+    planner = VisibilityPlanner(_random_walls(seed, 90), 0.01)
+    nodes, edges, k = planner.nodes, planner.edges, len(planner.nodes)
+    rng = np.random.default_rng(seed)
+    compared = 0
+    for _ in range(80):
+        ends = rng.uniform(0.0, 20.0, (2, 2))
+        if not planner._clear_points(ends).all() or planner._clear_segments(ends[:1], ends[1:])[0]:
+            continue
+        rows, cols = [edges[:, 0]], [edges[:, 1]]
+        for index, point in enumerate(ends):
+            near = [i for i in range(k) if tangent(nodes, planner._corners, i, *point)]
+            near = np.array(near, dtype=int)[planner._clear_segments(np.tile(point, (len(near), 1)), nodes[near])]
+            rows.append(np.full(len(near), k + index))
+            cols.append(near)
+        rows, cols = np.concatenate(rows), np.concatenate(cols)
+        every = np.concatenate([nodes, ends])
+        graph = coo_matrix((np.hypot(*(every[rows] - every[cols]).T), (rows, cols)), shape=(k + 2, k + 2))
+        expected = dijkstra(graph.tocsr(), directed=False, indices=k)[k + 1]
+        path = planner.plan(*ends)
+        if not np.isfinite(expected):
+            assert path is None
+        else:
+            assert path.length == pytest.approx(expected, rel=1e-12)
+            assert np.array_equal(path.points[0], ends[0]) and np.array_equal(path.points[-1], ends[1])
+            compared += 1
+    assert compared >= 20

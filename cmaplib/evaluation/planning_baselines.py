@@ -22,6 +22,7 @@ import numpy as np
 import shapely
 
 from ..planning import PlannedPath, VisibilityPlanner
+from ..planning.visibility import ring_vertices
 from ..sim.explore.grid_search import grid_path
 
 __all__ = ["GridPlanner", "optimum_planner", "path_is_valid", "path_depth", "OPTIMUM_CLEARANCE", "DEPTH_SAMPLES"]
@@ -75,10 +76,7 @@ class GridPlanner:
 
 def optimum_planner(space, clearance: float = OPTIMUM_CLEARANCE) -> VisibilityPlanner:
     """The visibility graph of the true free region's boundary rings (the exact optimum, ``clearance`` off)."""
-    rings = []
-    for polygon in getattr(space.free, "geoms", [space.free]):
-        rings += [np.asarray(polygon.exterior.coords)] + [np.asarray(r.coords) for r in polygon.interiors]
-    return VisibilityPlanner(rings, clearance)
+    return VisibilityPlanner(ring_vertices(space.free), clearance)
 
 
 def path_is_valid(path: PlannedPath, space, tolerance: float = 1e-9) -> bool:

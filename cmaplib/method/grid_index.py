@@ -29,7 +29,7 @@ import numpy as np
 from ..compiled import COMPILED, kernel
 from .primitives.kernels import segment_distance
 
-__all__ = ["GridIndex", "CELL_SIZE"]
+__all__ = ["GridIndex", "CELL_SIZE", "segment_crossing", "segments_meet"]
 
 #: Side of a grid cell [m]: about the distance to the third-closest primitive in the paper's worlds.
 CELL_SIZE = 1.0
@@ -284,19 +284,34 @@ def _orientation_sign(ax, ay, bx, by, cx, cy):
 
 
 @kernel
+def segment_crossing(ax, ay, bx, by, cx, cy, dx, dy):
+    """Whether the segments a-b and c-d meet: 1 certainly (a proper crossing), 0 certainly not, -1 not certain."""
+    a, b = _orientation_sign(cx, cy, dx, dy, ax, ay), _orientation_sign(cx, cy, dx, dy, bx, by)
+    c, d = _orientation_sign(ax, ay, bx, by, cx, cy), _orientation_sign(ax, ay, bx, by, dx, dy)
+    if (a != 0 and a == b) or (c != 0 and c == d):
+        return 0  # both ends strictly on one side of the other segment
+    if a != 0 and b != 0 and c != 0 and d != 0:
+        return 1  # each segment's ends strictly on both sides of the other: a proper crossing
+    return -1
+
+
+@kernel
+def segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
+    """Whether the segments a-b and c-d may meet: :func:`segment_crossing` not certainly 0 (a touch counts)."""
+    return segment_crossing(ax, ay, bx, by, cx, cy, dx, dy) != 0
+
+
+@kernel
 def _path_crosses_segment(path, segment):
     """Whether the polyline meets the segment: 1 certainly, 0 certainly not, -1 not certain."""
-    p0, p1, p2, p3 = segment[0], segment[1], segment[2], segment[3]
     certain = True
     for s in range(path.shape[0] - 1):
-        ax, ay, bx, by = path[s, 0], path[s, 1], path[s + 1, 0], path[s + 1, 1]
-        a, b = _orientation_sign(p0, p1, p2, p3, ax, ay), _orientation_sign(p0, p1, p2, p3, bx, by)
-        c, d = _orientation_sign(ax, ay, bx, by, p0, p1), _orientation_sign(ax, ay, bx, by, p2, p3)
-        if (a != 0 and a == b) or (c != 0 and c == d):
-            continue  # both ends strictly on one side of the other segment
-        if a != 0 and b != 0 and c != 0 and d != 0:
-            return 1  # each segment's ends strictly on both sides of the other: a proper crossing
-        certain = False
+        status = segment_crossing(path[s, 0], path[s, 1], path[s + 1, 0], path[s + 1, 1],
+                                  segment[0], segment[1], segment[2], segment[3])
+        if status == 1:
+            return 1
+        if status == -1:
+            certain = False
     return 0 if certain else -1
 
 

@@ -43,6 +43,10 @@ __all__ = ["ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE
 #: The constructor's parameters, in its order (``ConstraintIdentifier.get_params``).
 _PARAMETERS = ("alpha", "beta", "eps", "primitives", "operations", "record", "tie_tolerance", "forced_split",
                "period", "scoring", "neighbours", "refine")
+#: What an identifier holds of the stream it integrated (set by ``_reset``, changed by each point): what
+#: ``finish`` takes from the greedy run beside a periodic refinement when it keeps that one's model.
+_STREAM_STATE = ("_scorer", "_state", "_paths", "_settled", "_refined_at", "n_points_", "n_forced_splits_",
+                 "n_refined_")
 
 #: Points between two refinements of the studies' periodic schedule (``refine=REFINE_EVERY``,
 #: :mod:`cmaplib.method.refine`).
@@ -227,10 +231,9 @@ class ConstraintIdentifier:
         greedy, self._greedy = self._greedy, None
         self.schedule_ = f"every {self._refine_every}" if self._refine_every else "end"
         if greedy is not None and greedy.finish().f_err_ < self.f_err_:
-            # its model, counts and paths; this run's parameters and record
-            kept = {name: getattr(self, name) for name in ("refine", "record", "history_", "_refine_every")}
-            self.__dict__.update(greedy.__dict__)
-            self.__dict__.update(kept)
+            for name in _STREAM_STATE:  # (its model and what it knows of the stream; this run's settings, record)
+                setattr(self, name, getattr(greedy, name))
+            self.schedule_ = greedy.schedule_
         return self
 
     def get_params(self) -> dict:

@@ -15,11 +15,12 @@ more than the clearance) off them: two beyond each end of a primitive
 (outward along it, one to each side), two at each bend of its polyline (one
 to each side, on the bisector), four around a single point. An edge joins
 two nodes when the segment between them keeps the clearance off every
-primitive (it misses the barriers grown by a little more than the
-clearance, one prepared shapely geometry) and touches each node's corner
-(the reduced visibility graph: only such edges lie on shortest paths); the
-start and the goal join the nodes they see, and each other. Dijkstra's search (scipy) finds the
-shortest path. Polylines of arcs and cubics are taken within a quarter of
+primitive (it crosses no edge of the barriers grown by a little more than
+the clearance, filed in a grid: :mod:`cmaplib.planning.crossing`) and touches
+each node's corner (the reduced visibility graph: only such edges lie on
+shortest paths). A query joins one end to the nodes it sees and searches
+from it (A*, :mod:`cmaplib.planning.search`, compiled; scipy's Dijkstra is
+its oracle in the tests) to the first node the other end sees. Polylines of arcs and cubics are taken within a quarter of
 the clearance of the curve, so that the nodes on their bends approximate
 the tangent points and the path hugs a curve within that.
 
@@ -35,12 +36,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from ..errors import InputError
+from .crossing import EdgeGrid
+from .search import candidate_count, shortest_path, visible_edges
 
-__all__ = ["PlannedPath", "VisibilityPlanner", "barrier_lines", "primitive_polylines", "MARGIN_FACTOR"]
+__all__ = ["PlannedPath", "VisibilityPlanner", "barrier_lines", "ring_vertices", "MARGIN_FACTOR"]
 
 #: The nodes' offset from the primitives over the clearance (and the curves' polyline tolerance).
 MARGIN_FACTOR = 1.1
@@ -50,16 +51,6 @@ CURVE_TOLERANCE = 0.25
 LEAST_TURN = 1e-6
 #: Segments per quarter circle of the grown barriers' round caps (each grown to keep its chords outside).
 ZONE_QUAD_SEGMENTS = 4
-#: Nodes whose pairs are formed at a time (memory: about PAIR_BLOCK x nodes pairs).
-PAIR_BLOCK = 256
-
-
-def _pairs_from(first: int, count: int) -> tuple[np.ndarray, np.ndarray]:
-    """The pairs (i, j), i < j, of ``count`` nodes with i in [first, first + PAIR_BLOCK)."""
-    rows = np.arange(first, min(first + PAIR_BLOCK, count))
-    a = np.repeat(rows, count - rows - 1)
-    b = np.concatenate([np.arange(i + 1, count) for i in rows] or [np.empty(0, dtype=np.int64)])
-    return a, b.astype(np.int64)
 
 
 @dataclass(frozen=True)
@@ -72,14 +63,6 @@ class PlannedPath:
     @property
     def geometry(self) -> shapely.LineString:
         return shapely.linestrings(self.points)
-
-
-def primitive_polylines(primitives, tolerance: float) -> list[np.ndarray]:
-    """Each primitive's vertices along it: a line's two ends, an arc's or a cubic's polyline within ``tolerance``.
-
-    One row for a single point.
-    """
-    return [_polyline(primitive, tolerance) for primitive in primitives]
 
 
 def barrier_lines(polylines, gap: float = 0.0) -> list:
@@ -117,14 +100,9 @@ def _polyline(primitive, tolerance: float) -> np.ndarray:
     return np.asarray(primitive.polyline(tolerance), dtype=float)
 
 
-def _rings(region) -> list[np.ndarray]:
-    """The boundary rings of a polygon or a multipolygon, as vertex arrays."""
-    rings = []
-    for polygon in getattr(region, "geoms", [region]):
-        if polygon.is_empty or polygon.geom_type != "Polygon":
-            continue
-        rings += [np.asarray(polygon.exterior.coords)] + [np.asarray(r.coords) for r in polygon.interiors]
-    return rings
+def ring_vertices(region) -> list[np.ndarray]:
+    """The boundary rings of a (multi)polygon, each as its closed array of vertices (k, 2)."""
+    return [np.asarray(ring.coords) for ring in shapely.get_rings(shapely.get_parts(region))]
 
 
 def _corner_nodes(vertices: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
@@ -164,20 +142,6 @@ def _corner_nodes(vertices: np.ndarray, margin: float) -> tuple[np.ndarray, np.n
     return np.asarray(nodes, dtype=float).reshape(-1, 2), np.asarray(corners, dtype=float).reshape(-1, 3, 2)
 
 
-def _tangent(nodes: np.ndarray, corners: np.ndarray, targets: np.ndarray) -> np.ndarray:
-    """Whether each segment from a node to its target leaves the node's corner on one side (a tangent there).
-
-    The reduced visibility graph: a shortest path bends at a corner only
-    along a line that touches it, with the corner's vertex and its two
-    neighbours all on one side (or on the line); other edges are never on it.
-    """
-    direction = targets - nodes
-    relative = corners - nodes[:, None, :]
-    cross = direction[:, None, 0] * relative[:, :, 1] - direction[:, None, 1] * relative[:, :, 0]
-    scale = 1e-12 * np.maximum(np.abs(direction).sum(axis=1), 1.0)[:, None]
-    return np.all(cross >= -scale, axis=1) | np.all(cross <= scale, axis=1)
-
-
 class VisibilityPlanner:
     """Shortest paths for the robot's centre that keep ``clearance`` off every primitive of a map.
 
@@ -203,7 +167,9 @@ class VisibilityPlanner:
     edges : ndarray, shape (e, 2) of int32
         The node pairs that see each other and touch both corners (i < j).
     nbytes : int
-        The planner's structure in memory: nodes, edges and their lengths.
+        What a query reads, in memory: the nodes and their corners (float64),
+        the graph (compressed rows of both directions of each edge, int32) and
+        the crossing test's grid of the zone's edges (:class:`cmaplib.planning.crossing.EdgeGrid`).
     """
 
     def __init__(self, primitives, clearance: float, gap: float = 0.0, blocked=None):
@@ -216,57 +182,58 @@ class VisibilityPlanner:
         margin = MARGIN_FACTOR * self.clearance + tolerance
         polylines = [np.asarray(p, dtype=float).reshape(-1, 2) if isinstance(p, np.ndarray) else _polyline(p, tolerance)
                      for p in primitives]
-        self._barriers = barrier_lines(polylines, self.gap)
+        barriers = barrier_lines(polylines, self.gap)
         # where a path may not go: the barriers grown by the clearance, as polygons whose every chord lies
-        # outside the true round caps (so a path that avoids them keeps the clearance), prepared for the tests
+        # outside the true round caps (so a path that avoids them keeps the clearance), its edges filed for the tests
         grown = self.clearance / np.cos(np.pi / (4 * ZONE_QUAD_SEGMENTS))
-        zones = list(shapely.buffer(self._barriers, grown, quad_segs=ZONE_QUAD_SEGMENTS))
+        zones = list(shapely.buffer(barriers, grown, quad_segs=ZONE_QUAD_SEGMENTS))
         if blocked is not None and not blocked.is_empty:
             zones.append(shapely.buffer(blocked, grown, quad_segs=ZONE_QUAD_SEGMENTS))
-            polylines = polylines + _rings(blocked)
-        self._zone = shapely.union_all(zones) if zones else shapely.Polygon()
-        shapely.prepare(self._zone)
+            polylines = polylines + ring_vertices(blocked)
+        self._zone = EdgeGrid(shapely.union_all(zones) if zones else shapely.Polygon())
         corners = [_corner_nodes(vertices, margin) for vertices in polylines]
         nodes = np.concatenate([c[0] for c in corners] or [np.empty((0, 2))])
         anchors = np.concatenate([c[1] for c in corners] or [np.empty((0, 3, 2))])
         clear = self._clear_points(nodes)
-        self.nodes, self._corners = nodes[clear], anchors[clear]
-        self.edges, self._lengths = self._visible_pairs()
+        self.nodes, self._corners = np.ascontiguousarray(nodes[clear]), np.ascontiguousarray(anchors[clear])
+        self._graph = self._visible_graph()
+
+    @property
+    def edges(self) -> np.ndarray:
+        indptr, indices = self._graph
+        rows = np.repeat(np.arange(len(self.nodes)), np.diff(indptr))
+        keep = rows < indices
+        return np.c_[rows[keep], indices[keep]].astype(np.int32)
 
     @property
     def nbytes(self) -> int:
-        return int(self.nodes.nbytes + self.edges.nbytes + self._lengths.nbytes)
+        return int(self.nodes.nbytes + self._corners.nbytes + sum(a.nbytes for a in self._graph) + self._zone.nbytes)
 
     def _clear_points(self, points: np.ndarray) -> np.ndarray:
         """Which points lie farther than the clearance from every primitive."""
-        if not len(points) or self._zone.is_empty:
-            return np.ones(len(points), dtype=bool)
-        return ~shapely.intersects(self._zone, shapely.points(points))
+        return ~self._zone.inside(points)
 
     def _clear_segments(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """Which segments keep farther than the clearance from every primitive."""
-        if not len(starts) or self._zone.is_empty:
-            return np.ones(len(starts), dtype=bool)
-        return ~shapely.intersects(self._zone, shapely.linestrings(np.stack([starts, ends], axis=1)))
+        """Which segments keep farther than the clearance from every primitive (both ends outside the zone)."""
+        return ~self._zone.blocked(starts, ends)
 
-    def _visible_pairs(self):
-        """The node pairs tangent at both ends (:func:`_tangent`) that keep the clearance, and their lengths."""
-        nodes, corners, found = self.nodes, self._corners, []
-        for first in range(0, len(nodes), PAIR_BLOCK):
-            a, b = _pairs_from(first, len(nodes))
-            if not len(a):
-                continue
-            tangent = _tangent(nodes[a], corners[a], nodes[b]) & _tangent(nodes[b], corners[b], nodes[a])
-            a, b = a[tangent], b[tangent]
-            clear = self._clear_segments(nodes[a], nodes[b])
-            found.append(np.c_[a[clear], b[clear]])
-        # (stored small: node indices as int32, lengths as float32 for the search; a path's length is
-        # measured again from its vertices in float64)
-        pairs = np.concatenate(found or [np.empty((0, 2), dtype=np.int64)]).astype(np.int32)
-        return pairs, np.hypot(*(nodes[pairs[:, 1]] - nodes[pairs[:, 0]]).T).astype(np.float32)
+    def _visible_graph(self) -> tuple[np.ndarray, np.ndarray]:
+        """The node pairs tangent at both ends whose segment keeps the clearance, as compressed rows.
+
+        Both directions of each edge (a node's neighbours are ``indices[indptr[i]:indptr[i + 1]]``), int32;
+        the search measures each edge's length from its nodes.
+        """
+        a, b = visible_edges(self.nodes, self._corners, *self._zone.grid())
+        rows, cols = np.r_[a, b], np.r_[b, a]
+        order = np.lexsort((cols, rows))
+        indptr = np.searchsorted(rows[order], np.arange(len(self.nodes) + 1)).astype(np.int32)
+        return indptr, cols[order].astype(np.int32)
 
     def plan(self, start, goal) -> PlannedPath | None:
         """The shortest path from ``start`` to ``goal`` through the graph; None when the graph has none.
+
+        The end with fewer nodes tangent to it joins every one it sees; A* from it
+        (:func:`cmaplib.planning.search.shortest_path`) stops at the first node the other end sees.
 
         Raises
         ------
@@ -282,23 +249,12 @@ class VisibilityPlanner:
                                  f"lies within the clearance ({self.clearance:g} m) of a constraint of the map")
         if self._clear_segments(ends[:1], ends[1:])[0]:
             return PlannedPath(ends, float(np.hypot(*(ends[1] - ends[0]))))
-        k = len(self.nodes)
-        rows, cols, weights = [self.edges[:, 0]], [self.edges[:, 1]], [self._lengths.astype(float)]
-        for index, point in enumerate(ends):  # the start is node k, the goal node k + 1
-            tangent = np.flatnonzero(_tangent(self.nodes, self._corners, np.repeat(point[None], k, axis=0)))
-            seen = tangent[self._clear_segments(np.repeat(point[None], len(tangent), axis=0), self.nodes[tangent])]
-            rows.append(np.full(len(seen), k + index))
-            cols.append(seen)
-            weights.append(np.hypot(*(self.nodes[seen] - point).T))
-        graph = coo_matrix((np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
-                           shape=(k + 2, k + 2)).tocsr()
-        distances, predecessors = dijkstra(graph, directed=False, indices=k, return_predecessors=True)
-        if not np.isfinite(distances[k + 1]):
+        backward = candidate_count(self.nodes, self._corners, ends[1]) < candidate_count(self.nodes, self._corners,
+                                                                                          ends[0])
+        source, target = ends[::-1] if backward else ends
+        order = shortest_path(self.nodes, self._corners, *self._graph, *source, *target, *self._zone.grid())
+        if not len(order):
             return None
-        order, at = [], k + 1
-        while at != k:
-            order.append(at)
-            at = predecessors[at]
-        order.append(k)
-        points = np.concatenate([self.nodes, ends])[order[::-1]]
+        points = np.concatenate([[source], self.nodes[order], [target]])
+        points = points[::-1] if backward else points
         return PlannedPath(points, float(np.sum(np.hypot(*np.diff(points, axis=0).T))))

@@ -89,11 +89,7 @@ def planning_rows(planners: dict, pairs: np.ndarray, space) -> list[dict]:
         best = optimum.plan(start, goal)
         for name, planner in planners.items():
             started = time.perf_counter()
-            try:
-                path = planner.plan(start, goal)
-                refused = False
-            except InputError:  # (a start or goal within the clearance of a primitive of the map)
-                path, refused = None, True
+            path, refused = _refusable_plan(planner, start, goal)
             seconds = time.perf_counter() - started
             rows.append({"planner": name, "pair": k, "exists": best is not None, "found": path is not None,
                          "refused": refused, "valid": bool(path is not None and path_is_valid(path, space)),
@@ -131,15 +127,16 @@ def study(runs, pairs: int, seed: int, cache_dir, clearance: float | None = None
         per_pair += [{**label, **row} for row in planning_rows(planners, queries, space)]
         built += [{**label, **row} for row in planner_rows]
         start, goal = queries[0]
-        examples[label["map"]] = (run, model, {name: _quiet_plan(p, start, goal) for name, p in planners.items()})
+        examples[label["map"]] = (run, model, {name: _refusable_plan(p, start, goal)[0] for name, p in planners.items()})
     return pd.DataFrame(per_pair), pd.DataFrame(built), examples
 
 
-def _quiet_plan(planner, start, goal):
+def _refusable_plan(planner, start, goal):
+    """The planner's path (or None), and whether it refused the query (a start or goal within its clearance)."""
     try:
-        return planner.plan(start, goal)
+        return planner.plan(start, goal), False
     except InputError:
-        return None
+        return None, True
 
 
 def summarize(per_pair, built, tolerance: float = 0.01):
