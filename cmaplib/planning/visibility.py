@@ -20,9 +20,10 @@ the clearance, filed in a grid: :mod:`cmaplib.planning.crossing`) and touches
 each node's corner (the reduced visibility graph: only such edges lie on
 shortest paths). A query joins one end to the nodes it sees and searches
 from it (A*, :mod:`cmaplib.planning.search`, compiled; scipy's Dijkstra is
-its oracle in the tests) to the first node the other end sees. Polylines of arcs and cubics are taken within a quarter of
-the clearance of the curve, so that the nodes on their bends approximate
-the tangent points and the path hugs a curve within that.
+its oracle in the tests) to the first node the other end sees. Polylines
+of arcs and cubics are taken within a quarter of the clearance of the
+curve, so that the nodes on their bends approximate the tangent points and
+the path hugs a curve within that.
 
 What the planner assumes: the map's primitives are all the constraints. A
 gap between two primitives (a map below 100% coverage) is free to it

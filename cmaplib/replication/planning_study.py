@@ -127,7 +127,8 @@ def study(runs, pairs: int, seed: int, cache_dir, clearance: float | None = None
         per_pair += [{**label, **row} for row in planning_rows(planners, queries, space)]
         built += [{**label, **row} for row in planner_rows]
         start, goal = queries[0]
-        examples[label["map"]] = (run, model, {name: _refusable_plan(p, start, goal)[0] for name, p in planners.items()})
+        paths = {name: _refusable_plan(planner, start, goal)[0] for name, planner in planners.items()}
+        examples[label["map"]] = (run, model, paths)
     return pd.DataFrame(per_pair), pd.DataFrame(built), examples
 
 
