@@ -25,7 +25,8 @@ from ..planning import PlannedPath, VisibilityPlanner
 from ..planning.visibility import ring_vertices
 from ..sim.explore.grid_search import grid_path
 
-__all__ = ["GridPlanner", "optimum_planner", "path_is_valid", "path_depth", "OPTIMUM_CLEARANCE", "DEPTH_SAMPLES"]
+__all__ = ["GridPlanner", "FreeSpace", "optimum_planner", "path_is_valid", "path_depth", "OPTIMUM_CLEARANCE",
+           "DEPTH_SAMPLES"]
 
 #: Points along a path at which :func:`path_depth` measures how far it is outside the free space.
 DEPTH_SAMPLES = 1000
@@ -79,17 +80,38 @@ def optimum_planner(space, clearance: float = OPTIMUM_CLEARANCE) -> VisibilityPl
     return VisibilityPlanner(ring_vertices(space.free), clearance)
 
 
+class FreeSpace:
+    """The tests of a path against the true free configuration space (``space.free``), prepared once.
+
+    :meth:`is_valid`: the path lies in it, within ``tolerance``; :meth:`depth`:
+    how far the path goes into the configuration-space obstacle [m] (0 inside
+    the free space), the largest distance to ``space.free`` of ``DEPTH_SAMPLES``
+    points evenly along it and of its vertices (only those outside it are
+    measured).
+    """
+
+    def __init__(self, space, tolerance: float = 1e-9):
+        self.free = space.free
+        self.grown = space.free.buffer(tolerance)
+        shapely.prepare(self.free)
+        shapely.prepare(self.grown)
+
+    def is_valid(self, path: PlannedPath) -> bool:
+        return bool(self.grown.contains(path.geometry))
+
+    def depth(self, path: PlannedPath) -> float:
+        line = path.geometry
+        samples = np.vstack([shapely.get_coordinates(shapely.line_interpolate_point(
+            line, np.linspace(0.0, line.length, DEPTH_SAMPLES))), path.points])
+        outside = samples[~shapely.intersects_xy(self.free, *samples.T)]
+        return float(np.max(shapely.distance(self.free, shapely.points(outside)))) if len(outside) else 0.0
+
+
 def path_is_valid(path: PlannedPath, space, tolerance: float = 1e-9) -> bool:
     """Whether the path lies in the true free configuration space (``space.free``, within ``tolerance``)."""
-    return bool(space.free.buffer(tolerance).contains(path.geometry))
+    return FreeSpace(space, tolerance).is_valid(path)
 
 
 def path_depth(path: PlannedPath, space) -> float:
-    """How far the path goes into the true configuration-space obstacle [m] (0 inside the free space).
-
-    The largest distance to ``space.free`` of ``DEPTH_SAMPLES`` points evenly along it and its vertices.
-    """
-    line = path.geometry
-    samples = shapely.line_interpolate_point(line, np.linspace(0.0, line.length, DEPTH_SAMPLES))
-    vertices = shapely.points(path.points)
-    return float(max(np.max(shapely.distance(space.free, samples)), np.max(shapely.distance(space.free, vertices))))
+    """How far the path goes into the true configuration-space obstacle [m] (:meth:`FreeSpace.depth`)."""
+    return FreeSpace(space).depth(path)

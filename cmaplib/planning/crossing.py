@@ -32,35 +32,37 @@ MAX_CELLS = 1 << 22
 
 
 @kernel
-def _column_span(ax, ay, bx, by, ix, x0, cell):
-    """The least and the largest y of the segment a-b inside column ``ix`` (its x in [x0 + ix cell, + cell])."""
+def _columns(ax, bx, x0, cell, nx):
+    """The first and the last column the segment a-b passes through, widened by rounding, clipped to the grid."""
+    slack = 1e-9 * (1.0 + abs(ax) + abs(bx))
+    return (max(math.floor((min(ax, bx) - slack - x0) / cell), 0),
+            min(math.floor((max(ax, bx) + slack - x0) / cell), nx - 1))
+
+
+@kernel
+def _column_rows(ax, ay, bx, by, ix, x0, y0, cell, ny):
+    """The first and the last row of the segment a-b's part inside column ``ix``, widened by rounding, clipped.
+
+    (The walk of the forced split's index, :func:`cmaplib.method.grid_index._keys_along_path`.)
+    """
     if ax == bx:
-        return min(ay, by), max(ay, by)
-    t0 = min(max((x0 + ix * cell - ax) / (bx - ax), 0.0), 1.0)
-    t1 = min(max((x0 + (ix + 1) * cell - ax) / (bx - ax), 0.0), 1.0)
-    y0, y1 = ay + t0 * (by - ay), ay + t1 * (by - ay)
-    return min(y0, y1), max(y0, y1)
+        low, high = min(ay, by), max(ay, by)
+    else:
+        t0 = min(max((x0 + ix * cell - ax) / (bx - ax), 0.0), 1.0)
+        t1 = min(max((x0 + (ix + 1) * cell - ax) / (bx - ax), 0.0), 1.0)
+        low, high = min(ay + t0 * (by - ay), ay + t1 * (by - ay)), max(ay + t0 * (by - ay), ay + t1 * (by - ay))
+    slack = 1e-9 * (1.0 + abs(low) + abs(high))
+    return max(math.floor((low - slack - y0) / cell), 0), min(math.floor((high + slack - y0) / cell), ny - 1)
 
 
 @kernel
 def _cells_of(ax, ay, bx, by, x0, y0, cell, nx, ny, out):
-    """The cells (row-major ids) the segment a-b passes through, widened by rounding, into ``out``; how many.
-
-    ``out`` has room for :func:`scratch_size` cells.
-
-    Column by column, the rows of the segment's part in it (the walk of the
-    forced split's index, :func:`cmaplib.method.grid_index._keys_along_path`),
-    clipped to the grid.
-    """
-    slack = 1e-9 * (1.0 + abs(ax) + abs(bx))
+    """The cells (row-major ids) the segment a-b passes through, into ``out`` (room for :func:`scratch_size`)."""
     n = 0
-    first = max(math.floor((min(ax, bx) - slack - x0) / cell), 0)
-    last = min(math.floor((max(ax, bx) + slack - x0) / cell), nx - 1)
+    first, last = _columns(ax, bx, x0, cell, nx)
     for ix in range(first, last + 1):
-        low, high = _column_span(ax, ay, bx, by, ix, x0, cell)
-        y_slack = 1e-9 * (1.0 + abs(low) + abs(high))
-        for iy in range(max(math.floor((low - y_slack - y0) / cell), 0),
-                        min(math.floor((high + y_slack - y0) / cell), ny - 1) + 1):
+        bottom, top = _column_rows(ax, ay, bx, by, ix, x0, y0, cell, ny)
+        for iy in range(bottom, top + 1):
             out[n] = iy * nx + ix
             n += 1
     return n
@@ -94,25 +96,34 @@ def _file_edges(edges, x0, y0, cell, nx, ny):
 
 
 @kernel
-def segment_blocked(ax, ay, bx, by, edges, starts, items, x0, y0, cell, nx, ny, scratch):
-    """Whether the segment a-b meets an edge filed in the cells along it (``scratch``: room for those cells)."""
-    n = _cells_of(ax, ay, bx, by, x0, y0, cell, nx, ny, scratch)
-    for i in range(n):
-        c = scratch[i]
-        for k in range(starts[c], starts[c + 1]):
-            e = items[k]
-            if segments_meet(ax, ay, bx, by, edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]):
-                return True
+def segment_blocked(ax, ay, bx, by, edges, starts, items, x0, y0, cell, nx, ny):
+    """Whether the segment a-b meets an edge filed in the cells along it.
+
+    The cells are walked from a toward b (column by column, each column's
+    rows in the segment's direction, as :func:`_cells_of` widens them), and
+    the walk stops at the first edge met: a blocked segment costs the cells
+    up to its first obstacle.
+    """
+    first, last = _columns(ax, bx, x0, cell, nx)
+    for c in range(max(last - first + 1, 0)):
+        ix = first + c if ax <= bx else last - c
+        bottom, top = _column_rows(ax, ay, bx, by, ix, x0, y0, cell, ny)
+        for r in range(max(top - bottom + 1, 0)):
+            iy = bottom + r if ay <= by else top - r
+            cell_id = iy * nx + ix
+            for k in range(starts[cell_id], starts[cell_id + 1]):
+                e = items[k]
+                if segments_meet(ax, ay, bx, by, edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]):
+                    return True
     return False
 
 
 @kernel
 def _blocked(segments, edges, starts, items, x0, y0, cell, nx, ny, blocked):
     """For each segment (rows ax, ay, bx, by): :func:`segment_blocked`."""
-    scratch = np.empty(scratch_size(nx, ny), dtype=np.int64)
     for q in range(segments.shape[0]):
         blocked[q] = segment_blocked(segments[q, 0], segments[q, 1], segments[q, 2], segments[q, 3], edges, starts,
-                                     items, x0, y0, cell, nx, ny, scratch)
+                                     items, x0, y0, cell, nx, ny)
 
 
 @kernel

@@ -6,10 +6,11 @@ neighbours all lie on one side of it (or on it): only such segments lie on a
 shortest path, which bends around a corner with the constraint inside the
 turn. The graph keeps the node pairs tangent at both ends whose segment is
 clear (:mod:`cmaplib.planning.crossing`); a query joins the start to the
-nodes tangent to it and clear, and A* (the straight distance to the goal, a
-consistent heuristic) settles nodes in order of the shortest path's length
-through them: the first settled node whose segment to the goal is tangent
-there and clear ends the shortest path (every later one is no shorter).
+nodes tangent to it (each segment tested when the search comes to it), and
+A* (the straight distance to the goal, a consistent heuristic) settles nodes
+in order of the shortest path's length through them: the first settled node
+whose segment to the goal is tangent there and clear ends the shortest path
+(every later one is no shorter).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import math
 import numpy as np
 
 from ..compiled import kernel
-from .crossing import scratch_size, segment_blocked
+from .crossing import segment_blocked
 
 __all__ = ["tangent", "visible_edges", "shortest_path"]
 
@@ -48,7 +49,6 @@ def tangent(nodes, corners, i, tx, ty):
 @kernel
 def visible_edges(nodes, corners, edges, starts, items, x0, y0, cell, nx, ny):
     """The node pairs (i < j) tangent at both ends whose segment is clear: arrays of i and of j."""
-    scratch = np.empty(scratch_size(nx, ny), dtype=np.int64)
     found = np.empty((max(4 * nodes.shape[0], 16), 2), dtype=np.int64)
     n = 0
     for i in range(nodes.shape[0]):
@@ -57,7 +57,7 @@ def visible_edges(nodes, corners, edges, starts, items, x0, y0, cell, nx, ny):
                     and tangent(nodes, corners, j, nodes[i, 0], nodes[i, 1])):
                 continue
             if segment_blocked(nodes[i, 0], nodes[i, 1], nodes[j, 0], nodes[j, 1], edges, starts, items, x0, y0,
-                               cell, nx, ny, scratch):
+                               cell, nx, ny):
                 continue
             if n == found.shape[0]:
                 grown = np.empty((2 * n, 2), dtype=np.int64)
@@ -82,31 +82,35 @@ def shortest_path(nodes, corners, indptr, indices, sx, sy, tx, ty, edges, starts
                   nx, ny):
     """The nodes of the shortest path from (sx, sy) to (tx, ty), the start's end first; empty when none.
 
-    The start joins every node tangent to it whose segment is clear; A* with
-    the straight distance to (tx, ty) settles nodes until one sees it (its
-    segment tangent at the node and clear).
+    A* with the straight distance to (tx, ty): the start's segments to the
+    nodes tangent to it enter the queue untested, and each is tested when it
+    comes first (a blocked one is dropped: the node may still be reached
+    through others); the nodes are settled until one sees (tx, ty), its
+    segment tangent at the node and clear. Ties in the queue's order fall
+    to the smaller length so far, then the smaller node.
     """
     k = nodes.shape[0]
-    scratch = np.empty(scratch_size(nx, ny), dtype=np.int64)
     best = np.full(k, np.inf)
     parent = np.full(k, -1, dtype=np.int64)
     done = np.zeros(k, dtype=np.bool_)
-    heap = [(0.0, 0.0, np.int64(-1))]
+    heap = [(0.0, 0.0, np.int64(-1), False)]
     heap.pop()
-    for i in range(k):
-        if tangent(nodes, corners, i, sx, sy) and not segment_blocked(sx, sy, nodes[i, 0], nodes[i, 1], edges,
-                                                                       starts, items, x0, y0, cell, nx, ny, scratch):
+    for i in range(k):  # (each straight from the start, tested when it comes first: lazily)
+        if tangent(nodes, corners, i, sx, sy):
             g = math.hypot(nodes[i, 0] - sx, nodes[i, 1] - sy)
-            best[i] = g
-            heapq.heappush(heap, (g + math.hypot(nodes[i, 0] - tx, nodes[i, 1] - ty), g, np.int64(i)))
+            heapq.heappush(heap, (g + math.hypot(nodes[i, 0] - tx, nodes[i, 1] - ty), g, np.int64(i), True))
     reached = -1
     while len(heap):
-        _, g, i = heapq.heappop(heap)
+        _, g, i, straight = heapq.heappop(heap)
         if done[i]:
             continue
+        if straight:
+            if segment_blocked(sx, sy, nodes[i, 0], nodes[i, 1], edges, starts, items, x0, y0, cell, nx, ny):
+                continue
+            best[i], parent[i] = g, -1
         done[i] = True
         if tangent(nodes, corners, i, tx, ty) and not segment_blocked(nodes[i, 0], nodes[i, 1], tx, ty, edges, starts,
-                                                                       items, x0, y0, cell, nx, ny, scratch):
+                                                                       items, x0, y0, cell, nx, ny):
             reached = i
             break
         for e in range(indptr[i], indptr[i + 1]):
@@ -116,7 +120,8 @@ def shortest_path(nodes, corners, indptr, indices, sx, sy, tx, ty, edges, starts
             through = g + math.hypot(nodes[j, 0] - nodes[i, 0], nodes[j, 1] - nodes[i, 1])
             if through < best[j]:
                 best[j], parent[j] = through, i
-                heapq.heappush(heap, (through + math.hypot(nodes[j, 0] - tx, nodes[j, 1] - ty), through, np.int64(j)))
+                heapq.heappush(heap, (through + math.hypot(nodes[j, 0] - tx, nodes[j, 1] - ty), through, np.int64(j),
+                                      False))
     if reached < 0:
         return np.empty(0, dtype=np.int64)
     count, i = 1, reached

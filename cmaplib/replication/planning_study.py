@@ -13,12 +13,13 @@ time to build each planner and its memory. The notebook ``planning`` runs it.
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import shapely
 
 from ..errors import InputError
-from ..evaluation.planning_baselines import GridPlanner, optimum_planner, path_depth, path_is_valid
+from ..evaluation.planning_baselines import FreeSpace, GridPlanner, optimum_planner
 from ..planning import planner_for
 
 __all__ = ["query_pairs", "build_planners", "planning_rows", "INSET"]
@@ -83,7 +84,7 @@ def build_planners(model, space, clearance: float, gaps=(0.0,), resolutions=(0.1
 
 def planning_rows(planners: dict, pairs: np.ndarray, space) -> list[dict]:
     """One row per planner and pair: found, valid, length, the optimum's length, seconds."""
-    optimum = planners["optimum"]
+    optimum, free = planners["optimum"], FreeSpace(space)
     rows = []
     for k, (start, goal) in enumerate(pairs):
         best = optimum.plan(start, goal)
@@ -92,8 +93,8 @@ def planning_rows(planners: dict, pairs: np.ndarray, space) -> list[dict]:
             path, refused = _refusable_plan(planner, start, goal)
             seconds = time.perf_counter() - started
             rows.append({"planner": name, "pair": k, "exists": best is not None, "found": path is not None,
-                         "refused": refused, "valid": bool(path is not None and path_is_valid(path, space)),
-                         "depth": np.nan if path is None else path_depth(path, space),
+                         "refused": refused, "valid": path is not None and free.is_valid(path),
+                         "depth": np.nan if path is None else free.depth(path),
                          "length": np.nan if path is None else path.length,
                          "optimum_length": np.nan if best is None else best.length, "seconds": seconds})
     return rows
@@ -117,7 +118,8 @@ def study(runs, pairs: int, seed: int, cache_dir, clearance: float | None = None
     for run in runs:
         rows, model, _ = run_result(run, cache_dir)
         space = run.space()
-        label = {"map": f"{run.environment}, {run.controller}, alpha {run.alpha:g}",
+        world = Path(str(run.environment)).stem  # (a map file by its name)
+        label = {"map": f"{world}, {run.controller}, alpha {run.alpha:g}",
                  "environment": run.environment, "controller": run.controller, "alpha": run.alpha,
                  "contact_model": run.contact_model, "points": rows[-1]["points"],
                  "coverage_percent": rows[-1]["coverage_percent"], "primitives": rows[-1]["primitives"]}

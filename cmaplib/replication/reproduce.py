@@ -92,7 +92,7 @@ QUICK_PARAMETERS = {
     "gap_anatomy": {"environments": ["aaai1994"], "contact_models": ["exact"], "counts": [250, 500, 1000],
                     "ceiling_counts": [500, 1000, 2000], "seeds": [0]},
     "memory": {"scales": [0.5, 1.0], "points_per_metre": 2.0},
-    "planning": {"environments": {"aaai1994": 1000}, "explore_points": 800, "pairs": 20},
+    "planning": {"environments": {"aaai1994": 1000}, "explore_points": 800, "pairs": 20, "building": None},
     "interactive": {"points": 60},
     "summary": {},
 }

@@ -473,7 +473,8 @@ def _planning_rows(rows: _Rows, table: pd.DataFrame) -> None:
              explains="differs" if "differs" in (verdicts["paper"][0], verdicts["eps"][0]) else None)
     rows.add("planning_less_computation", text["paper"][1], text["eps"][1], "planning", verdicts["paper"][1],
              verdicts["eps"][1], [("not explained", float("nan"))],
-             "a query connects the start and the goal to every node they see: shapely tests each segment",
+             "the map with its graph and its crossing test's grid of edges outweighs the 5 cm grid where the map "
+             "holds many primitives (the paper's alpha on random contacts; Willow's map, planning.csv)",
              explains="differs" if "differs" in (verdicts["paper"][1], verdicts["eps"][1]) else None)
 
 
