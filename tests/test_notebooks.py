@@ -207,7 +207,7 @@ def test_summary_table(quick):
 
     t = table(quick, "summary").fillna("")
     assert list(t.columns) == SUMMARY_COLUMNS
-    verdicts = {"reproduced", "differs", "not measured"}
+    verdicts = {"reproduced", "differs", "not measured", "not comparable"}
     assert set(t["verdict_paper_alpha"]) <= verdicts and set(t["verdict_alpha_eps"]) <= verdicts
     assert len(t) >= 25
     assert t.loc[t["paper says"].str.contains("3.23e11"), "verdict_paper_alpha"].item() == "reproduced"

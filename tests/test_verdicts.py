@@ -200,3 +200,17 @@ def test_a_3d_row_at_alpha_eps_carries_its_own_cause(tmp_path):
     # 95 - 29.3 is the density's; the optimiser is not blamed (greedy f_err below the ground truth's)
     assert row["cause"] == "density" and row["why"].startswith("density +65.7 points")
     assert "45 false joins at 500 points" in row["why"]
+
+
+def test_the_coverage_samples_rest_on_a_spacing_the_paper_does_not_give(tmp_path):
+    # 595 samples over 345.7 m of constraints would be one every 0.581 m: not comparable, with that number
+    tables = tmp_path / "tables"
+    tables.mkdir()
+    pd.DataFrame([{"environment": "aaai1994", "constraint_length_m": 345.7, "coverage_samples": 691},
+                  {"environment": "nmah", "constraint_length_m": 348.4, "coverage_samples": 695}]
+                 ).to_csv(tables / "environments.csv", index=False)
+    rows = summary_table(tables).set_index("paper says")
+    row = rows.loc["595 coverage samples"]
+    assert (row["verdict_paper_alpha"], row["verdict_alpha_eps"], row["cause"]) == ("not comparable",) * 2 + ("",)
+    assert "ours is 0.50 m" in row["why"] and "one every 0.58 m" in row["why"]
+    assert "one every 0.68 m" in rows.loc["509 coverage samples", "why"]  # (348.4 / 509)

@@ -68,6 +68,10 @@ SUMMARY_COLUMNS = ["where", "paper says", "paper", "ours (paper's alpha)", "ours
                    "verdict_paper_alpha", "verdict_alpha_eps", "cause", "why"]
 
 
+#: The verdict of a row whose number rests on something the paper does not state (its own number beside).
+NOT_COMPARABLE = "not comparable"
+
+
 def _verdict(ok) -> str:
     return "reproduced" if ok else "differs"
 
@@ -506,14 +510,12 @@ def summary_table(tables_dir) -> pd.DataFrame:
     if environments is not None:
         for key, name in [("aaai_samples", "aaai1994"), ("nmah_samples", "nmah")]:
             row = environments[environments["environment"] == name].iloc[0]
-            spacing = float(row["constraint_length_m"]) / float(row["coverage_samples"])
-            samples = int(row["coverage_samples"])
-            rows.add(key, samples, samples, "environments", "differs", "differs",
-                     [("reconstruction", float(row["coverage_samples"] - PAPER[key]["value"]))],
-                     f"our {name} has {row['constraint_length_m']:.1f} m of constraints, "
-                     f"sampled every {spacing:.2f} m; "
-                     f"the paper's {PAPER[key]['value']} at that spacing would be "
-                     f"{PAPER[key]['value'] * spacing:.1f} m", " samples")
+            length, samples = float(row["constraint_length_m"]), int(row["coverage_samples"])
+            spacing, matching = length / samples, length / PAPER[key]["value"]  # (the paper gives no spacing)
+            rows.add(key, samples, samples, "environments", NOT_COMPARABLE, NOT_COMPARABLE, (),
+                     f"the paper does not give its samples' spacing; ours is {spacing:.2f} m along our {name}'s "
+                     f"{length:.1f} m of constraints, and {PAPER[key]['value']} samples would "
+                     f"mean one every {matching:.2f} m")
     for environment, notebook in [("aaai1994", "fig03_aaai_map"), ("nmah", "fig04_museum_map")]:
         table = load(notebook)
         if table is not None:
