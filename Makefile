@@ -1,13 +1,14 @@
 # cmaplib: the two commands that set everything up on a fresh machine.
 #   make test       create .venv if needed, install, lint (ruff), run the test suite
-#   make reproduce  create .venv if needed, install, run every notebook into results/
+#   make reproduce  create .venv if needed, install, run every notebook into results/ and build the report
+#   make docs       rebuild the report (results/report/) from the executed notebooks and tables in results/
 
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: all venv test test-fast lint bench reproduce clean
+.PHONY: all venv test test-fast lint bench reproduce docs clean
 
 all: test
 
@@ -43,6 +44,9 @@ bench: $(STAMP)
 reproduce: $(STAMP)
 	$(BIN)/python -m ipykernel install --sys-prefix --name cmaplib --display-name "Python (cmaplib)" > /dev/null
 	CMAPLIB_BATCH=1 $(BIN)/python -m cmaplib.replication.reproduce $(if $(QUICK),--quick)
+
+docs: $(STAMP)
+	$(BIN)/python -m cmaplib.replication.report results
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache

@@ -21,6 +21,9 @@ dependencies:
   - ipywidgets>=8.1,<9
   - papermill>=2.6,<3
   - nbconvert>=7.16,<8
+  - sphinx>=9.0,<10
+  - myst-nb>=1.4,<2
+  - sphinx-book-theme>=1.4,<2
   - plotly>=7.1,<8
   - dask>=2024.1,<2027
   - distributed>=2024.1,<2027

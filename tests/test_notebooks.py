@@ -48,14 +48,16 @@ def test_sources_have_no_outputs_and_literal_parameters():
 
 
 def test_one_map_study_runs_as_both_of_the_papers_maps():
-    # Figs. 3 and 4 are one parameterised notebook; its defaults are Fig. 3's
+    # Figs. 3 and 4 are one parameterised notebook; its defaults are Fig. 3's (its name the world's by default)
     assert notebook_source("fig03_aaai_map")[0] == notebook_source("fig04_museum_map")[0] == "map_study"
     assert notebook_source("fig04_museum_map")[1] == {"name": "fig04_museum_map", "environment": "nmah", "points": 3500}
     assert notebook_source("summary") == ("summary", {})
     book = json.loads((NOTEBOOK_DIR / "map_study.ipynb").read_text())
     tagged = next(c for c in book["cells"] if "parameters" in c.get("metadata", {}).get("tags", []))
     defaults = {t.id: ast.literal_eval(s.value) for s in ast.parse("".join(tagged["source"])).body for t in s.targets}
-    assert {k: defaults[k] for k in notebook_source("fig03_aaai_map")[1]} == notebook_source("fig03_aaai_map")[1]
+    own = notebook_source("fig03_aaai_map")[1]
+    assert {k: defaults[k] for k in own if k != "name"} == {k: v for k, v in own.items() if k != "name"}
+    assert defaults["name"] is None  # (map_study_aaai1994: the tables named after what ran)
 
 
 def test_every_notebook_executed_and_reported(quick):
@@ -73,7 +75,38 @@ def test_every_notebook_executed_and_reported(quick):
     for name in NOTEBOOKS:
         assert f'href="{name}.html"' in index
         assert (quick / "report" / f"{name}.html").stat().st_size > 10_000
-    assert "Generated from commit" in index
+    assert "from commit <code" in index and (quick / "commit.txt").read_text().strip()[:7] in index
+
+
+def test_the_report_is_a_site_whose_front_page_counts_are_the_summarys_and_whose_links_resolve(quick):
+    import html as html_module
+    from urllib.parse import unquote, urlparse
+
+    from cmaplib.replication.report import verdict_counts
+
+    site = quick / "report"
+    summary = pd.read_csv(quick / "tables" / "summary.csv")
+    index = html_module.unescape(re.sub(r"<[^>]+>", "", (site / "index.html").read_text()))
+    phrases = {"verdict_paper_alpha": "At the paper's alpha: ", "verdict_alpha_eps": "At alpha = eps: "}
+    for column, phrase in phrases.items():
+        counts = verdict_counts(summary)[column]
+        sentence = index[index.index(phrase) + len(phrase):].split(".")[0]
+        assert sentence == ", ".join(f"{n} {v}" for v, n in counts.items() if n)
+    assert f"states {len(summary)} numbers" in index
+    for page in ["api", "results", "decisions", *NOTEBOOKS]:
+        assert (site / f"{page}.html").exists(), page
+    api = (site / "api.html").read_text()
+    assert 'id="cmaplib.method.identify.ConstraintIdentifier"' in api  # (the docstrings, rendered)
+    broken = []
+    for page in site.glob("*.html"):
+        text = re.sub(r"<script.*?</script>", "", page.read_text(), flags=re.S)  # (plotly's inline code)
+        for target in re.findall(r'(?:href|src)="([^"#?]+)[^"]*"', text):
+            parsed = urlparse(target)
+            if parsed.scheme or target.startswith("//") or target.startswith("mailto:"):
+                continue
+            if not (page.parent / unquote(parsed.path)).exists():
+                broken.append((page.name, target))
+    assert not broken, broken[:10]
 
 
 def test_environment_table(quick):

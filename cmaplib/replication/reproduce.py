@@ -28,7 +28,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .report import build_report, render_notebook
+from .report import build_report, record_commit
 from .sweep import WORKERS_VARIABLE
 
 __all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME"]
@@ -168,6 +168,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
     ensure_kernel()
     out_dir = Path(out_dir).resolve()
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
+    record_commit(out_dir)  # (the report names it: make docs rebuilds the site from these results later)
     os.environ.setdefault("CMAPLIB_BATCH", "1")
     jobs = default_jobs() if jobs is None else max(1, int(jobs))
     if jobs > 1:  # a notebook per core: each sweep on one process (sweep.default_workers), unless set
@@ -210,7 +211,6 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             failed.set()  # (raised by future.result() below; no further notebook starts)
             raise
         log(f"reproduce: {name}.ipynb done in {time.perf_counter() - started:.0f} s")
-        render_notebook(out_dir, name)  # (its page now, while the next notebook runs beside)
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         order = schedule(selected, out_dir, NOTEBOOK_DIR.parent / "results")
@@ -221,8 +221,8 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             execute(name)
     if failed.is_set():
         return 1
-    build_report(out_dir, names)  # every executed notebook in out_dir, also those of earlier runs
-    log(f"reproduce: report at {out_dir / 'report' / 'index.html'}")
+    build_report(out_dir, [n for n in names if (out_dir / "notebooks" / f"{n}.ipynb").exists()], log=log)
+    # (every executed notebook in out_dir, also those of earlier runs)
     return 0
 
 
