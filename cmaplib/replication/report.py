@@ -84,6 +84,8 @@ autodoc_member_order = "bysource"
 suppress_warnings = ["myst.header", "myst.xref_missing", "misc.highlighting_failure", "mystnb.unknown_mime_type"]
 exclude_patterns = ["_build"]
 smartquotes = False
+html_copy_source = False
+html_show_sourcelink = False
 '''
 
 
@@ -303,7 +305,7 @@ def build_report(out_dir, names=None, log=print) -> Path:
         book = _notebook_copy(executed[name], notebook_preface(summary, name))
         titles[name] = _title(book, name)
         (source / f"{name}.ipynb").write_text(json.dumps(book))
-        found = sorted(p.name for p in (out_dir / "figures").glob(f"{name}*.png"))
+        found = sorted(p.name for p in (out_dir / "figures").glob(f"{name}*.png"))[:1]  # (its thumbnail)
         for file in found:
             shutil.copy2(out_dir / "figures" / file, source / "_static" / "figures" / file)
         if found:
