@@ -7,7 +7,11 @@ from pathlib import Path
 
 from ..atomic import atomic_write_text
 
-__all__ = ["save_table", "save_figure", "tables_dir", "figures_dir", "in_notebook"]
+__all__ = ["save_table", "save_figure", "tables_dir", "figures_dir", "in_notebook", "for_readers", "READER_OPTIONS"]
+
+#: How a notebook shows its tables to a reader (pandas' display options; the CSV keeps every digit and column).
+READER_OPTIONS = {"display.precision": 3, "display.max_columns": 14, "display.max_rows": 40,
+                  "display.max_colwidth": 80}
 
 
 def tables_dir(out_dir) -> Path:
@@ -24,10 +28,26 @@ def figures_dir(out_dir) -> Path:
     return path
 
 
+def for_readers() -> None:
+    """Show tables as a reader needs them (:data:`READER_OPTIONS`): 3 decimals, at most 14 columns and 40 rows."""
+    import pandas as pd
+
+    for option, value in READER_OPTIONS.items():
+        pd.set_option(option, value)
+
+
 def save_table(table, out_dir, name: str, float_format: str | None = None) -> Path:
-    """Write ``table`` (a DataFrame) to ``out_dir/tables/name.csv`` atomically."""
+    """Write ``table`` (a DataFrame) to ``out_dir/tables/name.csv`` atomically; in a notebook, link it.
+
+    The link, ``../tables/name.csv``, holds from the executed notebook
+    (``out_dir/notebooks``) and from its page in the report (``out_dir/report``).
+    """
     path = tables_dir(out_dir) / f"{name}.csv"
     atomic_write_text(path, table.to_csv(index=False, float_format=float_format))
+    if in_notebook():
+        from IPython.display import HTML, display
+
+        display(HTML(f'<p>The whole table, every column and digit: <a href="../tables/{name}.csv">{name}.csv</a></p>'))
     return path
 
 
