@@ -151,6 +151,18 @@ def _title(notebook: dict, fallback: str) -> str:
     return fallback
 
 
+def _retitle(notebook: dict, title: str) -> None:
+    """Replace the first heading of the notebook's first markdown cell that has one by ``# title``."""
+    for cell in notebook.get("cells", []):
+        if cell.get("cell_type") == "markdown":
+            lines = "".join(cell.get("source", "")).splitlines()
+            for i, line in enumerate(lines):
+                if line.startswith("#"):
+                    lines[i] = f"# {title}"
+                    cell["source"] = "\n".join(lines)
+                    return
+
+
 def front_page(summary, notebooks: dict, figures: dict, commit: str) -> str:
     """The site's front page (MyST markdown): the replication article's abstract, results and figures.
 
@@ -300,18 +312,20 @@ def build_report(out_dir, names=None, log=print) -> Path:
     names = [n for n in (names or executed) if n in executed]
     summary_path = out_dir / "tables" / "summary.csv"
     summary = pd.read_csv(summary_path).fillna("") if summary_path.exists() else None
-    titles, figures = {}, {}
-    for name in names:
-        book = _notebook_copy(executed[name], notebook_preface(summary, name))
-        titles[name] = _title(book, name)
+    books = {name: _notebook_copy(executed[name], notebook_preface(summary, name)) for name in names}
+    titles = {name: _title(book, name) for name, book in books.items()}
+    repeated = [t for t in titles.values() if list(titles.values()).count(t) > 1]  # (map_study, run as two)
+    figures = {}
+    for name, book in books.items():
+        if titles[name] in repeated:  # (its page's heading, and so its place in the sidebar, names the run)
+            titles[name] = f"{titles[name]} ({name})"
+            _retitle(book, titles[name])
         (source / f"{name}.ipynb").write_text(json.dumps(book))
         found = sorted(p.name for p in (out_dir / "figures").glob(f"{name}*.png"))[:1]  # (its thumbnail)
         for file in found:
             shutil.copy2(out_dir / "figures" / file, source / "_static" / "figures" / file)
         if found:
             figures[name] = found
-    repeated = [t for t in titles.values() if list(titles.values()).count(t) > 1]  # (map_study, run as two)
-    titles = {name: f"{title} ({name})" if title in repeated else title for name, title in titles.items()}
     for page in DOC_PAGES:
         (source / f"{page}.md").write_text(_site_links((ROOT / "docs" / f"{page}.md").read_text()))
     (source / "api.md").write_text(_api_page())
