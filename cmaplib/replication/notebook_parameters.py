@@ -2,8 +2,7 @@
 
 Each notebook calls :func:`check_parameters` right after its ``parameters``
 cell (and papermill's injected one). The kinds come from the defaults
-themselves, read with papermill's own reader of that cell
-(:func:`papermill.inspect_notebook`): a number, a string, a boolean, a list
+themselves, the literals of that cell: a number, a string, a boolean, a list
 or a dict of what the default holds. ``papermill -p seeds "[0, 1]"`` passes
 the *string* ``"[0, 1]"``: a string that parses (YAML, as ``-y`` reads it)
 as the expected kind is taken as that value; anything else is refused with
@@ -15,6 +14,7 @@ of them, ``alphas`` of ``alpha``) are checked against its ranges too.
 from __future__ import annotations
 
 import ast
+import json
 from pathlib import Path
 
 import numpy as np
@@ -32,19 +32,23 @@ NOTEBOOK_DIR = Path(__file__).resolve().parents[2] / "notebooks"
 def notebook_defaults(notebook: str) -> dict:
     """The parameters of ``notebook`` (a name in ``notebooks/``) and their defaults, from its ``parameters`` cell.
 
-    A default that is not a literal (an expression) is left out: its kind is not known.
+    The cell's assignments of literals, read as papermill reads them (``ast``; papermill's own reader,
+    ``papermill.inspect_notebook``, gives the same names and costs the kernel an import of papermill,
+    seconds, for it). A default that is not a literal (an expression) is left out: its kind is not known.
     """
-    import papermill
-
     path = NOTEBOOK_DIR / f"{notebook}.ipynb"
     if not path.exists():
         raise InputError(str(path), "notebook", notebook, "no such notebook in notebooks/")
+    cells = json.loads(path.read_text())["cells"]
+    tagged = [c for c in cells if "parameters" in c.get("metadata", {}).get("tags", [])]
     defaults = {}
-    for name, parameter in papermill.inspect_notebook(str(path)).items():
-        try:
-            defaults[name] = ast.literal_eval(parameter["default"])
-        except (ValueError, SyntaxError):
-            continue
+    for statement in ast.parse("".join(tagged[0]["source"]) if tagged else "").body:
+        if isinstance(statement, ast.Assign) and len(statement.targets) == 1 and \
+                isinstance(statement.targets[0], ast.Name):
+            try:
+                defaults[statement.targets[0].id] = ast.literal_eval(statement.value)
+            except ValueError:
+                continue
     return defaults
 
 
