@@ -71,14 +71,12 @@ def test_every_papermill_command_of_the_docs_runs_at_quick_sizes(command, tmp_pa
     notebook = Path(words[1]).stem
     given, k = {}, 3
     while k < len(words):
-        if words[k] in ("-p", "-y"):
-            value = words[k + 2] if words[k] == "-p" else None
-            if words[k] == "-p":
-                given[words[k + 1]] = value
-                k += 3
-            else:
-                given.update(yaml.safe_load(words[k + 1]))
-                k += 2
+        if words[k] == "-p":
+            given[words[k + 1]] = words[k + 2]
+            k += 3
+        elif words[k] == "-y":
+            given.update(yaml.safe_load(words[k + 1]))
+            k += 2
         else:
             k += 1
     ensure_kernel()  # (the docs' -k cmaplib: make reproduce registers it)

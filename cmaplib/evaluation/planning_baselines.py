@@ -22,13 +22,13 @@ import numpy as np
 import shapely
 
 from ..planning import PlannedPath, VisibilityPlanner
-from ..planning.visibility import ring_vertices
+from ..planning.crossing import ring_vertices
 from ..sim.explore.grid_search import grid_path
 
-__all__ = ["GridPlanner", "FreeSpace", "optimum_planner", "path_is_valid", "path_depth", "OPTIMUM_CLEARANCE",
+__all__ = ["GridPlanner", "FreeSpace", "optimum_planner", "path_is_valid", "OPTIMUM_CLEARANCE",
            "DEPTH_SAMPLES"]
 
-#: Points along a path at which :func:`path_depth` measures how far it is outside the free space.
+#: Points along a path at which :meth:`FreeSpace.depth` measures how far it is outside the free space.
 DEPTH_SAMPLES = 1000
 #: How far the optimum keeps off the true constraints [m]: its length is the optimum's to about this per corner.
 OPTIMUM_CLEARANCE = 1e-3
@@ -110,8 +110,3 @@ class FreeSpace:
 def path_is_valid(path: PlannedPath, space, tolerance: float = 1e-9) -> bool:
     """Whether the path lies in the true free configuration space (``space.free``, within ``tolerance``)."""
     return FreeSpace(space, tolerance).is_valid(path)
-
-
-def path_depth(path: PlannedPath, space) -> float:
-    """How far the path goes into the true configuration-space obstacle [m] (:meth:`FreeSpace.depth`)."""
-    return FreeSpace(space).depth(path)

@@ -23,12 +23,17 @@ import shapely
 from ..compiled import kernel
 from ..method.grid_index import segments_meet
 
-__all__ = ["EdgeGrid", "segment_blocked", "scratch_size", "CELLS_PER_EDGE"]
+__all__ = ["EdgeGrid", "ring_vertices", "segment_blocked", "scratch_size", "CELLS_PER_EDGE"]
 
 #: About how many cells per boundary edge (the cells' side follows from it and the region's extent).
 CELLS_PER_EDGE = 2.0
 #: At most this many cells (a region of few long edges over a large extent).
 MAX_CELLS = 1 << 22
+
+
+def ring_vertices(region) -> list[np.ndarray]:
+    """The boundary rings of a (multi)polygon, each as its closed array of vertices (k, 2)."""
+    return [np.asarray(ring.coords) for ring in shapely.get_rings(shapely.get_parts(region))]
 
 
 @kernel
@@ -173,8 +178,7 @@ class EdgeGrid:
     """
 
     def __init__(self, region):
-        rings = [np.asarray(r.coords) for r in shapely.get_rings(shapely.get_parts(region))] if not region.is_empty \
-            else []
+        rings = ring_vertices(region) if not region.is_empty else []
         self.edges = np.ascontiguousarray(np.concatenate([np.c_[r[:-1], r[1:]] for r in rings] or
                                                          [np.empty((0, 4))]), dtype=np.float64)
         if len(self.edges):
@@ -196,9 +200,6 @@ class EdgeGrid:
 
     def grid(self) -> tuple:
         """What the compiled tests take: the edges, the cells' lists, the origin, the cell's side, the columns, rows."""
-        return self._grid()
-
-    def _grid(self):
         return (self.edges, self._starts, self._items, *self.origin, self.cell, self.shape[1], self.shape[0])
 
     def blocked(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
@@ -206,7 +207,7 @@ class EdgeGrid:
         segments = np.ascontiguousarray(np.c_[np.broadcast_to(starts, np.shape(ends)), ends], dtype=np.float64)
         out = np.zeros(len(segments), dtype=np.bool_)
         if len(segments) and len(self.edges):
-            _blocked(segments, *self._grid(), out)
+            _blocked(segments, *self.grid(), out)
         return out
 
     def inside(self, points: np.ndarray) -> np.ndarray:
@@ -214,5 +215,5 @@ class EdgeGrid:
         points = np.ascontiguousarray(np.reshape(points, (-1, 2)), dtype=np.float64)
         out = np.zeros(len(points), dtype=np.bool_)
         if len(points) and len(self.edges):
-            _inside(points, *self._grid(), self._seen, out)
+            _inside(points, *self.grid(), self._seen, out)
         return out

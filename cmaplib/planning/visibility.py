@@ -39,10 +39,10 @@ import numpy as np
 import shapely
 
 from ..errors import InputError
-from .crossing import EdgeGrid
+from .crossing import EdgeGrid, ring_vertices
 from .search import candidate_count, shortest_path, visible_edges
 
-__all__ = ["PlannedPath", "VisibilityPlanner", "barrier_lines", "ring_vertices", "MARGIN_FACTOR"]
+__all__ = ["PlannedPath", "VisibilityPlanner", "barrier_lines", "MARGIN_FACTOR"]
 
 #: The nodes' offset from the primitives over the clearance (and the curves' polyline tolerance).
 MARGIN_FACTOR = 1.1
@@ -99,11 +99,6 @@ def _polyline(primitive, tolerance: float) -> np.ndarray:
     if primitive.kind == "line":
         return np.asarray(primitive.polyline(), dtype=float)
     return np.asarray(primitive.polyline(tolerance), dtype=float)
-
-
-def ring_vertices(region) -> list[np.ndarray]:
-    """The boundary rings of a (multi)polygon, each as its closed array of vertices (k, 2)."""
-    return [np.asarray(ring.coords) for ring in shapely.get_rings(shapely.get_parts(region))]
 
 
 def _corner_nodes(vertices: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:

@@ -221,8 +221,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             execute(name)
     if failed.is_set():
         return 1
-    build_report(out_dir, [n for n in names if (out_dir / "notebooks" / f"{n}.ipynb").exists()], log=log)
-    # (every executed notebook in out_dir, also those of earlier runs)
+    build_report(out_dir, names, log=log)  # (the executed ones among them, also those of earlier runs)
     return 0
 
 
