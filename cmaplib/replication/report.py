@@ -63,6 +63,10 @@ _CSS = """
 .verdict.reproduced { background: #2e7d32; } .verdict.differs { background: #c62828; }
 .verdict.not-comparable { background: #6d4c41; } .verdict.not-measured { background: #757575; }
 div.cell_output, .output, .bd-article table { overflow-x: auto; max-width: 100%; display: block; }
+.bd-page-width { max-width: 100%; } .bd-main .bd-content .bd-article-container { max-width: 100%; }
+table.reader-table th, table.reader-table td { padding: .15em .5em; text-align: right; white-space: nowrap; }
+table.reader-table th { white-space: normal; vertical-align: bottom; min-width: 4em; }
+p.table-link { font-size: 85%; color: #555; }
 .bd-article table td, .bd-article table th { vertical-align: top; }
 .gallery { display: flex; flex-wrap: wrap; gap: 1em; }
 .gallery a { width: 15em; text-align: center; font-size: 85%; }
@@ -276,10 +280,17 @@ def _notebook_copy(path: Path, preface: str) -> dict:
             tags = cell.setdefault("metadata", {}).setdefault("tags", [])
             if "hide-input" not in tags:
                 tags.append("hide-input")
+            cell["outputs"] = [o for o in cell.get("outputs", []) if not _shows_nothing(o)]
     if preface:
         at = next((i + 1 for i, c in enumerate(book["cells"]) if c["cell_type"] == "markdown"), 0)
         book["cells"].insert(at, {"cell_type": "markdown", "metadata": {}, "source": preface})
     return book
+
+
+def _shows_nothing(output: dict) -> bool:
+    """Whether a cell's output is empty text only (a sweep's progress line, emptied when the sweep ended)."""
+    data = output.get("data")
+    return data is not None and set(data) <= {"text/plain"} and not "".join(data.get("text/plain", ""))
 
 
 def _site_links(text: str) -> str:

@@ -210,8 +210,8 @@ def _row_at(table, alpha, **where):
 
 
 def _mean_std_text(row, key, digits=0):
-    """``mean +- std`` of ``key`` in a summary row, to ``digits`` decimals."""
-    return f"{_mean_of(row, key):.{digits}f} +- {row.get(f'{key}_std', 0.0):.{digits}f}"
+    """``mean ± std`` of ``key`` in a summary row, to ``digits`` decimals."""
+    return f"{_mean_of(row, key):.{digits}f} ± {row.get(f'{key}_std', 0.0):.{digits}f}"
 
 
 def _map_rows(rows: _Rows, table: pd.DataFrame, environment: str, notebook: str) -> None:
