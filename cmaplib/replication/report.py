@@ -31,6 +31,7 @@ import sys
 from pathlib import Path
 
 from ..atomic import atomic_write_text
+from .discussion import beyond_the_paper
 
 __all__ = ["build_report", "front_page", "notebook_preface", "readme_table", "record_commit", "source_commit",
            "verdict_counts", "write_readme_table", "VERDICTS", "API_PARTS", "README_MARKERS"]
@@ -57,7 +58,8 @@ API_PARTS = {
                     "cmaplib.replication.notebook_parameters", "cmaplib.replication.report"],
 }
 #: The docs pages the site carries, in its sidebar's order.
-DOC_PAGES = ("results", "cli", "map-format", "notebooks", "performance", "decisions", "layout")
+DOC_PAGES = ("results", "exploration", "real-buildings", "refinement", "planning", "cli", "map-format", "notebooks",
+             "performance", "decisions", "layout")
 _CSS = """
 .verdict { border-radius: .6em; padding: 0 .5em; font-size: 85%; white-space: nowrap; color: #fff; }
 .verdict.reproduced { background: #2e7d32; } .verdict.differs { background: #c62828; }
@@ -167,12 +169,14 @@ def _retitle(notebook: dict, title: str) -> None:
                     return
 
 
-def front_page(summary, notebooks: dict, figures: dict, commit: str) -> str:
+def front_page(summary, notebooks: dict, figures: dict, commit: str, tables=None) -> str:
     """The site's front page (MyST markdown): the replication article's abstract, results and figures.
 
     ``summary`` is summary.csv as a DataFrame; ``notebooks`` the executed
     notebooks' titles by name; ``figures`` each notebook's figure files (in
-    ``_static/figures``) by name. Every number comes from ``summary``.
+    ``_static/figures``) by name; ``tables`` the directory of the studies'
+    tables beyond the paper (:func:`cmaplib.replication.discussion.beyond_the_paper`).
+    Every number comes from ``summary`` or those tables.
     """
     counts = verdict_counts(summary)
     paper, eps = counts["verdict_paper_alpha"], counts["verdict_alpha_eps"]
@@ -221,9 +225,10 @@ def front_page(summary, notebooks: dict, figures: dict, commit: str) -> str:
         "them on the same streams: the ground-truth model of the points says what Eq. (3)-(4) itself prefers, the "
         "greedy's f_err beside it what the optimiser leaves, and the coverage ceiling what the density of points "
         "allows.", "",
-        "Beyond the paper, each study has its page: the exploring controller, refinement, real buildings, the map "
-        "file and planning on the constraint map; the docs give the decisions taken where the paper is silent.",
-        "", "```{toctree}", ":hidden:", ":caption: Notebooks", "", *notebooks, "```", "",
+        "Beyond the paper, each study has its page (and [the map file](map-format.md) its own); the docs give the "
+        "decisions taken where the paper is silent ([decisions](decisions.md)):", "",
+        *(beyond_the_paper(tables) if tables is not None else []), "",
+        "```{toctree}", ":hidden:", ":caption: Notebooks", "", *notebooks, "```", "",
         "```{toctree}", ":hidden:", ":caption: Documentation", "", *DOC_PAGES, "api", "```", ""]
     return "\n".join(lines)
 
@@ -342,8 +347,8 @@ def build_report(out_dir, names=None, log=print) -> Path:
     (source / "api.md").write_text(_api_page())
     (source / "_static" / "cmaplib.css").write_text(_CSS)
     (source / "conf.py").write_text(_CONF)
-    front = front_page(summary, titles, figures, _results_commit(out_dir)) if summary is not None else \
-        "# cmaplib\n\n(the summary notebook has not run)\n"
+    front = (front_page(summary, titles, figures, _results_commit(out_dir), out_dir / "tables")
+             if summary is not None else "# cmaplib\n\n(the summary notebook has not run)\n")
     (source / "index.md").write_text(front)
     target = out_dir / "report"
     building = out_dir / "report_build"

@@ -1,0 +1,34 @@
+"""The front page's bullets beyond the paper (cmaplib.replication.discussion), from hand-made tables."""
+
+import pandas as pd
+
+from cmaplib.replication.discussion import beyond_the_paper
+
+
+def test_each_study_says_its_tables_numbers(tmp_path):
+    pd.DataFrame({"world": ["aaai1994", "willow"], "points_ratio_mean": [3.633, 1.0], "points_ratio_min": [3.4, 1.0],
+                  "goal": [95.0, 95.0], "bound": ["=", "unreached"]}).to_csv(tmp_path / "exploration.csv")
+    pd.DataFrame({"alpha": [0.002, 0.002, 0.01], "contact_model": ["exact", "exact", "exact"], "refine": [0, 500, 0],
+                  "primitives_mean": [406.3, 223.0, 130.0], "coverage_percent_mean": [72.89, 83.70, 89.8],
+                  "f_err_mean": [1.6808, 1.2531, 2.5]}).to_csv(tmp_path / "fig03_aaai_map.csv")
+    pd.DataFrame({"setting": ["a", "b", "c"], "coverage_percent": [92.9, 94.54, 42.5], "primitives": [6883, 2610, 3916],
+                  "map_bytes_compact": [52915, 18257, 100], "compact_over_png_5cm": [2.84, 0.981, 0.01]}
+                 ).to_csv(tmp_path / "real_buildings_bytes.csv")
+    pd.DataFrame({"map": ["nmah, explore", "nmah, explore", "nmah, random"],
+                  "planner": ["map (gap 0 m)", "map + discs (gap 0 m)", "map + discs (gap 0 m)"],
+                  "coverage_percent": [98.0, 98.0, 93.7], "valid_within_eps_percent": [36.5, 100.0, 98.5],
+                  "length_over_optimum": [1.0, 1.00043, 1.0056], "grid5_query_over_this": [76.6, 70.94, 69.4]}
+                 ).to_csv(tmp_path / "planning.csv")
+    lines = beyond_the_paper(tmp_path)
+    # (willow: its goal unreached, left out)
+    assert lines[0] == ("- [The exploring controller](exploration.md): aaai1994 3.6 times fewer points to 95% coverage "
+                        "than the random controller (at least 3.4 on every seed).")
+    assert "406 primitives and 72.9% coverage for the greedy, 223 and 83.7% refined (f_err 1.681 to 1.253)" in lines[1]
+    # the smallest map at 90% or more: b, not c (below 90%)
+    assert "(b: 94.5%, 2610 primitives) takes 18,257 compact bytes, 0.98 of the 5 cm grid's PNG" in lines[2]
+    assert lines[3].endswith("nmah, explore (98.0% coverage): 100.0% of the paths valid, 1.0004 of the optimum's "
+                             "length, queries 70.9 times faster than A* on the 5 cm grid.")
+
+
+def test_an_absent_table_leaves_its_bullet_out(tmp_path):
+    assert beyond_the_paper(tmp_path) == []
