@@ -93,8 +93,15 @@ def test_the_report_is_a_site_whose_front_page_counts_are_the_summarys_and_whose
         sentence = index[index.index(phrase) + len(phrase):].split(".")[0]
         assert sentence == ", ".join(f"{n} {v}" for v, n in counts.items() if n)
     assert f"states {len(summary)} numbers" in index
-    for page in ["api", "results", "decisions", *NOTEBOOKS]:
+    from cmaplib.replication.report import DOC_PAGES
+
+    for page in ["api", *DOC_PAGES, *NOTEBOOKS]:
         assert (site / f"{page}.html").exists(), page
+    # the sidebar lists the notebooks in the reading order, and a page shows its figure before its table
+    raw = (site / "index.html").read_text()
+    assert sorted(NOTEBOOKS, key=lambda n: raw.index(f'href="{n}.html"')) == list(NOTEBOOKS)
+    page = (site / "fig05_06_primitive_sets.html").read_text()
+    assert page.index("<img") < page.index('class="reader-table"') < page.index("fig05_06_primitive_sets.csv")
     api = (site / "api.html").read_text()
     assert 'id="cmaplib.method.identify.ConstraintIdentifier"' in api  # (the docstrings, rendered)
     broken = []

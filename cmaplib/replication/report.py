@@ -33,7 +33,7 @@ from pathlib import Path
 from ..atomic import atomic_write_text
 from .discussion import beyond_the_paper
 
-__all__ = ["build_report", "front_page", "notebook_preface", "readme_table", "record_commit", "source_commit",
+__all__ = ["NOTEBOOKS", "build_report", "front_page", "notebook_preface", "readme_table", "record_commit", "source_commit",
            "verdict_counts", "write_readme_table", "VERDICTS", "API_PARTS", "README_MARKERS"]
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -57,6 +57,27 @@ API_PARTS = {
     "replication": ["cmaplib.replication.experiment", "cmaplib.replication.sweep", "cmaplib.replication.verdicts",
                     "cmaplib.replication.notebook_parameters", "cmaplib.replication.report"],
 }
+#: The notebooks, in the order the site lists them and `make reproduce` runs them when it has no durations: the
+#: paper's figures in its order, why ours differ, the studies beyond it, the interactive one, the summary.
+NOTEBOOKS = (
+    "environments",
+    "fig02_false_joining",
+    "fig03_aaai_map",
+    "fig04_museum_map",
+    "fig05_06_primitive_sets",
+    "fig07_operation_sets",
+    "fig08_alpha",
+    "fig09_beta",
+    "fig10_wall_following",
+    "fig11_12_three_dof",
+    "memory",
+    "gap_anatomy",
+    "exploration",
+    "real_buildings",
+    "planning",
+    "interactive",
+    "summary",
+)
 #: The docs pages the site carries, in its sidebar's order.
 DOC_PAGES = ("results", "exploration", "real-buildings", "refinement", "planning", "cli", "map-format", "notebooks",
              "performance", "decisions", "layout")
@@ -315,7 +336,8 @@ def _api_page() -> str:
 def build_report(out_dir, names=None, log=print) -> Path:
     """Build the site of ``out_dir``'s executed notebooks and tables into ``out_dir/report``; its index page.
 
-    ``names``: the notebooks, in order (every executed one by default).
+    ``names``: the notebooks, in order (by default every executed one, in :data:`NOTEBOOKS` order and
+    any other after them by name).
     """
     import pandas as pd
 
@@ -325,7 +347,8 @@ def build_report(out_dir, names=None, log=print) -> Path:
         shutil.rmtree(source)
     (source / "_static" / "figures").mkdir(parents=True)
     executed = {p.stem: p for p in sorted((out_dir / "notebooks").glob("*.ipynb"))}
-    names = [n for n in (names or executed) if n in executed]
+    in_order = sorted(executed, key=lambda n: (NOTEBOOKS.index(n) if n in NOTEBOOKS else len(NOTEBOOKS), n))
+    names = [n for n in (names or in_order) if n in executed]
     summary_path = out_dir / "tables" / "summary.csv"
     summary = pd.read_csv(summary_path).fillna("") if summary_path.exists() else None
     books = {name: _notebook_copy(executed[name], notebook_preface(summary, name)) for name in names}

@@ -28,7 +28,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .report import build_report, record_commit
+from .report import NOTEBOOKS, build_report, record_commit
 from .sweep import WORKERS_VARIABLE
 
 __all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME"]
@@ -36,27 +36,6 @@ __all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_no
 ROOT = Path(__file__).resolve().parents[2]  # (the checkout: cmaplib/replication/reproduce.py)
 NOTEBOOK_DIR = ROOT / "notebooks"
 KERNEL_NAME = "cmaplib"
-
-#: The notebooks, in the order they run (the summary reads the others' tables).
-NOTEBOOKS = (
-    "environments",
-    "fig02_false_joining",
-    "fig03_aaai_map",
-    "fig04_museum_map",
-    "fig05_06_primitive_sets",
-    "fig07_operation_sets",
-    "fig08_alpha",
-    "fig09_beta",
-    "fig10_wall_following",
-    "fig11_12_three_dof",
-    "exploration",
-    "real_buildings",
-    "gap_anatomy",
-    "memory",
-    "planning",
-    "interactive",
-    "summary",
-)
 
 #: Notebooks that read the others' tables: they run after all the others.
 RUN_LAST = ("summary",)
