@@ -35,3 +35,5 @@ def test_the_front_page_counts_each_verdict_and_names_the_commit():
     assert "| 3.23e+11 |" in page and "| 1 |" in page  # (numbers to the digits that mean something)
     assert "[a](fig03.ipynb)" in page and "[c]" not in page  # (a claim links to the notebook that measured it)
     assert '<a href="fig03.html"><img src="_static/figures/fig03.png"' in page
+    # the section of fig03's rows opens with its figure, linking the page; the other section has none
+    assert page.count('<a class="thumb" href="fig03.html"><img src="_static/figures/fig03.png" alt="Fig. 3"/></a>') == 1

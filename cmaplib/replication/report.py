@@ -33,8 +33,8 @@ from pathlib import Path
 from ..atomic import atomic_write_text
 from .discussion import beyond_the_paper
 
-__all__ = ["NOTEBOOKS", "build_report", "front_page", "notebook_preface", "readme_table", "record_commit", "source_commit",
-           "verdict_counts", "write_readme_table", "VERDICTS", "API_PARTS", "README_MARKERS"]
+__all__ = ["NOTEBOOKS", "build_report", "front_page", "notebook_preface", "readme_table", "record_commit",
+           "source_commit", "verdict_counts", "write_readme_table", "VERDICTS", "API_PARTS", "README_MARKERS"]
 
 ROOT = Path(__file__).resolve().parents[2]
 #: summary.csv's column of our number at the paper's alpha.
@@ -94,6 +94,7 @@ p.table-link { font-size: 85%; color: #555; }
 .gallery { display: flex; flex-wrap: wrap; gap: 1em; }
 .gallery a { width: 15em; text-align: center; font-size: 85%; }
 .gallery img { width: 100%; border: 1px solid #ddd; }
+a.thumb img { width: 16em; border: 1px solid #ddd; margin-bottom: .5em; }
 """
 _CONF = '''project = "cmaplib"
 author = "the cmaplib authors"
@@ -221,7 +222,12 @@ def front_page(summary, notebooks: dict, figures: dict, commit: str, tables=None
     ]
     for where in sections:
         rows = summary[summary["where"] == where]
-        lines += [f"### {where}", "", "| the paper says | paper | ours (alpha 0.002) | ours (alpha = eps) | cause |",
+        lines += [f"### {where}", ""]
+        shown = next((str(n) for n in rows["notebook"] if figures.get(str(n))), None)
+        if shown is not None:  # (the section's figure, a thumbnail linking its notebook's page)
+            lines += [f'<a class="thumb" href="{shown}.html"><img src="_static/figures/{figures[shown][0]}" '
+                      f'alt="{html.escape(notebooks.get(shown, shown))}"/></a>', ""]
+        lines += ["| the paper says | paper | ours (alpha 0.002) | ours (alpha = eps) | cause |",
                   "|---|---|---|---|---|"]
         for _, r in rows.iterrows():
             notebook = str(r["notebook"])
