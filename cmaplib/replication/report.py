@@ -103,7 +103,8 @@ html_theme = "sphinx_book_theme"
 html_title = "cmaplib: a replication"
 html_static_path = ["_static"]
 html_css_files = ["cmaplib.css"]
-html_theme_options = {"show_toc_level": 2, "use_download_button": False}
+html_theme_options = {"show_toc_level": 2, "use_download_button": False,
+                      "secondary_sidebar_items": {"**": [], "index": ["page-toc"]}}
 nb_execution_mode = "off"
 nb_output_stderr = "remove"
 myst_enable_extensions = ["colon_fence"]
