@@ -116,6 +116,28 @@ def test_the_report_is_a_site_whose_front_page_counts_are_the_summarys_and_whose
     assert not broken, broken[:10]
 
 
+def test_the_site_is_the_same_site_when_built_again(quick):
+    import filecmp
+    import shutil
+
+    from cmaplib.replication.report import build_report
+
+    first = quick.parent / f"{quick.name}-site"
+    shutil.copytree(quick / "report", first)
+    build_report(quick, log=lambda *_: None)
+    compared = filecmp.dircmp(first, quick / "report")
+    differing = []
+
+    def walk(c):
+        differing.extend(Path(c.left, f).name for f in c.diff_files + c.left_only + c.right_only)
+        for sub in c.subdirs.values():
+            walk(sub)
+
+    walk(compared)
+    assert differing in ([], [".buildinfo"]), differing[:10]
+    assert not (quick / "jupyter_execute").exists()  # (the build's by-products stay out of results/)
+
+
 def test_environment_table(quick):
     t = table(quick, "environments")
     assert list(t["environment"]) == ["fig1_office", "fig2_false_join", "aaai1994", "nmah"]

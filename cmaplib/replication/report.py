@@ -316,7 +316,8 @@ def _notebook_copy(path: Path, preface: str) -> dict:
             cell["outputs"] = [o for o in cell.get("outputs", []) if not _shows_nothing(o)]
     if preface:
         at = next((i + 1 for i, c in enumerate(book["cells"]) if c["cell_type"] == "markdown"), 0)
-        book["cells"].insert(at, {"cell_type": "markdown", "metadata": {}, "source": preface})
+        book["cells"].insert(at, {"cell_type": "markdown", "id": f"{path.stem}-preface", "metadata": {},
+                                  "source": preface})
     return book
 
 
@@ -381,7 +382,7 @@ def build_report(out_dir, names=None, log=print) -> Path:
              if summary is not None else "# cmaplib\n\n(the summary notebook has not run)\n")
     (source / "index.md").write_text(front)
     target = out_dir / "report"
-    building = out_dir / "report_build"
+    building = source / "_build" / "html"  # (myst-nb writes its jupyter_execute beside it: gone with the source)
     done = subprocess.run([sys.executable, "-m", "sphinx", "-b", "html", "-q", "-j", "2", "-d",
                            str(out_dir / "report_source" / "_doctrees"), str(source), str(building)],
                           capture_output=True, text=True)
