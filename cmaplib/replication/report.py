@@ -87,7 +87,8 @@ _CSS = """
 .verdict.not-comparable { background: #6d4c41; } .verdict.not-measured { background: #757575; }
 div.cell_output, .output, .bd-article table { overflow-x: auto; max-width: 100%; display: block; }
 .bd-page-width { max-width: 100%; } .bd-main .bd-content .bd-article-container { max-width: 100%; }
-table.reader-table th, table.reader-table td { padding: .15em .5em; text-align: right; white-space: nowrap; }
+table.reader-table { font-size: 92%; }
+table.reader-table th, table.reader-table td { padding: .15em .4em; text-align: right; white-space: nowrap; }
 table.reader-table th { white-space: normal; vertical-align: bottom; min-width: 4em; }
 p.table-link { font-size: 85%; color: #555; }
 .bd-article table td, .bd-article table th { vertical-align: top; }
