@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from cmaplib.replication.discussion import beyond_the_paper
+from cmaplib.replication.discussion import beyond_the_paper, gap_anatomy_findings
 
 
 def test_each_study_says_its_tables_numbers(tmp_path):
@@ -32,3 +32,19 @@ def test_each_study_says_its_tables_numbers(tmp_path):
 
 def test_an_absent_table_leaves_its_bullet_out(tmp_path):
     assert beyond_the_paper(tmp_path) == []
+
+
+def test_the_gap_anatomy_says_both_alphas_and_the_density_the_paper_would_need(tmp_path):
+    pd.DataFrame({"environment": ["w"] * 3, "contact_model": ["exact"] * 3, "alpha": [0.002, 0.01, 0.002],
+                  "refine": [0, 0, 0], "points": [4000, 4000, 2000], "primitives_mean": [406.3, 130.0, 1.0],
+                  "truth_primitives_mean": [179.3, 118.7, 1.0], "optimiser_excess_percent_mean": [30.9, -0.5, 0.0],
+                  "coverage_ceiling_percent_mean": [92.19, 92.19, 50.0]}).to_csv(tmp_path / "gap_anatomy.csv")
+    pd.DataFrame({"environment": ["w", "w"], "paper_coverage_percent": [99.3, 99.3],
+                  "paper_points_per_metre": [11.57, 11.57], "points_per_metre_needed": [104.0, 124.5]}
+                 ).to_csv(tmp_path / "gap_anatomy_density.csv")
+    assert gap_anatomy_findings(tmp_path) == [
+        "- *w, 4000 points:* exact contacts at the paper's alpha: the greedy 406 primitives, the ground-truth model "
+        "179, the greedy's f_err 31% above it; exact contacts at alpha = eps: the greedy 130 primitives, the "
+        "ground-truth model 119, the greedy's f_err 0% below it. The coverage these points allow (the ceiling) is at "
+        "most 92.2%; the paper's 99.3% needs 104-124 points per metre, where the paper reports it at 11.6."]
+    assert gap_anatomy_findings(tmp_path, points=8000) == []

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-__all__ = ["beyond_the_paper", "STUDY_PAGES"]
+__all__ = ["beyond_the_paper", "gap_anatomy_findings", "STUDY_PAGES"]
 
 #: Each study's page in the site (the docs page of the same name) and the table its bullet reads.
 STUDY_PAGES = {
@@ -47,6 +47,44 @@ def beyond_the_paper(tables) -> list[str]:
             text = said[page](pd.read_csv(path))
             if text:
                 lines.append(f"- [{title.capitalize()}]({page}.md): {text}")
+    return lines
+
+
+def gap_anatomy_findings(tables, points: int = 4000) -> list[str]:
+    """MyST bullets of what the gap anatomy measured at ``points`` points, a world each (``gap_anatomy*.csv``).
+
+    Per world, at the paper's alpha and at alpha = eps (the smallest and largest alpha of the table): the
+    greedy's primitives beside the ground-truth model's of the same points, the greedy's f_err above or
+    below that model's (the optimiser's share), and the coverage ceiling; then the density the ceiling
+    needs to reach the paper's coverage (``gap_anatomy_density.csv``). Empty when the table is absent or
+    has no row at ``points``.
+    """
+    tables = Path(tables)
+    path = tables / "gap_anatomy.csv"
+    if not path.exists():
+        return []
+    table = pd.read_csv(path)
+    table = table[(table["points"] == points) & (table.get("refine", 0) == 0)]
+    density = tables / "gap_anatomy_density.csv"
+    needed = pd.read_csv(density) if density.exists() else None
+    lines = []
+    for world, rows in table.groupby("environment", sort=False):
+        parts = []
+        for alpha, label in ((rows["alpha"].min(), "the paper's alpha"), (rows["alpha"].max(), "alpha = eps")):
+            for r in rows[rows["alpha"] == alpha].itertuples():
+                excess = r.optimiser_excess_percent_mean
+                parts.append(f"{r.contact_model} contacts at {label}: the greedy {r.primitives_mean:.0f} primitives, "
+                             f"the ground-truth model {r.truth_primitives_mean:.0f}, the greedy's f_err "
+                             f"{abs(excess):.0f}% {'above' if excess > 0 else 'below'} it")
+        ceiling = rows["coverage_ceiling_percent_mean"].max()
+        line = (f"- *{world}, {points} points:* " + "; ".join(parts)
+                + f". The coverage these points allow (the ceiling) is at most {ceiling:.1f}%")
+        if needed is not None and (needed["environment"] == world).any():
+            n = needed[needed["environment"] == world]
+            line += (f"; the paper's {n['paper_coverage_percent'].iloc[0]:g}% needs "
+                     f"{n['points_per_metre_needed'].min():.0f}-{n['points_per_metre_needed'].max():.0f} points per "
+                     f"metre, where the paper reports it at {n['paper_points_per_metre'].iloc[0]:.1f}")
+        lines.append(line + ".")
     return lines
 
 

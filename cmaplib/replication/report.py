@@ -31,7 +31,7 @@ import sys
 from pathlib import Path
 
 from ..atomic import atomic_write_text
-from .discussion import beyond_the_paper
+from .discussion import beyond_the_paper, gap_anatomy_findings
 
 __all__ = ["NOTEBOOKS", "build_report", "front_page", "notebook_preface", "readme_table", "record_commit",
            "source_commit", "verdict_counts", "write_readme_table", "VERDICTS", "API_PARTS", "README_MARKERS"]
@@ -253,7 +253,8 @@ def front_page(summary, notebooks: dict, figures: dict, commit: str, tables=None
         "them: " + ", ".join(f"{c} ({n})" for c, n in named.items()) + ". The gap anatomy (its page) separates "
         "them on the same streams: the ground-truth model of the points says what Eq. (3)-(4) itself prefers, the "
         "greedy's f_err beside it what the optimiser leaves, and the coverage ceiling what the density of points "
-        "allows.", "",
+        "allows. At 4000 points (the paper ran 4000 on aaai1994 and 3500 on nmah):", "",
+        *(gap_anatomy_findings(tables) if tables is not None else []), "",
         "Beyond the paper, each study has its page (and [the map file](map-format.md) its own); the docs give the "
         "decisions taken where the paper is silent ([decisions](decisions.md)):", "",
         *(beyond_the_paper(tables) if tables is not None else []), "",
