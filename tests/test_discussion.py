@@ -21,8 +21,8 @@ def test_each_study_says_its_tables_numbers(tmp_path):
                  ).to_csv(tmp_path / "planning.csv")
     lines = beyond_the_paper(tmp_path)
     # (willow: its goal unreached, left out)
-    assert lines[0] == ("- [The exploring controller](exploration.md): aaai1994 3.6 times fewer points to 95% coverage "
-                        "than the random controller (at least 3.4 on every seed).")
+    assert lines[0] == ("- [The exploring controller](exploring-controller.md): aaai1994 3.6 times fewer points to 95% "
+                        "coverage than the random controller (at least 3.4 on every seed).")
     assert "406 primitives and 72.9% coverage for the greedy, 223 and 83.7% refined (f_err 1.681 to 1.253)" in lines[1]
     # the smallest map at 90% or more: b, not c (below 90%)
     assert "(b: 94.5%, 2610 primitives) takes 18,257 compact bytes, 0.98 of the 5 cm grid's PNG" in lines[2]

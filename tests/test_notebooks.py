@@ -124,7 +124,9 @@ def test_the_site_is_the_same_site_when_built_again(quick):
 
     first = quick.parent / f"{quick.name}-site"
     shutil.copytree(quick / "report", first)
-    build_report(quick, log=lambda *_: None)
+    said = []
+    build_report(quick, log=said.append)
+    assert not [line for line in said if "sphinx warned" in line], said  # (docstrings and pages build cleanly)
     compared = filecmp.dircmp(first, quick / "report")
     differing = []
 

@@ -37,3 +37,10 @@ def test_the_front_page_counts_each_verdict_and_names_the_commit():
     assert '<a href="fig03.html"><img src="_static/figures/fig03.png"' in page
     # the section of fig03's rows opens with its figure, linking the page; the other section has none
     assert page.count('<a class="thumb" href="fig03.html"><img src="_static/figures/fig03.png" alt="Fig. 3"/></a>') == 1
+
+
+def test_no_docs_page_shares_a_notebooks_name():
+    # (the site's source holds both: NAME.md and NAME.ipynb would be one page, the other lost)
+    from cmaplib.replication.report import DOC_PAGES, NOTEBOOKS
+
+    assert not set(DOC_PAGES) & set(NOTEBOOKS) and "api" not in NOTEBOOKS and "index" not in NOTEBOOKS

@@ -257,9 +257,9 @@ def fit_error_within(kind, points, directions, beta, budget):
 def error_lower_bound(kind, points, beta):
     """A lower bound of the err_j (Eq. 3) of any primitive of ``kind`` fitted to the points.
 
-    For two of the points a, b: |a - b| <= d(a) + d(b) + (length between
-    their nearest points on the primitive), so residual + length >= |a - b|
-    for a line or an arc (their distance is the Euclidean distance to the
+    For two of the points a, b: ``|a - b| <= d(a) + d(b) + L(a, b)`` (L the
+    length between their nearest points on the primitive), so
+    ``residual + length >= |a - b|`` for a line or an arc (their distance is the Euclidean distance to the
     curve, their length the curve's), hence >= the larger coordinate range;
     for a cubic (distance to samples on the curve, a chord polyline spanning
     its x extent) it is >= the range in x. And err = residual +

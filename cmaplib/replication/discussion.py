@@ -17,10 +17,10 @@ __all__ = ["beyond_the_paper", "gap_anatomy_findings", "STUDY_PAGES"]
 
 #: Each study's page in the site (the docs page of the same name) and the table its bullet reads.
 STUDY_PAGES = {
-    "exploration": ("the exploring controller", "exploration.csv"),
+    "exploring-controller": ("the exploring controller", "exploration.csv"),
     "refinement": ("refinement", "fig03_aaai_map.csv"),
     "real-buildings": ("real buildings", "real_buildings_bytes.csv"),
-    "planning": ("planning on the constraint map", "planning.csv"),
+    "planning-on-the-map": ("planning on the constraint map", "planning.csv"),
 }
 
 
@@ -38,8 +38,8 @@ def beyond_the_paper(tables) -> list[str]:
         The bullets' lines (empty when no study's table is there).
     """
     tables = Path(tables)
-    said = {"exploration": _exploration, "refinement": _refinement, "real-buildings": _real_buildings,
-            "planning": _planning}
+    said = {"exploring-controller": _exploration, "refinement": _refinement, "real-buildings": _real_buildings,
+            "planning-on-the-map": _planning}
     lines = []
     for page, (title, table) in STUDY_PAGES.items():
         path = tables / table

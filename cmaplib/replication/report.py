@@ -79,8 +79,8 @@ NOTEBOOKS = (
     "summary",
 )
 #: The docs pages the site carries, in its sidebar's order.
-DOC_PAGES = ("results", "exploration", "real-buildings", "refinement", "planning", "cli", "map-format", "notebooks",
-             "performance", "decisions", "layout")
+DOC_PAGES = ("results", "exploring-controller", "real-buildings", "refinement", "planning-on-the-map", "cli",
+             "map-format", "notebooks", "performance", "decisions", "layout")
 _CSS = """
 .verdict { border-radius: .6em; padding: 0 .5em; font-size: 85%; white-space: nowrap; color: #fff; }
 .verdict.reproduced { background: #2e7d32; } .verdict.differs { background: #c62828; }
@@ -110,8 +110,12 @@ nb_execution_mode = "off"
 nb_output_stderr = "remove"
 myst_enable_extensions = ["colon_fence"]
 napoleon_numpy_docstring = True
+# (a class's Attributes section as fields: its properties document themselves, once)
+napoleon_use_ivar = True
 autodoc_member_order = "bysource"
-suppress_warnings = ["myst.header", "myst.xref_missing", "misc.highlighting_failure", "mystnb.unknown_mime_type"]
+# (ref.python: a unit in a docstring's type, "[m]", is not a cross-reference to the attributes named m)
+suppress_warnings = ["myst.header", "myst.xref_missing", "misc.highlighting_failure", "mystnb.unknown_mime_type",
+                     "ref.python"]
 exclude_patterns = ["_build"]
 smartquotes = False
 html_copy_source = False
@@ -390,6 +394,9 @@ def build_report(out_dir, names=None, log=print) -> Path:
                           capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"the site did not build (sphinx): {done.stderr[-2000:]}")
+    warnings = [line for line in done.stderr.splitlines() if "WARNING" in line or "ERROR" in line]
+    if warnings:
+        log(f"report: sphinx warned {len(warnings)} times, the first: {warnings[0]}")
     if target.exists():
         shutil.rmtree(target)
     building.rename(target)

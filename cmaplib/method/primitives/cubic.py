@@ -97,8 +97,8 @@ class CubicSegment(FittedPrimitive):
     def polyline(self, tolerance: float = 1e-4) -> np.ndarray:
         """Vertices (k, 2) of a polyline within ``tolerance`` of the cubic, from ``x_min`` to ``x_max`` [m].
 
-        A chord of width h strays from the curve by at most h^2 / 8 max |f''|
-        (vertically, hence also in distance); f'' is linear in x, largest at
+        A chord of width h strays from the curve by at most ``h^2 / 8 max |f''|``
+        (vertically, hence also in distance); ``f''`` is linear in x, largest at
         an extent. At most 4096 chords.
         """
         if self.x_max == self.x_min:
