@@ -44,3 +44,28 @@ def test_no_docs_page_shares_a_notebooks_name():
     from cmaplib.replication.report import DOC_PAGES, NOTEBOOKS
 
     assert not set(DOC_PAGES) & set(NOTEBOOKS) and "api" not in NOTEBOOKS and "index" not in NOTEBOOKS
+
+
+def test_the_docs_tables_are_the_ones_generated_from_the_committed_results():
+    from cmaplib.replication.doc_tables import DOC_TABLES, doc_table, markers
+
+    for name, (page, _) in DOC_TABLES.items():
+        text = (ROOT / "docs" / page).read_text()
+        start, end = markers(name)
+        assert start in text, f"docs/{page} lost the markers of its table {name}"
+        assert text.split(start, 1)[1].split(end, 1)[0].strip() == doc_table(name, SUMMARY.parent).strip(), \
+            f"docs/{page}'s table {name} is stale: python -m cmaplib.replication.report --readme"
+
+
+def test_a_doc_table_by_hand(tmp_path):
+    from cmaplib.replication.doc_tables import doc_table, write_doc_tables
+
+    pd.DataFrame({"workload": ["identify x"], "measured": [12303.4], "unit": ["points/s"], "goal": [2000.0],
+                  "met": [True], "detail": ["0.3 s"]}).to_csv(tmp_path / "benchmarks.csv", index=False)
+    assert doc_table("benchmarks", tmp_path).splitlines()[2] == "| identify x | 12 303 points/s | 2000 (met) | 0.3 s |"
+    page = tmp_path / "performance.md"
+    page.write_text("before\n<!-- table: benchmarks (python -m cmaplib.replication.report --readme) -->\nold\n"
+                    "<!-- end of the table -->\nafter\n")
+    assert write_doc_tables(tmp_path, tmp_path) == ["performance.md"] and write_doc_tables(tmp_path, tmp_path) == []
+    assert page.read_text().startswith("before\n<!-- table: benchmarks") and page.read_text().endswith("after\n")
+    assert "| identify x |" in page.read_text() and "old" not in page.read_text()

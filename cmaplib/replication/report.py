@@ -411,13 +411,18 @@ def main(argv=None) -> int:
 
     parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("out_dir", nargs="?", default=str(ROOT / "results"))
-    parser.add_argument("--readme", action="store_true", help="write README.md's headline table from DIR's summary")
+    parser.add_argument("--readme", action="store_true",
+                        help="write README.md's headline table and the docs pages' tables from DIR's tables")
     args = parser.parse_args(argv)
     if args.readme:
         import pandas as pd
 
+        from .doc_tables import write_doc_tables
+
         changed = write_readme_table(pd.read_csv(Path(args.out_dir) / "tables" / "summary.csv").fillna(""))
         print("README.md: the headline table " + ("written" if changed else "was up to date"))
+        pages = write_doc_tables(Path(args.out_dir) / "tables", ROOT / "docs")
+        print("docs: the tables of " + (", ".join(pages) if pages else "every page were up to date"))
         return 0
     if not (Path(args.out_dir) / "notebooks").is_dir():
         print(f"report: {args.out_dir}/notebooks: no executed notebooks (make reproduce writes them)", file=sys.stderr)
