@@ -34,7 +34,8 @@ from ..atomic import atomic_write_text
 from .discussion import beyond_the_paper, gap_anatomy_findings
 
 __all__ = ["NOTEBOOKS", "build_report", "front_page", "notebook_preface", "readme_table", "record_commit",
-           "source_commit", "verdict_counts", "write_readme_table", "VERDICTS", "API_PARTS", "README_MARKERS"]
+           "source_commit", "verdict_counts", "write_generated_tables", "write_readme_table", "VERDICTS", "API_PARTS",
+           "README_MARKERS"]
 
 ROOT = Path(__file__).resolve().parents[2]
 #: summary.csv's column of our number at the paper's alpha.
@@ -298,6 +299,23 @@ def write_readme_table(summary, readme=ROOT / "README.md") -> bool:
     return updated != text
 
 
+def write_generated_tables(out_dir, log=print) -> None:
+    """Write README's headline table and the docs pages' tables from ``out_dir/tables`` (the checkout's).
+
+    ``make reproduce`` calls it after a full run into ``results/``, so that the committed pages and
+    results change together; ``python -m cmaplib.replication.report --readme`` on its own.
+    """
+    import pandas as pd
+
+    from .doc_tables import write_doc_tables
+
+    tables = Path(out_dir) / "tables"
+    changed = write_readme_table(pd.read_csv(tables / "summary.csv").fillna(""))
+    log("README.md: the headline table " + ("written" if changed else "was up to date"))
+    pages = write_doc_tables(tables, ROOT / "docs")
+    log("docs: the tables of " + (", ".join(pages) + " written" if pages else "every page were up to date"))
+
+
 def notebook_preface(summary, name: str) -> str:
     """The markdown opening a notebook's page: the paper's claims it measures, our numbers and verdicts."""
     rows = summary[summary["notebook"] == name] if summary is not None else []
@@ -415,14 +433,7 @@ def main(argv=None) -> int:
                         help="write README.md's headline table and the docs pages' tables from DIR's tables")
     args = parser.parse_args(argv)
     if args.readme:
-        import pandas as pd
-
-        from .doc_tables import write_doc_tables
-
-        changed = write_readme_table(pd.read_csv(Path(args.out_dir) / "tables" / "summary.csv").fillna(""))
-        print("README.md: the headline table " + ("written" if changed else "was up to date"))
-        pages = write_doc_tables(Path(args.out_dir) / "tables", ROOT / "docs")
-        print("docs: the tables of " + (", ".join(pages) if pages else "every page were up to date"))
+        write_generated_tables(args.out_dir)
         return 0
     if not (Path(args.out_dir) / "notebooks").is_dir():
         print(f"report: {args.out_dir}/notebooks: no executed notebooks (make reproduce writes them)", file=sys.stderr)

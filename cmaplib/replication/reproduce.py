@@ -28,7 +28,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .report import NOTEBOOKS, build_report, record_commit
+from .report import NOTEBOOKS, build_report, record_commit, write_generated_tables
 from .sweep import WORKERS_VARIABLE
 
 __all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME"]
@@ -135,7 +135,10 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
 
     The compiled kernels are used once first (:func:`cmaplib.replication.warmup.warm_up`),
     so that notebooks started together do not each compile them. After a
-    failure no further notebook starts; those running finish.
+    failure no further notebook starts; those running finish. A full run into
+    the checkout's ``results/`` then writes README's and the docs pages' tables
+    of results (:func:`cmaplib.replication.report.write_generated_tables`)
+    before it builds the site.
     """
     import papermill
     from nbclient.exceptions import CellTimeoutError
@@ -200,6 +203,8 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             execute(name)
     if failed.is_set():
         return 1
+    if not quick and Path(out_dir).resolve() == (ROOT / "results").resolve():
+        write_generated_tables(out_dir, log=log)  # (README's and the docs' tables follow the results they show)
     build_report(out_dir, names, log=log)  # (the executed ones among them, also those of earlier runs)
     return 0
 
