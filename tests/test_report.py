@@ -49,7 +49,7 @@ def test_no_docs_page_shares_a_notebooks_name():
 def test_the_docs_tables_are_the_ones_generated_from_the_committed_results():
     from cmaplib.replication.doc_tables import DOC_TABLES, doc_table, markers
 
-    for name, (page, _) in DOC_TABLES.items():
+    for name, (page, _, _) in DOC_TABLES.items():
         text = (ROOT / "docs" / page).read_text()
         start, end = markers(name)
         assert start in text, f"docs/{page} lost the markers of its table {name}"

@@ -15,15 +15,6 @@ import pandas as pd
 
 __all__ = ["beyond_the_paper", "gap_anatomy_findings", "STUDY_PAGES"]
 
-#: Each study's page in the site (the docs page of the same name) and the table its bullet reads.
-STUDY_PAGES = {
-    "exploring-controller": ("the exploring controller", "exploration.csv"),
-    "refinement": ("refinement", "fig03_aaai_map.csv"),
-    "real-buildings": ("real buildings", "real_buildings_bytes.csv"),
-    "planning-on-the-map": ("planning on the constraint map", "planning.csv"),
-}
-
-
 def beyond_the_paper(tables) -> list[str]:
     """MyST bullets, one per study whose table ``tables`` (a directory) holds, each linking its page.
 
@@ -38,13 +29,11 @@ def beyond_the_paper(tables) -> list[str]:
         The bullets' lines (empty when no study's table is there).
     """
     tables = Path(tables)
-    said = {"exploring-controller": _exploration, "refinement": _refinement, "real-buildings": _real_buildings,
-            "planning-on-the-map": _planning}
     lines = []
-    for page, (title, table) in STUDY_PAGES.items():
+    for page, (title, table, say) in STUDY_PAGES.items():
         path = tables / table
         if path.exists():
-            text = said[page](pd.read_csv(path))
+            text = say(pd.read_csv(path))
             if text:
                 lines.append(f"- [{title.capitalize()}]({page}.md): {text}")
     return lines
@@ -127,3 +116,12 @@ def _planning(table) -> str:
                         f"paths valid, {r.length_over_optimum:.4f} of the optimum's length, queries "
                         f"{r.grid5_query_over_this:.1f} times faster than A* on the 5 cm grid"
                         for r in ours.itertuples()) + ".")
+
+
+#: Each study's page in the site (the docs page of the same name), the table its bullet reads and what it says.
+STUDY_PAGES = {
+    "exploring-controller": ("the exploring controller", "exploration.csv", _exploration),
+    "refinement": ("refinement", "fig03_aaai_map.csv", _refinement),
+    "real-buildings": ("real buildings", "real_buildings_bytes.csv", _real_buildings),
+    "planning-on-the-map": ("planning on the constraint map", "planning.csv", _planning),
+}

@@ -13,17 +13,9 @@ from pathlib import Path
 import pandas as pd
 
 from ..atomic import atomic_write_text
+from .outputs import fixed
 
-__all__ = ["DOC_TABLES", "doc_table", "write_doc_tables", "markers"]
-
-#: Each generated table: its name, the docs page holding it and the result table it is made from.
-DOC_TABLES = {
-    "planning": ("planning-on-the-map.md", "planning.csv"),
-    "real-buildings": ("real-buildings.md", "real_buildings.csv"),
-    "refinement": ("refinement.md", "refine_goals.csv"),
-    "benchmarks": ("performance.md", "benchmarks.csv"),
-}
-
+__all__ = ["DOC_TABLES", "doc_table", "write_doc_tables", "write_between", "markers"]
 
 def markers(name: str) -> tuple[str, str]:
     """The lines around the table ``name`` in its page."""
@@ -32,8 +24,19 @@ def markers(name: str) -> tuple[str, str]:
 
 def doc_table(name: str, tables) -> str:
     """The markdown table ``name`` of :data:`DOC_TABLES`, from the result tables in ``tables``."""
-    _, source = DOC_TABLES[name]
-    return _MAKERS[name](pd.read_csv(Path(tables) / source))
+    _, source, make = DOC_TABLES[name]
+    return make(pd.read_csv(Path(tables) / source))
+
+
+def write_between(path, start: str, end: str, body: str) -> bool:
+    """Put ``body`` between the lines ``start`` and ``end`` of the file ``path`` (atomically); whether it changed."""
+    text = Path(path).read_text()
+    head, rest = text.split(start, 1)
+    _, tail = rest.split(end, 1)
+    updated = f"{head}{start}\n{body}\n{end}{tail}"
+    if updated != text:
+        atomic_write_text(path, updated)
+    return updated != text
 
 
 def write_doc_tables(tables, docs) -> list[str]:
@@ -42,19 +45,12 @@ def write_doc_tables(tables, docs) -> list[str]:
     A page without its markers, or a result table that is absent, is left as it is.
     """
     changed = []
-    for name, (page, source) in DOC_TABLES.items():
+    for name, (page, source, _) in DOC_TABLES.items():
         path = Path(docs) / page
         if not path.exists() or not (Path(tables) / source).exists():
             continue
-        text = path.read_text()
         start, end = markers(name)
-        if start not in text:
-            continue
-        head, rest = text.split(start, 1)
-        _, tail = rest.split(end, 1)
-        updated = f"{head}{start}\n{doc_table(name, tables)}\n{end}{tail}"
-        if updated != text:
-            atomic_write_text(path, updated)
+        if start in path.read_text() and write_between(path, start, end, doc_table(name, tables)):
             changed.append(page)
     return changed
 
@@ -108,7 +104,7 @@ def _refinement(table) -> str:
 
 def _measured(value: float, unit: str) -> str:
     if unit == "points/s":
-        return f"{value:,.0f} points/s".replace(",", " ") if value >= 10000 else f"{value:.0f} points/s"
+        return f"{fixed(value, 0)} points/s"
     if unit == "x":
         return f"{value:.0f}x" if value >= 10 else f"{value:.2f}x"
     if unit == "ratio":
@@ -129,5 +125,10 @@ def _benchmarks(table) -> str:
     return "\n".join(lines)
 
 
-_MAKERS = {"planning": _planning, "real-buildings": _real_buildings, "refinement": _refinement,
-           "benchmarks": _benchmarks}
+#: Each generated table: its name, the docs page holding it, the result table it is made from and how.
+DOC_TABLES = {
+    "planning": ("planning-on-the-map.md", "planning.csv", _planning),
+    "real-buildings": ("real-buildings.md", "real_buildings.csv", _real_buildings),
+    "refinement": ("refinement.md", "refine_goals.csv", _refinement),
+    "benchmarks": ("performance.md", "benchmarks.csv", _benchmarks),
+}

@@ -9,7 +9,7 @@ from pathlib import Path
 from ..atomic import atomic_write_text
 
 __all__ = ["save_table", "show_table", "reader_table", "save_figure", "tables_dir", "figures_dir", "in_notebook",
-           "for_readers", "reader_heading", "READER_OPTIONS", "SIGNIFICANT_DIGITS"]
+           "for_readers", "reader_heading", "fixed", "READER_OPTIONS", "SIGNIFICANT_DIGITS"]
 
 #: How a notebook shows its tables to a reader (pandas' display options; the CSV keeps every digit and column).
 READER_OPTIONS = {"display.precision": 3, "display.max_columns": 14, "display.max_rows": 40,
@@ -103,7 +103,7 @@ def _is_number(value) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
-def _fixed(value: float, decimals: int) -> str:
+def fixed(value: float, decimals: int) -> str:
     """``value`` to ``decimals`` decimals, thousands apart by a space from 10 000 on."""
     text = f"{value:,.{decimals}f}" if abs(value) >= 1e4 else f"{value:.{decimals}f}"
     return text.replace(",", " ")
@@ -118,11 +118,11 @@ def _number(value, percent: bool) -> str:
     if not _is_number(value) or math.isinf(value):
         return str(value)
     if percent:
-        return _fixed(value, 1)
+        return fixed(value, 1)
     if value == round(value):
-        return _fixed(value, 0)
+        return fixed(value, 0)
     decimals = max(0, SIGNIFICANT_DIGITS - 1 - math.floor(math.log10(abs(value))))
-    text = _fixed(value, decimals)
+    text = fixed(value, decimals)
     return text.rstrip("0").rstrip(".") if "." in text else text
 
 
@@ -137,7 +137,7 @@ def _mean_and_spread(mean, spread, percent: bool) -> str:
         return f"{_number(mean, percent)} ± 0"
     decimals = max(0, 1 - math.floor(math.log10(spread)))
     decimals = min(decimals, 1 if percent else SIGNIFICANT_DIGITS)
-    return f"{_fixed(mean, decimals)} ± {_fixed(spread, decimals)}"
+    return f"{fixed(mean, decimals)} ± {fixed(spread, decimals)}"
 
 
 def reader_heading(column: str) -> str:

@@ -289,14 +289,9 @@ def readme_table(summary) -> str:
 
 def write_readme_table(summary, readme=ROOT / "README.md") -> bool:
     """Put :func:`readme_table` between README's markers; whether it changed."""
-    text = Path(readme).read_text()
-    start, end = README_MARKERS
-    head, rest = text.split(start, 1)
-    _, tail = rest.split(end, 1)
-    updated = f"{head}{start}\n{readme_table(summary)}\n{end}{tail}"
-    if updated != text:
-        atomic_write_text(readme, updated)
-    return updated != text
+    from .doc_tables import write_between
+
+    return write_between(readme, *README_MARKERS, readme_table(summary))
 
 
 def write_generated_tables(out_dir, log=print) -> None:

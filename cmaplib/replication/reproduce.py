@@ -203,7 +203,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             execute(name)
     if failed.is_set():
         return 1
-    if not quick and Path(out_dir).resolve() == (ROOT / "results").resolve():
+    if not quick and out_dir == (ROOT / "results").resolve():
         write_generated_tables(out_dir, log=log)  # (README's and the docs' tables follow the results they show)
     build_report(out_dir, names, log=log)  # (the executed ones among them, also those of earlier runs)
     return 0
