@@ -28,6 +28,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from .provenance import write_environment
 from .report import NOTEBOOKS, build_report, record_commit, write_generated_tables
 from .sweep import WORKERS_VARIABLE
 
@@ -151,6 +152,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
     out_dir = Path(out_dir).resolve()
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
     record_commit(out_dir)  # (the report names it: make docs rebuilds the site from these results later)
+    write_environment(out_dir)  # (Python, the platform and every package's version: the report's environment page)
     os.environ.setdefault("CMAPLIB_BATCH", "1")
     jobs = default_jobs() if jobs is None else max(1, int(jobs))
     if jobs > 1:  # a notebook per core: each sweep on one process (sweep.default_workers), unless set
