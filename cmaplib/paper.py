@@ -27,9 +27,10 @@ PAPER = {
     "step": {"where": "Section 4.2", "value": 0.01, "text": "robot motion simulated in steps of 0.01 m"},
     "alpha_range": {"where": "Eq. (8)", "value": (0.1, 1.0), "text": "0.1 eps <= alpha <= eps"},
     "beta_rule": {"where": "Eq. (14)", "value": 50, "text": "beta ~ 50 alpha"},
-    "fig5": {"where": "Fig. 5",
+    "fig5": {"where": "Fig. 5", "value": "little difference; arcs slightly fewer",
              "text": "aaai1994: primitive sets make little difference; arcs slightly fewer primitives"},
-    "fig6": {"where": "Fig. 6", "text": "nmah: arcs dramatically fewer primitives; cubics make little difference"},
+    "fig6": {"where": "Fig. 6", "value": "arcs dramatically fewer; cubics no change",
+             "text": "nmah: arcs dramatically fewer primitives; cubics make little difference"},
     "fig7_points": {"where": "Fig. 7", "value": 1500, "text": "operation sets A-E, lines only, 1500 points"},
     "fig7_coverage_DE": {"where": "Fig. 7", "value": 93.8, "text": "sets D and E reach 93.8% coverage"},
     "fig7_false_joins": {"where": "Fig. 7", "value": 7, "text": "7 false joins corrected by set E's splits"},
@@ -38,7 +39,7 @@ PAPER = {
     "fig10_points": {"where": "Fig. 10", "value": 969, "text": "wall following, 969 points"},
     "fig10_coverage": {"where": "Fig. 10", "value": 62.0, "text": "62% coverage"},
     "fig10_primitives": {"where": "Fig. 10", "value": 42, "text": "42 primitives"},
-    "explore_faster": {"where": "4.2.8, 6", "value": "many times faster",
+    "explore_faster": {"where": "Sections 4.2.8 and 6", "value": "many times faster",
                        "text": "a controller that explores with the constraints should map accurately many times "
                                "faster than the random controller"},
     "grid_3dof_factor": {"where": "Section 1", "value": 36, "text": "10 degree steps: 36 x the memory of 2-D"},
@@ -47,7 +48,7 @@ PAPER = {
     "planning_facilitated": {"where": "Abstract, Section 1", "value": "facilitates path planning",
                              "text": "geometric maps are a compact alternative to grids which facilitates path "
                                      "planning"},
-    "planning_less_computation": {"where": "Section 6", "value": "less memory, less computation",
+    "planning_less_computation": {"where": "Section 6", "value": "considerably less memory",
                                   "text": "considerably less memory and hence less computation for path planning "
                                           "than a grid"},
 }

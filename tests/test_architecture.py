@@ -125,7 +125,8 @@ def test_the_checks_see_what_they_must():
     modules = _modules()
     assert "method.identify" in _imports("sim.explore.explorer", modules["sim.explore.explorer"], modules)
     assert "sim.car" in _imports("evaluation.quality3d", modules["evaluation.quality3d"], modules)
-    assert "method.model" in _imports("replication.verdicts", modules["replication.verdicts"], modules)  # (in a def)
+    study = "replication.planning_study"
+    assert "method.model" in _imports(study, modules[study], modules)  # (in a def)
     assert "method.primitives.kernels" in _imports("method.primitives.arc", modules["method.primitives.arc"], modules)
     where, may = _parts()
     assert _part_of("sim.explore.phases", where) == "sim" and _part_of("errors", where) == "foundation"

@@ -87,12 +87,12 @@ def test_the_report_is_a_site_whose_front_page_counts_are_the_summarys_and_whose
     site = quick / "report"
     summary = pd.read_csv(quick / "tables" / "summary.csv")
     index = html_module.unescape(re.sub(r"<[^>]+>", "", (site / "index.html").read_text()))
-    phrases = {"verdict_paper_alpha": "At the paper's alpha: ", "verdict_alpha_eps": "At alpha = eps: "}
-    for column, phrase in phrases.items():
-        counts = verdict_counts(summary)[column]
-        sentence = index[index.index(phrase) + len(phrase):].split(".")[0]
-        assert sentence == ", ".join(f"{n} {v}" for v, n in counts.items() if n)
-    assert f"states {len(summary)} numbers" in index
+    counts = verdict_counts(summary)
+    low, high = (counts[c]["reproduced"] for c in ("verdict at the paper's alpha", "verdict at alpha = eps"))
+    assert f"Of its {len(summary)} claims" in index
+    assert f"{low} reproduce at the paper's alpha = 0.002 and {high} at alpha = eps" in index
+    for page in ("not-reproduced", "verdict-rules", "environment", "glossary"):
+        assert (site / f"{page}.html").exists(), page
     from cmaplib.replication.report import DOC_PAGES
 
     for page in ["api", *DOC_PAGES, *NOTEBOOKS]:
@@ -267,21 +267,17 @@ def test_memory_table(quick):
 
 
 def test_summary_table(quick):
-    from cmaplib.replication.verdicts import CAUSES, SUMMARY_COLUMNS
+    from cmaplib.replication.studies import claim_problems
+    from cmaplib.replication.verdicts import CHECK_COLUMNS, CLAIM_COLUMNS
 
     t = table(quick, "summary").fillna("")
-    assert list(t.columns) == SUMMARY_COLUMNS
-    verdicts = {"reproduced", "differs", "not measured", "not comparable"}
-    assert set(t["verdict_paper_alpha"]) <= verdicts and set(t["verdict_alpha_eps"]) <= verdicts
-    assert len(t) >= 25
-    assert t.loc[t["paper says"].str.contains("3.23e11"), "verdict_paper_alpha"].item() == "reproduced"
-    # a cause explains the paper alpha's "differs", or the alpha = eps one of a row measured at that alpha only
-    # (the car's configurations: each runs at one alpha)
-    explained = (t["verdict_paper_alpha"] == "differs") | ((t["verdict_paper_alpha"] == "not measured")
-                                                           & (t["verdict_alpha_eps"] == "differs"))
-    causes = t.loc[explained, "cause"].str.split("; ").explode()
-    assert (t.loc[explained, "cause"] != "").all() and set(causes) <= set(CAUSES)  # every "differs" has a cause
-    assert (t.loc[~explained, "cause"] == "").all()
+    assert list(t.columns) == CLAIM_COLUMNS
+    assert claim_problems(t) == []  # (every verdict a verdict, every cause a cause, every "differs" explained)
+    assert len(t) >= 15 and t["claim"].is_unique
+    checks = table(quick, "checks").fillna("")
+    assert list(checks.columns) == CHECK_COLUMNS
+    assert checks.set_index("check").loc["n_combinations_20", "verdict"] == "reproduced"
+    assert set(table(quick, "rules")["rule"]) >= set(t["rule"])
 
 
 def test_gap_anatomy_tables(quick):

@@ -19,24 +19,116 @@ def test_the_readmes_headline_table_is_the_one_generated_from_the_committed_summ
     assert len(text.splitlines()) < 150
 
 
-def test_the_front_page_counts_each_verdict_and_names_the_commit():
-    summary = pd.DataFrame({"where": ["Fig. 3", "Fig. 3", "Fig. 4"], "paper says": ["a", "b", "c"],
-                            "paper": [1.0, 323000000000.0, ""], "ours (paper's alpha)": [2, 3, 4],
-                            "ours (alpha = eps)": [1, 1, "x"], "notebook": ["fig03", "fig03", "other"],
-                            "verdict_paper_alpha": ["differs", "reproduced", "not comparable"],
-                            "verdict_alpha_eps": ["reproduced", "reproduced", "not measured"],
-                            "cause": ["objective", "", ""], "why": ["", "", ""]})
-    assert verdict_counts(summary)["verdict_alpha_eps"] == {"reproduced": 2, "differs": 0, "not comparable": 0,
-                                                             "not measured": 1}
+def _claims():
+    from cmaplib.replication.verdicts import CLAIM_COLUMNS
+
+    rows = [{"claim": "aaai_primitives", "where": "Fig. 3", "the paper says": "197 primitives", "paper": 197,
+             "rule": "count", "ours at the paper's alpha": "2179 ± 22", "verdict at the paper's alpha": "differs",
+             "ours at alpha = eps": "151 ± 1", "verdict at alpha = eps": "reproduced", "cause": "objective",
+             "why": "objective +1900 primitives", "page": "fig03"},
+            {"claim": "fig6", "where": "Fig. 6", "the paper says": "arcs fewer", "paper": "arcs fewer",
+             "rule": "dramatic difference", "ours at the paper's alpha": "lines 777, +arcs 473",
+             "verdict at the paper's alpha": "reproduced", "ours at alpha = eps": "lines 303, +arcs 65",
+             "verdict at alpha = eps": "reproduced", "cause": "", "why": "", "page": "other"},
+            {"claim": "fig9", "where": "Fig. 9", "the paper says": "good beta", "paper": "(0.05, 0.15)",
+             "rule": "range", "ours at the paper's alpha": "beta = 0.01", "verdict at the paper's alpha": "differs",
+             "ours at alpha = eps": "beta = 0.01", "verdict at alpha = eps": "differs", "cause": "objective",
+             "why": "", "page": "fig09"}]
+    return pd.DataFrame([{c: r.get(c, "") for c in CLAIM_COLUMNS} for r in rows])
+
+
+def test_the_front_page_opens_with_an_abstract_of_the_claims_and_names_the_commit():
+    summary = _claims()
+    assert verdict_counts(summary)["verdict at alpha = eps"] == {"reproduced": 2, "differs": 1,
+                                                                 "not comparable": 0, "not measured": 0}
     page = front_page(summary, {"fig03": "Fig. 3"}, {"fig03": ["fig03.png"]}, "abc1234")
-    assert "At the paper's alpha: 1 reproduced, 1 differs, 1 not comparable." in page
-    assert "At alpha = eps: 2 reproduced, 1 not measured." in page
-    assert "states 3 numbers across 2 sections" in page and "commit `abc1234`" in page
-    assert "| 3.23e+11 |" in page and "| 1 |" in page  # (numbers to the digits that mean something)
-    assert "[a](fig03.ipynb)" in page and "[c]" not in page  # (a claim links to the notebook that measured it)
+    first_screen = page.split("## The claims")[0]
+    assert "Of its 3 claims" in first_screen and "1 reproduce at the paper's alpha = 0.002 and 2 at alpha = eps" \
+        in first_screen
+    assert "At the paper's alpha: Fig. 6 (arcs fewer)." in first_screen
+    assert "Only at alpha = eps: Fig. 3 (197 primitives)" in first_screen
+    assert "1 claims differ at both alphas; their first measured causes: [objective](glossary.md#objective) (1)" \
+        in first_screen
+    assert "commit `abc1234`" in page and "[stepping](glossary.md#stepping)" in first_screen
+    assert "| 197 |" in page and "[count](verdict-rules.md)" in page
+    assert "[197 primitives](fig03.ipynb)" in page and "[arcs fewer]" not in page  # (links the measuring page)
     assert '<a href="fig03.html"><img src="_static/figures/fig03.png"' in page
-    # the section of fig03's rows opens with its figure, linking the page; the other section has none
-    assert page.count('<a class="thumb" href="fig03.html"><img src="_static/figures/fig03.png" alt="Fig. 3"/></a>') == 1
+    assert "mean ± the standard deviation over the seeds" in page  # (± defined where it first appears)
+
+
+def test_what_does_not_reproduce_lists_each_differing_claim_with_its_cause_and_what_would_settle_it():
+    from cmaplib.replication.article import not_reproduced_page
+
+    page = not_reproduced_page(_claims())
+    assert page.count("\n## ") == 2 and "## Fig. 6" not in page
+    assert "## Fig. 3: 197 primitives" in page and "reproduces at alpha = eps" in page
+    assert "- **Measured cause:** objective. objective +1900 primitives" in page
+    assert "**What would settle it:** the paper's own contact points" in page
+
+
+def test_the_rules_page_is_the_rules_table_with_the_claims_using_each():
+    from cmaplib.replication.article import rules_page
+    from cmaplib.replication.rules import RULES, rules_table
+
+    page = rules_page(rules_table(), _claims())
+    assert all(f"| {r.name} |" in page for r in RULES)
+    assert "| count | a count (primitives, polygons) against the paper's, relatively | 0.25 of the paper's count |" \
+        in page
+    assert page.split("| count |")[1].split("\n")[0].endswith("| Fig. 3 |")
+
+
+def test_every_claim_names_a_rule_of_the_table_and_every_committed_claim_is_consistent():
+    from cmaplib.replication.rules import RULES
+    from cmaplib.replication.studies import claim_problems
+
+    summary = pd.read_csv(SUMMARY).fillna("")
+    assert set(summary["rule"]) <= {r.name for r in RULES}
+    assert claim_problems(summary) == []
+    assert summary["claim"].is_unique and len(summary) >= 18
+
+
+def test_the_committed_summary_carries_no_timing():
+    from cmaplib.replication.compare import timing_columns
+
+    summary = pd.read_csv(SUMMARY).fillna("")
+    assert timing_columns(summary.columns) == []
+    assert not summary.apply(lambda c: c.astype(str).str.contains(r"query time| ms\b", regex=True)).any().any()
+
+
+def test_compare_finds_a_changed_number_and_ignores_timing(tmp_path):
+    from cmaplib.replication.compare import compare_tables, main
+
+    for run, (primitives, seconds) in {"a": (10, 1.5), "b": (10, 2.5)}.items():
+        (tmp_path / run / "tables").mkdir(parents=True)
+        pd.DataFrame({"primitives": [primitives, 3], "seconds_identify": [seconds, 1.0], "query_ms": [seconds, 1]}
+                     ).to_csv(tmp_path / run / "tables" / "t.csv", index=False)
+    assert compare_tables(tmp_path / "a", tmp_path / "b") == []
+    pd.DataFrame({"primitives": [11, 3], "seconds_identify": [1.0, 1.0], "query_ms": [1, 1]}).to_csv(
+        tmp_path / "b" / "tables" / "t.csv", index=False)
+    assert compare_tables(tmp_path / "a", tmp_path / "b") == [
+        "t.csv: column 'primitives' differs in 1 rows, the first row 0: 10 against 11"]
+    assert main([str(tmp_path / "a"), str(tmp_path / "b")]) == 1
+
+
+def test_each_notebook_belongs_to_one_study_and_each_study_module_declares_one():
+    import importlib
+    import pkgutil
+
+    from cmaplib.replication import studies
+    from cmaplib.replication.reproduce import NOTEBOOK_DIR, NOTEBOOKS
+
+    modules = {m.name for m in pkgutil.iter_modules(studies.__path__)}
+    assert modules == {s.name for s in studies.STUDIES}  # (every module of the package is a study, by its name)
+    for name in modules:
+        assert isinstance(importlib.import_module(f"cmaplib.replication.studies.{name}").STUDY, studies.Study)
+    owned = [n for s in studies.STUDIES for n in s.notebooks]
+    assert len(owned) == len(set(owned)) and tuple(owned) == NOTEBOOKS
+    sources = {studies.notebook_sources().get(n, (n,))[0] for n in NOTEBOOKS}
+    assert sources == {p.stem for p in NOTEBOOK_DIR.glob("*.ipynb")}
+    orders = [s.order for s in studies.STUDIES]
+    assert orders == sorted(orders)
+    titles = [studies.notebook_titles().get(n) for n in ("fig03_aaai_map", "fig04_museum_map")]
+    assert titles[0].startswith("Fig. 3:") and titles[1].startswith("Fig. 4:")
 
 
 def test_no_docs_page_shares_a_notebooks_name():

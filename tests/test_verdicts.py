@@ -1,25 +1,30 @@
-"""The verdict rules and the cause rules of the summary (cmaplib.replication.verdicts), on hand-made rows."""
+"""The verdict rules (cmaplib.replication.rules), the cause rules (cmaplib.replication.verdicts) and the claims
+of the studies (cmaplib.replication.studies), on hand-made rows."""
 
 import math
 
 import pandas as pd
 import pytest
 
-from cmaplib.replication.verdicts import (
-    CAUSES,
-    SUMMARY_COLUMNS,
+from cmaplib.replication.rules import (
     below_verdict,
-    count_causes,
     count_verdict,
-    coverage_causes,
-    describe_causes,
     fig5_verdict,
     fig6_verdict,
     percent_verdict,
     range_verdict,
-    summary_table,
+)
+from cmaplib.replication.studies import checks_table, claim_problems, summary_table
+from cmaplib.replication.verdicts import (
+    CAUSES,
+    CLAIM_COLUMNS,
+    count_causes,
+    coverage_causes,
+    describe_causes,
     trend_cause,
 )
+
+V_LOW, V_EPS = "verdict at the paper's alpha", "verdict at alpha = eps"
 
 
 def test_count_and_percent_tolerances():
@@ -104,25 +109,64 @@ def test_no_difference_no_cause_and_trends():
 def test_summary_table_from_hand_made_tables(tmp_path):
     tables = tmp_path / "tables"
     tables.mkdir()
-    common = {"contact_model": "exact", "map_kB": 9.0, "f_err": 1.873, "truth_f_err": 1.305,
+    common = {"map_kB": 9.0, "f_err": 1.873, "truth_f_err": 1.305, "runs": 3,
               "truth_single_points": 88, "pieces_reached": 116, "constraint_pieces": 116}
-    rows = [{**common, "alpha": 0.002, "primitives": 492, "truth_primitives": 204, "coverage_percent": 68.9,
-             "truth_coverage_percent": 88.3, "coverage_ceiling_percent": 92.3},
-            {**common, "alpha": 0.01, "primitives": 190, "truth_primitives": 180, "coverage_percent": 97.5,
-             "truth_coverage_percent": 97.0, "coverage_ceiling_percent": 97.3, "f_err": 2.0, "truth_f_err": 2.0}]
-    pd.DataFrame([{f"{k}_mean" if k not in ("alpha", "contact_model") else k: v for k, v in r.items()} for r in rows]
-                 ).to_csv(tables / "fig03_aaai_map.csv", index=False)
+    rows = [{**common, "contact_model": "stepping", "alpha": 0.002, "primitives": 492, "truth_primitives": 204,
+             "coverage_percent": 68.9, "truth_coverage_percent": 88.3, "coverage_ceiling_percent": 92.3},
+            {**common, "contact_model": "stepping", "alpha": 0.01, "primitives": 190, "truth_primitives": 180,
+             "coverage_percent": 97.5, "truth_coverage_percent": 97.0, "coverage_ceiling_percent": 97.3,
+             "f_err": 2.0, "truth_f_err": 2.0},
+            {**common, "contact_model": "exact", "alpha": 0.002, "primitives": 200, "truth_primitives": 190,
+             "coverage_percent": 98.0, "truth_coverage_percent": 97.0, "coverage_ceiling_percent": 99.0}]
+    pd.DataFrame([{f"{k}_mean" if k not in ("alpha", "contact_model", "runs") else k: v for k, v in r.items()}
+                  for r in rows]).to_csv(tables / "fig03_aaai_map.csv", index=False)
+    # per seed, on the main contact model at the paper's alpha: one seed of three within 25% of 197
+    pd.DataFrame({"contact_model": "stepping", "alpha": 0.002, "refine": 0, "primitives": [150, 600, 700],
+                  "coverage_percent": [60.0, 70.0, 80.0], "map_kB": [9.0, 9.0, 9.0]}).to_csv(
+        tables / "fig03_aaai_map_runs.csv", index=False)
     summary = summary_table(tables)
-    assert list(summary.columns) == SUMMARY_COLUMNS
-    fig3 = summary[summary["where"] == "Fig. 3"].set_index("paper says")
-    assert fig3.loc["197 primitives", "verdict_paper_alpha"] == "differs"
-    assert fig3.loc["197 primitives", "verdict_alpha_eps"] == "reproduced"  # 190 within 25% of 197
-    assert fig3.loc["197 primitives", "cause"].startswith("optimiser")
-    assert fig3.loc["99.3% coverage", "verdict_alpha_eps"] == "reproduced"  # 97.5 within 2 points
-    assert fig3.loc["99.3% coverage", "cause"] == "optimiser; density; objective"
-    assert fig3.loc["less than 14 kB", "verdict_paper_alpha"] == "reproduced"
-    assert (summary.loc[summary["verdict_paper_alpha"] == "reproduced", "cause"] == "").all()
-    assert summary.loc[summary["paper says"].str.contains("3.23e11"), "verdict_paper_alpha"].item() == "reproduced"
+    assert list(summary.columns) == CLAIM_COLUMNS
+    fig3 = summary.set_index("claim")
+    assert len(fig3) == 3  # one row a claim: the exact contacts are a sensitivity, not rows of their own
+    assert fig3.loc["aaai_primitives", V_LOW] == "differs"
+    assert fig3.loc["aaai_primitives", V_EPS] == "reproduced"  # 190 within 25% of 197
+    assert fig3.loc["aaai_primitives", "cause"].startswith("optimiser")
+    assert fig3.loc["aaai_primitives", "every seed"] == "no: 1 of 3 seeds"
+    assert fig3.loc["aaai_primitives", "other settings"].startswith("exact: 200 ± 0, reproduced")
+    assert fig3.loc["aaai_coverage", V_EPS] == "reproduced"  # 97.5 within 2 points
+    assert fig3.loc["aaai_coverage", "cause"] == "optimiser; density; objective"
+    assert fig3.loc["aaai_bytes", V_LOW] == "reproduced" and fig3.loc["aaai_bytes", "rule"] == "below"
+    assert (summary.loc[summary[V_LOW] == "reproduced", "cause"] == "").all()
+    assert fig3.loc["aaai_primitives", "judged on"] == "stepping contacts, mean of 3 seeds"
+    assert claim_problems(summary) == []
+    checks = checks_table(tables)
+    assert checks.set_index("check").loc["n_combinations_20", "verdict"] == "reproduced"
+
+
+def _claim(**values):
+    base = dict.fromkeys(CLAIM_COLUMNS, "")
+    base.update({"claim": "c", V_LOW: "differs", V_EPS: "differs", "cause": "objective",
+                 "ours at the paper's alpha": 1})
+    base.update(values)
+    return base
+
+
+def test_an_inconsistent_claim_is_found():
+    problems = claim_problems(pd.DataFrame([
+        _claim(claim="a", **{V_LOW: "reproduced", V_EPS: "reproduced", "cause": "objective",
+                             "every seed": "yes: 3 of 3 seeds"}),
+        _claim(claim="b", cause="not explained", why="the map holds many primitives"),
+        _claim(claim="c", **{V_LOW: "reproduced", "cause": "", "every seed": "no: 2 of 3 seeds"}),
+        _claim(claim="d", cause=""),
+        _claim(claim="e", **{"ours at the paper's alpha": "= 3.6x fewer points"}),
+        _claim(claim="e"),
+        _claim(claim="f", **{V_EPS: "maybe"}),
+        _claim(claim="g", **{V_LOW: "reproduced", "cause": "", "every seed": ""}),
+    ]))
+    assert [p.split(":")[0] for p in problems] == ["a", "b", "c", "d", "e", "f", "g", "e"]
+    assert "reproduced with a cause" in problems[0] and "beside a why that explains" in problems[1]
+    assert "not on every seed (no: 2 of 3 seeds)" in problems[2] and "stray '='" in problems[4]
+    assert problems[-1] == "e: listed twice"
 
 
 def test_an_exploration_goal_met_only_at_another_trace_spacing_names_the_spacing(tmp_path):
@@ -136,19 +180,18 @@ def test_an_exploration_goal_met_only_at_another_trace_spacing_names_the_spacing
     pd.DataFrame([{**base, "world": "aaai1994", **met, "explore_points_mean": 2500.0},
                   {**base, "world": "nmah", **missed, "explore_points_mean": 2250.0}]).to_csv(
         tables / "exploration.csv", index=False)
-    summary = summary_table(tables)
-    rows = summary[summary["notebook"] == "exploration"].reset_index(drop=True)
-    assert rows["verdict_paper_alpha"].tolist() == ["reproduced", "differs"]
-    assert rows.loc[1, "cause"] == "not explained"  # (no spacing table: nothing measured explains it)
+    row = summary_table(tables).set_index("claim").loc["explore_faster"]
+    assert row[V_LOW] == "differs"  # (one claim, judged on both of the paper's worlds: nmah misses it)
+    assert row["cause"] == "not explained" and row["why"].startswith("unexplained: ")
+    assert "aaai1994: 4.1 times fewer points (least 3.8)" in row["ours at the paper's alpha"]
     wider = {"points_ratio_mean": 5.2, "points_ratio_min": 4.3, "travelled_ratio_mean": 10.6, "goal_met": True}
     spacing = [{**base, "world": "aaai1994", **met, "trace_spacing": 0.4},
                {**base, "world": "nmah", **missed, "trace_spacing": 0.4},
                {**base, "world": "nmah", **wider, "trace_spacing": 1.0}]
     pd.DataFrame(spacing).to_csv(tables / "exploration_spacing.csv", index=False)
-    rows = summary_table(tables)
-    rows = rows[rows["notebook"] == "exploration"].reset_index(drop=True)
-    assert rows.loc[0, "cause"] == "" and rows.loc[1, "cause"] == "trace spacing"
-    assert "at most 1 robot radii apart" in rows.loc[1, "why"] and "5.2x fewer points (min 4.3)" in rows.loc[1, "why"]
+    row = summary_table(tables).set_index("claim").loc["explore_faster"]
+    assert row["cause"] == "trace spacing"
+    assert "at most 1 robot radii apart" in row["why"] and "5.2 times fewer points (least 4.3)" in row["why"]
 
 
 def test_the_real_building_verdict_by_hand():
@@ -181,25 +224,28 @@ def test_the_real_building_verdict_by_hand():
     assert short.endswith("The claim does not hold here: the grid is smaller, even uncompressed.")
 
 
-def test_a_3d_row_at_alpha_eps_carries_its_own_cause(tmp_path):
-    # a configuration of the car runs at one alpha: its row at alpha = eps says why it differs (before, a cause
-    # was written only under the paper alpha's verdict, so these rows had none)
+def test_the_3d_claim_is_one_row_with_the_other_configurations_beside_it(tmp_path):
     tables = tmp_path / "tables"
     tables.mkdir()
-    name = "3-D bounded_polygons, alpha 0.01, theta in [0, 2 pi)"
-    pd.DataFrame([{"configuration": name, "paper: points for its model": 500, "ours: points to 95% coverage": None,
-                   "ours: at points": 500, "primitives": 102.3, "coverage_percent": 14.9, "precision_percent": 65.1}]
+    names = ["3-D polygons, alpha 0.002, theta in [0, 2 pi)", "3-D polygons, alpha 0.01, theta in [0, 2 pi)",
+             "3-D bounded_polygons, alpha 0.01, periodic theta"]
+    pd.DataFrame([{"configuration": n, "paper: points for its model": 500, "ours: points to 95% coverage": None,
+                   "ours: at points": 500, "primitives": p, "coverage_percent": c, "precision_percent": 65.1}
+                  for n, p, c in zip(names, [366, 183, 100.7], [0.7, 16.6, 16.7])]
                  ).to_csv(tables / "fig11_12_paper_comparison.csv", index=False)
-    pd.DataFrame([{"configuration": name, "points": 500, "coverage_percent_mean": 14.9,
+    pd.DataFrame([{"configuration": names[0], "points": 500, "coverage_percent_mean": 0.7,
                    "truth_coverage_percent_mean": 29.2, "coverage_ceiling_percent_mean": 29.3, "f_err_mean": 2.3,
                    "truth_f_err_mean": 2.5, "truth_single_points_mean": 10, "truth_primitives_mean": 65,
                    "pieces_reached_mean": 36, "constraint_pieces_mean": 40, "false_joins_mean": 45}]
                  ).to_csv(tables / "fig11_12_three_dof.csv", index=False)
-    row = summary_table(tables).set_index("where").loc["Section 5.3"]
-    assert (row["verdict_paper_alpha"], row["verdict_alpha_eps"]) == ("not measured", "differs")
-    # 95 - 29.3 is the density's; the optimiser is not blamed (greedy f_err below the ground truth's)
-    assert row["cause"] == "density" and row["why"].startswith("density +65.7 points")
-    assert "45 false joins at 500 points" in row["why"]
+    summary = summary_table(tables)
+    assert summary["claim"].tolist() == ["room3dof_points_3d"]
+    row = summary.iloc[0]
+    assert (row[V_LOW], row[V_EPS]) == ("differs", "differs")
+    # 95 - 29.3 is the density's (65.7 points), the ceiling stated; the optimiser not blamed (f_err below truth's)
+    assert row["cause"].startswith("density") and row["why"].startswith("density +65.7 points")
+    assert "ceiling 29.3%" in row["why"] and "45 false joins at 500 points" in row["why"]
+    assert row["other settings"].startswith("bounded_polygons, alpha 0.01, periodic theta: 101 polygons")
 
 
 def test_the_coverage_samples_rest_on_a_spacing_the_paper_does_not_give(tmp_path):
@@ -209,8 +255,8 @@ def test_the_coverage_samples_rest_on_a_spacing_the_paper_does_not_give(tmp_path
     pd.DataFrame([{"environment": "aaai1994", "constraint_length_m": 345.7, "coverage_samples": 691},
                   {"environment": "nmah", "constraint_length_m": 348.4, "coverage_samples": 695}]
                  ).to_csv(tables / "environments.csv", index=False)
-    rows = summary_table(tables).set_index("paper says")
+    rows = checks_table(tables).set_index("the paper says")
     row = rows.loc["595 coverage samples"]
-    assert (row["verdict_paper_alpha"], row["verdict_alpha_eps"], row["cause"]) == ("not comparable",) * 2 + ("",)
+    assert row["verdict"] == "not comparable"
     assert "ours is 0.50 m" in row["why"] and "one every 0.58 m" in row["why"]
     assert "one every 0.68 m" in rows.loc["509 coverage samples", "why"]  # (348.4 / 509)

@@ -30,18 +30,23 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
+
 from ..atomic import atomic_write_text
-from .discussion import beyond_the_paper, gap_anatomy_findings
+from .article import GLOSSARY, abstract, badge, cell, checks_section, claims_section, not_reproduced_page, rules_page
+from .article import verdict_counts as verdict_counts
+from .provenance import environment_page, read_environment
+from .rules import MAIN_CONTACT_MODEL, MAIN_CONTACT_REASON, VERDICTS, rules_table
+from .studies import STUDIES, Tables, notebook_titles, notebooks, study_of
+from .studies.gap_anatomy import gap_anatomy_findings
 
 __all__ = ["NOTEBOOKS", "build_report", "front_page", "notebook_preface", "readme_table", "record_commit",
            "source_commit", "verdict_counts", "write_generated_tables", "write_readme_table", "VERDICTS", "API_PARTS",
            "README_MARKERS"]
 
 ROOT = Path(__file__).resolve().parents[2]
-#: summary.csv's column of our number at the paper's alpha.
-OURS_PAPER = "ours (paper's alpha)"
-#: The verdicts of summary.csv, in the order the front page counts them.
-VERDICTS = ("reproduced", "differs", "not comparable", "not measured")
+#: summary.csv's columns of our number and its verdict at the paper's alpha.
+OURS_PAPER, VERDICT_PAPER = "ours at the paper's alpha", "verdict at the paper's alpha"
 #: The API reference's pages: a part of ARCHITECTURE.md and its modules.
 API_PARTS = {
     "method": ["cmaplib.method.identify", "cmaplib.method.model", "cmaplib.method.operations", "cmaplib.method.scoring",
@@ -59,29 +64,14 @@ API_PARTS = {
                     "cmaplib.replication.notebook_parameters", "cmaplib.replication.report"],
 }
 #: The notebooks, in the order the site lists them and `make reproduce` runs them when it has no durations: the
-#: paper's figures in its order, why ours differ, the studies beyond it, the interactive one, the summary.
-NOTEBOOKS = (
-    "environments",
-    "fig02_false_joining",
-    "fig03_aaai_map",
-    "fig04_museum_map",
-    "fig05_06_primitive_sets",
-    "fig07_operation_sets",
-    "fig08_alpha",
-    "fig09_beta",
-    "fig10_wall_following",
-    "fig11_12_three_dof",
-    "memory",
-    "gap_anatomy",
-    "exploration",
-    "real_buildings",
-    "planning",
-    "interactive",
-    "summary",
-)
-#: The docs pages the site carries, in its sidebar's order.
-DOC_PAGES = ("results", "exploring-controller", "real-buildings", "refinement", "planning-on-the-map", "cli",
-             "map-format", "notebooks", "performance", "decisions", "layout")
+#: studies' notebooks in the paper's order (cmaplib.replication.studies), then the interactive one and the summary.
+NOTEBOOKS = notebooks()
+#: The docs pages the site carries, in its sidebar's order (a study's own docs page joins its notebook's page).
+DOC_PAGES = tuple(page for page in ("glossary", "refinement", "cli", "map-format", "notebooks", "performance",
+                                    "decisions", "layout")
+                  if not any(study.doc_page == page and study.notebooks for study in STUDIES))
+#: The pages the site generates from the tables: the rules, what does not reproduce, the environment.
+GENERATED_PAGES = ("verdict-rules", "not-reproduced", "environment")
 _CSS = """
 .verdict { border-radius: .6em; padding: 0 .5em; font-size: 85%; white-space: nowrap; color: #fff; }
 .verdict.reproduced { background: #2e7d32; } .verdict.differs { background: #c62828; }
@@ -97,6 +87,7 @@ p.table-link { font-size: 85%; color: #555; }
 .gallery a { width: 15em; text-align: center; font-size: 85%; }
 .gallery img { width: 100%; border: 1px solid #ddd; }
 a.thumb img { width: 16em; border: 1px solid #ddd; margin-bottom: .5em; }
+.gallery a { width: 18em; } p.abstract { font-size: 105%; }
 """
 _CONF = '''project = "cmaplib"
 author = "the cmaplib authors"
@@ -110,6 +101,7 @@ html_theme_options = {"show_toc_level": 2, "use_download_button": False,
 nb_execution_mode = "off"
 nb_output_stderr = "remove"
 myst_enable_extensions = ["colon_fence"]
+myst_heading_anchors = 3
 napoleon_numpy_docstring = True
 # (a class's Attributes section as fields: its properties document themselves, once)
 napoleon_use_ivar = True
@@ -149,38 +141,10 @@ def _results_commit(out_dir) -> str:
     return path.read_text().strip() if path.exists() else source_commit()
 
 
-def verdict_counts(summary) -> dict:
-    """For each alpha's column, how many rows have each verdict of :data:`VERDICTS`."""
-    return {column: {v: int((summary[column] == v).sum()) for v in VERDICTS}
-            for column in ("verdict_paper_alpha", "verdict_alpha_eps")}
-
-
-def _badge(verdict: str) -> str:
-    return f'<span class="verdict {verdict.replace(" ", "-")}">{html.escape(verdict)}</span>'
-
-
-def _cell(value, markup: bool = True) -> str:
-    """A table cell: numbers to the digits that mean something, nothing for a missing value; escaped for HTML
-    (``markup``) or plain markdown."""
-    if value is None or (isinstance(value, float) and value != value):
-        return ""
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        number = None
-    if number is not None and number == number and not isinstance(value, bool):
-        value = f"{int(number)}" if number.is_integer() and abs(number) < 1e7 else f"{number:.4g}"
-    return html.escape(str(value)).replace("|", "&#124;") if markup else str(value).replace("|", "\\|")
-
-
-def _counts_sentence(counts: dict) -> str:
-    return ", ".join(f"{n} {v}" for v, n in counts.items() if n)
-
-
 def _title(notebook: dict, fallback: str) -> str:
-    for cell in notebook.get("cells", []):
-        if cell.get("cell_type") == "markdown":
-            for line in "".join(cell.get("source", "")).splitlines():
+    for each in notebook.get("cells", []):
+        if each.get("cell_type") == "markdown":
+            for line in "".join(each.get("source", "")).splitlines():
                 if line.startswith("#"):
                     return line.lstrip("# ").strip()
     return fallback
@@ -188,83 +152,67 @@ def _title(notebook: dict, fallback: str) -> str:
 
 def _retitle(notebook: dict, title: str) -> None:
     """Replace the first heading of the notebook's first markdown cell that has one by ``# title``."""
-    for cell in notebook.get("cells", []):
-        if cell.get("cell_type") == "markdown":
-            lines = "".join(cell.get("source", "")).splitlines()
+    for each in notebook.get("cells", []):
+        if each.get("cell_type") == "markdown":
+            lines = "".join(each.get("source", "")).splitlines()
             for i, line in enumerate(lines):
                 if line.startswith("#"):
                     lines[i] = f"# {title}"
-                    cell["source"] = "\n".join(lines)
+                    each["source"] = "\n".join(lines)
                     return
 
 
-def front_page(summary, notebooks: dict, figures: dict, commit: str, tables=None) -> str:
-    """The site's front page (MyST markdown): the replication article's abstract, results and figures.
+def front_page(summary, notebooks: dict, figures: dict, commit: str, tables=None, checks=None) -> str:
+    """The site's front page (MyST markdown): the replication's abstract, its claims, figures and discussion.
 
-    ``summary`` is summary.csv as a DataFrame; ``notebooks`` the executed
-    notebooks' titles by name; ``figures`` each notebook's figure files (in
-    ``_static/figures``) by name; ``tables`` the directory of the studies'
-    tables beyond the paper (:func:`cmaplib.replication.discussion.beyond_the_paper`).
-    Every number comes from ``summary`` or those tables.
+    ``summary`` is summary.csv (the claims) as a DataFrame, ``checks`` checks.csv; ``notebooks`` the executed
+    notebooks' titles by name; ``figures`` each notebook's figure files (in ``_static/figures``) by name;
+    ``tables`` the directory of the result tables, for the studies' sentences. Every number comes from
+    those tables.
     """
-    counts = verdict_counts(summary)
-    paper, eps = counts["verdict_paper_alpha"], counts["verdict_alpha_eps"]
-    sections = list(dict.fromkeys(summary["where"]))
+    read = Tables(tables) if tables is not None else None
+    findings = [text for study in STUDIES if study.finding is not None and read is not None
+                for text in [study.finding(read)] if text]
     lines = [
         "# cmaplib: a replication of *Geometric Constraint Identification and Mapping for Mobile Robots*", "",
-        "## Abstract", "",
-        f"We re-implemented the paper's method (Sections 3-5) and re-ran every experiment it reports, on our "
-        f"reconstructions of its worlds, from parameterised notebooks executed headless. The paper states "
-        f"{len(summary)} numbers across {len(sections)} sections, figures and equations; beside each we give ours "
-        f"at the paper's alpha = 0.002 and at alpha = eps = 0.01, the top of its own Eq. (8) range. At the "
-        f"paper's alpha: {_counts_sentence(paper)}. At alpha = eps: {_counts_sentence(eps)}. Each difference names "
-        f"its measured cause (the objective, the optimiser, the density of points, our reconstruction of a "
-        f"world), and the studies beyond the paper (exploration, refinement, real buildings, planning on the map) "
-        f"follow the paper's own *future work*.", "",
-        f"Generated by `make reproduce` from commit `{commit}`.", "",
-        "## Results, claim by claim", "",
-        "Each row: what the paper says, its number, ours at both alphas with the verdicts, and the cause where "
-        "ours differs (the full row, with its *why*, in `results/tables/summary.csv` and on the notebook's page).",
-        "",
+        "## Abstract", "", abstract(summary, checks, findings), "",
+        f"Generated by `make reproduce` from commit `{commit}`, in [this environment](environment.md). The paper "
+        "is cited by its title, the only bibliographic fact its text gives; the replication is cited by its "
+        "`CITATION.cff`. [What does not reproduce](not-reproduced.md), claim by claim, with the measured cause "
+        f"and what would settle it; [the rules of every verdict](verdict-rules.md); [the words]({GLOSSARY}).", "",
+        "## The claims", "",
+        f"One row per claim of the paper, in its order, judged on the [{MAIN_CONTACT_MODEL}]({GLOSSARY}#stepping) "
+        f"contact model ({MAIN_CONTACT_REASON}); the other contact models are a sensitivity, on each claim's "
+        "page. A number *a ± b* is the mean ± the standard deviation over the seeds its claim names (three "
+        "unless said). The rule of each verdict links to its definition; the cause is the largest measured share "
+        f"of the difference ([causes]({GLOSSARY}#causes)).", "",
+        *claims_section(summary, notebooks), "",
     ]
-    for where in sections:
-        rows = summary[summary["where"] == where]
-        lines += [f"### {where}", ""]
-        shown = next((str(n) for n in rows["notebook"] if figures.get(str(n))), None)
-        if shown is not None:  # (the section's figure, a thumbnail linking its notebook's page)
-            lines += [f'<a class="thumb" href="{shown}.html"><img src="_static/figures/{figures[shown][0]}" '
-                      f'alt="{html.escape(notebooks.get(shown, shown))}"/></a>', ""]
-        lines += ["| the paper says | paper | ours (alpha 0.002) | ours (alpha = eps) | cause |",
-                  "|---|---|---|---|---|"]
-        for _, r in rows.iterrows():
-            notebook = str(r["notebook"])
-            said = _cell(r["paper says"])
-            if notebook in notebooks:
-                said = f"[{said}]({notebook}.ipynb)"
-            lines.append(f"| {said} | {_cell(r['paper'])} | {_cell(r[OURS_PAPER])} "
-                         f"{_badge(r['verdict_paper_alpha'])} | {_cell(r['ours (alpha = eps)'])} "
-                         f"{_badge(r['verdict_alpha_eps'])} | {_cell(r['cause'])} |")
-        lines.append("")
+    if checks is not None and len(checks):
+        lines += ["## Arithmetic and accounting", "",
+                  "The paper's numbers that follow from its definitions, checked apart from its claims:", "",
+                  *checks_section(checks), ""]
     lines += ["## Figures", "", '<div class="gallery">']
     for name, files in figures.items():
         for file in files[:1]:
             lines.append(f'<a href="{name}.html"><img src="_static/figures/{file}" alt="{html.escape(name)}"/>'
                          f"<br/>{html.escape(notebooks.get(name, name))}</a>")
-    lines += ["</div>", "", "## Discussion", ""]
-    causes = summary.loc[summary["verdict_paper_alpha"] == "differs", "cause"].dropna().str.split("; ").explode()
-    named = causes[causes != ""].value_counts()
-    lines += [
-        "Where our numbers differ from the paper's at its alpha, the measured causes are, by the rows naming "
-        "them: " + ", ".join(f"{c} ({n})" for c, n in named.items()) + ". The gap anatomy (its page) separates "
-        "them on the same streams: the ground-truth model of the points says what Eq. (3)-(4) itself prefers, the "
-        "greedy's f_err beside it what the optimiser leaves, and the coverage ceiling what the density of points "
-        "allows. At 4000 points (the paper ran 4000 on aaai1994 and 3500 on nmah):", "",
-        *(gap_anatomy_findings(tables) if tables is not None else []), "",
-        "Beyond the paper, each study has its page (and [the map file](map-format.md) its own); the docs give the "
-        "decisions taken where the paper is silent ([decisions](decisions.md)):", "",
-        *(beyond_the_paper(tables) if tables is not None else []), "",
-        "```{toctree}", ":hidden:", ":caption: Notebooks", "", *notebooks, "```", "",
-        "```{toctree}", ":hidden:", ":caption: Documentation", "", *DOC_PAGES, "api", "```", ""]
+    lines += ["</div>", "", "## Discussion", "",
+              "The gap anatomy separates the causes on the same streams: the "
+              f"[ground-truth model]({GLOSSARY}#ground-truth-model) of the points says what Eq. (3)-(4) itself "
+              "prefers, the greedy's f_err beside it what the optimiser leaves, and the "
+              f"[coverage ceiling]({GLOSSARY}#coverage-ceiling) what the density of points allows. At 4000 points "
+              "(the paper ran 4000 on aaai1994 and 3500 on nmah):", "",
+              *(gap_anatomy_findings(read) if read is not None else []), "",
+              "Beyond the paper, each study has its page:", ""]
+    for study in STUDIES:
+        text = study.finding(read) if (study.finding is not None and read is not None) else ""
+        if text:
+            page = study.notebooks[0] + ".ipynb" if study.notebooks else f"{study.doc_page}.md"
+            lines.append(f"- [{study.title}]({page}): {text}")
+    lines += ["", "```{toctree}", ":hidden:", ":caption: The paper's figures and the studies", "", *notebooks, "```",
+              "", "```{toctree}", ":hidden:", ":caption: Reading the results", "", *GENERATED_PAGES, "```", "",
+              "```{toctree}", ":hidden:", ":caption: Documentation", "", *DOC_PAGES, "api", "```", ""]
     return "\n".join(lines)
 
 
@@ -273,17 +221,15 @@ README_MARKERS = ("<!-- headline table: python -m cmaplib.replication.report --r
 
 
 def readme_table(summary) -> str:
-    """README's headline table from summary.csv: the verdicts' counts, and the first claim of each section."""
+    """README's headline table from summary.csv: the claims' verdict counts, then each claim in one line."""
     counts = verdict_counts(summary)
-    lines = ["| | at the paper's alpha (0.002) | at alpha = eps (0.01) |", "|---|---|---|"]
-    lines += [f"| {v} | {counts['verdict_paper_alpha'][v]} | {counts['verdict_alpha_eps'][v]} |" for v in VERDICTS]
-    lines += ["", "| where | the paper says | paper | ours at alpha 0.002 | ours at alpha = eps |",
-              "|---|---|---|---|---|"]
-    for where in dict.fromkeys(summary["where"]):
-        r = summary[summary["where"] == where].iloc[0]
-        cells = [_cell(r[c], markup=False) for c in ("paper says", "paper", OURS_PAPER, "ours (alpha = eps)")]
-        lines.append(f"| {where} | {cells[0]} | {cells[1]} | {cells[2]} ({r['verdict_paper_alpha']}) | {cells[3]} "
-                     f"({r['verdict_alpha_eps']}) |")
+    columns = list(counts)
+    lines = ["| claims | at the paper's alpha (0.002) | at alpha = eps (0.01) |", "|---|---|---|"]
+    lines += [f"| {v} | {counts[columns[0]][v]} | {counts[columns[1]][v]} |" for v in VERDICTS]
+    lines += ["", "| where | the paper says | paper | at alpha 0.002 | at alpha = eps |", "|---|---|---|---|---|"]
+    for _, r in summary.iterrows():
+        lines.append(f"| {r['where']} | {cell(r['the paper says'], markup=False)} | {cell(r['paper'], markup=False)} "
+                     f"| {r[columns[0]]} | {r[columns[1]]} |")
     return "\n".join(lines)
 
 
@@ -312,27 +258,31 @@ def write_generated_tables(out_dir, log=print) -> None:
 
 
 def notebook_preface(summary, name: str) -> str:
-    """The markdown opening a notebook's page: the paper's claims it measures, our numbers and verdicts."""
-    rows = summary[summary["notebook"] == name] if summary is not None else []
+    """The markdown opening a notebook's page: the paper's claims it measures, the rule of each, our verdicts."""
+    rows = summary[summary["page"] == name] if summary is not None else []
     if not len(rows):
         return ""
-    lines = ["**The paper's claims measured here, and ours** (from `summary.csv`):", ""]
+    lines = [f"**The paper's claims measured here** (judged on the [{MAIN_CONTACT_MODEL}]({GLOSSARY}#stepping) "
+             "contact model unless said; [the rules](verdict-rules.md)):", ""]
     for _, r in rows.iterrows():
-        lines.append(f"- *{_cell(r['where'])}*: {_cell(r['paper says'])}. Ours: {_cell(r[OURS_PAPER])} "
-                     f"{_badge(r['verdict_paper_alpha'])} at the paper's alpha, {_cell(r['ours (alpha = eps)'])} "
-                     f"{_badge(r['verdict_alpha_eps'])} at alpha = eps.")
+        lines.append(f"- *{cell(r['where'])}*: {cell(r['the paper says'])}. Rule: *{cell(r['rule'])}*, on "
+                     f"{cell(r['judged on'])}. Ours: {cell(r[OURS_PAPER])} {badge(r[VERDICT_PAPER])} at the paper's "
+                     f"alpha, {cell(r['ours at alpha = eps'])} {badge(r['verdict at alpha = eps'])} at alpha = eps."
+                     + (f" Every seed: {cell(r['every seed'])}." if r["every seed"] else "")
+                     + (f" Other settings: {cell(r['other settings'])}." if r["other settings"] else "")
+                     + (f" Cause: {cell(r['cause'])}; {cell(r['why'])}." if r["cause"] else ""))
     return "\n".join(lines) + "\n"
 
 
 def _notebook_copy(path: Path, preface: str) -> dict:
     """The executed notebook with its code collapsed (``hide-input``) and ``preface`` after its title cell."""
     book = json.loads(path.read_text())
-    for cell in book["cells"]:
-        if cell["cell_type"] == "code":
-            tags = cell.setdefault("metadata", {}).setdefault("tags", [])
+    for each in book["cells"]:
+        if each["cell_type"] == "code":
+            tags = each.setdefault("metadata", {}).setdefault("tags", [])
             if "hide-input" not in tags:
                 tags.append("hide-input")
-            cell["outputs"] = [o for o in cell.get("outputs", []) if not _shows_nothing(o)]
+            each["outputs"] = [o for o in each.get("outputs", []) if not _shows_nothing(o)]
     if preface:
         at = next((i + 1 for i, c in enumerate(book["cells"]) if c["cell_type"] == "markdown"), 0)
         book["cells"].insert(at, {"cell_type": "markdown", "id": f"{path.stem}-preface", "metadata": {},
@@ -351,6 +301,31 @@ def _site_links(text: str) -> str:
     return re.sub(r"\[([^\]]+)\]\(\.\./([^)]+)\)", lambda m: f"{m.group(1)} (`{m.group(2)}`)", text)
 
 
+def _demoted(text: str) -> str:
+    """A docs page's markdown under a heading of its host page: its headings one level down, its title dropped."""
+    lines = text.splitlines()
+    if lines and lines[0].startswith("# "):
+        lines = lines[1:]
+    return "\n".join("#" + line if re.match(r"#+ ", line) else line for line in lines)
+
+
+def _generated_pages(out_dir: Path, summary) -> dict:
+    """The pages generated from the tables: the verdict rules, what does not reproduce, the environment."""
+    pages = {}
+    rules_path = out_dir / "tables" / "rules.csv"
+    rules = pd.read_csv(rules_path) if rules_path.exists() else rules_table()
+    empty = summary if summary is not None else pd.DataFrame(columns=["rule", "where"])
+    pages["verdict-rules"] = rules_page(rules, empty)
+    pages["not-reproduced"] = (not_reproduced_page(summary) if summary is not None
+                               else "# What does not reproduce\n\n(the summary notebook has not run)\n")
+    try:
+        pages["environment"] = environment_page(read_environment(out_dir))
+    except FileNotFoundError:
+        pages["environment"] = ("# The environment that made these results\n\n(not recorded: `make reproduce` "
+                                "writes it)\n")
+    return pages
+
+
 def _api_page() -> str:
     lines = ["# API reference", "", "Generated from the docstrings, by part (ARCHITECTURE.md).", ""]
     for part, modules in API_PARTS.items():
@@ -366,8 +341,6 @@ def build_report(out_dir, names=None, log=print) -> Path:
     ``names``: the notebooks, in order (by default every executed one, in :data:`NOTEBOOKS` order and
     any other after them by name).
     """
-    import pandas as pd
-
     out_dir = Path(out_dir)
     source = out_dir / "report_source"
     if source.exists():
@@ -379,13 +352,17 @@ def build_report(out_dir, names=None, log=print) -> Path:
     summary_path = out_dir / "tables" / "summary.csv"
     summary = pd.read_csv(summary_path).fillna("") if summary_path.exists() else None
     books = {name: _notebook_copy(executed[name], notebook_preface(summary, name)) for name in names}
-    titles = {name: _title(book, name) for name, book in books.items()}
-    repeated = [t for t in titles.values() if list(titles.values()).count(t) > 1]  # (map_study, run as two)
+    given = notebook_titles()  # (a notebook run from another's source: each run's title, from its study)
+    titles = {name: given.get(name) or _title(book, name) for name, book in books.items()}
     figures = {}
     for name, book in books.items():
-        if titles[name] in repeated:  # (its page's heading, and so its place in the sidebar, names the run)
-            titles[name] = f"{titles[name]} ({name})"
+        if name in given:
             _retitle(book, titles[name])
+        study = study_of(name)
+        if study is not None and study.doc_page and name == study.notebooks[-1]:  # (one page a subject)
+            text = _site_links((ROOT / "docs" / f"{study.doc_page}.md").read_text())
+            book["cells"].append({"cell_type": "markdown", "id": f"{name}-notes", "metadata": {},
+                                  "source": "## Notes on this study\n\n" + _demoted(text)})
         (source / f"{name}.ipynb").write_text(json.dumps(book))
         found = sorted(p.name for p in (out_dir / "figures").glob(f"{name}*.png"))[:1]  # (its thumbnail)
         for file in found:
@@ -394,10 +371,14 @@ def build_report(out_dir, names=None, log=print) -> Path:
             figures[name] = found
     for page in DOC_PAGES:
         (source / f"{page}.md").write_text(_site_links((ROOT / "docs" / f"{page}.md").read_text()))
+    for page, text in _generated_pages(out_dir, summary).items():
+        (source / f"{page}.md").write_text(text)
     (source / "api.md").write_text(_api_page())
     (source / "_static" / "cmaplib.css").write_text(_CSS)
     (source / "conf.py").write_text(_CONF)
-    front = (front_page(summary, titles, figures, _results_commit(out_dir), out_dir / "tables")
+    checks_path = out_dir / "tables" / "checks.csv"
+    checks = pd.read_csv(checks_path).fillna("") if checks_path.exists() else None
+    front = (front_page(summary, titles, figures, _results_commit(out_dir), out_dir / "tables", checks)
              if summary is not None else "# cmaplib\n\n(the summary notebook has not run)\n")
     (source / "index.md").write_text(front)
     target = out_dir / "report"

@@ -30,6 +30,7 @@ from pathlib import Path
 
 from .provenance import write_environment
 from .report import NOTEBOOKS, build_report, record_commit, write_generated_tables
+from .studies import notebook_sources
 from .sweep import WORKERS_VARIABLE
 
 __all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME"]
@@ -43,10 +44,7 @@ RUN_LAST = ("summary",)
 
 #: Notebooks of ``NOTEBOOKS`` executed from another source with parameters of their own (one
 #: parameterised study for both of the paper's maps); every other name is its own source.
-SOURCES = {
-    "fig03_aaai_map": ("map_study", {"name": "fig03_aaai_map", "environment": "aaai1994", "points": 4000}),
-    "fig04_museum_map": ("map_study", {"name": "fig04_museum_map", "environment": "nmah", "points": 3500}),
-}
+SOURCES = notebook_sources()
 
 #: Small parameters for ``--quick`` (CI and a first try); every other parameter keeps its default.
 QUICK_PARAMETERS = {

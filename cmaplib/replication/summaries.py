@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from .rules import rule
+
 __all__ = ["summarize", "METRICS", "knee", "first_reaching", "exploration_ratios", "spacing_ratios",
            "EXPLORATION_POINTS_RATIO"]
 
@@ -59,9 +61,9 @@ def first_reaching(table: pd.DataFrame, by, metric: str, goal: float, order: str
     return pd.DataFrame(rows, columns=[*table.columns, "reached"])
 
 
-#: The exploring controller's goal (issue 8): the goal coverage with at least this many times fewer
-#: constrained points than the random controller (and less distance travelled).
-EXPLORATION_POINTS_RATIO = 3.0
+#: The exploring controller's goal: the goal coverage with at least this many times fewer constrained
+#: points than the random controller (and less distance travelled): the rule "many times faster".
+EXPLORATION_POINTS_RATIO = rule("many times faster").tolerance
 
 
 def exploration_ratios(curves: pd.DataFrame, goal: float,

@@ -1,0 +1,37 @@
+"""Fig. 9: the choice of beta, the length penalty of Eq. (3) (4.2.7)."""
+
+from __future__ import annotations
+
+from ...paper import PAPER
+from ..rules import NOT_MEASURED, range_verdict
+from ..verdicts import ALPHA_EPS, ON_MEANS, PAPER_ALPHA, claim_row, rows_at, trend_cause
+from . import Study
+
+__all__ = ["STUDY"]
+
+NOTEBOOK = "fig09_beta"
+
+
+def _claims(tables) -> list[dict]:
+    table = tables(NOTEBOOK)
+    if table is None:
+        return []
+    low_beta, high_beta = PAPER["fig9"]["value"]
+
+    def best(alpha, column="coverage_percent_mean"):
+        part = rows_at(table, alpha)
+        return None if part.empty else float(part.loc[part[column].idxmax(), "beta"])
+
+    low, high, truth = best(PAPER_ALPHA), best(ALPHA_EPS), best(PAPER_ALPHA, "truth_coverage_percent_mean")
+    if low is None:
+        return []
+    return [claim_row("fig9", "range", "exact contacts (the only contact model this sweep runs), mean of the seeds",
+                      NOTEBOOK, f"best coverage at beta = {low:g}",
+                      range_verdict(low, low_beta, high_beta),
+                      f"best coverage at beta = {high:g}" if high else None,
+                      range_verdict(high, low_beta, high_beta) if high else NOT_MEASURED,
+                      trend_cause(low_beta <= truth <= high_beta),
+                      f"the ground-truth models' coverage is best at beta = {truth:g}", every_seed=ON_MEANS)]
+
+
+STUDY = Study(name="beta", title="Fig. 9: the choice of beta", order=9, notebooks=(NOTEBOOK,), claims=_claims)
