@@ -94,20 +94,30 @@ def controls(recorded: Recorded, step: int):
         display(figure, candidates)
         plt.close(figure)  # (shown: the next step draws a new one)
 
+    whole = {"style": {"description_width": "initial"}}  # (a label as wide as its words, never cut)
+    wide = {**whole, "layout": widgets.Layout(width="32em")}
     settings_panel = widgets.interactive(
         identify, {"manual": True, "manual_name": "identify"},
-        environment=widgets.Dropdown(options=WORLDS, value=settings.environment if settings.dof == 2 else WORLDS[0]),
-        controller=widgets.Dropdown(options=sorted(CONTROLLERS), value=settings.controller),
-        contact_model=widgets.Dropdown(options=list(CONTACT_MODELS), value=settings.contact_model),
-        points=widgets.IntSlider(value=settings.points, min=10, max=2000, step=10),
-        seed=widgets.IntText(value=settings.seed),
+        environment=widgets.Dropdown(options=WORLDS, value=settings.environment if settings.dof == 2 else WORLDS[0],
+                                     description="world", **whole),
+        controller=widgets.Dropdown(options=sorted(CONTROLLERS), value=settings.controller,
+                                    description="controller", **whole),
+        contact_model=widgets.Dropdown(options=list(CONTACT_MODELS), value=settings.contact_model,
+                                       description="contact model", **whole),
+        points=widgets.IntSlider(value=settings.points, min=10, max=2000, step=10, description="constrained points",
+                                 **wide),
+        seed=widgets.IntText(value=settings.seed, description="seed", **whole),
         primitives=widgets.Dropdown(options=[*primitive_sets_of_dimension(2), *primitive_sets_of_dimension(3)],
-                                    value=settings.primitives, description="primitives (a polygon kind: the car)"),
+                                    value=settings.primitives, description="primitives (a polygon kind: the car)",
+                                    **whole),
         operations=widgets.Dropdown(options=[k for k in OPERATION_SETS if len(k) == 1],
-                                    value=settings.operations if settings.dof == 2 else "E"),
-        alpha=widgets.FloatLogSlider(value=settings.alpha, base=10, min=-4, max=-1, step=0.1),
-        beta=widgets.FloatLogSlider(value=settings.beta, base=10, min=-3, max=0, step=0.1),
+                                    value=settings.operations if settings.dof == 2 else "E",
+                                    description="operation set (Table 1)", **whole),
+        alpha=widgets.FloatLogSlider(value=settings.alpha, base=10, min=-4, max=-1, step=0.1, description="alpha [m]",
+                                     readout_format=".4f", **wide),
+        beta=widgets.FloatLogSlider(value=settings.beta, base=10, min=-3, max=0, step=0.1, description="beta",
+                                    readout_format=".3f", **wide),
     )
     slider = widgets.interactive(show, step=widgets.IntSlider(value=step, min=1, max=settings.points,
-                                                              description="step"))
+                                                              description="step (the point shown)", **wide))
     return widgets.VBox([settings_panel, slider])
