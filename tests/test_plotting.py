@@ -352,7 +352,7 @@ def _real_buildings():
 def _passages():
     final = _real_building_curves().groupby("setting", sort=False).tail(1).set_index("setting")
     passages = pd.DataFrame({"passage_width_m": [0.0, 0.1, 0.2], "reach_percent": [100.0, 70.0, 40.0]})
-    return plotting.passages_figure(passages, final, 0.25, "willow-full")
+    return plotting.passages_figure(passages, final, 0.25, "willow-full", seed=0)
 
 
 def _step():

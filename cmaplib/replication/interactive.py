@@ -71,7 +71,8 @@ def show_step(recorded: Recorded, step: int):
     replay = ConstraintIdentifier(**settings.identifier_options())
     replay.fit(points, stream.directions[:step], stream.paths[:step])
     record = recorded.identifier.history_[step - 1]
-    return step_figure(recorded.space, replay.model_, points, record), step_candidates(recorded, step)
+    return (step_figure(recorded.space, replay.model_, points, record, seed=settings.seed),
+            step_candidates(recorded, step))
 
 
 def controls(recorded: Recorded, step: int):

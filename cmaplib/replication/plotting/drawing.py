@@ -125,7 +125,7 @@ def _legend_columns(labels, width: float) -> int:
 
 
 def legend_below(fig, extra=(), spare=None, ncols=None):
-    """One legend for the figure, outside its axes: every labelled artist once, in the order first drawn.
+    """One legend for the figure, outside its axes: every labelled artist once, the paper's marks last.
 
     Parameters
     ----------
@@ -146,6 +146,8 @@ def legend_below(fig, extra=(), spare=None, ncols=None):
         found.setdefault(handle.get_label(), handle)
     if not found:
         return None
+    # (the paper's marks last, after what was measured)
+    found = dict(sorted(found.items(), key=lambda item: item[0].startswith("the paper")))
     if spare is not None:
         return spare.legend(list(found.values()), list(found), loc="center", ncols=ncols or 1)
     ncols = ncols or _legend_columns(list(found), FIGURE_WIDTH)
@@ -414,7 +416,7 @@ def plot_gap_anatomy(anatomy, ceiling, environment, axes, paper=None):
             ax.axvline(x, color=PAPER_COLOUR, linestyle=":", linewidth=1, label="the paper's density")
             if value is not None:
                 ax.plot([x], [value], linestyle="none", marker="*", color=PAPER_COLOUR, markersize=11,
-                        label=f"the paper ({paper['figure']})")
+                        label="the paper's number (its figure of the row's world)")
     for ax, metric, what in zip(axes, ["primitives", "f_err", "coverage_percent"],
                                 ["primitives", "f_err", "coverage"]):
         log_axis(ax, "x")

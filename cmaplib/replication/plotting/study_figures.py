@@ -175,7 +175,7 @@ def real_building_figure(curves, grids, source: str, seed: int | None = None):
 
 
 @styled
-def passages_figure(passages, final, robot_radius: float, source: str):
+def passages_figure(passages, final, robot_radius: float, source: str, seed: int | None = None):
     """The constraint reachable through passages of each width, beside the exploring runs' final coverage.
 
     Each setting in the colour :func:`real_building_figure` gives it (its place in ``final``'s index).
@@ -190,19 +190,22 @@ def passages_figure(passages, final, robot_radius: float, source: str):
                        label=f"{setting}: final coverage")
     ax.axvline(0.2 * robot_radius, color="0.4", linestyle="--", label="the explorer's planning cell")
     ax.set(xlabel="passage width in the configuration space [m]", ylabel="constraint length [%]", ylim=(0, 102),
-           title=f"{source}, robot radius {robot_radius:g} m")
+           title=f"{source}, robot radius {robot_radius:g} m" + ("" if seed is None else f", runs of seed {seed}"))
     ax.grid(alpha=0.3)
     legend_below(fig, ncols=2)
     return fig
 
 
 @styled
-def step_figure(space, model, points, record):
+def step_figure(space, model, points, record, seed: int | None = None):
     """One step of an identification: the model after it, the points so far, the new point starred.
 
     The car's (3-D) model is drawn as Fig. 11 draws it: its polygons projected on x-y.
+    ``seed``: the stream's, named above the axes.
     """
-    fig, (ax,), _ = map_panels(space.world.bounds, 1, title_lines=1)
+    fig, (ax,), _ = map_panels(space.world.bounds, 1, title_lines=2)
+    if seed is not None:
+        fig.suptitle(f"{space.world.name}, seed {seed}")
     title = f"after point {record.step}: {record.operation}, m = {record.m}, f_err = {record.f_err:.5f} m"
     if space.dimension == 3:
         plot_world(space.world, ax, color="0.55", linewidth=0.8)

@@ -74,7 +74,7 @@ def surface_view(model, samples: np.ndarray, eps: float, title: str = ""):
     figure = go.Figure(traces)
     figure.update_layout(
         title=title or f"{model.m} polygons, {100.0 * covered.mean():.1f}% of {len(samples)} samples covered",
-        scene={"xaxis_title": "x [m]", "yaxis_title": "y [m]", "zaxis_title": "theta [degrees]",
+        scene={"xaxis_title": "x [m]", "yaxis_title": "y [m]", "zaxis_title": "theta [deg]",
                "aspectmode": "manual", "aspectratio": {"x": 1.0, "y": 1.0, "z": 1.0}},
         width=900, height=720, margin={"l": 0, "r": 0, "t": 80, "b": 0}, title_font_size=14,
         legend={"itemsizing": "constant", "y": 0.9})
