@@ -56,6 +56,11 @@ def seeds_said(summary, runs_of: str = "seeds") -> str:
     return f"one {runs_of[:-1]}" if runs == 1 else f"mean ± sd of {runs} {runs_of}"
 
 
+def _measure(metric: str) -> str:
+    """A measure's name for a panel's title: its axis label without the unit."""
+    return METRIC_LABELS.get(metric, metric).split(" [")[0]
+
+
 @styled
 def environment_figure(name: str, world, space, robot_radius: float):
     """A world's obstacles and the constraints they put on a disc of ``robot_radius`` (Figs. 1, 3(a), 4(a))."""
@@ -146,7 +151,7 @@ def operation_sets_figure(summary, alphas, operation_sets, title: str):
         ax.set_xticks(np.arange(len(operation_sets)), operation_sets)
         ax.set_xlabel("operation set (Table 1)")
         ax.set_ylabel(METRIC_LABELS[metric])
-        ax.set_title(seeds_said(greedy))
+        ax.set_title(f"{_measure(metric)}, {seeds_said(greedy)}")
         ax.grid(alpha=0.3, axis="y")
     axes[0, 1].axhline(PAPER["fig7_coverage_DE"]["value"], color=PAPER_COLOUR, linestyle="--",
                        label="the paper: sets D and E")
@@ -164,7 +169,7 @@ def alpha_figure(summary, eps: float, title: str):
         ax.axvspan(0.1 * eps, eps, color="tab:green", alpha=0.08, label="Eq. (8): 0.1 eps to eps")
         ax.axvline(0.002, color=PAPER_COLOUR, linestyle=":", label="the paper's alpha")
         log_axis(ax, "x")
-        ax.set_title(seeds_said(summary))
+        ax.set_title(f"{_measure(metric)}, {seeds_said(summary)}")
     log_axis(axes[0, 0], "y")
     fig.suptitle(title)
     legend_below(fig)
@@ -180,7 +185,7 @@ def beta_figure(summary, title: str):
         plot_summary(labelled, "beta", metric, hue="alpha_m", ax=ax, legend=False)
         ax.axvspan(0.05, 0.15, color="tab:green", alpha=0.1, label="the paper's good range")
         log_axis(ax, "x")
-        ax.set_title(seeds_said(summary))
+        ax.set_title(f"{_measure(metric)}, {seeds_said(summary)}")
     fig.suptitle(title)
     legend_below(fig)
     return fig
@@ -211,7 +216,7 @@ def wall_following_curves_figure(summary):
         paper_value = PAPER["fig10_primitives" if metric == "primitives" else "fig10_coverage"]["value"]
         ax.plot([at], [paper_value], linestyle="none", marker="*", color=PAPER_COLOUR, markersize=11,
                 label="the paper")
-        ax.set_title(seeds_said(summary, "first headings"))
+        ax.set_title(f"{_measure(metric)}, {seeds_said(summary, 'first headings')}")
     legend_below(fig)
     return fig
 
@@ -252,7 +257,7 @@ def three_dof_curves_figure(summary, metrics):
         log_axis(ax, "x")
         ax.set_xlabel(AXIS_LABELS["points"])
         ax.set_ylabel(METRIC_LABELS.get(metric, metric))
-        ax.set_title(f"{METRIC_LABELS.get(metric, metric).split(' [')[0]}, {seeds_said(shown)}")
+        ax.set_title(f"{_measure(metric)}, {seeds_said(shown)}")
         ax.grid(alpha=0.3)
     log_axis(axes[0], "y")
     for ax in axes[len(metrics) + 1:]:
