@@ -71,14 +71,15 @@ def test_sparse_points_on_one_wall_stay_single(square):
 
 
 def test_the_coverage_ceiling_of_a_hand_stream(square):
-    points = np.array([[1.0, 0.5], [1.7, 0.5], [2.5, 0.5], [3.5, 2.0]])  # a stretch 1.5 m long and one point
+    points = np.array([[1.0, 0.5], [1.7, 0.5], [2.5, 0.5], [3.5, 2.0]])  # three on the bottom wall, one on the right
     samples = constraint_samples(square.constraints)
-    along_stretch = (np.abs(samples[:, 1] - 0.5) < 1e-9) & (samples[:, 0] > 1.0 - EPS) & (samples[:, 0] < 2.5 + EPS)
-    at_point = np.hypot(samples[:, 0] - 3.5, samples[:, 1] - 2.0) < EPS
-    expected = 100.0 * np.mean(along_stretch | at_point)
+    # the bottom and right pieces are neighbours, both reached: one run from (1, 0.5) round the corner to (3.5, 2),
+    # grown by eps at both ends; the top and left pieces (3 m, no points) cut the ring
+    run = shapely.LineString([(1.0 - EPS, 0.5), (3.5, 0.5), (3.5, 2.0 + EPS)])
+    expected = 100.0 * np.mean(shapely.distance(run, shapely.points(samples)) < EPS)
     assert coverage_ceiling_percent(square, points, EPS, samples) == pytest.approx(expected, abs=1e-12)
-    # 24 samples every 0.5 m of the 12 m ring, 0.25 m in: 1.25, 1.75, 2.25 on the stretch, none at (3.5, 2.0)
-    assert expected == pytest.approx(100 * 3 / 24)
+    # 24 samples every 0.5 m of the 12 m ring, 0.25 m in: x = 1.25 .. 3.25 on the bottom, y = 0.75 .. 1.75 on the right
+    assert expected == pytest.approx(100 * 8 / 24)
 
 
 def test_a_box_obstacle_gives_lines_and_quarter_arcs_about_its_corners():
@@ -151,8 +152,9 @@ def test_the_truth_coverage_is_eq_9_of_the_truth_model(square):
     assert report["truth_f_err"] == truth.f_err and report["truth_primitives"] == truth.m
 
 
-@pytest.mark.parametrize("first, last", [(0.3, 2.5), (4.0, 2 * np.pi + 1.5)])  # the second runs over the ring's seam
+@pytest.mark.parametrize("first, last", [(0.3, 2.5), (5.0, 2 * np.pi + 1.0)])  # the second runs over the ring's seam
 def test_the_ceiling_of_a_closed_piece_leaves_out_its_largest_gap(first, last):
+    # (a gap of more than half the ring: less than half, an arc whose own largest gap lies elsewhere spans it)
     island = shapely.Point(5, 5).buffer(2.0, quad_segs=32)
     space = _space(shapely.box(0, 0, 10, 10), island)
     angles = np.linspace(first, last, 30)

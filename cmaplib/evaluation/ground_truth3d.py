@@ -32,9 +32,13 @@ On these pieces, for a stream and its identification's alpha, beta and eps:
   lower. A model of the library's primitives, so its f_err bounds the
   optimum of Eq. (4) on these points from above (with the periodic option too:
   a primitive's periodic distance is at most its plain one);
-- the *coverage ceiling*: the coverage (Eq. 9-10 on the surface samples) of
-  every strip's polygon, kept whatever Eq. (18) prices: what polygons that
-  stay on one piece and end at their points can cover.
+- the *coverage ceiling* (:func:`one_piece_ceiling`): the coverage (Eq. 9-10
+  on the surface samples) of the convex hulls of each piece's points, grown
+  by 2 eps: it bounds every model whose polygons each hold points of one
+  piece, each point within eps of its polygon (the ground-truth model's
+  strips are such). A polygon holding points of two pieces (a false join)
+  spans the free space between them and may cover more: the paper's
+  polygons do.
 
 docs/decisions.md ("The car's constraint pieces (issue 32)") gives the reasons.
 """
@@ -45,16 +49,16 @@ from math import fsum
 
 import numpy as np
 import shapely
-from scipy.spatial import cKDTree
+from scipy.spatial import ConvexHull, cKDTree
 
 from ..method.model import ConstraintModel, primitive_errors
 from ..method.periodic import image_offsets
 from ..method.primitives import PRIMITIVE_TYPES, primitive_set
 from ..sim.car import ROBOT_LENGTH, ROBOT_WIDTH, THETA_PERIOD
-from .quality3d import coverage_percent_3d, covered_samples_3d
+from .quality3d import covered_samples_3d
 
 __all__ = ["wall_features", "contact_pieces", "piece_name", "theta_strips", "ground_truth_model_3d",
-           "gap_report_3d", "false_joins", "GAP_KEYS_3D", "COLLINEAR"]
+           "one_piece_ceiling", "gap_report_3d", "false_joins", "GAP_KEYS_3D", "COLLINEAR"]
 
 #: Consecutive wall segments whose directions differ by less than this are one edge [rad].
 COLLINEAR = 1e-9
@@ -235,6 +239,82 @@ def _covered_by_points(samples, points, eps) -> np.ndarray:
     return covered
 
 
+def _near_hull(points: np.ndarray, samples: np.ndarray, reach: float) -> np.ndarray:
+    """Samples with a theta image nearer than ``reach`` to the convex hull of ``points``, or a few more.
+
+    A sample counts when it lies within ``reach`` of every facet's plane (a
+    superset of those within ``reach`` of the hull); with fewer than four
+    points, within ``reach`` of the ball about their centroid through the
+    farthest. The points are first moved by whole periods so that their
+    largest gap in theta lies across the seam: a piece's points across
+    theta = 0 make one hull (on room3dof each piece's points leave more than
+    half a turn free, so no polygon of one piece spans that gap).
+    """
+    theta, period = points[:, 2], THETA_PERIOD[2]
+    order = np.sort(np.mod(theta, period))
+    gaps = np.diff(np.r_[order, order[0] + period])
+    cut = order[(int(np.argmax(gaps)) + 1) % len(order)]  # the first theta after the largest gap
+    points = points.copy()
+    points[:, 2] = cut + np.mod(theta - cut, period)
+    near = np.zeros(len(samples), dtype=bool)
+    if len(points) >= 4:
+        try:
+            hull = ConvexHull(points, qhull_options="QJ")  # (joggled: flat sets of points make a thin hull)
+        except Exception:  # (qhull refuses, e.g. every point the same)
+            hull = None
+    else:
+        hull = None
+    centre = points.mean(axis=0)
+    radius = float(np.max(np.linalg.norm(points - centre, axis=1)))
+    for offset in image_offsets(np.asarray(THETA_PERIOD)):
+        images = samples + offset
+        if hull is not None:
+            near |= np.max(images @ hull.equations[:, :3].T + hull.equations[:, 3], axis=1) < reach
+        else:
+            near |= np.linalg.norm(images - centre, axis=1) < radius + reach
+    return near
+
+
+def one_piece_ceiling(points, owner, samples, eps: float, memo=None) -> float:
+    """The 3-D coverage ceiling: Eq. (9)-(10) against the hulls of each piece's points, grown by 2 eps [%].
+
+    Why it bounds, and what: a polygon is the convex hull of its points'
+    projections on its plane (5.1), so if each of its points lies within eps
+    of it, it lies within eps of the convex hull of its points, and a sample
+    it covers (within eps, Eq. 9) lies within 2 eps of that hull; if its
+    points lie on one piece, that hull is inside the hull of the piece's
+    points. So no model whose polygons each hold points of one piece, each
+    within eps, covers more (the ground-truth model's strips fit within eps).
+    A polygon holding points of two pieces is outside the class: its hull
+    spans the free space between them, and with the paper's polygons such
+    false joins cover samples of neither piece's hull (docs/decisions.md).
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 3)
+        Identification coordinates (x, y, theta / 2).
+    owner : ndarray of int, shape (n,)
+        :func:`contact_pieces` of the points.
+    samples : ndarray, shape (s, 3)
+        The constraint surface's samples.
+    eps : float
+    memo : dict, optional
+        Kept across a run's checkpoints: each piece's samples by its number of points.
+    """
+    points = np.reshape(np.asarray(points, float), (-1, 3))
+    if len(points) == 0:
+        return 0.0
+    memo = {} if memo is None else memo
+    covered = np.zeros(len(samples), dtype=bool)
+    for piece in np.unique(owner):
+        rows = np.flatnonzero(owner == piece)
+        key = ("hull", int(piece), len(rows))
+        if key not in memo:
+            memo[key] = _near_hull(points[rows], samples, 2.0 * eps)
+        covered |= memo[key]
+    return 100.0 * float(np.mean(covered))
+
+
 def false_joins(model: ConstraintModel, points, owner) -> int:
     """Polygons of ``model`` whose points come from more than one piece (``owner`` of ``points``' rows)."""
     row_of = {row.tobytes(): k for k, row in enumerate(np.ascontiguousarray(points, dtype=float))}
@@ -278,7 +358,6 @@ def gap_report_3d(model: ConstraintModel, points, directions, owner, samples, sa
     errors = primitive_errors(kept, model.beta) + [0.0] * len(single)
     truth = ConstraintModel(tuple(kept), model.alpha, model.beta)
     truth_cover = _coverage_with_points(truth, samples, points[single], eps)
-    ceiling = ConstraintModel(tuple(p for _, _, p in strips), model.alpha, model.beta)
     return {
         **report,
         "truth_primitives": len(errors),
@@ -286,7 +365,7 @@ def gap_report_3d(model: ConstraintModel, points, directions, owner, samples, sa
         "truth_coverage_percent": truth_cover,
         "truth_single_points": len(single) - int(np.sum(np.bincount(owner) == 1)),
         "pieces_reached": int(len(np.unique(owner))),
-        "coverage_ceiling_percent": coverage_percent_3d(ceiling, samples, eps),
+        "coverage_ceiling_percent": one_piece_ceiling(points, owner, samples, eps, memo),
         "false_joins": false_joins(model, points, owner),
     }
 
