@@ -1,4 +1,4 @@
-"""The coverage ceiling bounds what a model of the same points covers (evaluation.ground_truth, ground_truth3d).
+"""The coverage ceiling bounds what a model of the same points covers (evaluation.ceiling, ground_truth3d).
 
 Hand cases computed with shapely, then random streams: the greedy, refined and
 ground-truth models never cover more than the ceiling, and the shares of a
@@ -13,9 +13,9 @@ import shapely.ops
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cmaplib.evaluation import ground_truth
-from cmaplib.evaluation.ground_truth import JUNCTION_RADII, assign_points, constraint_pieces, coverage_ceiling_percent
+from cmaplib.evaluation.ceiling import coverage_ceiling_percent
 from cmaplib.evaluation.ground_truth3d import one_piece_ceiling
+from cmaplib.evaluation.pieces import JUNCTION_RADII, assign_points, constraint_pieces
 from cmaplib.evaluation.quality import constraint_samples, coverage_percent
 from cmaplib.method.model import ConstraintModel
 from cmaplib.method.primitives import LineSegment
@@ -115,7 +115,7 @@ def test_a_join_along_one_line_across_a_passage_stays_within_the_ceiling(monkeyp
     family = shapely.LineString([(1.0 - EPS, 2.4), (9.0 + EPS, 2.4)])
     assert join <= ceiling == pytest.approx(_covered(shapely.union(runs, family), samples), abs=1e-12)
     # without the families the join (across x = 3.6 .. 6.4, where no point lies) would exceed the ceiling
-    monkeypatch.setattr(ground_truth, "_families_of", lambda space, eps: [])
+    monkeypatch.setattr("cmaplib.evaluation.ceiling._families_of", lambda space, eps: [])
     assert coverage_ceiling_percent(space, points, EPS, samples) == pytest.approx(_covered(runs, samples), abs=1e-12)
     assert join > coverage_ceiling_percent(space, points, EPS, samples)
 

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cmaplib.evaluation.ground_truth import coverage_ceiling_percent
+from cmaplib.evaluation.ceiling import coverage_ceiling_percent
 from cmaplib.replication.experiment import RunSettings, simulate
 from cmaplib.replication.gap_anatomy import anatomy_table, ceiling_curve, density_to_reach, optimiser_excess_percent
 

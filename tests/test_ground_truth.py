@@ -1,16 +1,13 @@
-"""The constraint pieces, the ground-truth assignment model and the coverage ceiling (evaluation.ground_truth)."""
+"""The constraint pieces, the ground-truth assignment model and the coverage ceiling (evaluation.pieces,
+evaluation.ground_truth, evaluation.ceiling)."""
 
 import numpy as np
 import pytest
 import shapely
 
-from cmaplib.evaluation.ground_truth import (
-    assign_points,
-    constraint_pieces,
-    coverage_ceiling_percent,
-    gap_report,
-    ground_truth_model,
-)
+from cmaplib.evaluation.ceiling import coverage_ceiling_percent
+from cmaplib.evaluation.ground_truth import gap_report, ground_truth_model
+from cmaplib.evaluation.pieces import assign_points, constraint_pieces
 from cmaplib.evaluation.quality import constraint_samples
 from cmaplib.method.model import ConstraintModel
 from cmaplib.method.primitives import ArcSegment, LineSegment

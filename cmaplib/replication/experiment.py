@@ -9,8 +9,9 @@ import numpy as np
 import shapely
 
 from ..errors import InputError
-from ..evaluation.ground_truth import assign_points, constraint_pieces, gap_report, single_points
+from ..evaluation.ground_truth import gap_report, single_points
 from ..evaluation.ground_truth3d import contact_pieces, gap_report_3d
+from ..evaluation.pieces import assign_points, constraint_pieces
 from ..evaluation.quality import SAMPLE_SPACING, constraint_samples, quality_report
 from ..evaluation.quality3d import quality_report_3d
 from ..formats.stream import Stream, StreamWriter, read_stream

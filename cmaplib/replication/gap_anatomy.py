@@ -13,7 +13,8 @@ import dataclasses
 import numpy as np
 import pandas as pd
 
-from ..evaluation.ground_truth import assign_points, constraint_pieces, coverage_ceiling_percent
+from ..evaluation.ceiling import coverage_ceiling_percent
+from ..evaluation.pieces import assign_points, constraint_pieces
 from ..evaluation.quality import constraint_samples
 from .experiment import RunSettings, simulate
 from .summaries import summarize

@@ -201,7 +201,7 @@ def front_page(summary, notebooks: dict, figures: dict, commit: str, tables=None
               "The gap anatomy separates the causes on the same streams: the "
               f"[ground-truth model]({GLOSSARY}#ground-truth-model) of the points says what Eq. (3)-(4) itself "
               "prefers, the greedy's f_err beside it what the optimiser leaves, and the "
-              f"[coverage ceiling]({GLOSSARY}#coverage-ceiling) what the density of points allows. At 4000 points "
+              f"[coverage ceiling]({GLOSSARY}#coverage-ceiling) what the points allow any model that follows the constraint between them. At 4000 points "
               "(the paper ran 4000 on aaai1994 and 3500 on nmah):", "",
               *(gap_anatomy_findings(read) if read is not None else []), "",
               "Beyond the paper, each study has its page:", ""]
@@ -297,8 +297,14 @@ def _shows_nothing(output: dict) -> bool:
 
 
 def _site_links(text: str) -> str:
-    """A docs page with its links to the project's files outside docs/ as paths (the site does not carry them)."""
-    return re.sub(r"\[([^\]]+)\]\(\.\./([^)]+)\)", lambda m: f"{m.group(1)} (`{m.group(2)}`)", text)
+    """A docs page with its links to the project's files outside docs/ as paths (the site does not carry them),
+    and its links to a docs page that joined its study's notebook page as links to that page."""
+    text = re.sub(r"\[([^\]]+)\]\(\.\./([^)]+)\)", lambda m: f"{m.group(1)} (`{m.group(2)}`)", text)
+    for study in STUDIES:
+        if study.doc_page and study.notebooks:
+            text = re.sub(rf"\]\({re.escape(study.doc_page)}\.md(#[^)]*)?\)",
+                          lambda m, s=study: f"]({s.notebooks[-1]}.ipynb)", text)
+    return text
 
 
 def _demoted(text: str) -> str:

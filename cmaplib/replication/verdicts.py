@@ -19,8 +19,10 @@ decided from measurements of the same runs (``cmaplib.evaluation.ground_truth``)
 - ``not explained``: what the measured causes leave of the difference.
 
 For a coverage the difference splits exactly into shares, paper - ours =
-(paper - ceiling) [density] + (ceiling - ground truth) [objective] +
-(ground truth - greedy) [optimiser]; for a count, ours - paper = (greedy -
+(paper - ceiling) [density] + (ceiling - best) [objective] + (best - greedy)
+[optimiser], best the larger of the ground truth's coverage and the greedy's
+(the ceiling bounds both, so the last two shares are never negative; the
+first is negative where the points allow more than the paper's coverage); for a count, ours - paper = (greedy -
 ground truth) [optimiser] + (ground truth - pieces reached) [objective] +
 (pieces reached - pieces) [density] + (pieces - paper) [reconstruction].
 A share is a cause when its condition holds and it carries at least
@@ -36,11 +38,12 @@ import numpy as np
 import pandas as pd
 
 from ..paper import PAPER
-from .rules import DIFFERS, NOT_MEASURED, verdict
+from .rules import CONTACT_MODELS, DIFFERS, MAIN_CONTACT_MODEL, NOT_MEASURED, verdict
 
 __all__ = ["CAUSES", "OPTIMISER_TOLERANCE", "SHARE_OF_GAP", "PAPER_ALPHA", "ALPHA_EPS", "UNEXPLAINED", "ON_MEANS",
            "coverage_causes", "count_causes", "trend_cause", "describe_causes", "mean_of", "mean_std_text",
-           "rows_at", "row_at", "greedy_rows", "ground_truth_text", "claim_row", "check_row", "CLAIM_COLUMNS",
+           "rows_at", "row_at", "greedy_rows", "contact_models_of",
+           "main_judged_on", "ground_truth_text", "claim_row", "check_row", "CLAIM_COLUMNS",
            "CHECK_COLUMNS", "real_building_verdict", "REAL_BUILDING_COVERAGE"]
 
 #: The fixed list of causes, in the order the module docstring defines them.
@@ -88,9 +91,10 @@ def coverage_causes(paper: float, row) -> list[tuple[str, float]]:
     """
     greedy, truth, ceiling = (mean_of(row, k) for k in ("coverage_percent", "truth_coverage_percent",
                                                       "coverage_ceiling_percent"))
+    best = max(truth, greedy)  # (the greedy may cover more than the ground truth: then the optimiser's share is 0)
     shares = [("density", paper - ceiling, ceiling < paper),
-              ("objective", ceiling - truth, mean_of(row, "truth_single_points") > 0),
-              ("optimiser", truth - greedy, _optimiser_loses(row))]
+              ("objective", ceiling - best, mean_of(row, "truth_single_points") > 0),
+              ("optimiser", best - greedy, _optimiser_loses(row))]
     return _applied(shares, paper - greedy)
 
 
@@ -191,6 +195,22 @@ def mean_std_text(row, key, digits=0):
 def greedy_rows(table: pd.DataFrame) -> pd.DataFrame:
     """The rows of the paper's method: the verdicts are its (refined rows, beyond the paper, stand beside them)."""
     return table[table["refine"] == 0] if "refine" in table else table
+
+
+def main_judged_on(what: str) -> str:
+    """The *judged on* of a claim measured on the main contact model: ``what`` after the model's name."""
+    return f"{MAIN_CONTACT_MODEL} contacts, {what}"
+
+
+def contact_models_of(table: pd.DataFrame) -> dict:
+    """The rows of ``table`` by contact model, the main one first (``rules.CONTACT_MODELS`` order).
+
+    A table without a ``contact_model`` column has no main model: an empty dict, and its claims are not judged.
+    """
+    if table is None or "contact_model" not in table:
+        return {}
+    present = set(table["contact_model"])
+    return {m: table[table["contact_model"] == m] for m in CONTACT_MODELS if m in present}
 
 
 def ground_truth_text(row) -> str:

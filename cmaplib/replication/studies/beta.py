@@ -3,8 +3,17 @@
 from __future__ import annotations
 
 from ...paper import PAPER
-from ..rules import NOT_MEASURED, range_verdict
-from ..verdicts import ALPHA_EPS, ON_MEANS, PAPER_ALPHA, claim_row, rows_at, trend_cause
+from ..rules import MAIN_CONTACT_MODEL, NOT_MEASURED, range_verdict
+from ..verdicts import (
+    ALPHA_EPS,
+    ON_MEANS,
+    PAPER_ALPHA,
+    claim_row,
+    contact_models_of,
+    main_judged_on,
+    rows_at,
+    trend_cause,
+)
 from . import Study
 
 __all__ = ["STUDY"]
@@ -16,22 +25,29 @@ def _claims(tables) -> list[dict]:
     table = tables(NOTEBOOK)
     if table is None:
         return []
+    models = contact_models_of(table)
+    if MAIN_CONTACT_MODEL not in models:
+        return []
     low_beta, high_beta = PAPER["fig9"]["value"]
 
-    def best(alpha, column="coverage_percent_mean"):
-        part = rows_at(table, alpha)
+    def best(alpha, column="coverage_percent_mean", model=MAIN_CONTACT_MODEL):
+        part = rows_at(models[model], alpha)
         return None if part.empty else float(part.loc[part[column].idxmax(), "beta"])
 
     low, high, truth = best(PAPER_ALPHA), best(ALPHA_EPS), best(PAPER_ALPHA, "truth_coverage_percent_mean")
     if low is None:
         return []
-    return [claim_row("fig9", "range", "exact contacts (the only contact model this sweep runs), mean of the seeds",
+    others = "; ".join(f"{m} contacts: best coverage at beta = {best(PAPER_ALPHA, model=m):g}, "
+                       f"{range_verdict(best(PAPER_ALPHA, model=m), low_beta, high_beta)}"
+                       for m in models if m != MAIN_CONTACT_MODEL)
+    return [claim_row("fig9", "range", main_judged_on("mean of the seeds"),
                       NOTEBOOK, f"best coverage at beta = {low:g}",
                       range_verdict(low, low_beta, high_beta),
                       f"best coverage at beta = {high:g}" if high else None,
                       range_verdict(high, low_beta, high_beta) if high else NOT_MEASURED,
                       trend_cause(low_beta <= truth <= high_beta),
-                      f"the ground-truth models' coverage is best at beta = {truth:g}", every_seed=ON_MEANS)]
+                      f"the ground-truth models' coverage is best at beta = {truth:g}", every_seed=ON_MEANS,
+                      others=others)]
 
 
 STUDY = Study(name="beta", title="Fig. 9: the choice of beta", order=9, notebooks=(NOTEBOOK,), claims=_claims)

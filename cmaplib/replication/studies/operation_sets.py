@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 from ...paper import PAPER
-from ..rules import NOT_COMPARABLE, NOT_MEASURED, percent_verdict, verdict
+from ..rules import MAIN_CONTACT_MODEL, NOT_COMPARABLE, NOT_MEASURED, percent_verdict, verdict
 from ..verdicts import (
     ALPHA_EPS,
     PAPER_ALPHA,
     claim_row,
+    contact_models_of,
     coverage_causes,
     greedy_rows,
     ground_truth_text,
+    main_judged_on,
     mean_of,
     mean_std_text,
     row_at,
@@ -20,14 +22,17 @@ from . import Study
 __all__ = ["STUDY"]
 
 NOTEBOOK = "fig07_operation_sets"
-JUDGED_ON = "exact contacts (the only contact model this sweep runs), mean of the seeds"
+JUDGED_ON = main_judged_on("mean of the seeds")
 
 
 def _claims(tables) -> list[dict]:
     table = tables(NOTEBOOK)
     if table is None:
         return []
-    table = greedy_rows(table)
+    models = contact_models_of(greedy_rows(table))
+    if MAIN_CONTACT_MODEL not in models:
+        return []
+    table = models[MAIN_CONTACT_MODEL]
     paper = PAPER["fig7_coverage_DE"]["value"]
     low = {k: row_at(table, PAPER_ALPHA, operation_set=k) for k in ("D", "E")}
     high = {k: row_at(table, ALPHA_EPS, operation_set=k) for k in ("D", "E")}
@@ -43,6 +48,12 @@ def _claims(tables) -> list[dict]:
 
     measured_eps = all(r is not None for r in high.values())
     worse = min(low.values(), key=lambda r: mean_of(r, "coverage_percent"))
+    others = []
+    for model, rows in models.items():
+        if model != MAIN_CONTACT_MODEL:
+            other = {k: row_at(rows, PAPER_ALPHA, operation_set=k) for k in ("D", "E")}
+            if all(r is not None for r in other.values()):
+                others.append(f"{model} contacts: {text(other)}, {judge(other)}")
     e_low, e_high = low["E"], high["E"]
 
     def joins(r):
@@ -52,7 +63,7 @@ def _claims(tables) -> list[dict]:
     return [
         claim_row("fig7_coverage_DE", "percent", JUDGED_ON, NOTEBOOK, text(low), judge(low),
                   text(high) if measured_eps else None, judge(high) if measured_eps else NOT_MEASURED,
-                  coverage_causes(paper, worse), ground_truth_text(worse), " points"),
+                  coverage_causes(paper, worse), ground_truth_text(worse), " points", others="; ".join(others)),
         claim_row("fig7_false_joins", "equal", JUDGED_ON, NOTEBOOK, joins(e_low), NOT_COMPARABLE,
                   joins(e_high) if e_high else None, NOT_COMPARABLE if e_high else NOT_MEASURED, (),
                   "the paper's 7 are one run's false joins that set E's splits corrected; we count the forced splits "

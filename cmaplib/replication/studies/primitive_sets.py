@@ -4,8 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..rules import NOT_MEASURED, fig5_verdict, fig6_verdict
-from ..verdicts import ALPHA_EPS, ON_MEANS, PAPER_ALPHA, claim_row, greedy_rows, rows_at, trend_cause
+from ..rules import MAIN_CONTACT_MODEL, NOT_MEASURED, fig5_verdict, fig6_verdict
+from ..verdicts import (
+    ALPHA_EPS,
+    ON_MEANS,
+    PAPER_ALPHA,
+    claim_row,
+    contact_models_of,
+    greedy_rows,
+    main_judged_on,
+    rows_at,
+    trend_cause,
+)
 from . import Study
 
 __all__ = ["STUDY"]
@@ -13,7 +23,7 @@ __all__ = ["STUDY"]
 NOTEBOOK = "fig05_06_primitive_sets"
 SETS = ("lines", "lines+arcs", "lines+arcs+cubics")
 #: What this notebook's sweep runs on (its parameters cell).
-JUDGED_ON = "exact contacts (the only contact model this sweep runs), mean of the seeds, last checkpoint"
+JUDGED_ON = main_judged_on("mean of the seeds, last checkpoint")
 
 
 def _text(counts) -> str:
@@ -26,9 +36,12 @@ def _claims(tables) -> list[dict]:
         return []
     table = greedy_rows(table)
     final = table[table["points"] == table.groupby("environment")["points"].transform("max")]
+    models = contact_models_of(final)
+    if MAIN_CONTACT_MODEL not in models:
+        return []
 
-    def counts(environment, alpha, column="primitives_mean"):
-        part = rows_at(final, alpha, environment=environment).set_index("primitive_set")
+    def counts(environment, alpha, column="primitives_mean", model=MAIN_CONTACT_MODEL):
+        part = rows_at(models[model], alpha, environment=environment).set_index("primitive_set")
         return [part.loc[s, column] if s in part.index else np.nan for s in SETS]
 
     rows = []
@@ -43,7 +56,9 @@ def _claims(tables) -> list[dict]:
             key, rule, JUDGED_ON, NOTEBOOK, _text(low), judge(low), _text(high) if measured_eps else None,
             judge(high) if measured_eps else NOT_MEASURED, trend_cause(judge(truth) == "reproduced"),
             f"the same rule on the ground-truth models of the same points: {_text(truth)}, {judge(truth)}",
-            every_seed=ON_MEANS))
+            every_seed=ON_MEANS, others="; ".join(
+                f"{m} contacts: {_text(counts(environment, PAPER_ALPHA, model=m))}, "
+                f"{judge(counts(environment, PAPER_ALPHA, model=m))}" for m in models if m != MAIN_CONTACT_MODEL)))
     return rows
 
 

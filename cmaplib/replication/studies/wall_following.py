@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 from ...paper import PAPER
-from ..rules import NOT_MEASURED, count_verdict, percent_verdict, rule
+from ..rules import MAIN_CONTACT_MODEL, NOT_MEASURED, count_verdict, percent_verdict, rule
 from ..verdicts import (
     ALPHA_EPS,
     PAPER_ALPHA,
     claim_row,
+    contact_models_of,
     count_causes,
     coverage_causes,
     ground_truth_text,
+    main_judged_on,
     mean_of,
     mean_std_text,
     row_at,
@@ -26,7 +28,11 @@ def _claims(tables) -> list[dict]:
     table = tables(NOTEBOOK)
     if table is None:
         return []
+    models = contact_models_of(table)
+    if MAIN_CONTACT_MODEL not in models:
+        return []
     points = PAPER["fig10_points"]["value"]
+    everything, table = table, models[MAIN_CONTACT_MODEL]
     at = table[table["points"] == table.loc[(table["points"] - points).abs().idxmin(), "points"]]
     spacing = at["wall_spacing"].max()
     low, high = row_at(at, PAPER_ALPHA, wall_spacing=spacing), row_at(at, ALPHA_EPS, wall_spacing=spacing)
@@ -34,7 +40,7 @@ def _claims(tables) -> list[dict]:
         return []
     coverage, count = PAPER["fig10_coverage"]["value"], PAPER["fig10_primitives"]["value"]
     tolerance = rule("wall follower percent").tolerance
-    judged = f"exact contacts (the only contact model this run uses), one path, contacts every {spacing:g} m"
+    judged = main_judged_on(f"contacts every {spacing:g} m, the mean over the first headings")
     rows = []
     for key, rule_name, metric, judge, causes, unit in [
             ("fig10_coverage", "wall follower percent", "coverage_percent",
@@ -47,8 +53,14 @@ def _claims(tables) -> list[dict]:
         def text(r, metric=metric, digits=digits):
             return f"{mean_std_text(r, metric, digits)}{'%' if digits else ''} at {int(r['points'])} points"
 
+        others = []
+        for model, part in contact_models_of(everything).items():
+            other = row_at(part[part["points"] == low["points"]], PAPER_ALPHA, wall_spacing=spacing)
+            if model != MAIN_CONTACT_MODEL and other is not None:
+                others.append(f"{model} contacts: {text(other)}, {judge(other)}")
         rows.append(claim_row(key, rule_name, judged, NOTEBOOK, text(low), judge(low), text(high) if high else None,
-                              judge(high) if high else NOT_MEASURED, causes(low), ground_truth_text(low), unit))
+                              judge(high) if high else NOT_MEASURED, causes(low), ground_truth_text(low), unit,
+                              others="; ".join(others)))
     return rows
 
 
