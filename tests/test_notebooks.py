@@ -174,26 +174,31 @@ def test_map_tables(quick):
 
 def test_sweep_tables(quick):
     t = table(quick, "fig05_06_primitive_sets")
-    assert len(t) == 2 * 2 * 2 * 3 * 2 and set(t["points"]) == {200, 400} and set(t["alpha"]) == {0.002, 0.01}
+    assert len(t) == 2 * 2 * 2 * 2 * 3 * 2 and set(t["points"]) == {200, 400} and set(t["alpha"]) == {0.002, 0.01}
     assert set(t["refine"]) == {0, 500}  # the paper's greedy and the refined rows beside it
-    keys = ["environment", "alpha", "primitive_set", "points"]
+    assert list(dict.fromkeys(t["contact_model"])) == ["stepping", "exact"]  # (the main contact model first)
+    keys = ["environment", "contact_model", "alpha", "primitive_set", "points"]
     paired = t[t["refine"] == 0].merge(t[t["refine"] == 500], on=keys, suffixes=("", "_refined"))
-    assert len(paired) == 24  # (400 points < 500: refined once, at the end, on the greedy's model: never higher)
+    assert len(paired) == 48  # (400 points < 500: refined once, at the end, on the greedy's model: never higher)
     assert (paired["f_err_mean_refined"] <= paired["f_err_mean"] + 1e-12).all()
     before = paired[paired["points"] == 200]
     assert (before["f_err_mean_refined"] == before["f_err_mean"]).all()  # (not refined yet at 200)
     t = table(quick, "fig07_operation_sets")
-    assert list(t["refine"]) == [0] * 10 + [500] * 10  # the paper's greedy, then refined
-    assert list(t["operation_set"]) == list("ABCDE") * 4 and list(t["alpha"]) == ([0.002] * 5 + [0.01] * 5) * 2
+    assert list(t["refine"]) == ([0] * 10 + [500] * 10) * 2  # the paper's greedy, then refined
+    assert list(t["contact_model"]) == ["stepping"] * 20 + ["exact"] * 20
+    assert list(t["operation_set"]) == list("ABCDE") * 8 and list(t["alpha"]) == ([0.002] * 5 + [0.01] * 5) * 4
     assert (t["primitives_mean"] >= 1).all()
     t = table(quick, "fig08_alpha")
     assert len(t) == 2 * 4
     study = table(quick, "fig08_alpha_study")
     assert set(study["knee_alpha"]) <= {0.001, 0.002, 0.01, 0.05}
     assert study["alpha_rule_mean"].between(0.001, 0.01).all()
-    assert list(table(quick, "fig09_beta")["beta"]) == [0.02, 0.1, 0.5] * 2
+    beta = table(quick, "fig09_beta")
+    assert list(beta["beta"]) == [0.02, 0.1, 0.5] * 4
+    assert list(beta["contact_model"]) == ["stepping"] * 6 + ["exact"] * 6
     fig10 = table(quick, "fig10_wall_following")
-    assert list(fig10["points"]) == [100, 200, 300] * 4 and sorted(set(fig10["wall_spacing"])) == [0.03, 0.25]
+    assert list(fig10["contact_model"]) == ["stepping"] * 12 + ["exact"] * 12
+    assert list(fig10["points"]) == [100, 200, 300] * 8 and sorted(set(fig10["wall_spacing"])) == [0.03, 0.25]
     assert sorted(set(fig10["alpha"])) == [0.002, 0.01]
 
 
@@ -215,7 +220,8 @@ def test_three_dof_tables(quick):
     assert list(seam["periodic"]) == [False, True]
     assert seam.loc[0, "polygons_across_the_seam"] == 0  # without the option nothing can cross theta = 0
     summary = table(quick, "summary")
-    assert (summary["where"] == "Section 5.3").sum() == 2 + 5  # 2-D: one row per contact model, both alphas
+    assert summary.loc[summary["where"] == "Section 5.3", "claim"].tolist() == ["room3dof_points_2d",
+                                                                               "room3dof_points_3d"]  # (a row a claim)
 
 
 def test_exploration_tables(quick):
@@ -227,8 +233,8 @@ def test_exploration_tables(quick):
     ratios = table(quick, "exploration")
     assert list(ratios["world"]) == ["fig1_office"] and ratios.loc[0, "bound"] in ("=", ">=", "unreached")
     assert ratios.loc[0, "points_ratio_mean"] > 0 and ratios.loc[0, "travelled_ratio_mean"] > 0
-    summary = table(quick, "summary")
-    assert (summary["notebook"] == "exploration").sum() == 1
+    # the exploring controller's claim is judged on the paper's worlds: QUICK explores the office only
+    assert "explore_faster" not in set(table(quick, "summary")["claim"])
 
 
 def test_real_buildings_tables(quick):
@@ -395,3 +401,19 @@ def test_executed_notebooks_hold_no_progress_lines(quick):
             for output in cell.get("outputs", []):
                 text = output.get("text", "") + str(output.get("data", {}).get("text/plain", ""))
                 assert not progress.search(text), (name, text[:200])
+
+
+def test_a_figure_older_than_a_whole_run_is_removed_and_a_new_one_kept(tmp_path):
+    import os
+    import time
+
+    from cmaplib.replication.reproduce import remove_stale_figures
+
+    figures = tmp_path / "figures"
+    figures.mkdir()
+    (figures / "old_name.png").write_bytes(b"x")
+    os.utime(figures / "old_name.png", (time.time() - 100, time.time() - 100))
+    since = time.time() - 10
+    (figures / "fig03_aaai_map.png").write_bytes(b"y")
+    assert remove_stale_figures(tmp_path, since) == ["old_name.png"]
+    assert sorted(p.name for p in figures.iterdir()) == ["fig03_aaai_map.png"]

@@ -59,3 +59,10 @@ def test_the_saved_table_keeps_every_digit_and_column(tmp_path):
 def test_a_reader_heading_has_words_and_a_percent_sign():
     assert reader_heading("coverage_percent") == "coverage %"
     assert reader_heading("truth_f_err") == "truth f err"
+
+
+def test_a_size_in_kb_keeps_one_decimal_as_a_percentage_does():
+    table = pd.DataFrame({"map_kB_mean": [111.2384, 8.0], "map_kB_std": [0.0123, 2.5], "grid_kB": [272.0, 19.65]})
+    shown = reader_table(table, ["map_kB", "grid_kB"])
+    assert shown["map_kB"].tolist() == ["111.2 ± 0.0", "8.0 ± 2.5"]  # (a spread of 0.0123 would want three)
+    assert shown["grid_kB"].tolist() == ["272.0", "19.6"]

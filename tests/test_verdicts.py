@@ -132,7 +132,7 @@ def test_summary_table_from_hand_made_tables(tmp_path):
     assert fig3.loc["aaai_primitives", V_EPS] == "reproduced"  # 190 within 25% of 197
     assert fig3.loc["aaai_primitives", "cause"].startswith("optimiser")
     assert fig3.loc["aaai_primitives", "every seed"] == "no: 1 of 3 seeds"
-    assert fig3.loc["aaai_primitives", "other settings"].startswith("exact: 200 ± 0, reproduced")
+    assert fig3.loc["aaai_primitives", "other settings"].startswith("exact: 200, reproduced")  # (no spread: the mean)
     assert fig3.loc["aaai_coverage", V_EPS] == "reproduced"  # 97.5 within 2 points
     assert fig3.loc["aaai_coverage", "cause"] == "optimiser; density; objective"
     assert fig3.loc["aaai_bytes", V_LOW] == "reproduced" and fig3.loc["aaai_bytes", "rule"] == "below"

@@ -61,9 +61,13 @@ def _counted(counts: dict) -> str:
     return ", ".join(f"{n} {v}" for v, n in counts.items() if n)
 
 
-def abstract(summary: pd.DataFrame, checks: pd.DataFrame | None, findings: list[str]) -> str:
-    """One paragraph a reader can quote: which claims hold and at which alpha, which do not and why, what goes
-    beyond the paper (``findings``: the studies' sentences)."""
+def _claims(n: int) -> str:
+    return f"{n} claim" + ("" if n == 1 else "s")
+
+
+def abstract(summary: pd.DataFrame, checks: pd.DataFrame | None, studies: list[tuple[str, str]]) -> str:
+    """One paragraph a reader can quote: which claims hold and at which alpha, which do not and their first
+    measured cause, the arithmetic, and the studies beyond the paper (``studies``: (title, page) each)."""
     counts = verdict_counts(summary)
     low, high = "verdict at the paper's alpha", "verdict at alpha = eps"
     held_low = summary[summary[low] == REPRODUCED]
@@ -71,24 +75,26 @@ def abstract(summary: pd.DataFrame, checks: pd.DataFrame | None, findings: list[
     differ = summary[(summary[low] == DIFFERS) & (summary[high] != REPRODUCED)]
     causes = differ["cause"].str.split("; ").str[0].value_counts()
     text = [f"We re-implemented the method of *Geometric Constraint Identification and Mapping for Mobile Robots* "
-            f"and re-ran its experiments on our reconstructions of its worlds. Of its {len(summary)} claims, judged "
-            f"on the {term(MAIN_CONTACT_MODEL)} contact model (the paper's robot moves in steps of 0.01 m), "
+            f"and re-ran its experiments on our reconstructions of its worlds. Of its {_claims(len(summary))}, "
+            f"judged on the {term(MAIN_CONTACT_MODEL)} contact model (the paper's robot moves in steps of 0.01 m), "
             f"{counts[low][REPRODUCED]} reproduce at the paper's alpha = 0.002 and {counts[high][REPRODUCED]} at "
             f"alpha = eps = 0.01, the top of its own Eq. (8)."]
     if len(held_low):
         text.append(f"At the paper's alpha: {_names(held_low)}.")
     if len(held_high_only):
-        text.append(f"Only at alpha = eps: {_names(held_high_only)}: at the paper's alpha the stepping contacts, "
-                    "up to eps off the wall, leave most points as primitives of their own.")
+        text.append(f"At alpha = eps only: {_names(held_high_only)}.")
     if len(differ):
-        text.append(f"{len(differ)} claims differ at both alphas; their first measured causes: "
+        text.append(f"{_claims(len(differ))} {'differs' if len(differ) == 1 else 'differ'} at both alphas; the "
+                    "largest measured cause of each: "
                     + ", ".join(f"{term(c)} ({n})" for c, n in causes.items()) + ".")
     if checks is not None and len(checks):
         held = int((checks["verdict"] == REPRODUCED).sum())
-        text.append(f"Of the paper's {len(checks)} arithmetic and accounting statements, {held} check; the others "
-                    "are not comparable.")
-    if findings:
-        text.append("Beyond the paper: " + " ".join(f[0].upper() + f[1:] for f in findings))
+        text.append(f"Of the paper's {len(checks)} arithmetic and accounting statements, {held} check and "
+                    f"{len(checks) - held} are not comparable.")
+    if studies:
+        text.append("Beyond the paper, where it names future work or its motivation: "
+                    + "; ".join(f"[{title}]({page})" for title, page in studies)
+                    + " (the discussion below gives what each measured).")
     return " ".join(text)
 
 

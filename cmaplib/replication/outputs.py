@@ -80,12 +80,12 @@ def reader_table(table, columns=None):
     shown = {}
     for name in list(table.columns) if columns is None else columns:
         if name in table.columns:
-            shown[name] = [_number(v, "percent" in name) for v in table[name]]
+            shown[name] = [_number(v, _one_decimal(name)) for v in table[name]]
         elif f"{name}_mean" in table.columns:
             spreads = table[f"{name}_std"] if f"{name}_std" in table.columns else [None] * len(table)
             if "runs" in table.columns:  # (one run has no spread: summarize writes 0 for it)
                 spreads = [s if runs > 1 else None for s, runs in zip(spreads, table["runs"])]
-            shown[name] = [_mean_and_spread(m, s, "percent" in name) for m, s in zip(table[f"{name}_mean"], spreads)]
+            shown[name] = [_mean_and_spread(m, s, _one_decimal(name)) for m, s in zip(table[f"{name}_mean"], spreads)]
         else:
             raise KeyError(f"no column {name!r} (nor {name}_mean) in the table; it has: {', '.join(table.columns)}")
     return pd.DataFrame(shown, index=table.index)
@@ -107,6 +107,11 @@ def fixed(value: float, decimals: int) -> str:
     """``value`` to ``decimals`` decimals, thousands apart by a space from 10 000 on."""
     text = f"{value:,.{decimals}f}" if abs(value) >= 1e4 else f"{value:.{decimals}f}"
     return text.replace(",", " ")
+
+
+def _one_decimal(column: str) -> bool:
+    """Whether a column keeps one decimal: a percentage, or a size in kB (one rule and one unit across pages)."""
+    return "percent" in column or column.endswith("kB")
 
 
 def _number(value, percent: bool) -> str:

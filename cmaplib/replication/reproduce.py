@@ -33,7 +33,8 @@ from .report import NOTEBOOKS, build_report, record_commit, write_generated_tabl
 from .studies import notebook_sources
 from .sweep import WORKERS_VARIABLE
 
-__all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME"]
+__all__ = ["NOTEBOOKS", "QUICK_PARAMETERS", "SOURCES", "source", "main", "run_notebooks", "KERNEL_NAME",
+           "remove_stale_figures"]
 
 ROOT = Path(__file__).resolve().parents[2]  # (the checkout: cmaplib/replication/reproduce.py)
 NOTEBOOK_DIR = ROOT / "notebooks"
@@ -146,6 +147,7 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
     from .warmup import warm_up
 
     log = log or _say
+    begun = time.time()
     ensure_kernel()
     out_dir = Path(out_dir).resolve()
     (out_dir / "notebooks").mkdir(parents=True, exist_ok=True)
@@ -203,10 +205,26 @@ def run_notebooks(out_dir, quick: bool = False, only=None, timeout: int = 7200, 
             execute(name)
     if failed.is_set():
         return 1
+    if not only:  # (every notebook ran: a figure none of them wrote is a stray of an earlier run's names)
+        stale = remove_stale_figures(out_dir, begun)
+        if stale:
+            log(f"reproduce: removed {len(stale)} figures no notebook wrote: {', '.join(stale)}")
     if not quick and out_dir == (ROOT / "results").resolve():
         write_generated_tables(out_dir, log=log)  # (README's and the docs' tables follow the results they show)
     build_report(out_dir, names, log=log)  # (the executed ones among them, also those of earlier runs)
     return 0
+
+
+def remove_stale_figures(out_dir, since: float) -> list[str]:
+    """Remove the figures of ``out_dir/figures`` last written before ``since`` (a time); their names.
+
+    After a run of every notebook, a figure older than the run is one no notebook writes any more (a figure
+    renamed or split): left there, it would be shown as a notebook's thumbnail.
+    """
+    stale = sorted(p for p in (Path(out_dir) / "figures").glob("*.png") if p.stat().st_mtime < since)
+    for path in stale:
+        path.unlink()
+    return [p.name for p in stale]
 
 
 _OUTPUT = threading.Lock()

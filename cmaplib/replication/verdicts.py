@@ -188,7 +188,9 @@ def row_at(table, alpha, **where):
 
 
 def mean_std_text(row, key, digits=0):
-    """``mean ± std`` of ``key`` in a summary row, to ``digits`` decimals."""
+    """``mean ± std`` of ``key`` in a summary row, to ``digits`` decimals; the mean alone for one run."""
+    if row.get("runs", 2) == 1 or f"{key}_std" not in row:
+        return f"{mean_of(row, key):.{digits}f}"
     return f"{mean_of(row, key):.{digits}f} ± {row.get(f'{key}_std', 0.0):.{digits}f}"
 
 
