@@ -13,6 +13,7 @@ dependencies:
   - shapely>=2.0,<3
   - numba>=0.60,<1
   - pyyaml>=6.0,<7
+  - rosbags>=0.11.9,<1
   - pillow>=10.0,<13
   - joblib>=1.3,<2
   - tqdm>=4.66,<5
