@@ -156,3 +156,15 @@ def test_notebooks_call_the_library_they_neither_define_functions_nor_draw_by_ha
                     names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module or ""]
                     found.extend(f"{path.name}: imports {n}" for n in names if n.split(".")[0] == "matplotlib")
     assert not found, "\n".join(found)
+
+
+def test_the_studies_are_read_by_the_report_and_never_read_it():
+    # (each study in one module: the report, the docs tables and make reproduce iterate over them, one way)
+    modules = _modules()
+    studies = [name for name in modules if name.startswith("replication.studies")]
+    assert len(studies) >= 15
+    for name in studies:
+        assert not {"replication.report", "replication.reproduce", "replication.doc_tables"} & set(
+            _imports(name, modules[name], modules)), name
+    for reader in ("replication.report", "replication.reproduce", "replication.doc_tables"):
+        assert "replication.studies" in _imports(reader, modules[reader], modules), reader

@@ -92,7 +92,8 @@ def test_the_committed_summary_carries_no_timing():
 
     summary = pd.read_csv(SUMMARY).fillna("")
     assert timing_columns(summary.columns) == []
-    assert not summary.apply(lambda c: c.astype(str).str.contains(r"query time| ms\b", regex=True)).any().any()
+    timed = summary.apply(lambda c: c.astype(str).str.contains(r"\d ms\b|query time \d|\d(\.\d+)? ?x faster", regex=True))
+    assert not timed.any().any()  # (no number measured in time: those vary from run to run)
 
 
 def test_compare_finds_a_changed_number_and_ignores_timing(tmp_path):
