@@ -62,7 +62,7 @@ def test_what_does_not_reproduce_lists_each_differing_claim_with_its_cause_and_w
     page = not_reproduced_page(_claims())
     assert page.count("\n## ") == 2 and "## Fig. 6" not in page
     assert "## Fig. 3: 197 primitives" in page and "reproduces at alpha = eps" in page
-    assert "- **Measured cause:** objective. objective +1900 primitives" in page
+    assert "- **Measured cause:** objective (objective +1900 primitives)." in page
     assert "**What would settle it:** the paper's own contact points" in page
 
 

@@ -137,8 +137,10 @@ SETTLE = {
 }
 
 
-def not_reproduced_page(summary: pd.DataFrame) -> str:
-    """The page of each claim that differs: its measured cause, and what would settle it."""
+def not_reproduced_page(summary: pd.DataFrame, titles: dict | None = None) -> str:
+    """The page of each claim that differs: its measured cause, and what would settle it (``titles``: each
+    notebook page's title, for the links)."""
+    titles = titles or {}
     low, high = "verdict at the paper's alpha", "verdict at alpha = eps"
     lines = ["# What does not reproduce", "",
              f"Each claim of the paper that differs at its alpha (0.002), judged on the {term(MAIN_CONTACT_MODEL)} "
@@ -157,13 +159,14 @@ def not_reproduced_page(summary: pd.DataFrame) -> str:
                   f"({state}; at alpha = eps: {cell(r['ours at alpha = eps'], False)}).",
                   f"- **Rule:** {r['rule']}; judged on {r['judged on']}."
                   + (f" Every seed: {r['every seed']}." if r["every seed"] else ""),
-                  f"- **Measured cause:** {r['cause'] or 'none (not comparable)'}. {cell(r['why'], False)}",
+                  f"- **Measured cause:** {r['cause'] or 'none (not comparable)'}"
+                  + (f" ({cell(r['why'], False)})" if r["why"] else "") + ".",
                   ]
         if r["other settings"]:
             lines.append(f"- **Other settings:** {cell(r['other settings'], False)}")
         if first in SETTLE:
             lines.append(f"- **What would settle it:** {SETTLE[first]}.")
-        lines += [f"- **Page:** [{r['page']}]({r['page']}.ipynb)", ""]
+        lines += [f"- **Page:** [{titles.get(r['page'], r['page'])}]({r['page']}.ipynb)", ""]
     return "\n".join(lines)
 
 

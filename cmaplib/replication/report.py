@@ -319,14 +319,14 @@ def _demoted(text: str) -> str:
     return "\n".join("#" + line if re.match(r"#+ ", line) else line for line in lines)
 
 
-def _generated_pages(out_dir: Path, summary) -> dict:
+def _generated_pages(out_dir: Path, summary, titles: dict) -> dict:
     """The pages generated from the tables: the verdict rules, what does not reproduce, the environment."""
     pages = {}
     rules_path = out_dir / "tables" / "rules.csv"
     rules = pd.read_csv(rules_path) if rules_path.exists() else rules_table()
     empty = summary if summary is not None else pd.DataFrame(columns=["rule", "where"])
     pages["verdict-rules"] = rules_page(rules, empty)
-    pages["not-reproduced"] = (not_reproduced_page(summary) if summary is not None
+    pages["not-reproduced"] = (not_reproduced_page(summary, titles) if summary is not None
                                else "# What does not reproduce\n\n(the summary notebook has not run)\n")
     try:
         pages["environment"] = environment_page(read_environment(out_dir))
@@ -381,7 +381,7 @@ def build_report(out_dir, names=None, log=print) -> Path:
             figures[name] = found
     for page in DOC_PAGES:
         (source / f"{page}.md").write_text(_site_links((ROOT / "docs" / f"{page}.md").read_text()))
-    for page, text in _generated_pages(out_dir, summary).items():
+    for page, text in _generated_pages(out_dir, summary, titles).items():
         (source / f"{page}.md").write_text(text)
     (source / "api.md").write_text(_api_page())
     (source / "_static" / "cmaplib.css").write_text(_CSS)

@@ -120,9 +120,11 @@ def trend_cause(holds_for_ground_truth: bool) -> list[tuple[str, float]]:
 
 
 def describe_causes(causes, unit: str = "") -> tuple[str, str]:
-    """The ``cause`` cell (names, largest first) and a ``why`` text with each share."""
+    """The ``cause`` cell (names, largest first) and a ``why`` text with each share (a count's whole, a
+    coverage's to one decimal)."""
     names = "; ".join(name for name, _ in causes)
-    shares = [f"{name} {size:+.1f}{unit}" for name, size in causes if np.isfinite(size)]
+    digits = 0 if unit.strip() == "primitives" else 1
+    shares = [f"{name} {size:+.{digits}f}{unit}" for name, size in causes if np.isfinite(size)]
     return names, ", ".join(shares)
 
 
