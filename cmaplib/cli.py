@@ -46,6 +46,7 @@ import sys
 import time
 
 from .atomic import atomic_write_text
+from .cli_log import add_log_options, identify_log, is_log
 from .errors import InputError
 from .formats.geojson import read_map, write_map
 from .formats.map_server import write_map_server
@@ -90,7 +91,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     def world_options(sub, points_default):
         sub.add_argument("environment", metavar="ENV",
-                         help="a name in environments/, or a .geojson or map_server .yaml path")
+                         help="a name in environments/, a .geojson or map_server .yaml path, or (identify) a "
+                              "laser log: a CARMEN log or a ROS bag")
         sub.add_argument("--points", type=_positive_int, default=points_default)
         sub.add_argument("--seed", type=int, default=0)
         sub.add_argument("--controller", choices=sorted(CONTROLLERS), default="random")
@@ -136,6 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--continue", dest="resume", default=None, metavar="MAP.geojson",
                        help="start from a map saved with --with-points; --replay gives the whole stream")
     ident.add_argument("--plot", default=None, metavar="FILE.png|svg", help="draw the map over the world")
+    add_log_options(ident)
 
     evaluate = commands.add_parser("evaluate", help="measure a saved map against a world")
     evaluate.add_argument("environment", metavar="ENV",
@@ -238,6 +241,14 @@ def _main(args, done) -> int:
         if args.command == "plan":
             return _plan(args)
         recorded = None
+        if args.command == "identify" and is_log(args.environment):  # (a robot's laser log, not a world)
+            with _progress_bar(None, args.quiet, done) as progress:
+                result = identify_log(args, progress)
+            print(json.dumps(strict_json(result), allow_nan=False) if args.json else
+                  f"{result['log']}: {result['scans']} scans, {result['points']} constrained points, "
+                  f"{result['primitives']} primitives, {result['map_bytes_compact']} bytes (compact), "
+                  f"{result['points_per_second']:.0f} points/s")
+            return 0
         if args.command == "identify" and args.replay:  # the whole stream unless --points asks for fewer
             recorded = read_stream(args.replay)
             length = len(recorded)

@@ -1,0 +1,109 @@
+"""``cmap identify LOG``: a map from a robot's laser log (a CARMEN log or a ROS bag) instead of a simulated world.
+
+The scans are read lazily (:func:`cmaplib.formats.scans.read_scans`, the format told from the content),
+turned into constrained points by the range-sensor construction of Section 2
+(:func:`cmaplib.formats.range_streams.scan_stream`: each return a constrained point, or with
+``--min-distance D`` the constraint on a robot that keeps D from what the laser saw), each beam being the
+free path of the paper's forced split (4.2.4), and identified by the paper's method (Eq. 7). The JSON
+has ``scans, points, seconds, points_per_second, primitives, map_bytes`` (and the compact encoding's
+bytes); ``--map-out`` saves the map for ``cmap plan`` and ``cmap export``; ``--stream-out`` the stream of
+constrained points, which ``cmap identify --replay`` takes.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from .errors import InputError
+from .formats.compact import compact_bytes
+from .formats.geojson import write_map
+from .formats.range_streams import scan_stream
+from .formats.scans import read_scans
+from .formats.stream import write_stream
+from .method.identify import ConstraintIdentifier
+
+__all__ = ["is_log", "identify_log", "add_log_options"]
+
+#: What a ROS 1 bag starts with.
+_ROSBAG = b"#ROSBAG V2.0"
+#: The message names of a CARMEN log's laser lines.
+_CARMEN = (b"FLASER", b"RLASER", b"ROBOTLASER1", b"ROBOTLASER2", b"PARAM", b"ODOM", b"#")
+
+
+def is_log(path: str) -> bool:
+    """Whether ``path`` is a laser log (a ROS bag, or a CARMEN log plain or gzip), not a world's name or file."""
+    import gzip
+
+    path = Path(path)
+    if path.is_dir():
+        return (path / "metadata.yaml").exists()
+    if not path.is_file() or path.suffix in (".geojson", ".yaml", ".yml", ".csv"):
+        return False
+    if path.suffix in (".bag", ".mcap", ".db3"):
+        return True
+    with path.open("rb") as file:
+        head = file.read(2)
+    opener = gzip.open if head == b"\x1f\x8b" else open
+    try:
+        with opener(path, "rb") as file:
+            start = file.read(4096)
+    except OSError:
+        return False
+    return start.startswith(_ROSBAG) or any(line.lstrip().startswith(_CARMEN)
+                                            for line in start.splitlines()[:50] if line.strip())
+
+
+def add_log_options(ident) -> None:
+    """The options of ``cmap identify`` that only a log uses."""
+    ident.add_argument("--min-distance", type=float, default=0.0, metavar="D",
+                       help="a log: the constraint on a robot that keeps D [m] from what the laser saw (Section 2; "
+                            "default 0: each return is a constrained point)")
+    ident.add_argument("--scan-topic", default=None, help="a bag: the sensor_msgs/LaserScan topic")
+    ident.add_argument("--pose-topic", default=None,
+                       help="a bag: the laser's pose (nav_msgs/Odometry, geometry_msgs/PoseStamped or /tf)")
+    ident.add_argument("--decimation", default="none",
+                       help="a log: which endpoints are kept (see docs/sensor-model.md; default none: all)")
+    ident.add_argument("--stream-out", default=None, metavar="STREAM.csv",
+                       help="a log: write its constrained points, replayable with --replay")
+
+
+def identify_log(args, progress=None) -> dict:
+    """Identify the map of the log ``args.environment`` with the options of ``cmap identify``; its numbers.
+
+    ``progress``: a function ``progress(count, total)``, called every 500 points.
+
+    Raises
+    ------
+    InputError
+        A bad log (the reader names the file, the line or topic and the field) or a bad option.
+    """
+    if args.min_distance < 0:
+        raise InputError("arguments", "--min-distance", args.min_distance, "must be 0 or more [m]")
+    started = time.perf_counter()
+    scans = list(read_scans(args.environment, scan_topic=args.scan_topic, pose_topic=args.pose_topic))
+    stream = scan_stream(scans, min_distance=args.min_distance, eps=args.eps, decimation=args.decimation)
+    if args.points is not None:
+        stream = stream.head(args.points)
+    if len(stream) == 0:
+        raise InputError(args.environment, "scans", len(scans), "no return gave a constrained point")
+    if args.stream_out:
+        write_stream(args.stream_out, stream)
+    identifier = ConstraintIdentifier(alpha=args.alpha, beta=args.beta, eps=args.eps,
+                                      primitives=args.primitives or "lines+arcs+cubics",
+                                      operations=args.operations or "E")
+    for i, point in enumerate(stream.points):  # (Eq. 7 point by point, as fit does, with a progress bar)
+        identifier.partial_fit(point, stream.directions[i], stream.paths[i])
+        if progress is not None and (i % 500 == 0 or i == len(stream) - 1):
+            progress(i + 1, len(stream))
+    identifier.finish()
+    seconds = time.perf_counter() - started
+    model = identifier.model_
+    if args.map_out:
+        write_map(model, args.map_out, eps=args.eps, robot_radius=args.min_distance or None, world=None,
+                  points_seen=len(stream))
+    return {"log": str(args.environment), "scans": len(scans), "points": len(stream), "seconds": seconds,
+            "points_per_second": len(stream) / seconds if seconds > 0 else float("inf"),
+            "primitives": len(model.primitives), "counts_by_kind": model.counts_by_kind(),
+            "map_bytes": model.map_bytes()["paper"], "map_bytes_compact": compact_bytes(model, args.eps),
+            "alpha": args.alpha, "eps": args.eps, "min_distance": args.min_distance}

@@ -1,0 +1,79 @@
+"""`cmap identify LOG`: a laser log told from a world, its map, its JSON, its stream and its one-line errors."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cmaplib.cli import main
+from cmaplib.cli_log import is_log
+from cmaplib.formats.geojson import read_map
+from cmaplib.formats.stream import read_stream
+
+LOGS = Path(__file__).resolve().parents[2] / "shared" / "logs"  # (the project sits beside shared/)
+TAIL = "0 0 0 1.0 host 1.0"
+
+
+def _room_log(path, scans=6):
+    """A log of a laser at the centre of a 4 m x 4 m room turning by 30 degrees a scan: 181 beams, exact ranges."""
+    lines = ["PARAM robot_front_laser_max 50 0 host 0"]
+    for k in range(scans):
+        theta = k * math.pi / 6
+        angles = theta + np.radians(np.linspace(-90, 90, 181))
+        # the distance from (0, 0) to the square |x|, |y| <= 2 along each beam
+        ranges = 2.0 / np.maximum(np.abs(np.cos(angles)), np.abs(np.sin(angles)))
+        lines.append("FLASER 181 " + " ".join(f"{r:.6f}" for r in ranges) + f" 0 0 {theta!r} {TAIL}")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_a_log_is_told_from_a_world(tmp_path):
+    log = _room_log(tmp_path / "room.log")
+    assert is_log(str(log))
+    assert not is_log("aaai1994") and not is_log(str(tmp_path / "missing.log"))
+    world = tmp_path / "w.geojson"
+    world.write_text("{}")
+    assert not is_log(str(world))
+
+
+def test_identify_a_log_saves_its_map_and_stream_and_says_its_numbers(tmp_path, capsys):
+    log = _room_log(tmp_path / "room.log")
+    out, stream_out = tmp_path / "m.geojson", tmp_path / "s.csv"
+    assert main(["identify", str(log), "--eps", "0.05", "--alpha", "0.05", "--json", "--quiet",
+                 "--map-out", str(out), "--stream-out", str(stream_out)]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert {"scans", "points", "seconds", "points_per_second", "primitives", "map_bytes"} <= set(result)
+    assert result["scans"] == 6 and result["points"] > 0
+    stream = read_stream(stream_out)
+    assert len(stream) == result["points"]
+    # every return lies on the room's walls: |x| = 2 or |y| = 2 (the ranges are written to 1e-6)
+    walls = np.max(np.abs(stream.points), axis=1)
+    np.testing.assert_allclose(walls, 2.0, atol=1e-4)
+    saved = read_map(out)
+    assert len(saved.model.primitives) == result["primitives"] >= 4  # (at least one primitive a wall)
+
+
+def test_a_bad_log_is_one_line_naming_the_file_and_line(tmp_path, capsys):
+    log = tmp_path / "bad.log"
+    log.write_text("FLASER 3 1.0 2.0 1.5 0 0 0 0 0 0 0 host 0\nFLASER 3 1.0 x 1.0 0 0 0 0 0 0 0 host 0\n")
+    assert main(["identify", str(log), "--json", "--quiet"]) == 2
+    error = capsys.readouterr().err.strip()
+    assert error.startswith(f"cmap: error: {log}") and "\n" not in error and "line 2" in error
+
+
+def test_a_negative_min_distance_is_refused(tmp_path, capsys):
+    log = _room_log(tmp_path / "room.log", scans=1)
+    assert main(["identify", str(log), "--min-distance", "-1", "--quiet"]) == 2
+    assert "--min-distance" in capsys.readouterr().err
+
+
+def test_every_shared_log_reads_and_identifies_its_first_scans(tmp_path, capsys):
+    if not LOGS.is_dir():
+        pytest.skip(f"the shared laser logs are not beside the project ({LOGS}): nothing to read")
+    for log in sorted(LOGS.glob("*.log.gz")):
+        assert main(["identify", str(log), "--points", "400", "--eps", "0.05", "--alpha", "0.05", "--json",
+                     "--quiet"]) == 0, log
+        result = json.loads(capsys.readouterr().out)
+        assert result["points"] == 400 and result["primitives"] >= 1, log
