@@ -6,6 +6,9 @@ __all__ = ["PAPER", "PAPER_MAPS", "DEFAULTS", "paper_map"]
 
 #: The paper's numbers by key. Values are as printed; "max" means "less than".
 PAPER = {
+    "range_sensor": {"where": "Section 2", "value": "without changing the results",
+                     "text": "a range sensor with a minimum distance requirement could be used instead of the bumper "
+                             "without changing the results"},
     "n_combinations_20": {"where": "Eq. (5)", "value": 3.23e11, "text": "3.23e11 combinations for 20 points"},
     "bytes_line": {"where": "Section 4.2", "value": 48, "text": "48 bytes per line segment"},
     "bytes_arc": {"where": "Section 4.2", "value": 56, "text": "56 bytes per arc segment"},

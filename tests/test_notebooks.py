@@ -417,3 +417,18 @@ def test_a_figure_older_than_a_whole_run_is_removed_and_a_new_one_kept(tmp_path)
     (figures / "fig03_aaai_map.png").write_bytes(b"y")
     assert remove_stale_figures(tmp_path, since) == ["old_name.png"]
     assert sorted(p.name for p in figures.iterdir()) == ["fig03_aaai_map.png"]
+
+
+def test_range_sensor_table(quick):
+    # the bumper's run, then the range sensor's at its points and at its distance, for each bumper and alpha
+    t = table(quick, "range_sensor")
+    parameters = QUICK_PARAMETERS["range_sensor"]
+    assert len(t) == 3 * 2 * len(parameters["alphas"]) and set(t["environment"]) == set(parameters["environments"])
+    bumper, same_points = t[t["sensor"] == "bumper"], t[t["budget"] == "same points"]
+    assert (bumper["points"] == 400).all() and (same_points["points"] == 400).all()
+    same_distance = t[t["budget"] == "same distance"]
+    # (the scans stop where the bumper's path ends: the laser's path is no longer than the bumper's)
+    assert (same_distance["travelled"].to_numpy() <= bumper["travelled"].to_numpy() + 1e-9).all()
+    assert t["coverage_percent"].between(0, 100).all()
+    summary = table(quick, "summary").set_index("claim")
+    assert summary.loc["range_sensor", "rule"] == "without changing the results"

@@ -67,8 +67,8 @@ API_PARTS = {
 #: studies' notebooks in the paper's order (cmaplib.replication.studies), then the interactive one and the summary.
 NOTEBOOKS = notebooks()
 #: The docs pages the site carries, in its sidebar's order (a study's own docs page joins its notebook's page).
-DOC_PAGES = tuple(page for page in ("glossary", "refinement", "cli", "map-format", "notebooks", "performance",
-                                    "decisions", "layout")
+DOC_PAGES = tuple(page for page in ("glossary", "refinement", "cli", "log-formats", "sensor-model", "map-format",
+                                    "notebooks", "performance", "decisions", "layout")
                   if not any(study.doc_page == page and study.notebooks for study in STUDIES))
 #: The pages the site generates from the tables: the rules, what does not reproduce, the environment.
 GENERATED_PAGES = ("verdict-rules", "not-reproduced", "environment")

@@ -50,6 +50,8 @@ SOURCES = notebook_sources()
 #: Small parameters for ``--quick`` (CI and a first try); every other parameter keeps its default.
 QUICK_PARAMETERS = {
     "environments": {},
+    "range_sensor": {"environments": ["aaai1994"], "points": {"aaai1994": 400}, "alphas": [0.002, 0.01],
+                     "scan_every": 20.0},
     "fig02_false_joining": {"points": 300, "seeds": [0]},
     "fig03_aaai_map": {"points": 400, "seeds": [0], "contact_models": ["stepping", "exact"]},
     "fig04_museum_map": {"points": 400, "seeds": [0], "contact_models": ["stepping", "exact"]},

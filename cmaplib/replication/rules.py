@@ -100,6 +100,10 @@ RULES = (
          "a map that facilitates planning gives paths the robot can drive: all but one in a hundred, near-shortest"),
     Rule("considerably less memory", "the 5 cm occupancy grid's bytes over the map's with its planning graph", 2.0,
          "times, at least", "\"considerably less memory\": at most half the grid's"),
+    Rule("without changing the results", "the range sensor's map against the bumper's, in the same world with the "
+         "same settings, at the same number of constrained points and at the same distance travelled", 0.25,
+         "of the bumper's primitives (coverage within 2 points)",
+         "the results are Figs. 3-4's numbers: the same count rule and coverage rule as the paper's own claims"),
     Rule("equal", "an arithmetic or accounting check against the paper's number", None, "",
          "the paper's number follows from its definitions: ours must be the same"),
 )

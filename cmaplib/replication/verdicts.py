@@ -14,6 +14,9 @@ decided from measurements of the same runs (``cmaplib.evaluation.ground_truth``)
 - ``trace spacing`` (the exploring controller, beyond the paper): its goal
   is met at another of the spacings the exploration notebook compares,
   not at its default;
+- ``sensor`` (Section 2's range sensor): its points are not the bumper's:
+  on the constraint rather than up to eps off it, and along the walls the
+  laser sees rather than where the robot bumps;
 - ``planning graph`` (planning, beyond the paper): the map's visibility
   graph, which planning on it needs, outweighs the map;
 - ``not explained``: what the measured causes leave of the difference.
@@ -47,7 +50,8 @@ __all__ = ["CAUSES", "OPTIMISER_TOLERANCE", "SHARE_OF_GAP", "PAPER_ALPHA", "ALPH
            "CHECK_COLUMNS", "real_building_verdict", "REAL_BUILDING_COVERAGE"]
 
 #: The fixed list of causes, in the order the module docstring defines them.
-CAUSES = ("objective", "optimiser", "density", "reconstruction", "trace spacing", "planning graph", "not explained")
+CAUSES = ("objective", "optimiser", "density", "reconstruction", "trace spacing", "planning graph", "sensor",
+          "not explained")
 #: The paper's alpha (Section 4.2) and alpha = eps (the top of Eq. 8, eps = 0.01).
 PAPER_ALPHA, ALPHA_EPS = PAPER["alpha"]["value"], PAPER["eps"]["value"]
 #: The greedy's f_err above the ground-truth model's by more than this share is the optimiser's.

@@ -35,6 +35,7 @@ from .paper_figures import (
     map_study_figure,
     operation_sets_figure,
     primitive_sets_figure,
+    range_sensor_figure,
     seam_figure,
     three_dof_curves_figure,
     three_dof_map_figure,
@@ -58,7 +59,8 @@ __all__ = ["AXIS_LABELS", "FIGURE_WIDTH", "KIND_COLOURS", "KIND_NAMES", "METRIC_
            "plot_constraints", "plot_gap_anatomy", "plot_map", "plot_model", "plot_path", "plot_points",
            "plot_polygons", "plot_summary", "plot_world", "styled", "alpha_figure", "beta_figure",
            "environment_figure", "false_joining_figure", "map_study_figure", "operation_sets_figure",
-           "primitive_sets_figure", "seam_figure", "three_dof_curves_figure", "three_dof_map_figure",
+           "primitive_sets_figure", "range_sensor_figure", "seam_figure", "three_dof_curves_figure",
+           "three_dof_map_figure",
            "wall_following_curves_figure", "wall_following_figure", "exploration_figure", "exploration_map_figure",
            "gap_anatomy_figure", "memory_figure", "passages_figure", "planning_figure", "planning_figures",
            "real_building_figure", "step_figure", "View3D", "polygon_mesh", "surface_view"]

@@ -35,7 +35,8 @@ from .drawing import (
     styled,
 )
 
-__all__ = ["environment_figure", "false_joining_figure", "map_study_figure", "primitive_sets_figure",
+__all__ = ["range_sensor_figure",
+           "environment_figure", "false_joining_figure", "map_study_figure", "primitive_sets_figure",
            "operation_sets_figure", "alpha_figure", "beta_figure", "wall_following_figure",
            "wall_following_curves_figure", "three_dof_curves_figure", "three_dof_map_figure", "seam_figure",
            "seeds_said"]
@@ -311,4 +312,27 @@ def seam_figure(panels, run: RunSettings, figure_points: int):
     fig.suptitle(f"Fig. 12: the polygons of the dashed box projected on y-theta ({run.primitives}, "
                  f"alpha {run.alpha:g} m, {figure_points} points)")
     legend_below(fig)
+    return fig
+
+
+@styled
+def range_sensor_figure(spaces: dict, maps: dict, table, alpha: float):
+    """Section 2: the bumper's map beside the range sensor's at the same points, a world a row (one seed).
+
+    ``spaces``: world -> its space; ``maps``: (world, sensor, budget) -> (model, stream); ``table`` the
+    comparison's rows (:func:`cmaplib.replication.range_sensor_study.sensor_comparison`), for the titles.
+    """
+    panels = [(world, sensor, budget) for world in spaces
+              for sensor, budget in (("bumper", "its own"), ("range sensor", "same points"))]
+    bounds = np.array([space.world.bounds for space in spaces.values()])
+    fig, axes, spare = map_panels((*bounds[:, :2].min(axis=0), *bounds[:, 2:].max(axis=0)), len(panels),
+                                  title_lines=2, columns=2)
+    for ax, (world, sensor, budget) in zip(axes, panels):
+        model, _ = maps[(world, sensor, budget)]
+        r = table[(table["environment"] == world) & (table["sensor"] == sensor) & (table["budget"] == budget)
+                  & np.isclose(table["alpha"], alpha)].iloc[0]
+        plot_map(spaces[world], model, ax, f"{world}, {sensor}, seed {r['seed']}, alpha {alpha:g} m, "
+                 f"{r['points']} points\n{r['primitives']} primitives, {r['coverage_percent']:.1f}% coverage, "
+                 f"{r['map_bytes'] / 1000:.1f} kB", legend=False)
+    legend_below(fig, spare=spare)
     return fig
