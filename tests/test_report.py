@@ -92,7 +92,7 @@ def test_the_committed_summary_carries_no_timing():
 
     summary = pd.read_csv(SUMMARY).fillna("")
     assert timing_columns(summary.columns) == []
-    measured_in_time = r"\d ms\b|query time \d|\d(\.\d+)? ?x faster"
+    measured_in_time = r"\d ms\b|query time \d|\d(?:\.\d+)? ?x faster"
     timed = summary.apply(lambda c: c.astype(str).str.contains(measured_in_time, regex=True))
     assert not timed.any().any()  # (no number measured in time: those vary from run to run)
 
