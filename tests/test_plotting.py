@@ -387,7 +387,8 @@ def _range_sensor(cache):
                                         {("fig1_office", *key): value for key, value in maps.items()}, table, 0.002)
 
 
-FIGURES = {"environment": lambda cache: _environment(), "range_sensor": _range_sensor, "false_joining": _false_joining, "map_study": _map_study,
+FIGURES = {"environment": lambda cache: _environment(), "range_sensor": _range_sensor,
+           "false_joining": _false_joining, "map_study": _map_study,
            "map_study_wide": _map_study_wide, "primitive_sets": lambda cache: _primitive_sets(),
            "operation_sets": lambda cache: _operation_sets(), "alpha": lambda cache: _alpha(),
            "beta": lambda cache: _beta(), "wall_following": _wall_following,
@@ -401,7 +402,8 @@ FIGURES = {"environment": lambda cache: _environment(), "range_sensor": _range_s
 
 def test_every_figure_function_is_checked():
     functions = {name for name in plotting.__all__ if name.endswith(("_figure", "_figures"))}
-    checked = {"environment_figure", "range_sensor_figure", "false_joining_figure", "map_study_figure", "primitive_sets_figure",
+    checked = {"environment_figure", "range_sensor_figure", "false_joining_figure", "map_study_figure",
+               "primitive_sets_figure",
                "operation_sets_figure", "alpha_figure", "beta_figure", "wall_following_figure",
                "wall_following_curves_figure", "three_dof_curves_figure", "three_dof_map_figure", "seam_figure",
                "memory_figure", "exploration_figure", "exploration_map_figure", "gap_anatomy_figure",
