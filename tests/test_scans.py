@@ -423,3 +423,28 @@ def test_the_shared_logs_read_as_their_readme_counts(name, scans, beams):
         counts[len(scan)] = counts.get(len(scan), 0) + 1
         assert scan.max_range in (50.0, 80.99, 81.83, 32.759)  # (the PARAMs, else the SICK's codes)
     assert counts == {beams: scans}
+
+
+@pytest.mark.parametrize("kind", ["ros1", "mcap"])
+def test_cmap_identifies_a_bag_and_saves_its_map_as_it_does_the_log(tmp_path, orebro_head, kind, capsys):
+    import json
+
+    from cmaplib.cli import main
+    from cmaplib.formats.geojson import read_map
+
+    bag = _write_bag(_bag_name(tmp_path, kind), kind, _records(kind, "odometry", orebro_head))
+    log = tmp_path / "head.log"  # (the same 20 scans, their ranges as the bag holds them, as a CARMEN log)
+    log.write_text("".join(f"FLASER {len(s)} " + " ".join(repr(float(r)) for r in s.ranges.astype(np.float32))
+                           + f" {s.pose[0]!r} {s.pose[1]!r} {s.pose[2]!r} 0 0 0 0 host 0\n" for s in orebro_head))
+    results = []
+    for source in (bag, log):
+        out = tmp_path / "map.geojson"
+        assert main(["identify", str(source), "--eps", "0.05", "--alpha", "0.05", "--json", "--quiet",
+                     "--map-out", str(out)]) == 0
+        results.append(json.loads(capsys.readouterr().out))
+        assert len(read_map(out).model.primitives) == results[-1]["primitives"] >= 1
+    bag_result, log_result = results
+    assert bag_result["scans"] == log_result["scans"] == 20
+    # (one point apart at most: a range of float32(32.759) is below the log's maximum, 32.759, and is the
+    # bag's maximum, float32(32.759), so it is a return in the one and not in the other)
+    assert abs(bag_result["points"] - log_result["points"]) <= 1 and bag_result["points"] > 3000
