@@ -178,7 +178,7 @@ def rules_page(rules: pd.DataFrame, summary: pd.DataFrame) -> str:
              f"the {term(MAIN_CONTACT_MODEL)} contact model: {MAIN_CONTACT_REASON}.", "",
              "| rule | compares | tolerance | why | claims |", "|---|---|---|---|---|"]
     for _, r in rules.iterrows():
-        used = summary.loc[summary["rule"] == r["rule"], "where"].tolist()
+        used = list(dict.fromkeys(summary.loc[summary["rule"] == r["rule"], "where"]))
         tolerance = "" if pd.isna(r["tolerance"]) else f"{r['tolerance']:g} {r['unit'] if pd.notna(r['unit']) else ''}"
         lines.append(f"| {r['rule']} | {cell(r['compares'], False)} | {tolerance.strip()} | {cell(r['why'], False)} | "
                      f"{', '.join(used)} |")

@@ -71,8 +71,8 @@ RULES = (
          "our worlds are redrawn from the paper's figures and our seeds are not its seeds: the spread of the counts "
          "over seeds is 1-23% of the mean (Figs. 3-4), so a quarter separates a different regime from noise"),
     Rule("percent", "a coverage against the paper's", 2.0, "percentage points",
-         "the spread of coverage over seeds is 1-7 points on our maps; 2 points is a third of the paper's own "
-         "difference between its two maps' coverage and the samples' spacing is not given (0.5 m ours)"),
+         "the spread of coverage over seeds is 1-7 points on our maps (Figs. 3-4); 2 points of coverage are 7 m of "
+         "aaai1994's 346 m of constraints, about one wall"),
     Rule("wall follower percent", "the wall follower's coverage against the paper's 62%", 5.0, "percentage points",
          "one deterministic path over a redrawn world: a wall a few metres long moves it by several points"),
     Rule("below", "a size the paper bounds (\"less than 14k\") against the bound", None, "",
@@ -85,8 +85,8 @@ RULES = (
          "lines and arcs", 0.10, "removed by arcs (cubics within 0.15)",
          "\"dramatically reducing\": arcs remove at least a tenth; \"little difference\" for cubics: within 15%"),
     Rule("complete", "a model's coverage against 'complete' (Section 5.3)", 95.0, "% coverage",
-         "the paper does not define a complete model; 95% is the coverage at which our maps' missing pieces are "
-         "shorter than the robot"),
+         "the paper does not define a complete model: 95% is our choice, stated so that a reader can apply "
+         "another to the coverage the tables give"),
     Rule("knee", "Fig. 8: the paper's alpha against the knee of coverage over alpha (the smallest alpha whose "
          "coverage is 95% of the best)", 0.95, "of the best coverage",
          "below the knee the model fragments and coverage falls; a good trade-off is at or above it"),
