@@ -46,7 +46,7 @@ import sys
 import time
 
 from .atomic import atomic_write_text
-from .cli_log import add_log_options, identify_log, is_log
+from .cli_log import add_log_options, identify_log, is_log, is_recorded_stream
 from .errors import InputError
 from .formats.geojson import read_map, write_map
 from .formats.map_server import write_map_server
@@ -241,7 +241,7 @@ def _main(args, done) -> int:
         if args.command == "plan":
             return _plan(args)
         recorded = None
-        if args.command == "identify" and is_log(args.environment):  # (a robot's laser log, not a world)
+        if args.command == "identify" and (is_log(args.environment) or is_recorded_stream(args.environment)):
             with _progress_bar(None, args.quiet, done) as progress:
                 result = identify_log(args, progress)
             print(json.dumps(strict_json(result), allow_nan=False) if args.json else

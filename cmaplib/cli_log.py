@@ -7,7 +7,7 @@ turned into constrained points by the range-sensor construction of Section 2
 free path of the paper's forced split (4.2.4), and identified by the paper's method (Eq. 7). The JSON
 has ``scans, points, seconds, points_per_second, primitives, map_bytes`` (and the compact encoding's
 bytes); ``--map-out`` saves the map for ``cmap plan`` and ``cmap export``; ``--stream-out`` the stream of
-constrained points, which ``cmap identify --replay`` takes.
+constrained points, which ``cmap identify STREAM.csv`` replays without a world.
 """
 
 from __future__ import annotations
@@ -20,10 +20,10 @@ from .formats.compact import compact_bytes
 from .formats.geojson import write_map
 from .formats.range_streams import scan_stream
 from .formats.scans import read_scans
-from .formats.stream import write_stream
+from .formats.stream import read_stream, write_stream
 from .method.identify import ConstraintIdentifier
 
-__all__ = ["is_log", "identify_log", "add_log_options"]
+__all__ = ["is_log", "is_recorded_stream", "identify_log", "add_log_options"]
 
 #: What a ROS 1 bag starts with.
 _ROSBAG = b"#ROSBAG V2.0"
@@ -54,6 +54,11 @@ def is_log(path: str) -> bool:
                                             for line in start.splitlines()[:50] if line.strip())
 
 
+def is_recorded_stream(path: str) -> bool:
+    """Whether ``path`` is a stream of constrained points written by ``--stream-out`` (a CSV file)."""
+    return Path(path).suffix == ".csv" and Path(path).is_file()
+
+
 def add_log_options(ident) -> None:
     """The options of ``cmap identify`` that only a log uses."""
     ident.add_argument("--min-distance", type=float, default=0.0, metavar="D",
@@ -81,12 +86,15 @@ def identify_log(args, progress=None) -> dict:
     if args.min_distance < 0:
         raise InputError("arguments", "--min-distance", args.min_distance, "must be 0 or more [m]")
     started = time.perf_counter()
-    scans = list(read_scans(args.environment, scan_topic=args.scan_topic, pose_topic=args.pose_topic))
-    stream = scan_stream(scans, min_distance=args.min_distance, eps=args.eps, decimation=args.decimation)
+    if is_recorded_stream(args.environment):  # (a log's stream, replayed: no scans to read)
+        scans, stream = [], read_stream(args.environment)
+    else:
+        scans = list(read_scans(args.environment, scan_topic=args.scan_topic, pose_topic=args.pose_topic))
+        stream = scan_stream(scans, min_distance=args.min_distance, eps=args.eps, decimation=args.decimation)
     if args.points is not None:
         stream = stream.head(args.points)
     if len(stream) == 0:
-        raise InputError(args.environment, "scans", len(scans), "no return gave a constrained point")
+        raise InputError(args.environment, "points", 0, "no constrained point to identify")
     if args.stream_out:
         write_stream(args.stream_out, stream)
     identifier = ConstraintIdentifier(alpha=args.alpha, beta=args.beta, eps=args.eps,

@@ -53,6 +53,11 @@ def test_identify_a_log_saves_its_map_and_stream_and_says_its_numbers(tmp_path, 
     np.testing.assert_allclose(walls, 2.0, atol=1e-4)
     saved = read_map(out)
     assert len(saved.model.primitives) == result["primitives"] >= 4  # (at least one primitive a wall)
+    # the stream replayed without a world gives the same map (the same points, directions and paths)
+    assert main(["identify", str(stream_out), "--eps", "0.05", "--alpha", "0.05", "--json", "--quiet"]) == 0
+    replayed = json.loads(capsys.readouterr().out)
+    assert (replayed["points"], replayed["primitives"], replayed["map_bytes"]) == (
+        result["points"], result["primitives"], result["map_bytes"])
 
 
 def test_a_bad_log_is_one_line_naming_the_file_and_line(tmp_path, capsys):
@@ -73,7 +78,8 @@ def test_every_shared_log_reads_and_identifies_its_first_scans(tmp_path, capsys)
     if not LOGS.is_dir():
         pytest.skip(f"the shared laser logs are not beside the project ({LOGS}): nothing to read")
     for log in sorted(LOGS.glob("*.log.gz")):
+        out = tmp_path / "map.geojson"
         assert main(["identify", str(log), "--points", "400", "--eps", "0.05", "--alpha", "0.05", "--json",
-                     "--quiet"]) == 0, log
+                     "--quiet", "--map-out", str(out)]) == 0, log
         result = json.loads(capsys.readouterr().out)
-        assert result["points"] == 400 and result["primitives"] >= 1, log
+        assert result["points"] == 400 and len(read_map(out).model.primitives) == result["primitives"] >= 1, log
