@@ -76,7 +76,11 @@ def add_log_options(ident) -> None:
 def identify_log(args, progress=None) -> dict:
     """Identify the map of the log ``args.environment`` with the options of ``cmap identify``; its numbers.
 
-    ``progress``: a function ``progress(count, total)``, called every 500 points.
+    ``progress``: a function ``progress(count, total)``, called every 500 points. For a log (not a
+    replayed stream) the numbers also hold the measures that need no ground truth
+    (:func:`cmaplib.evaluation.log_measures.log_measures`: ``inliers_percent``, ``support_percent``,
+    ``false_walls_percent``, and ``grid_png_bytes`` of the log's 5 cm occupancy grid); ``seconds`` is
+    the identification's, the measures' time aside.
 
     Raises
     ------
@@ -110,8 +114,13 @@ def identify_log(args, progress=None) -> dict:
     if args.map_out:
         write_map(model, args.map_out, eps=args.eps, robot_radius=args.min_distance or None, world=None,
                   points_seen=len(stream))
-    return {"log": str(args.environment), "scans": len(scans), "points": len(stream), "seconds": seconds,
-            "points_per_second": len(stream) / seconds if seconds > 0 else float("inf"),
-            "primitives": len(model.primitives), "counts_by_kind": model.counts_by_kind(),
-            "map_bytes": model.map_bytes()["paper"], "map_bytes_compact": compact_bytes(model, args.eps),
-            "alpha": args.alpha, "eps": args.eps, "min_distance": args.min_distance}
+    result = {"log": str(args.environment), "scans": len(scans), "points": len(stream), "seconds": seconds,
+              "points_per_second": len(stream) / seconds if seconds > 0 else float("inf"),
+              "primitives": len(model.primitives), "counts_by_kind": model.counts_by_kind(),
+              "map_bytes": model.map_bytes()["paper"], "map_bytes_compact": compact_bytes(model, args.eps),
+              "alpha": args.alpha, "eps": args.eps, "min_distance": args.min_distance}
+    if scans:  # (a log, not a replayed stream: the measures against its own scans, and its grid's bytes)
+        from .evaluation.log_measures import log_measures
+
+        result.update(log_measures(model, scans, args.eps))
+    return result
