@@ -6,7 +6,9 @@ turned into constrained points by the range-sensor construction of Section 2
 ``--min-distance D`` the constraint on a robot that keeps D from what the laser saw), each beam being the
 free path of the paper's forced split (4.2.4), and identified by the paper's method (Eq. 7). The JSON
 has ``scans, points, seconds, points_per_second, primitives, map_bytes`` (and the compact encoding's
-bytes); ``--map-out`` saves the map for ``cmap plan`` and ``cmap export``; ``--stream-out`` the stream of
+bytes) and, for a log, the measures that need no ground truth (``inliers_percent``, ``support_percent``,
+``false_walls_percent``: :mod:`cmaplib.evaluation.log_measures`) and the bytes of the log's 5 cm occupancy
+grid as a PNG (``grid_png_bytes``); ``--map-out`` saves the map for ``cmap plan`` and ``cmap export``; ``--stream-out`` the stream of
 constrained points, which ``cmap identify STREAM.csv`` replays without a world.
 """
 
