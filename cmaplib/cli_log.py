@@ -8,8 +8,9 @@ free path of the paper's forced split (4.2.4), and identified by the paper's met
 has ``scans, points, seconds, points_per_second, primitives, map_bytes`` (and the compact encoding's
 bytes) and, for a log, the measures that need no ground truth (``inliers_percent``, ``support_percent``,
 ``false_walls_percent``: :mod:`cmaplib.evaluation.log_measures`) and the bytes of the log's 5 cm occupancy
-grid as a PNG (``grid_png_bytes``); ``--map-out`` saves the map for ``cmap plan`` and ``cmap export``; ``--stream-out`` the stream of
-constrained points, which ``cmap identify STREAM.csv`` replays without a world.
+grid as a PNG (``grid_png_bytes``); ``--map-out`` saves the map for ``cmap plan`` and ``cmap export``;
+``--stream-out`` the stream of constrained points, which ``cmap identify STREAM.csv`` replays without a world.
+``seconds`` is the whole of it: reading the log, building the stream and identifying.
 """
 
 from __future__ import annotations
@@ -20,40 +21,17 @@ from pathlib import Path
 from .errors import InputError
 from .formats.compact import compact_bytes
 from .formats.geojson import write_map
-from .formats.range_streams import scan_stream
-from .formats.scans import read_scans
+from .formats.range_streams import DECIMATIONS, scan_stream
+from .formats.scans import log_kind, read_scans
 from .formats.stream import read_stream, write_stream
 from .method.identify import ConstraintIdentifier
 
 __all__ = ["is_log", "is_recorded_stream", "identify_log", "add_log_options"]
 
-#: What a ROS 1 bag starts with.
-_ROSBAG = b"#ROSBAG V2.0"
-#: The message names of a CARMEN log's laser lines.
-_CARMEN = (b"FLASER", b"RLASER", b"ROBOTLASER1", b"ROBOTLASER2", b"PARAM", b"ODOM", b"#")
-
-
 def is_log(path: str) -> bool:
-    """Whether ``path`` is a laser log (a ROS bag, or a CARMEN log plain or gzip), not a world's name or file."""
-    import gzip
-
-    path = Path(path)
-    if path.is_dir():
-        return (path / "metadata.yaml").exists()
-    if not path.is_file() or path.suffix in (".geojson", ".yaml", ".yml", ".csv"):
-        return False
-    if path.suffix in (".bag", ".mcap", ".db3"):
-        return True
-    with path.open("rb") as file:
-        head = file.read(2)
-    opener = gzip.open if head == b"\x1f\x8b" else open
-    try:
-        with opener(path, "rb") as file:
-            start = file.read(4096)
-    except OSError:
-        return False
-    return start.startswith(_ROSBAG) or any(line.lstrip().startswith(_CARMEN)
-                                            for line in start.splitlines()[:50] if line.strip())
+    """Whether ``path`` is a laser log (a ROS bag, or a CARMEN log plain or gzip), not a world's name or file
+    (:func:`cmaplib.formats.scans.log_kind`)."""
+    return Path(path).suffix not in (".geojson", ".yaml", ".yml", ".csv") and log_kind(path) is not None
 
 
 def is_recorded_stream(path: str) -> bool:
@@ -69,10 +47,12 @@ def add_log_options(ident) -> None:
     ident.add_argument("--scan-topic", default=None, help="a bag: the sensor_msgs/LaserScan topic")
     ident.add_argument("--pose-topic", default=None,
                        help="a bag: the laser's pose (nav_msgs/Odometry, geometry_msgs/PoseStamped or /tf)")
-    ident.add_argument("--decimation", default="none",
-                       help="a log: which endpoints are kept (see docs/sensor-model.md; default none: all)")
+    ident.add_argument("--decimation", default="none", choices=DECIMATIONS,
+                       help="a log: which points are kept: all (none), every K-th scan or beam (scans, beams, "
+                            "with --every K), the first in each cell of side eps (cell); docs/sensor-model.md")
+    ident.add_argument("--every", type=int, default=1, metavar="K", help="a log: the K of --decimation scans|beams")
     ident.add_argument("--stream-out", default=None, metavar="STREAM.csv",
-                       help="a log: write its constrained points, replayable with --replay")
+                       help="a log: write its constrained points, which `cmap identify STREAM.csv` replays")
 
 
 def identify_log(args, progress=None) -> dict:
@@ -96,7 +76,8 @@ def identify_log(args, progress=None) -> dict:
         scans, stream = [], read_stream(args.environment)
     else:
         scans = list(read_scans(args.environment, scan_topic=args.scan_topic, pose_topic=args.pose_topic))
-        stream = scan_stream(scans, min_distance=args.min_distance, eps=args.eps, decimation=args.decimation)
+        stream = scan_stream(scans, min_distance=args.min_distance, eps=args.eps, decimation=args.decimation,
+                             every=args.every)
     if args.points is not None:
         stream = stream.head(args.points)
     if len(stream) == 0:

@@ -224,3 +224,21 @@ def test_the_3d_ceiling_bounds_the_ground_truth_and_one_piece_polygons():
     surface = constraint_surface_samples(space.world)
     one_piece_coverage = coverage_percent_3d(ConstraintModel(one_piece, 0.01, 0.1), surface, EPS)
     assert one_piece_coverage <= rows[-1]["coverage_ceiling_percent"]
+
+
+def test_no_committed_run_covers_more_than_its_ceiling():
+    # every run of the committed results (the gap study, Figs. 3-4, the range-sensor study): the greedy's, the
+    # refined and the ground-truth coverage at most the ceiling, to rounding
+    from pathlib import Path
+
+    import pandas as pd
+
+    tables = Path(__file__).resolve().parents[1] / "results" / "tables"
+    checked = 0
+    for name in ("gap_anatomy_runs", "fig03_aaai_map_runs", "fig04_museum_map_runs", "range_sensor"):
+        runs = pd.read_csv(tables / f"{name}.csv")
+        for column in ("coverage_percent", "truth_coverage_percent"):
+            over = runs[runs[column] > runs["coverage_ceiling_percent"] + 1e-9]
+            assert over.empty, f"{name}: {len(over)} rows with {column} above the ceiling"
+        checked += len(runs)
+    assert checked >= 168 + 36 + 36 + 24

@@ -47,8 +47,8 @@ def test_the_front_page_opens_with_an_abstract_of_the_claims_and_names_the_commi
         in first_screen
     assert "At the paper's alpha: Fig. 6 (arcs fewer)." in first_screen
     assert "At alpha = eps only: Fig. 3 (197 primitives)." in first_screen
-    assert "1 claim differs at both alphas; the largest measured cause of each: [objective](glossary.md#objective) " \
-        "(1)." in first_screen
+    assert "1 claim differs at the paper's alpha and does not reproduce at alpha = eps; the largest measured cause " \
+        "of each: [objective](glossary.md#objective) (1)." in first_screen
     assert "commit `abc1234`" in page and "[stepping](glossary.md#stepping)" in first_screen
     assert "| 197 |" in page and "[count](verdict-rules.md)" in page
     assert "[197 primitives](fig03.ipynb)" in page and "[arcs fewer]" not in page  # (links the measuring page)

@@ -131,7 +131,7 @@ def test_summary_table_from_hand_made_tables(tmp_path):
     assert fig3.loc["aaai_primitives", V_LOW] == "differs"
     assert fig3.loc["aaai_primitives", V_EPS] == "reproduced"  # 190 within 25% of 197
     assert fig3.loc["aaai_primitives", "cause"].startswith("optimiser")
-    assert fig3.loc["aaai_primitives", "every seed"] == "no: 1 of 3 seeds"
+    assert fig3.loc["aaai_primitives", "every seed"] == "paper's alpha: no, 1 of 3 seeds"
     assert fig3.loc["aaai_primitives", "other settings"].startswith("exact: 200, reproduced")  # (no spread: the mean)
     assert fig3.loc["aaai_coverage", V_EPS] == "reproduced"  # 97.5 within 2 points
     assert fig3.loc["aaai_coverage", "cause"] == "optimiser; density; objective"
@@ -191,7 +191,7 @@ def test_an_exploration_goal_met_only_at_another_trace_spacing_names_the_spacing
     pd.DataFrame(spacing).to_csv(tables / "exploration_spacing.csv", index=False)
     row = summary_table(tables).set_index("claim").loc["explore_faster"]
     assert row["cause"] == "trace spacing"
-    assert "at most 1 robot radii apart" in row["why"] and "5.2 times fewer points (least 4.3)" in row["why"]
+    assert "at most 1 robot radius apart" in row["why"] and "5.2 times fewer points (least 4.3)" in row["why"]
 
 
 def test_the_real_building_verdict_by_hand():

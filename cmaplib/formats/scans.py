@@ -24,7 +24,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["Scan", "read_scans", "read_carmen", "read_bag", "fallback_max_range"]
+__all__ = ["log_kind", "Scan", "read_scans", "read_carmen", "read_bag", "fallback_max_range"]
 
 _GZIP = b"\x1f\x8b"
 _ROSBAG1 = b"#ROSBAG V2.0"
@@ -136,6 +136,38 @@ def read_scans(path, scan_topic: str | None = None, pose_topic: str | None = Non
     if _bag_kind(path) is not None:
         return read_bag(path, scan_topic, pose_topic, max_range=max_range)
     return read_carmen(path, max_range=max_range)
+
+
+#: The messages of a CARMEN log that are laser scans (what tells a log from any other text).
+_LASER_MESSAGES = (b"FLASER ", b"RLASER ", b"ROBOTLASER1 ", b"ROBOTLASER2 ")
+
+
+def log_kind(path) -> str | None:
+    """``"ros1"`` or ``"ros2"`` for a bag, ``"carmen"`` for a CARMEN log (plain or gzip) with a laser line in
+    its first 64 kB, None for anything else (a world's file, a missing path, other text).
+
+    >>> log_kind("README.md") is None
+    True
+    """
+    import gzip
+
+    path = Path(path)
+    if not path.exists():
+        return None
+    try:
+        kind = _bag_kind(path)
+    except InputError:
+        return None
+    if kind is not None:
+        return kind
+    try:
+        with open(path, "rb") as file:
+            compressed = file.read(2) == b"\x1f\x8b"
+        with (gzip.open if compressed else open)(path, "rb") as file:
+            head = file.read(65536)
+    except (OSError, EOFError):
+        return None
+    return "carmen" if any(line.lstrip().startswith(_LASER_MESSAGES) for line in head.splitlines()) else None
 
 
 def _bag_kind(path) -> str | None:

@@ -84,18 +84,24 @@ def abstract(summary: pd.DataFrame, checks: pd.DataFrame | None, studies: list[t
     if len(held_high_only):
         text.append(f"At alpha = eps only: {_names(held_high_only)}.")
     if len(differ):
-        text.append(f"{_claims(len(differ))} {'differs' if len(differ) == 1 else 'differ'} at both alphas; the "
-                    "largest measured cause of each: "
+        one = len(differ) == 1
+        text.append(f"{_claims(len(differ))} {'differs' if one else 'differ'} at the paper's alpha and "
+                    f"{'does' if one else 'do'} not reproduce at alpha = eps; the largest measured cause of each: "
                     + ", ".join(f"{term(c)} ({n})" for c, n in causes.items()) + ".")
     if checks is not None and len(checks):
-        held = int((checks["verdict"] == REPRODUCED).sum())
-        text.append(f"Of the paper's {len(checks)} arithmetic and accounting statements, {held} check and "
-                    f"{len(checks) - held} are not comparable.")
+        counted = checks["verdict"].value_counts()
+        text.append(f"Of the paper's {len(checks)} arithmetic and accounting statements: "
+                    + ", ".join(f"{n} {'check' if v == REPRODUCED else v}" for v, n in counted.items()) + ".")
     if studies:
         text.append("Beyond the paper, where it names future work or its motivation: "
                     + "; ".join(f"[{title}]({page})" for title, page in studies)
                     + " (the discussion below gives what each measured).")
     return " ".join(text)
+
+
+def _ours(value) -> str:
+    """Our number, or a dash where it was not measured (the badge says so)."""
+    return "—" if value == NOT_MEASURED else cell(value)
 
 
 def claims_section(summary: pd.DataFrame, pages: dict) -> list[str]:
@@ -107,8 +113,8 @@ def claims_section(summary: pd.DataFrame, pages: dict) -> list[str]:
         if str(r["page"]) in pages:
             said = f"[{said}]({r['page']}.ipynb)"
         lines.append(f"| {cell(r['where'])} | {said} | {cell(r['paper'])} | [{cell(r['rule'])}](verdict-rules.md) | "
-                     f"{cell(r[OURS_LOW])} {badge(r[VERDICT_LOW])} | "
-                     f"{cell(r['ours at alpha = eps'])} {badge(r['verdict at alpha = eps'])} | {cell(r['cause'])} |")
+                     f"{_ours(r[OURS_LOW])} {badge(r[VERDICT_LOW])} | "
+                     f"{_ours(r['ours at alpha = eps'])} {badge(r['verdict at alpha = eps'])} | {cell(r['cause'])} |")
     return lines
 
 
@@ -132,6 +138,8 @@ SETTLE = {
                "coverage needs, to compare with the paper's own run",
     "reconstruction": "the paper's world files: our worlds are redrawn from its figures",
     "trace spacing": "the exploring controller's contacts at the spacing that meets the goal, as its default",
+    "sensor": "the range sensor's stream built with the bumper's own offset (its points up to eps off the "
+              "constraint) and order: if the maps then agree, the difference is the sensor's, not the method's",
     "planning graph": "a planner that needs no visibility graph (or a graph stored more compactly than ours)",
     "not explained": "a measurement we have not made: the claim's page says what is measured",
 }

@@ -104,6 +104,8 @@ RULES = (
          "same settings, at the same number of constrained points and at the same distance travelled", 0.25,
          "of the bumper's primitives (coverage within 2 points)",
          "the results are Figs. 3-4's numbers: the same count rule and coverage rule as the paper's own claims"),
+    Rule("another measure", "a number of the paper's that counts what our runs do not (one run's corrected false "
+         "joins)", None, "", "not comparable: the row says what we count instead"),
     Rule("equal", "an arithmetic or accounting check against the paper's number", None, "",
          "the paper's number follows from its definitions: ours must be the same"),
 )

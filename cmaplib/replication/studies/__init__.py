@@ -148,7 +148,8 @@ def claim_problems(summary: pd.DataFrame) -> list[str]:
     - a cause beside a reproduced verdict, or no cause beside "differs" at the paper's alpha;
     - ``not explained`` as the only cause with a *why* that does not begin "unexplained:";
     - "reproduced" at the paper's alpha unless the *every seed* column says every seed meets the rule, or
-  that the rule compares means (:data:`ON_MEANS`);
+  that the rule compares means (:data:`ON_MEANS`); at alpha = eps, where the column speaks of it, unless it
+  says how many seeds do;
     - a claim listed twice.
     """
     problems = []
@@ -169,8 +170,11 @@ def claim_problems(summary: pd.DataFrame) -> list[str]:
         if causes == ["not explained"] and not str(r["why"]).startswith(UNEXPLAINED):
             problems.append(f"{name}: 'not explained' beside a why that explains: {str(r['why'])[:60]!r}")
         seeds = str(r["every seed"] or "")
-        if verdict == REPRODUCED and not (seeds.startswith("yes") or seeds.startswith(ON_MEANS)):
+        low, _, high = seeds.removeprefix("paper's alpha: ").partition("; alpha = eps: ")
+        if verdict == REPRODUCED and not (low.startswith("yes") or seeds.startswith(ON_MEANS)):
             problems.append(f"{name}: reproduced, but not on every seed ({seeds or 'not said'})")
+        if r["verdict at alpha = eps"] == REPRODUCED and high and not (high.startswith("yes") or " of " in high):
+            problems.append(f"{name}: reproduced at alpha = eps without saying how many seeds meet the rule")
         if "=" in str(r["ours at the paper's alpha"]).split(" ")[:1]:
             problems.append(f"{name}: a stray '=' opens its number")
     duplicated = summary["claim"][summary["claim"].duplicated()].tolist()

@@ -18,7 +18,8 @@ def _checks(tables) -> list[dict]:
     for key, cls in [("bytes_line", LineSegment), ("bytes_arc", ArcSegment), ("bytes_cubic", CubicSegment)]:
         primitive = cls.from_points([[0, 0], [1, 0.2], [2, 0]])
         rows.append(check_row(key, primitive.paper_nbytes, primitive.paper_nbytes == PAPER[key]["value"], "api",
-                              f"the paper's accounting; our compact encoding takes {primitive.nbytes} bytes"))
+                              f"the paper's accounting; our primitive's parameters take {primitive.nbytes} bytes as "
+                              "float64 (the compact encoding of a map far fewer: docs/map-format.md)"))
     return rows
 
 

@@ -47,7 +47,8 @@ def _claims(tables) -> list[dict]:
         if set(wider["world"]) == set(missed):
             other = wider.iloc[0]
             causes = [("trace spacing", float("nan"))]
-            why = (f"with contacts at most {other['trace_spacing']:g} robot radii apart (not its default, chosen for "
+            radii = "robot radius" if other["trace_spacing"] == 1 else "robot radii"
+            why = (f"with contacts at most {other['trace_spacing']:g} {radii} apart (not its default, chosen for "
                    f"real buildings' doors) it is met on {', '.join(missed)}: {other['points_ratio_mean']:.1f} times "
                    f"fewer points (least {other['points_ratio_min']:.1f}), {other['travelled_ratio_mean']:.1f} times "
                    "less distance")

@@ -37,16 +37,18 @@ _MEASURES = {
 
 
 def _every_seed(runs, environment, column, judge, paper) -> str:
-    """How many seeds of the main contact model at the paper's alpha meet the rule (``runs``: the runs table)."""
+    """How many seeds of the main contact model meet the rule, at each alpha (``runs``: the runs table)."""
     if runs is None:
         return ""
     if "refine" in runs:
         runs = runs[runs["refine"] == 0]
-    part = runs[(runs["contact_model"] == MAIN_CONTACT_MODEL) & np.isclose(runs["alpha"], PAPER_ALPHA)]
-    if part.empty:
-        return ""
-    met = sum(judge(v, paper) == "reproduced" for v in part[column])
-    return f"{'yes' if met == len(part) else 'no'}: {met} of {len(part)} seeds"
+    said = []
+    for alpha, name in ((PAPER_ALPHA, "paper's alpha"), (ALPHA_EPS, "alpha = eps")):
+        part = runs[(runs["contact_model"] == MAIN_CONTACT_MODEL) & np.isclose(runs["alpha"], alpha)]
+        if len(part):
+            met = sum(judge(v, paper) == "reproduced" for v in part[column])
+            said.append(f"{name}: {'yes' if met == len(part) else 'no'}, {met} of {len(part)} seeds")
+    return "; ".join(said)
 
 
 def map_claims(tables, environment: str) -> list[dict]:

@@ -64,7 +64,7 @@ def _claims(tables) -> list[dict]:
         claim_row("fig7_coverage_DE", "percent", JUDGED_ON, NOTEBOOK, text(low), judge(low),
                   text(high) if measured_eps else None, judge(high) if measured_eps else NOT_MEASURED,
                   coverage_causes(paper, worse), ground_truth_text(worse), " points", others="; ".join(others)),
-        claim_row("fig7_false_joins", "equal", JUDGED_ON, NOTEBOOK, joins(e_low), NOT_COMPARABLE,
+        claim_row("fig7_false_joins", "another measure", JUDGED_ON, NOTEBOOK, joins(e_low), NOT_COMPARABLE,
                   joins(e_high) if e_high else None, NOT_COMPARABLE if e_high else NOT_MEASURED, (),
                   "the paper's 7 are one run's false joins that set E's splits corrected; we count the forced splits "
                   "and the false joins left (a primitive farther than 3 eps from every constraint), not the "

@@ -32,8 +32,9 @@ def _claims(tables) -> list[dict]:
     table = tables(NOTEBOOK)
     if table is None:
         return []
-    judged = ("the random controller's maps of both paper worlds (exact contacts), the map with the disc behind "
-              "each constraint blocked; the map alone beside it")
+    judged = ("the random controller's maps of both paper worlds (exact contacts at the paper's alpha, stepping at "
+              "alpha = eps, as the planning notebook builds them), the map with the disc behind each constraint "
+              "blocked; the map alone beside it; a path valid when it stays in the true free space within eps")
     tolerance = rule("facilitates planning").tolerance
     memory = rule("considerably less memory").tolerance
     text, valid, small = {}, {}, {}
@@ -44,7 +45,8 @@ def _claims(tables) -> list[dict]:
             continue
         alone_text = (f"; the map alone {_range(alone['valid_within_eps_percent'], 1, '%')}" if len(alone)
                       else "; the map alone not run")
-        text[alpha] = (f"map + discs: {_range(discs['valid_within_eps_percent'], 1, '%')} of paths valid, length "
+        text[alpha] = (f"map + discs: {_range(discs['valid_within_eps_percent'], 1, '%')} of paths valid within eps "
+                       f"({_range(discs['valid_percent'], 1, '%')} strictly), length "
                        f"at most {discs['length_over_optimum'].max():.3f} of the optimum{alone_text}",
                        f"the 5 cm grid {_range(discs['grid5_bytes_over_this'], 2)} times the bytes of the map and "
                        f"its graph")

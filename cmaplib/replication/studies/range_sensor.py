@@ -55,7 +55,7 @@ def _claims(tables) -> list[dict]:
     others = []
     for model in dict.fromkeys(table["bumper_model"]):
         if model != MAIN_CONTACT_MODEL:
-            text, other_verdict, _ = _text(table, PAPER_ALPHA, model)
+            _, other_verdict, _ = _text(table, PAPER_ALPHA, model)
             others.append(f"{model} bumper: {other_verdict}")
     world, bumper, ranged = found[0]
     same = ranged["same points"]
@@ -68,7 +68,7 @@ def _claims(tables) -> list[dict]:
     return [claim_row("range_sensor", "without changing the results",
                       main_judged_on("the bumper's stream against the range sensor's of the same robot, one seed"),
                       NOTEBOOK, low, low_verdict, high or None, high_verdict, [("sensor", float("nan"))], why,
-                      every_seed="yes: 1 of 1 seeds" if low_verdict == "reproduced" else "no: 0 of 1 seeds",
+                      every_seed="yes: 1 of 1 seed" if low_verdict == "reproduced" else "no: 0 of 1 seed",
                       others="; ".join(others))]
 
 
