@@ -148,8 +148,8 @@ def claim_problems(summary: pd.DataFrame) -> list[str]:
     - a cause beside a reproduced verdict, or no cause beside "differs" at the paper's alpha;
     - ``not explained`` as the only cause with a *why* that does not begin "unexplained:";
     - "reproduced" at the paper's alpha unless the *every seed* column says every seed meets the rule, or
-  that the rule compares means (:data:`ON_MEANS`); at alpha = eps, where the column speaks of it, unless it
-  says how many seeds do;
+      that the rule compares means (:data:`ON_MEANS`); at alpha = eps, where the column speaks of it,
+      unless it says how many seeds do;
     - a claim listed twice.
     """
     problems = []
