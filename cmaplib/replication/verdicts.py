@@ -45,7 +45,7 @@ from .rules import CONTACT_MODELS, DIFFERS, MAIN_CONTACT_MODEL, NOT_MEASURED, ve
 
 __all__ = ["CAUSES", "OPTIMISER_TOLERANCE", "SHARE_OF_GAP", "PAPER_ALPHA", "ALPHA_EPS", "UNEXPLAINED", "ON_MEANS",
            "coverage_causes", "count_causes", "trend_cause", "describe_causes", "mean_of", "mean_std_text",
-           "rows_at", "row_at", "greedy_rows", "contact_models_of",
+           "rows_at", "row_at", "range_text", "greedy_rows", "contact_models_of",
            "main_judged_on", "ground_truth_text", "claim_row", "check_row", "CLAIM_COLUMNS",
            "CHECK_COLUMNS", "real_building_verdict", "REAL_BUILDING_COVERAGE"]
 
@@ -198,6 +198,12 @@ def mean_std_text(row, key, digits=0):
     if row.get("runs", 2) == 1 or f"{key}_std" not in row:
         return f"{mean_of(row, key):.{digits}f}"
     return f"{mean_of(row, key):.{digits}f} ± {row.get(f'{key}_std', 0.0):.{digits}f}"
+
+
+def range_text(values, digits: int = 0, unit: str = "") -> str:
+    """``low-high`` of ``values`` to ``digits`` decimals and ``unit``, or one number when the two round alike."""
+    low, high = f"{float(np.min(values)):.{digits}f}", f"{float(np.max(values)):.{digits}f}"
+    return f"{low}{unit}" if low == high else f"{low}-{high}{unit}"
 
 
 def greedy_rows(table: pd.DataFrame) -> pd.DataFrame:

@@ -2,17 +2,12 @@
 
 from __future__ import annotations
 
+from ..verdicts import range_text
 from . import Study
 
 __all__ = ["STUDY", "gap_anatomy_findings"]
 
 NOTEBOOK = "gap_anatomy"
-
-
-def _range(values) -> str:
-    """``low-high`` to one decimal, or one number when they round alike."""
-    low, high = f"{min(values):.1f}", f"{max(values):.1f}"
-    return low if low == high else f"{low}-{high}"
 
 
 def gap_anatomy_findings(tables, points: int = 4000) -> list[str]:
@@ -45,7 +40,7 @@ def gap_anatomy_findings(tables, points: int = 4000) -> list[str]:
         if needed is not None and (needed["environment"] == world).any():
             n = needed[needed["environment"] == world]
             line += (f"; the paper's {n['paper_coverage_percent'].iloc[0]:g}% needs "
-                     f"{_range(n['points_per_metre_needed'])} points per "
+                     f"{range_text(n['points_per_metre_needed'], 1)} points per "
                      f"metre, where the paper reports it at {n['paper_points_per_metre'].iloc[0]:.1f}")
         lines.append(line + ".")
     return lines

@@ -6,7 +6,7 @@ import numpy as np
 
 from ...paper import PAPER_MAPS
 from ..rules import NOT_MEASURED, rule, verdict
-from ..verdicts import ALPHA_EPS, PAPER_ALPHA, claim_row
+from ..verdicts import ALPHA_EPS, PAPER_ALPHA, claim_row, range_text
 from . import Study
 
 __all__ = ["STUDY"]
@@ -14,12 +14,6 @@ __all__ = ["STUDY"]
 NOTEBOOK = "planning"
 #: The planner every claim is judged on (the map with the disc behind each constraint blocked), and the map alone.
 WITH_DISCS, ALONE = "map + discs", "map ("
-
-
-def _range(values, digits=0, unit="") -> str:
-    low, high = float(np.min(values)), float(np.max(values))
-    return f"{low:.{digits}f}{unit}" if f"{low:.{digits}f}" == f"{high:.{digits}f}" else \
-        f"{low:.{digits}f}-{high:.{digits}f}{unit}"
 
 
 def _maps(table, alpha, planner):
@@ -43,12 +37,13 @@ def _claims(tables) -> list[dict]:
         if discs.empty:
             text[alpha] = valid[alpha] = small[alpha] = None
             continue
-        alone_text = (f"; the map alone {_range(alone['valid_within_eps_percent'], 1, '%')}" if len(alone)
+        alone_text = (f"; the map alone {range_text(alone['valid_within_eps_percent'], 1, '%')}" if len(alone)
                       else "; the map alone not run")
-        text[alpha] = (f"map + discs: {_range(discs['valid_within_eps_percent'], 1, '%')} of paths valid within eps "
-                       f"({_range(discs['valid_percent'], 1, '%')} strictly), length "
+        text[alpha] = (f"map + discs: {range_text(discs['valid_within_eps_percent'], 1, '%')} of paths valid "
+                       "within eps "
+                       f"({range_text(discs['valid_percent'], 1, '%')} strictly), length "
                        f"at most {discs['length_over_optimum'].max():.3f} of the optimum{alone_text}",
-                       f"the 5 cm grid {_range(discs['grid5_bytes_over_this'], 2)} times the bytes of the map and "
+                       f"the 5 cm grid {range_text(discs['grid5_bytes_over_this'], 2)} times the bytes of the map and "
                        f"its graph")
         valid[alpha] = verdict((discs["valid_within_eps_percent"] >= tolerance).all()
                                and (discs["length_over_optimum"] <= 1.02).all())
