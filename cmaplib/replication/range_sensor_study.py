@@ -29,7 +29,8 @@ SENSOR_COLUMNS = ("primitives", "coverage_percent", "precision_percent", "map_by
 
 
 def sensor_comparison(settings: RunSettings, *, scan_every: float = 10.0, beams: int = 180, max_range: float = 8.0,
-                      noise_std: float = 0.0, decimation: str = "cell") -> tuple[pd.DataFrame, dict]:
+                      noise_std: float = 0.0, decimation: str = "cell", memo: dict | None = None
+                      ) -> tuple[pd.DataFrame, dict]:
     """The bumper's run of ``settings`` beside the range sensor's, at its points and at its distance.
 
     Parameters
@@ -48,6 +49,10 @@ def sensor_comparison(settings: RunSettings, *, scan_every: float = 10.0, beams:
     decimation : str
         Of the range stream (:func:`~cmaplib.formats.range_streams.scan_stream`): ``"cell"`` keeps the first
         point in each cell of side eps, so that a wall seen from many scans is not thousands of points.
+    memo : dict, optional
+        Kept across calls: the range sensor's runs of a call whose settings differ only in the bumper's
+        contact model and whose bumper travelled as far (the contact models move the robot alike, so the laser
+        takes the same scans) are those of the earlier call, not run again.
 
     Returns
     -------
@@ -73,6 +78,12 @@ def sensor_comparison(settings: RunSettings, *, scan_every: float = 10.0, beams:
 
     keep("bumper", "its own", settings, None, 0)
     travelled = rows[-1]["travelled"]
+    shared = {k: v for k, v in dataclasses.asdict(settings).items() if k != "contact_model"}
+    key = (repr(shared), travelled, scan_every, beams, max_range, noise_std, decimation)
+    if memo is not None and key in memo:
+        ranged_rows, ranged_maps = memo[key]
+        rows += [{**row, "bumper_model": settings.contact_model} for row in ranged_rows]
+        return pd.DataFrame(rows), {**maps, **ranged_maps}
     scans = scans_along_path(space, distance=travelled, every=scan_every, seed=settings.seed, beams=beams,
                              max_range=max_range, noise_std=noise_std, robot_radius=space.robot_radius,
                              step=settings.step)
@@ -81,4 +92,6 @@ def sensor_comparison(settings: RunSettings, *, scan_every: float = 10.0, beams:
     head = ranged.head(min(settings.points, len(ranged)))
     keep("range sensor", "same points", dataclasses.replace(settings, points=len(head)), head, len(scans))
     keep("range sensor", "same distance", dataclasses.replace(settings, points=len(ranged)), ranged, len(scans))
+    if memo is not None:
+        memo[key] = (rows[1:], {k: v for k, v in maps.items() if k[0] == "range sensor"})
     return pd.DataFrame(rows), maps
