@@ -58,11 +58,11 @@ def add_log_options(ident) -> None:
 def identify_log(args, progress=None) -> dict:
     """Identify the map of the log ``args.environment`` with the options of ``cmap identify``; its numbers.
 
-    ``progress``: a function ``progress(count, total)``, called every 500 points. For a log (not a
+    ``progress``: a function ``progress(count, total)`` (:meth:`ConstraintIdentifier.fit`'s). For a log (not a
     replayed stream) the numbers also hold the measures that need no ground truth
     (:func:`cmaplib.evaluation.log_measures.log_measures`: ``inliers_percent``, ``support_percent``,
-    ``false_walls_percent``, and ``grid_png_bytes`` of the log's 5 cm occupancy grid); ``seconds`` is
-    the identification's, the measures' time aside.
+    ``false_walls_percent``, and ``grid_png_bytes`` of the log's 5 cm occupancy grid); ``seconds`` covers
+    reading the log, building its stream and identifying, the measures' time aside.
 
     Raises
     ------
@@ -87,11 +87,7 @@ def identify_log(args, progress=None) -> dict:
     identifier = ConstraintIdentifier(alpha=args.alpha, beta=args.beta, eps=args.eps,
                                       primitives=args.primitives or "lines+arcs+cubics",
                                       operations=args.operations or "E")
-    for i, point in enumerate(stream.points):  # (Eq. 7 point by point, as fit does, with a progress bar)
-        identifier.partial_fit(point, stream.directions[i], stream.paths[i])
-        if progress is not None and (i % 500 == 0 or i == len(stream) - 1):
-            progress(i + 1, len(stream))
-    identifier.finish()
+    identifier.fit(stream.points, directions=stream.directions, paths=stream.paths, progress=progress)
     seconds = time.perf_counter() - started
     model = identifier.model_
     if args.map_out:

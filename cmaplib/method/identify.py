@@ -38,7 +38,10 @@ from .primitives import PRIMITIVE_TYPES, primitive_set
 from .refine import refine
 from .scoring import SCORERS, CompiledScorer
 
-__all__ = ["ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
+__all__ = ["PROGRESS_EVERY", "ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
+
+#: How many points a long fit integrates between two calls of its ``progress`` (a progress bar's step).
+PROGRESS_EVERY = 250
 
 #: The constructor's parameters, in its order (``ConstraintIdentifier.get_params``).
 _PARAMETERS = ("alpha", "beta", "eps", "primitives", "operations", "record", "tie_tolerance", "forced_split",
@@ -170,7 +173,7 @@ class ConstraintIdentifier:
 
     # -- the estimator API --------------------------------------------------
 
-    def fit(self, points, directions=None, paths=None):
+    def fit(self, points, directions=None, paths=None, progress=None):
         """Integrate a whole stream of constrained points from an empty model.
 
         Parameters
@@ -183,6 +186,8 @@ class ConstraintIdentifier:
         paths : sequence of array_like, optional
             For each point, the path travelled since the previous one (a
             polyline ending at the point), used for forced splits.
+        progress : callable, optional
+            ``progress(done, total)`` after every :data:`PROGRESS_EVERY` points and after the last.
         """
         self._reset()
         points = np.asarray(points, dtype=float).reshape(-1, self._dimension)
@@ -194,6 +199,8 @@ class ConstraintIdentifier:
                 None if directions is None else directions[i],
                 None if paths is None else paths[i],
             )
+            if progress is not None and ((i + 1) % PROGRESS_EVERY == 0 or i + 1 == len(points)):
+                progress(i + 1, len(points))
         return self.finish()
 
     def keep_greedy(self):

@@ -15,7 +15,7 @@ from ..evaluation.pieces import assign_points, constraint_pieces
 from ..evaluation.quality import SAMPLE_SPACING, constraint_samples, quality_report
 from ..evaluation.quality3d import quality_report_3d
 from ..formats.stream import Stream, StreamWriter, read_stream
-from ..method.identify import ConstraintIdentifier
+from ..method.identify import PROGRESS_EVERY, ConstraintIdentifier
 from ..method.primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
 from ..paper import DEFAULTS
 from ..parameters import check
@@ -26,8 +26,6 @@ from ..sim.explore import BOUNDARY_LOSS
 
 __all__ = ["RunSettings", "simulate", "simulate_to", "controller_of", "replayed", "run_identification", "measure_map"]
 
-#: Identified points between two calls of ``run_identification``'s ``progress``.
-PROGRESS_EVERY = 250
 
 #: The car's driving, revised when its streams change: 2, theta kept in [0, 2 pi) and the reversal when wedged.
 CAR_REVISION = 2
