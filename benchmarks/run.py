@@ -11,8 +11,9 @@ the random controller's simulation rate; 100,000 points on a world that
 grows with the stream (aaai1994 tiled along x, one tile per 4000 points);
 a fixed world from 4000 to 40,000 points; long curved walls (the round hall, greedy and
 refined; aaai1994 at alpha = eps to 40,000 points); the car (room3dof, 8000 points:
-each polygon variant, periodic theta and the refinement); and the exploring controller on
-Willow Garage (``../shared/maps``, skipped when absent). Each row gives the measured
+each polygon variant, periodic theta and the refinement); the exploring controller on
+Willow Garage (``../shared/maps``, skipped when absent); and a whole real laser log (freiburg-079,
+``../shared/logs``, skipped when absent). Each row gives the measured
 value, the goal and whether it is met. Timings are wall-clock on this
 machine; nothing here is asserted by a test.
 """
@@ -236,6 +237,40 @@ def real_building(quick: bool):
     return rows
 
 
+#: The shared laser logs (data beside the project; skipped when absent): the largest, freiburg-079, for the rate.
+LOGS = ROOT.parent / "shared" / "logs"
+
+
+def real_logs(quick: bool):
+    """A whole real laser log (freiburg-079, 4791 scans, 1.7 M beams) read and identified by ``cmap identify LOG``'s
+    path: the laser recipe (every return counted, those it leaves out too) and the paper's method on its first
+    scans (a step's cost grows with the returns a wall carries: the rate falls as the log goes on)."""
+    from cmaplib.replication.real_logs import LASER, PAPER, identify_scans, log_file, read_log
+
+    path = log_file(LOGS, "freiburg-079")
+    if not path.exists():
+        return [{"workload": "freiburg-079, laser recipe", "measured": float("nan"), "unit": "endpoints/s",
+                 "goal": 10000.0, "met": None, "detail": f"skipped: {path.name} is absent (../shared/logs)"}]
+    started = time.perf_counter()
+    scans = read_log(path)
+    read = time.perf_counter() - started
+    rows = []
+    for name, setting, count in (("laser recipe", LASER, 500 if quick else len(scans)),
+                                 ("the paper's method", PAPER, 100 if quick else 400)):
+        part = scans[:count]
+        identifier, stream, seconds = identify_scans(part, setting, eps=0.05, alpha=0.05)
+        endpoints = int(stream.info["returns"])
+        share = read * count / len(scans)  # (reading the log, in proportion to the scans used)
+        rate = endpoints / (seconds + share)
+        rows.append({"workload": f"freiburg-079, {name}, {count} of {len(scans)} scans, eps = alpha = 5 cm, reading "
+                                 "the log included", "measured": rate, "unit": "endpoints/s", "goal": 10000.0,
+                     "met": rate >= 10000.0,
+                     "detail": f"{endpoints:,} endpoints, {len(stream):,} points identified, "
+                               f"{len(identifier.primitives_):,} primitives; read {share:.1f} s, stream and "
+                               f"identify {seconds:.1f} s"})
+    return rows
+
+
 def three_dof(quick: bool):
     """The car (Section 5): room3dof's constrained points identified with each polygon variant, and refined."""
     n = 2000 if quick else 8000
@@ -282,7 +317,7 @@ def three_dof(quick: bool):
 
 WORKLOADS = {"warm_up": warm_up, "identification": identification, "reference": reference_ratio,
              "simulation": simulation, "three_dof": three_dof, "long_walls": long_walls, "scale": scale,
-             "fixed_world": fixed_world, "real_building": real_building}
+             "fixed_world": fixed_world, "real_building": real_building, "real_logs": real_logs}
 
 
 def main(argv=None) -> pd.DataFrame:

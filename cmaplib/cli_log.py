@@ -4,9 +4,11 @@ The scans are read lazily (:func:`cmaplib.formats.scans.read_scans`, the format 
 turned into constrained points by the range-sensor construction of Section 2
 (:func:`cmaplib.formats.range_streams.scan_stream`: each return a constrained point, or with
 ``--min-distance D`` the constraint on a robot that keeps D from what the laser saw), each beam being the
-free path of the paper's forced split (4.2.4), and identified by the paper's method (Eq. 7). The JSON
-has ``scans, points, seconds, points_per_second, primitives, map_bytes`` (and the compact encoding's
-bytes) and, for a log, the measures that need no ground truth (``inliers_percent``, ``support_percent``,
+free path of the paper's forced split (4.2.4), and identified by the paper's method (Eq. 7); ``--recipe
+laser`` is the real-log study's settings beyond the paper (:func:`laser_recipe`). The JSON has ``scans,
+endpoints, points, seconds, points_per_second, endpoints_per_second, primitives, map_bytes`` (the
+endpoints are the log's returns, the points those identified, which a decimation or ``--seen-free`` may
+thin; and the compact encoding's bytes) and, for a log, the measures that need no ground truth (``inliers_percent``, ``support_percent``,
 ``false_walls_percent``: :mod:`cmaplib.evaluation.log_measures`) and the bytes of the log's 5 cm occupancy
 grid as a PNG (``grid_png_bytes``); ``--map-out`` saves the map for ``cmap plan`` and ``cmap export``;
 ``--stream-out`` the stream of constrained points, which ``cmap identify STREAM.csv`` replays without a world.
@@ -20,13 +22,17 @@ from pathlib import Path
 
 from .errors import InputError
 from .formats.compact import compact_bytes
+from .formats.occupancy import SeenFree
 from .formats.geojson import write_map
 from .formats.range_streams import DECIMATIONS, scan_stream
 from .formats.scans import log_kind, read_scans
 from .formats.stream import read_stream, write_stream
 from .method.identify import ConstraintIdentifier
 
-__all__ = ["is_log", "is_recorded_stream", "identify_log", "add_log_options"]
+__all__ = ["is_log", "is_recorded_stream", "identify_log", "add_log_options", "RECIPES", "laser_recipe"]
+
+#: ``--recipe``'s values: the paper's method as it stands, or the real-log study's settings (:func:`laser_recipe`).
+RECIPES = ("paper", "laser")
 
 def is_log(path: str) -> bool:
     """Whether ``path`` is a laser log (a ROS bag, or a CARMEN log plain or gzip), not a world's name or file
@@ -53,6 +59,28 @@ def add_log_options(ident) -> None:
     ident.add_argument("--every", type=int, default=1, metavar="K", help="a log: the K of --decimation scans|beams")
     ident.add_argument("--stream-out", default=None, metavar="STREAM.csv",
                        help="a log: write its constrained points, which `cmap identify STREAM.csv` replays")
+    ident.add_argument("--seen-free", action="store_true",
+                       help="a log, beyond the paper: refuse a primitive through a cell the whole log saw free, and "
+                            "leave out the returns in such cells (docs/real-logs.md)")
+    ident.add_argument("--max-gap", type=float, default=None, metavar="G",
+                       help="a log, beyond the paper: refuse a join or merge across a gap longer than G [m]")
+    ident.add_argument("--no-beam-paths", action="store_true",
+                       help="a log: the beams are not the forced split's paths (4.2.4; the paper's: they are)")
+    ident.add_argument("--recipe", choices=RECIPES, default="paper",
+                       help="a log: 'laser' is the real-log study's settings: lines, --decimation cell, --seen-free, "
+                            "--max-gap 4 eps, --no-beam-paths (an explicit --primitives wins); 'paper' changes "
+                            "nothing")
+
+
+def laser_recipe(eps: float) -> dict:
+    """The real-log study's settings for a log at ``eps`` [m] (docs/decisions.md, "Maps of real buildings").
+
+    Lines only, one point in each cell of side eps, the log's seen-free cells
+    refused and carved, no join across a gap over 4 eps, the beams not
+    paths of the forced split (the seen-free cells hold every beam).
+    """
+    return {"primitives": "lines", "decimation": "cell", "seen_free": True, "max_gap": 4.0 * eps,
+            "beam_paths": False}
 
 
 def identify_log(args, progress=None) -> dict:
@@ -71,13 +99,20 @@ def identify_log(args, progress=None) -> dict:
     """
     if args.min_distance < 0:
         raise InputError("arguments", "--min-distance", args.min_distance, "must be 0 or more [m]")
+    settings = {"primitives": args.primitives, "decimation": args.decimation, "seen_free": args.seen_free,
+                "max_gap": args.max_gap, "beam_paths": not args.no_beam_paths}
+    if args.recipe == "laser":
+        settings.update({**laser_recipe(args.eps), **({"primitives": args.primitives} if args.primitives else {})})
     started = time.perf_counter()
+    seen_free = None
     if is_recorded_stream(args.environment):  # (a log's stream, replayed: no scans to read)
         scans, stream = [], read_stream(args.environment)
     else:
         scans = list(read_scans(args.environment, scan_topic=args.scan_topic, pose_topic=args.pose_topic))
-        stream = scan_stream(scans, min_distance=args.min_distance, eps=args.eps, decimation=args.decimation,
-                             every=args.every)
+        if settings["seen_free"]:
+            seen_free = SeenFree.from_scans(scans)
+        stream = scan_stream(scans, min_distance=args.min_distance, eps=args.eps, decimation=settings["decimation"],
+                             every=args.every, seen_free=seen_free)
     if args.points is not None:
         stream = stream.head(args.points)
     if len(stream) == 0:
@@ -85,9 +120,11 @@ def identify_log(args, progress=None) -> dict:
     if args.stream_out:
         write_stream(args.stream_out, stream)
     identifier = ConstraintIdentifier(alpha=args.alpha, beta=args.beta, eps=args.eps,
-                                      primitives=args.primitives or "lines+arcs+cubics",
-                                      operations=args.operations or "E")
-    identifier.fit(stream.points, directions=stream.directions, paths=stream.paths, progress=progress)
+                                      primitives=settings["primitives"] or "lines+arcs+cubics",
+                                      operations=args.operations or "E", seen_free=seen_free,
+                                      max_gap=settings["max_gap"])
+    identifier.fit(stream.points, directions=stream.directions, paths=stream.paths if settings["beam_paths"] else None,
+                   progress=progress)
     seconds = time.perf_counter() - started
     model = identifier.model_
     if args.map_out:
@@ -95,9 +132,14 @@ def identify_log(args, progress=None) -> dict:
                   points_seen=len(stream))
     result = {"log": str(args.environment), "scans": len(scans), "points": len(stream), "seconds": seconds,
               "points_per_second": len(stream) / seconds if seconds > 0 else float("inf"),
+              "endpoints_per_second": int(stream.info.get("returns", len(stream))) / seconds if seconds > 0
+              else float("inf"),
               "primitives": len(model.primitives), "counts_by_kind": model.counts_by_kind(),
               "map_bytes": model.map_bytes()["paper"], "map_bytes_compact": compact_bytes(model, args.eps),
-              "alpha": args.alpha, "eps": args.eps, "min_distance": args.min_distance}
+              "alpha": args.alpha, "eps": args.eps, "min_distance": args.min_distance, "recipe": args.recipe,
+              "endpoints": int(stream.info.get("returns", len(stream))),
+              **{k: settings[k] for k in ("decimation", "seen_free", "max_gap", "beam_paths")},
+              "primitive_set": settings["primitives"] or "lines+arcs+cubics"}
     if scans:  # (a log, not a replayed stream: the measures against its own scans, and its grid's bytes)
         from .evaluation.log_measures import log_measures
 

@@ -51,6 +51,12 @@ PAPER = {
     "planning_facilitated": {"where": "Abstract, Section 1", "value": "facilitates path planning",
                              "text": "geometric maps are a compact alternative to grids which facilitates path "
                                      "planning"},
+    "compact_real": {"where": "Section 1", "value": "much more compact",
+                     "text": "geometric maps are a much more compact representation of the environment than grids "
+                             "(on real laser logs)"},
+    "planning_real": {"where": "Abstract, Section 1", "value": "facilitates path planning",
+                      "text": "geometric maps are a compact alternative to grids which facilitates path planning "
+                              "(on real laser logs)"},
     "planning_less_computation": {"where": "Section 6", "value": "considerably less memory",
                                   "text": "considerably less memory and hence less computation for path planning "
                                           "than a grid"},

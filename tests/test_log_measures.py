@@ -50,6 +50,14 @@ def test_inliers_two_of_three_endpoints_within_eps_of_a_wall():
     assert inliers_percent(model, beyond_the_end, 0.05) == pytest.approx(50.0)
 
 
+def test_a_primitive_of_one_point_is_a_part_of_the_map_for_the_inliers():
+    dot = LineSegment.from_points([[3.0, 3.0]])
+    model = _model(_wall((0.0, 0.0), (10.0, 0.0)), dot)
+    endpoints = [(2.0, 0.02), (3.03, 3.03), (3.0, 3.06), (8.0, 0.2)]  # (0.042 from the dot: within; 0.06: not)
+    assert inliers_percent(model, endpoints, 0.05) == pytest.approx(50.0)
+    assert inliers_percent(_model(dot), [(3.03, 3.03), (3.0, 3.06)], 0.05) == pytest.approx(50.0)
+
+
 def test_inliers_agree_with_shapely_on_an_arc_and_lines():
     rng = np.random.default_rng(1)
     angles = np.linspace(0.0, np.pi, 50)

@@ -23,13 +23,9 @@ the identifier's tolerance [m]:
   (under 10 degrees) is not counted, as noise of a few centimetres would let
   it cross the wall it ends on.
 - **the grid** (:func:`occupancy_grid`, :func:`grid_png_bytes`): the log's
-  occupancy grid (log-odds ray casting: each beam with a return lowers the
-  log-odds of every cell it passes, a Bresenham walk from the laser's cell,
-  and raises that of its return's cell; a beam without a return marks
-  nothing), in ROS map_server's trinary image (occupied when the probability
-  is above 0.65, free when below 0.196, unknown otherwise), and the bytes of
-  that image saved as a PNG: the baseline the compact map's bytes are
-  compared with.
+  occupancy grid (:mod:`cmaplib.formats.occupancy`'s log-odds ray casting)
+  in ROS map_server's trinary image, and the bytes of that image saved as a
+  PNG: the baseline the compact map's bytes are compared with.
 
 "Within eps" is a distance of at most ``eps`` (shapely's ``dwithin``).
 Distances are to the primitives' geometry (:attr:`geometry`: a line
@@ -46,26 +42,13 @@ import numpy as np
 import shapely
 from scipy.spatial import cKDTree
 
-from ..compiled import kernel
-from ..formats.map_server import FREE, OCCUPIED, UNKNOWN
+from ..formats.occupancy import occupancy_image, occupancy_logodds, scan_beams
 
-__all__ = ["inliers_percent", "support_percent", "false_walls_percent", "occupancy_grid", "grid_png_bytes",
-           "log_measures", "log_endpoints", "map_segments",
-           "SEGMENT_LENGTH", "P_HIT", "P_MISS", "P_MIN", "P_MAX", "OCCUPIED_THRESH", "FREE_THRESH"]
+__all__ = ["inliers_percent", "support_percent", "false_walls_percent", "false_wall_crossings", "occupancy_grid",
+           "grid_png_bytes", "log_measures", "log_endpoints", "map_segments", "SEGMENT_LENGTH"]
 
 #: The longest piece [m] the map is cut into for the spatial index (any length gives the same measures).
 SEGMENT_LENGTH = 0.25
-#: The occupancy probability a return gives its cell, and a beam passing gives each cell (OctoMap's defaults).
-P_HIT, P_MISS = 0.7, 0.4
-#: The clamping of a cell's probability (OctoMap's defaults): a cell stays able to change.
-P_MIN, P_MAX = 0.1192, 0.971
-#: ROS map_server's thresholds: a cell is occupied above the first, free below the second.
-OCCUPIED_THRESH, FREE_THRESH = 0.65, 0.196
-
-
-def _logit(p: float) -> float:
-    return math.log(p / (1.0 - p))
-
 
 # ---------------------------------------------------------------------------------------------- inputs
 def log_endpoints(scans) -> np.ndarray:
@@ -108,6 +91,10 @@ def _lines(segments: np.ndarray):
 def inliers_percent(model, endpoints, eps: float) -> float:
     """The percentage of ``endpoints`` within ``eps`` of the map (the least distance to any primitive).
 
+    A primitive of one point (or of zero length) is that point: an endpoint
+    within ``eps`` of it is an inlier too, as it is a part of the map the
+    bytes pay for.
+
     Parameters
     ----------
     model : ConstraintModel
@@ -126,11 +113,16 @@ def inliers_percent(model, endpoints, eps: float) -> float:
     if len(points) == 0:
         return float("nan")
     segments = map_segments(model)
-    if len(segments) == 0:
-        return 0.0
-    which, _ = shapely.STRtree(_lines(segments)).query(shapely.points(points), predicate="dwithin",
-                                                       distance=eps)
-    return 100.0 * len(np.unique(which)) / len(points)
+    dots = [shapely.get_coordinates(p.geometry)[0] for p in model.primitives if not p.length > 0.0]
+    near = np.zeros(len(points), dtype=bool)
+    if len(segments):
+        which, _ = shapely.STRtree(_lines(segments)).query(shapely.points(points), predicate="dwithin",
+                                                           distance=eps)
+        near[which] = True
+    if dots:
+        distance, _ = cKDTree(np.asarray(dots)).query(points[~near], distance_upper_bound=eps * (1 + 1e-12))
+        near[np.flatnonzero(~near)[distance <= eps]] = True
+    return 100.0 * near.sum() / len(points)
 
 
 def support_percent(model, endpoints, eps: float) -> float:
@@ -175,19 +167,42 @@ def support_percent(model, endpoints, eps: float) -> float:
     return 100.0 * float(weights[distance <= eps].sum() / weights.sum())
 
 
-def _beams(scans):
-    """Every beam with a return: ``(origins (n, 2), unit directions (n, 2), ranges (n,))``."""
-    origins, directions, ranges = [], [], []
-    for scan in scans:
-        keep = scan.valid
-        x, y, theta = scan.pose
-        bearing = theta + scan.angles[keep]
-        origins.append(np.tile((x, y), (int(keep.sum()), 1)))
-        directions.append(np.column_stack([np.cos(bearing), np.sin(bearing)]))
-        ranges.append(scan.ranges[keep])
-    if not origins:
-        return np.empty((0, 2)), np.empty((0, 2)), np.empty(0)
-    return np.vstack(origins), np.vstack(directions), np.concatenate(ranges)
+def false_wall_crossings(model, scans, eps: float, sample: int = 2000, seed: int = 0,
+                         min_angle_deg: float = 10.0) -> dict:
+    """The crossings :func:`false_walls_percent` counts: which sampled beams cross which pieces of the map.
+
+    Returns
+    -------
+    dict
+        ``sampled`` (how many beams were drawn), ``origins``, ``directions`` (n, 2) and ``ranges`` (n,) of the
+        beams that cross, one row a crossing (a beam crossing k pieces has k rows), ``beams`` the index of
+        each crossing's beam in the sample, and ``pieces`` (n, 4) the piece crossed (``map_segments``' rows).
+    """
+    origins, directions, ranges = scan_beams(scans)
+    found = {"sampled": 0, "origins": np.empty((0, 2)), "directions": np.empty((0, 2)), "ranges": np.empty(0),
+             "beams": np.empty(0, dtype=int), "pieces": np.empty((0, 4))}
+    if len(ranges) == 0:
+        return found
+    rng = np.random.default_rng(seed)
+    chosen = np.sort(rng.choice(len(ranges), size=min(int(sample), len(ranges)), replace=False))
+    found["sampled"] = len(chosen)
+    origins, directions, ranges = origins[chosen], directions[chosen], ranges[chosen]
+    segments = map_segments(model)
+    reach = ranges - 2.0 * eps
+    long_enough = np.flatnonzero(reach > 0.0)
+    if len(segments) == 0 or len(long_enough) == 0:
+        return found
+    o, u = origins[long_enough], directions[long_enough]
+    beams = shapely.linestrings(np.stack([o, o + reach[long_enough, None] * u], axis=1))
+    beam, piece = shapely.STRtree(_lines(segments)).query(beams, predicate="intersects")
+    v = segments[piece, 2:] - segments[piece, :2]
+    sine = np.abs(u[beam, 0] * v[:, 1] - u[beam, 1] * v[:, 0]) / np.hypot(v[:, 0], v[:, 1])
+    steep = sine >= math.sin(math.radians(min_angle_deg)) * (1.0 - 1e-12)
+    beam, piece = beam[steep], piece[steep]
+    which = long_enough[beam]
+    found.update(origins=origins[which], directions=directions[which], ranges=ranges[which], beams=which,
+                 pieces=segments[piece])
+    return found
 
 
 def false_walls_percent(model, scans, eps: float, sample: int = 2000, seed: int = 0,
@@ -221,98 +236,24 @@ def false_walls_percent(model, scans, eps: float, sample: int = 2000, seed: int 
     float
         In [0, 100] [%]; NaN for a log without a return.
     """
-    origins, directions, ranges = _beams(scans)
-    if len(ranges) == 0:
+    crossings = false_wall_crossings(model, scans, eps, sample, seed, min_angle_deg)
+    if crossings["sampled"] == 0:
         return float("nan")
-    rng = np.random.default_rng(seed)
-    chosen = np.sort(rng.choice(len(ranges), size=min(int(sample), len(ranges)), replace=False))
-    origins, directions, ranges = origins[chosen], directions[chosen], ranges[chosen]
-    segments = map_segments(model)
-    reach = ranges - 2.0 * eps
-    long_enough = np.flatnonzero(reach > 0.0)
-    if len(segments) == 0 or len(long_enough) == 0:
-        return 0.0
-    o, u = origins[long_enough], directions[long_enough]
-    beams = shapely.linestrings(np.stack([o, o + reach[long_enough, None] * u], axis=1))
-    beam, piece = shapely.STRtree(_lines(segments)).query(beams, predicate="intersects")
-    v = segments[piece, 2:] - segments[piece, :2]
-    sine = np.abs(u[beam, 0] * v[:, 1] - u[beam, 1] * v[:, 0]) / np.hypot(v[:, 0], v[:, 1])
-    steep = sine >= math.sin(math.radians(min_angle_deg)) * (1.0 - 1e-12)
-    return 100.0 * len(np.unique(beam[steep])) / len(chosen)
+    return 100.0 * len(np.unique(crossings["beams"])) / crossings["sampled"]
 
 
 # ---------------------------------------------------------------------------------------------- the grid
-@kernel
-def _cast(cells, hit, miss, low, high, logodds):
-    """Bresenham from each beam's first cell to its last: ``miss`` on the cells before, ``hit`` on the last.
-
-    ``cells`` (n, 4) int64: column and row of the laser's cell, then of the
-    return's; ``logodds`` (rows, cols) is updated in place, clamped to
-    [low, high] after each update.
-    """
-    for k in range(cells.shape[0]):
-        x, y, x1, y1 = cells[k, 0], cells[k, 1], cells[k, 2], cells[k, 3]
-        dx, dy = abs(x1 - x), -abs(y1 - y)
-        sx = 1 if x < x1 else -1
-        sy = 1 if y < y1 else -1
-        err = dx + dy
-        while x != x1 or y != y1:
-            logodds[y, x] = min(high, max(low, logodds[y, x] + miss))
-            e2 = 2 * err
-            if e2 >= dy:
-                err += dy
-                x += sx
-            if e2 <= dx:
-                err += dx
-                y += sy
-        logodds[y1, x1] = min(high, max(low, logodds[y1, x1] + hit))
-
-
 def occupancy_grid(scans, resolution: float = 0.05):
-    """The log's occupancy grid by log-odds ray casting: ``(image, origin)``.
+    """The log's occupancy grid as map_server's image: ``(image, origin)``.
 
-    The grid is aligned on multiples of ``resolution`` and spans the lasers'
-    positions and the returns. Scan after scan, beam after beam, each beam
-    with a return adds ``logit(P_MISS)`` to the log-odds of each cell of the
-    Bresenham walk from the laser's cell to the return's (that cell
-    excluded) and ``logit(P_HIT)`` to the return's cell, clamped to
-    ``[logit(P_MIN), logit(P_MAX)]`` after each update; untouched cells keep
-    0 (probability 1/2).
-
-    Parameters
-    ----------
-    scans : iterable of Scan
-        The log's scans.
-    resolution : float
-        The side of a cell [m].
-
-    Returns
-    -------
-    image : ndarray of uint8, shape (rows, cols)
-        map_server's trinary image, row 0 the top (largest y): ``OCCUPIED``
-        (0) where the probability is above 0.65, ``FREE`` (254) below 0.196,
-        ``UNKNOWN`` (205) otherwise.
-    origin : tuple of float
-        (x, y) of the image's lower-left corner [m].
+    :func:`cmaplib.formats.occupancy.occupancy_logodds`'s ray casting, in
+    :func:`~cmaplib.formats.occupancy.occupancy_image`'s trinary image: row 0
+    the top (largest y), ``OCCUPIED`` (0), ``FREE`` (254), ``UNKNOWN`` (205);
+    ``origin`` the (x, y) of its lower-left corner [m].
     """
-    if not resolution > 0:
-        raise ValueError(f"resolution must be > 0 [m], not {resolution!r}")
-    origins, directions, ranges = _beams(scans)
-    if len(ranges) == 0:
-        return np.full((1, 1), UNKNOWN, dtype=np.uint8), (0.0, 0.0)
-    ends = origins + ranges[:, None] * directions
-    both = np.vstack([origins, ends])
-    low = np.floor(both.min(axis=0) / resolution).astype(np.int64)
-    cols, rows = (np.floor(both.max(axis=0) / resolution).astype(np.int64) - low + 1).tolist()
-    cells = np.hstack([np.floor(origins / resolution).astype(np.int64) - low,
-                       np.floor(ends / resolution).astype(np.int64) - low])
-    cells = np.clip(cells, 0, [cols - 1, rows - 1, cols - 1, rows - 1])  # (a rounding at the far edge)
-    logodds = np.zeros((rows, cols))
-    _cast(np.ascontiguousarray(cells), _logit(P_HIT), _logit(P_MISS), _logit(P_MIN), _logit(P_MAX), logodds)
-    image = np.full((rows, cols), UNKNOWN, dtype=np.uint8)
-    image[logodds > _logit(OCCUPIED_THRESH)] = OCCUPIED
-    image[logodds < _logit(FREE_THRESH)] = FREE
-    return image[::-1].copy(), (float(low[0] * resolution), float(low[1] * resolution))
+    logodds, origin = occupancy_logodds(scans, resolution)
+    return occupancy_image(logodds), origin
+
 
 
 def grid_png_bytes(scans, resolution: float = 0.05) -> int:

@@ -122,7 +122,8 @@ _NON_NEGATIVE = Interval(0.0)
 
 def scan_stream(scans, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], decimation: str = "none",
                 every: int = 1, order: str = "scan", seed: int = 0, max_range_policy: str = "drop",
-                gap: float | None = None, straightness: float | None = None, travelled=None) -> Stream:
+                gap: float | None = None, straightness: float | None = None, travelled=None,
+                seen_free=None) -> Stream:
     """The stream of constrained points that ``scans`` give a robot keeping ``min_distance`` from obstacles.
 
     The construction is the module's (one point per beam at most: the return
@@ -179,6 +180,11 @@ def scan_stream(scans, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], 
     travelled : array_like, shape (n_scans,), optional
         The distance travelled to each scan [m]; by default the length of the
         polyline through the scans' positions.
+    seen_free : SeenFree, optional
+        Beyond the paper: leave out the points that lie in a cell the whole
+        log saw free (:class:`cmaplib.formats.occupancy.SeenFree`: what later
+        beams passed through), before any cell decimation; counted in
+        ``info["carved"]``.
 
     Returns
     -------
@@ -188,7 +194,8 @@ def scan_stream(scans, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], 
         the settings and counts: ``scans``, ``beams``, ``returns``, ``points``,
         ``uncertain`` (contacts left out by step 4), ``inside`` (scans whose
         laser was nearer than ``d`` to a seen wall: no contact from them),
-        ``no_return_paths`` (folded into a path) and ``lost_paths`` (no point to join).
+        ``no_return_paths`` (folded into a path), ``lost_paths`` (no point to join) and
+        ``carved`` (left out by ``seen_free``).
 
     Raises
     ------
@@ -214,7 +221,8 @@ def scan_stream(scans, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], 
     travelled = np.asarray(travelled, dtype=float).reshape(-1)
     if len(travelled) != len(scans):
         raise InputError("parameters", "travelled", len(travelled), f"need one distance per scan ({len(scans)})")
-    counts = dict.fromkeys(("scans", "beams", "returns", "uncertain", "inside", "no_return_paths", "lost_paths"), 0)
+    counts = dict.fromkeys(("scans", "beams", "returns", "uncertain", "inside", "no_return_paths", "lost_paths",
+                            "carved"), 0)
     points, directions, paths, at = [], [], [], []
     cells: set = set()
     for index, scan in enumerate(scans):
@@ -225,7 +233,7 @@ def scan_stream(scans, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], 
         if decimation == "beams":
             kept[np.arange(len(kept)) % every != 0] = False
         found, units, routes = _scan_points(beams, kept, d, gap, straightness, eps if decimation == "cell" else None,
-                                            cells, max_range_policy == "path", counts)
+                                            cells, max_range_policy == "path", counts, seen_free)
         points.append(found)
         directions.append(units)
         paths += routes
@@ -239,7 +247,7 @@ def scan_stream(scans, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], 
         paths = [paths[i] for i in permutation]
     info = {"source": "range sensor", "min_distance": d, "eps": eps, "decimation": decimation, "every": int(every),
             "order": order, "seed": seed, "max_range_policy": max_range_policy, "gap": gap,
-            "straightness": straightness, **counts, "points": len(points)}
+            "straightness": straightness, "seen_free": seen_free is not None, **counts, "points": len(points)}
     return Stream(points, directions, tuple(paths), at, info)
 
 
@@ -249,12 +257,13 @@ def _number(name: str, value, constraint: Interval) -> float:
     return float(value)
 
 
-def _scan_points(beams, kept, d, gap, straightness, cell, cells, take_path, counts):
+def _scan_points(beams, kept, d, gap, straightness, cell, cells, take_path, counts, seen_free=None):
     """One scan's constrained points, their directions and their paths (the module's construction).
 
     ``kept``: the beams that may give a point; ``cell``: the side of the
     decimation's cells (None: no cell decimation), ``cells`` those taken so
-    far (updated); ``counts`` the stream's counts (updated).
+    far (updated); ``counts`` the stream's counts (updated); ``seen_free``
+    the cells whose points are left out (None: none).
     """
     counts["scans"] += 1
     counts["beams"] += len(beams.ranges)
@@ -274,6 +283,10 @@ def _scan_points(beams, kept, d, gap, straightness, cell, cells, take_path, coun
         found = beams.origin + contact[:, None] * beams.units[chosen]
         starts = beams.origin + start[:, None] * beams.units[chosen]
         loose = np.empty(0, dtype=int)
+    if seen_free is not None and len(chosen):
+        standing = np.flatnonzero(~seen_free.holds(found))
+        counts["carved"] += len(chosen) - len(standing)
+        chosen, found, starts = chosen[standing], found[standing], starts[standing]
     if cell is not None and len(chosen):
         first = _first_in_new_cells(found, cell, cells)
         chosen, found, starts = chosen[first], found[first], starts[first]

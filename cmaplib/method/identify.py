@@ -45,7 +45,7 @@ PROGRESS_EVERY = 250
 
 #: The constructor's parameters, in its order (``ConstraintIdentifier.get_params``).
 _PARAMETERS = ("alpha", "beta", "eps", "primitives", "operations", "record", "tie_tolerance", "forced_split",
-               "period", "scoring", "neighbours", "refine")
+               "period", "scoring", "neighbours", "refine", "seen_free", "max_gap")
 #: What an identifier holds of the stream it integrated (set by ``_reset``, changed by each point): what
 #: ``finish`` takes from the greedy run beside a periodic refinement when it keeps that one's model.
 _STREAM_STATE = ("_scorer", "_state", "_paths", "_settled", "_refined_at", "n_points_", "n_forced_splits_",
@@ -137,6 +137,21 @@ class ConstraintIdentifier:
         schedules, so that its model is never worse than the greedy's (the
         greedy's model refined at the end is at most the greedy's).
         False (the paper) never refines. Not with a periodic axis.
+    seen_free : SeenFree, optional
+        Beyond the paper, for laser logs: the cells a log's beams saw free
+        (:class:`cmaplib.formats.occupancy.SeenFree`). A candidate of Eq. (7)
+        that makes a primitive run through one is refused and the next best
+        taken (an add at worst): every beam of the log counts as a path of
+        the forced split (4.2.4), not only the current point's. None (the
+        paper) refuses nothing. 2-D, without refinement.
+    max_gap : float, optional
+        Beyond the paper, for laser logs [m]: a join or merge whose point
+        and primitives are not linked by distances of at most ``max_gap``
+        (the point to a primitive, a primitive to another) is refused, so
+        that no primitive bridges an unobserved stretch longer than that
+        (on a wall of n_j points the length term of Eq. (3),
+        beta length / n_j, no longer holds it back). None (the paper) refuses
+        nothing. Without refinement.
 
     Attributes
     ----------
@@ -157,7 +172,7 @@ class ConstraintIdentifier:
     def __init__(self, alpha=DEFAULTS["alpha"], beta=DEFAULTS["beta"], eps=DEFAULTS["eps"],
                  primitives="lines+arcs+cubics", operations="E", record=False, tie_tolerance=1e-9,
                  forced_split=True, period=None,
-                 scoring="auto", neighbours="auto", refine=False):
+                 scoring="auto", neighbours="auto", refine=False, seen_free=None, max_gap=None):
         self.alpha = alpha
         self.beta = beta
         self.eps = eps
@@ -170,6 +185,8 @@ class ConstraintIdentifier:
         self.scoring = scoring
         self.neighbours = neighbours
         self.refine = refine
+        self.seen_free = seen_free
+        self.max_gap = max_gap
 
     # -- the estimator API --------------------------------------------------
 
@@ -282,7 +299,11 @@ class ConstraintIdentifier:
         best = _first_least(scores, self.tie_tolerance)
         offset = self._scorer.offset(self._state) if every else 0.0
         operation, change = candidates[best]
-        self._state.apply(self._scorer.built(self._state, operation, change, neighbours, point, direction))
+        change = self._scorer.built(self._state, operation, change, neighbours, point, direction)
+        if self.seen_free is not None or self.max_gap is not None:
+            candidates, scores, best, change = self._not_refused(candidates, scores, best, change, neighbours,
+                                                                 point, direction)
+        self._state.apply(change)
         self.n_points_ += 1
         if self._refine_every and self.n_points_ % self._refine_every == 0:
             self.refine_model()
@@ -393,6 +414,7 @@ class ConstraintIdentifier:
                         if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
         self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
         self._refine_every, self._refines = _refine_every(self.refine, self._period)
+        _check_refusals(self.seen_free, self.max_gap, self._dimension, self._refines)
         self._greedy = None  # the greedy run beside a periodic refinement (keep_greedy)
         self.schedule_ = None
         self._refined_at = None  # the model state's changes at the last refinement
@@ -402,6 +424,46 @@ class ConstraintIdentifier:
         self.n_forced_splits_ = 0
         self.n_refined_ = 0
         self.history_ = []
+
+    def _not_refused(self, candidates, scores, best, change, neighbours, point, direction):
+        """The least-f_err candidate that neither option refuses (``seen_free``, ``max_gap``).
+
+        When Eq. (7)'s choice is refused, every candidate is scored (the
+        scorer's pruning drops those that cannot be the least, one of which
+        may be the next) and they are tried in the order of the choice
+        (score, then the operation's place, as :func:`_first_least` breaks
+        ties); an add (one point, touching nothing) is never refused, so one
+        is always found. Returns ``(candidates, scores, best, change)``.
+        """
+        if not self._refused(change, point):
+            return candidates, scores, best, change
+        candidates, scores = self._scorer.candidates(self._state, neighbours, point, direction, True)
+        trial = np.array(scores, dtype=float)
+        while True:
+            best = _first_least(trial, self.tie_tolerance)
+            operation, change = candidates[best]
+            change = self._scorer.built(self._state, operation, change, neighbours, point, direction)
+            if not self._refused(change, point):
+                return candidates, scores, best, change
+            trial[best] = np.inf
+
+    def _refused(self, change, point) -> bool:
+        """Whether ``seen_free`` or ``max_gap`` refuses ``change`` (the constructor's rules)."""
+        if self.seen_free is not None and any(self.seen_free.contradicts(p) for p in change.added if p.n_points >= 2):
+            return True
+        if self.max_gap is None or not change.removed:
+            return False
+        parts = [self._state.primitives[i] for i in change.removed]
+        # the point and the parts, linked where nearer than max_gap (single linkage), grown from the point
+        reached = {k for k, p in enumerate(parts) if float(p.distance(point[None])[0]) <= self.max_gap}
+        frontier = list(reached)
+        while frontier:
+            k = frontier.pop()
+            for j in range(len(parts)):
+                if j not in reached and shapely.distance(parts[k].geometry, parts[j].geometry) <= self.max_gap:
+                    reached.add(j)
+                    frontier.append(j)
+        return len(reached) < len(parts)
 
     def _closest(self, point: np.ndarray) -> list[int]:
         """Indices of the closest primitives (up to the third), by (distance, index)."""
@@ -497,6 +559,19 @@ def _first_least(scores, tolerance: float) -> int:
     """Index of the first score within ``tolerance`` of the least (Eq. 7 with ties)."""
     bound = min(scores) + tolerance
     return next(i for i, score in enumerate(scores) if score <= bound)
+
+
+def _check_refusals(seen_free, max_gap, dimension: int, refines: bool) -> None:
+    """``seen_free`` and ``max_gap``: 2-D (seen_free), > 0 (max_gap), and neither with a refinement."""
+    if max_gap is not None and not (isinstance(max_gap, (int, float)) and not isinstance(max_gap, bool)
+                                    and math.isfinite(max_gap) and max_gap > 0):
+        raise InputError("parameters", "max_gap", max_gap, "must be None or a finite distance > 0 [m]")
+    if seen_free is not None and not callable(getattr(seen_free, "contradicts", None)):
+        raise InputError("parameters", "seen_free", type(seen_free).__name__, "must be None or a SeenFree")
+    if seen_free is not None and dimension != 2:
+        raise InputError("parameters", "seen_free", "SeenFree", "applies to 2-D primitives only")
+    if refines and (seen_free is not None or max_gap is not None):
+        raise InputError("parameters", "refine", "on", "the refinement does not consult seen_free or max_gap")
 
 
 def _check_parameters(alpha, beta, eps) -> None:

@@ -19,6 +19,11 @@ decided from measurements of the same runs (``cmaplib.evaluation.ground_truth``)
   laser sees rather than where the robot bumps;
 - ``planning graph`` (planning, beyond the paper): the map's visibility
   graph, which planning on it needs, outweighs the map;
+- ``registration`` (real laser logs, beyond the paper): the log's corrected
+  poses see one wall a few centimetres apart from two places, so that a
+  map within eps of the returns draws a second layer that later beams
+  cross (the share of the false walls ending within 4 eps of a piece they
+  cross, measured);
 - ``not explained``: what the measured causes leave of the difference.
 
 For a coverage the difference splits exactly into shares, paper - ours =
@@ -51,7 +56,7 @@ __all__ = ["CAUSES", "OPTIMISER_TOLERANCE", "SHARE_OF_GAP", "PAPER_ALPHA", "ALPH
 
 #: The fixed list of causes, in the order the module docstring defines them.
 CAUSES = ("objective", "optimiser", "density", "reconstruction", "trace spacing", "planning graph", "sensor",
-          "not explained")
+          "registration", "not explained")
 #: The paper's alpha (Section 4.2) and alpha = eps (the top of Eq. 8, eps = 0.01).
 PAPER_ALPHA, ALPHA_EPS = PAPER["alpha"]["value"], PAPER["eps"]["value"]
 #: The greedy's f_err above the ground-truth model's by more than this share is the optimiser's.
