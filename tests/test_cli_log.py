@@ -60,6 +60,26 @@ def test_identify_a_log_saves_its_map_and_stream_and_says_its_numbers(tmp_path, 
         result["points"], result["primitives"], result["map_bytes"])
 
 
+def test_the_laser_recipe_keeps_one_point_a_cell_and_says_its_settings(tmp_path, capsys):
+    log = _room_log(tmp_path / "room.log")
+    assert main(["identify", str(log), "--eps", "0.05", "--alpha", "0.05", "--json", "--quiet", "--recipe", "laser",
+                 "--map-out", str(tmp_path / "m.geojson")]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["recipe"] == "laser" and result["primitive_set"] == "lines" and result["decimation"] == "cell"
+    assert result["seen_free"] is True and result["max_gap"] == pytest.approx(0.2) and result["beam_paths"] is False
+    assert result["endpoints"] == 6 * 181  # (every beam returns)
+    # one point in each 5 cm cell the returns hit (none in a cell the scans saw free: the walls bound them)
+    assert result["points"] < result["endpoints"]
+    assert result["endpoints_per_second"] == pytest.approx(result["endpoints"] / result["seconds"])
+    # the room is four walls: four lines, none through the middle of the room the laser saw free
+    model = read_map(tmp_path / "m.geojson").model
+    assert result["counts_by_kind"] == {"line": len(model.primitives)}
+    assert all(np.all(np.max(np.abs(p.points), axis=1) > 1.99) for p in model.primitives)
+    assert main(["identify", str(log), "--eps", "0.05", "--alpha", "0.05", "--json", "--quiet", "--recipe", "laser",
+                 "--primitives", "lines+arcs"]) == 0
+    assert json.loads(capsys.readouterr().out)["primitive_set"] == "lines+arcs"  # (an explicit --primitives wins)
+
+
 def test_a_bad_log_is_one_line_naming_the_file_and_line(tmp_path, capsys):
     log = tmp_path / "bad.log"
     log.write_text("FLASER 3 1.0 2.0 1.5 0 0 0 0 0 0 0 host 0\nFLASER 3 1.0 x 1.0 0 0 0 0 0 0 0 host 0\n")
