@@ -5,7 +5,7 @@ turned into constrained points by the range-sensor construction of Section 2
 (:func:`cmaplib.formats.range_streams.scan_stream`: each return a constrained point, or with
 ``--min-distance D`` the constraint on a robot that keeps D from what the laser saw), each beam being the
 free path of the paper's forced split (4.2.4), and identified by the paper's method (Eq. 7); ``--recipe
-laser`` is the real-log study's settings beyond the paper (:func:`laser_recipe`). The JSON has ``scans,
+laser`` is the real-log study's settings beyond the paper (:data:`cmaplib.replication.real_logs.LASER`). The JSON has ``scans,
 endpoints, points, seconds, points_per_second, endpoints_per_second, primitives, map_bytes`` (the
 endpoints are the log's returns, the points those identified, which a decimation or ``--seen-free`` may
 thin; and the compact encoding's bytes) and, for a log, the measures that need no ground truth (``inliers_percent``, ``support_percent``,
@@ -22,16 +22,16 @@ from pathlib import Path
 
 from .errors import InputError
 from .formats.compact import compact_bytes
-from .formats.occupancy import SeenFree
 from .formats.geojson import write_map
-from .formats.range_streams import DECIMATIONS, scan_stream
+from .formats.range_streams import DECIMATIONS
 from .formats.scans import log_kind, read_scans
 from .formats.stream import read_stream, write_stream
-from .method.identify import ConstraintIdentifier
+from .parameters import check
+from .replication.real_logs import LASER, PAPER, LogSetting, identifier_for, identify_scans
 
-__all__ = ["is_log", "is_recorded_stream", "identify_log", "add_log_options", "RECIPES", "laser_recipe"]
+__all__ = ["is_log", "is_recorded_stream", "identify_log", "add_log_options", "RECIPES"]
 
-#: ``--recipe``'s values: the paper's method as it stands, or the real-log study's settings (:func:`laser_recipe`).
+#: ``--recipe``'s values: the paper's method as it stands, or the real-log study's settings (``real_logs.LASER``).
 RECIPES = ("paper", "laser")
 
 def is_log(path: str) -> bool:
@@ -53,7 +53,7 @@ def add_log_options(ident) -> None:
     ident.add_argument("--scan-topic", default=None, help="a bag: the sensor_msgs/LaserScan topic")
     ident.add_argument("--pose-topic", default=None,
                        help="a bag: the laser's pose (nav_msgs/Odometry, geometry_msgs/PoseStamped or /tf)")
-    ident.add_argument("--decimation", default="none", choices=DECIMATIONS,
+    ident.add_argument("--decimation", default=None, choices=DECIMATIONS,
                        help="a log: which points are kept: all (none), every K-th scan or beam (scans, beams, "
                             "with --every K), the first in each cell of side eps (cell); docs/sensor-model.md")
     ident.add_argument("--every", type=int, default=1, metavar="K", help="a log: the K of --decimation scans|beams")
@@ -68,19 +68,23 @@ def add_log_options(ident) -> None:
                        help="a log: the beams are not the forced split's paths (4.2.4; the paper's: they are)")
     ident.add_argument("--recipe", choices=RECIPES, default="paper",
                        help="a log: 'laser' is the real-log study's settings: lines, --decimation cell, --seen-free, "
-                            "--max-gap 4 eps, --no-beam-paths (an explicit --primitives wins); 'paper' changes "
-                            "nothing")
+                            "--max-gap 4 eps, --no-beam-paths (an explicit --primitives, --decimation or --max-gap "
+                            "wins); 'paper' (the default): the paper's method as it stands")
 
 
-def laser_recipe(eps: float) -> dict:
-    """The real-log study's settings for a log at ``eps`` [m] (docs/decisions.md, "Maps of real buildings").
-
-    Lines only, one point in each cell of side eps, the log's seen-free cells
-    refused and carved, no join across a gap over 4 eps, the beams not
-    paths of the forced split (the seen-free cells hold every beam).
-    """
-    return {"primitives": "lines", "decimation": "cell", "seen_free": True, "max_gap": 4.0 * eps,
-            "beam_paths": False}
+def _setting(args) -> LogSetting:
+    """The :class:`~cmaplib.replication.real_logs.LogSetting` of ``cmap identify LOG``'s options: the paper's
+    method, or with ``--recipe laser`` the study's recipe (``real_logs.LASER``), an option given explicitly
+    winning over either."""
+    base = LASER if args.recipe == "laser" else PAPER
+    given = {"primitives": args.primitives, "decimation": args.decimation,
+             "max_gap_eps": None if args.max_gap is None else args.max_gap / args.eps}
+    changes = {name: value for name, value in given.items() if value is not None}
+    if args.seen_free:
+        changes["seen_free"] = True
+    if args.no_beam_paths:
+        changes["beam_paths"] = False
+    return base.changed(**changes)
 
 
 def identify_log(args, progress=None) -> dict:
@@ -99,47 +103,56 @@ def identify_log(args, progress=None) -> dict:
     """
     if args.min_distance < 0:
         raise InputError("arguments", "--min-distance", args.min_distance, "must be 0 or more [m]")
-    settings = {"primitives": args.primitives, "decimation": args.decimation, "seen_free": args.seen_free,
-                "max_gap": args.max_gap, "beam_paths": not args.no_beam_paths}
-    if args.recipe == "laser":
-        settings.update({**laser_recipe(args.eps), **({"primitives": args.primitives} if args.primitives else {})})
+    if args.max_gap is not None:
+        check("arguments", "max_gap", args.max_gap, field="--max-gap")
+    setting = _setting(args)
     started = time.perf_counter()
-    seen_free = None
-    if is_recorded_stream(args.environment):  # (a log's stream, replayed: no scans to read)
+    if is_recorded_stream(args.environment):  # (a log's stream, replayed: no scans to read, no cells to refuse)
+        if setting.seen_free or setting.decimation != "none":
+            raise InputError("arguments", "--seen-free" if setting.seen_free else "--decimation",
+                             True if setting.seen_free else setting.decimation,
+                             "needs the log's scans, not a replayed stream (which keeps the points it was written with)")
         scans, stream = [], read_stream(args.environment)
+        if args.points is not None:
+            stream = stream.head(args.points)
+        if len(stream) == 0:
+            raise InputError(args.environment, "points", 0, "no constrained point to identify")
+        identifier = identifier_for(setting, eps=args.eps, alpha=args.alpha, beta=args.beta,
+                                    operations=args.operations or "E")
+        identifier.fit(stream.points, directions=stream.directions,
+                       paths=stream.paths if setting.beam_paths else None, progress=progress)
+        read, seconds = 0.0, time.perf_counter() - started
     else:
         scans = list(read_scans(args.environment, scan_topic=args.scan_topic, pose_topic=args.pose_topic))
-        if settings["seen_free"]:
-            seen_free = SeenFree.from_scans(scans)
-        stream = scan_stream(scans, min_distance=args.min_distance, eps=args.eps, decimation=settings["decimation"],
-                             every=args.every, seen_free=seen_free)
-    if args.points is not None:
-        stream = stream.head(args.points)
-    if len(stream) == 0:
-        raise InputError(args.environment, "points", 0, "no constrained point to identify")
+        read = time.perf_counter() - started
+        try:
+            identifier, stream, seconds = identify_scans(
+                scans, setting, eps=args.eps, alpha=args.alpha, beta=args.beta, operations=args.operations or "E",
+                min_distance=args.min_distance, every=args.every, points=args.points,
+                progress=None if progress is None else (lambda done, total, _: progress(done, total)))
+        except InputError as error:
+            raise InputError(args.environment, error.field, error.value, error.reason) if error.source == "log" \
+                else error
     if args.stream_out:
         write_stream(args.stream_out, stream)
-    identifier = ConstraintIdentifier(alpha=args.alpha, beta=args.beta, eps=args.eps,
-                                      primitives=settings["primitives"] or "lines+arcs+cubics",
-                                      operations=args.operations or "E", seen_free=seen_free,
-                                      max_gap=settings["max_gap"])
-    identifier.fit(stream.points, directions=stream.directions, paths=stream.paths if settings["beam_paths"] else None,
-                   progress=progress)
-    seconds = time.perf_counter() - started
+    seconds += read
     model = identifier.model_
     if args.map_out:
         write_map(model, args.map_out, eps=args.eps, robot_radius=args.min_distance or None, world=None,
                   points_seen=len(stream))
-    result = {"log": str(args.environment), "scans": len(scans), "points": len(stream), "seconds": seconds,
+    endpoints = int(stream.info.get("returns", len(stream)))
+    result = {"log": str(args.environment), "scans": len(scans), "endpoints": endpoints, "points": len(stream),
+              "carved": int(stream.info.get("carved", 0)), "seconds": seconds, "seconds_read": read,
               "points_per_second": len(stream) / seconds if seconds > 0 else float("inf"),
-              "endpoints_per_second": int(stream.info.get("returns", len(stream))) / seconds if seconds > 0
-              else float("inf"),
+              # (with --points the log's returns are not all used: no rate of them)
+              "endpoints_per_second": None if args.points is not None else
+              (endpoints / seconds if seconds > 0 else float("inf")),
               "primitives": len(model.primitives), "counts_by_kind": model.counts_by_kind(),
               "map_bytes": model.map_bytes()["paper"], "map_bytes_compact": compact_bytes(model, args.eps),
               "alpha": args.alpha, "eps": args.eps, "min_distance": args.min_distance, "recipe": args.recipe,
-              "endpoints": int(stream.info.get("returns", len(stream))),
-              **{k: settings[k] for k in ("decimation", "seen_free", "max_gap", "beam_paths")},
-              "primitive_set": settings["primitives"] or "lines+arcs+cubics"}
+              "primitive_set": setting.primitives, "decimation": setting.decimation, "seen_free": setting.seen_free,
+              "max_gap": None if setting.max_gap_eps is None else setting.max_gap_eps * args.eps,
+              "beam_paths": setting.beam_paths}
     if scans:  # (a log, not a replayed stream: the measures against its own scans, and its grid's bytes)
         from .evaluation.log_measures import log_measures
 

@@ -59,7 +59,8 @@ _NON_NEGATIVE = Interval(0.0)
 _PROBABILITY = Interval(0.0, 1.0)
 
 #: Each numeric parameter's constraint, by name: Eq. (4)'s alpha, Eq. (3)'s beta, Eq. (2)'s eps, the robot, the
-#: explorer's spacings (:mod:`cmaplib.sim.explore.spacing`), a map_server grid's fields, a map's numbers.
+#: explorer's spacings (:mod:`cmaplib.sim.explore.spacing`), the identifier's max_gap, a map_server grid's fields,
+#: a map's numbers.
 CONSTRAINTS = {
     "alpha": _POSITIVE,
     "beta": _NON_NEGATIVE,
@@ -70,6 +71,7 @@ CONSTRAINTS = {
     "max_spacing": _POSITIVE,
     "trace_spacing": _POSITIVE,
     "boundary_loss": Interval(0.0, low_open=True, off=True),
+    "max_gap": _POSITIVE,
     "resolution": _POSITIVE,
     "occupied_thresh": _PROBABILITY,
     "free_thresh": _PROBABILITY,

@@ -70,14 +70,41 @@ def test_the_laser_recipe_keeps_one_point_a_cell_and_says_its_settings(tmp_path,
     assert result["endpoints"] == 6 * 181  # (every beam returns)
     # one point in each 5 cm cell the returns hit (none in a cell the scans saw free: the walls bound them)
     assert result["points"] < result["endpoints"]
-    assert result["endpoints_per_second"] == pytest.approx(result["endpoints"] / result["seconds"])
-    # the room is four walls: four lines, none through the middle of the room the laser saw free
+    assert result["carved"] == 0  # (nothing in the room moved)
+    # each line on one wall (|x| = 2 or |y| = 2 along it), none through the room; the six scans turn 150 degrees,
+    # so that no beam looked between -120 and -90 degrees: the wall there is two lines, none across the stretch
+    # no return saw (max gap)
     model = read_map(tmp_path / "m.geojson").model
-    assert result["counts_by_kind"] == {"line": len(model.primitives)}
-    assert all(np.all(np.max(np.abs(p.points), axis=1) > 1.99) for p in model.primitives)
+    assert result["primitives"] == len(model.primitives) == 5
+    walls = {}
+    for line in model.primitives:
+        ends = np.asarray(line.geometry.coords)
+        on = [axis for axis in (0, 1) if np.allclose(np.abs(ends[:, axis]), 2.0, atol=1e-3)]
+        assert len(on) == 1 and np.isclose(ends[0, on[0]], ends[1, on[0]], atol=1e-3), ends
+        walls.setdefault((on[0], round(float(ends[0, on[0]]))), []).append(ends[:, 1 - on[0]])
+    assert sorted(len(lines) for lines in walls.values()) == [1, 1, 1, 2]
+    (split,) = [lines for key, lines in walls.items() if len(lines) == 2]
+    left, right = sorted(split, key=min)
+    # the unseen stretch of the bottom wall (y = -2): from the beam at -120 degrees, x = -2 / tan(60 degrees),
+    # to the one at -90 degrees, x = 0
+    assert max(left) == pytest.approx(-2.0 / math.tan(math.radians(60.0)), abs=0.05)
+    assert min(right) == pytest.approx(0.0, abs=0.05)
     assert main(["identify", str(log), "--eps", "0.05", "--alpha", "0.05", "--json", "--quiet", "--recipe", "laser",
                  "--primitives", "lines+arcs"]) == 0
     assert json.loads(capsys.readouterr().out)["primitive_set"] == "lines+arcs"  # (an explicit --primitives wins)
+
+
+def test_the_seen_free_cells_need_the_returns_and_the_log(tmp_path, capsys):
+    log = _room_log(tmp_path / "room.log")
+    assert main(["identify", str(log), "--recipe", "laser", "--min-distance", "0.25", "--quiet"]) == 2
+    assert "--seen-free" in capsys.readouterr().err
+    stream = tmp_path / "s.csv"
+    assert main(["identify", str(log), "--eps", "0.05", "--quiet", "--stream-out", str(stream)]) == 0
+    capsys.readouterr()
+    assert main(["identify", str(stream), "--recipe", "laser", "--quiet"]) == 2
+    assert "a replayed stream" in capsys.readouterr().err
+    assert main(["identify", str(log), "--max-gap", "-1", "--quiet"]) == 2
+    assert "--max-gap" in capsys.readouterr().err
 
 
 def test_a_bad_log_is_one_line_naming_the_file_and_line(tmp_path, capsys):

@@ -48,15 +48,17 @@ def test_the_compactness_claim_is_judged_on_the_paper_s_method_with_the_recipe_b
 
 def test_the_planning_claim_needs_99_percent_valid_on_every_real_log():
     planning = pd.DataFrame([{"log": "a", "robot_radius": 0.2, "pairs": 50, "found_percent": 100.0,
-                              "valid_percent": 100.0, "length_ratio_median": 0.98},
+                              "valid_percent": 100.0, "valid_where_seen_percent": 100.0, "length_ratio_median": 0.98},
                              {"log": "b", "robot_radius": 0.2, "pairs": 50, "found_percent": 96.0,
-                              "valid_percent": 98.0, "length_ratio_median": 0.97},
+                              "valid_percent": 98.0, "valid_where_seen_percent": 100.0, "length_ratio_median": 0.97},
                              {"log": "c (simulated)", "robot_radius": 0.2, "pairs": 50, "found_percent": 100.0,
-                              "valid_percent": 10.0, "length_ratio_median": 0.9}])
+                              "valid_percent": 10.0, "valid_where_seen_percent": 50.0, "length_ratio_median": 0.9}])
     rows = STUDY.claims(_tables(real_logs=_table(), real_logs_planning=planning))
     planned = rows[1]
     assert planned["claim"] == "planning_real" and planned["verdict at alpha = eps"] == "differs"
     assert "b: 98% of 48 paths found valid" in planned["ours at alpha = eps"]
+    assert planned["cause"] == "unknown space" and "100% of the paths found" in planned["why"]
+    assert "c (simulated)" not in planned["ours at alpha = eps"]
     planning.loc[1, "valid_percent"] = 99.0
     assert STUDY.claims(_tables(real_logs=_table(), real_logs_planning=planning))[1][
         "verdict at alpha = eps"] == "reproduced"

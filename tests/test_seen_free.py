@@ -103,6 +103,8 @@ def test_bad_refusal_options_are_named():
         ConstraintIdentifier(seen_free="cells").fit([[0.0, 0.0]])
     with pytest.raises(InputError, match="refine"):
         ConstraintIdentifier(max_gap=0.2, refine="end").fit([[0.0, 0.0]])
+    with pytest.raises(InputError, match="seen_free"):
+        scan_stream([], seen_free=True)
 
 
 def _scan(x, y, theta, bearings_deg, ranges):
@@ -110,7 +112,7 @@ def _scan(x, y, theta, bearings_deg, ranges):
                 max_range=20.0)
 
 
-def test_returns_a_later_beam_passed_through_are_carved_before_the_decimation():
+def test_returns_a_later_beam_passed_through_are_carved_and_the_decimation_keeps_one_a_cell():
     # scan 1 sees someone 1 m ahead (three beams) and a wall 3 m ahead; scan 2, later, sees the wall through them
     bearings = np.arange(-10.0, 10.01, 1.0)
     first = np.where(np.abs(bearings) <= 1.0, 1.0, 3.0) / np.cos(np.radians(bearings))
@@ -122,6 +124,46 @@ def test_returns_a_later_beam_passed_through_are_carved_before_the_decimation():
     assert np.all(carved.points[:, 1] > 2.9)  # (only the wall is left)
     kept = scan_stream(scans, eps=0.05)
     assert kept.info["carved"] == 0 and len(kept) == len(carved) + 3
-    # the decimation runs on what is left: one point per 5 cm cell of the wall
+    # one point per 5 cm cell of what is left (a cell is carved whole: the order of the two does not matter)
     decimated = scan_stream(scans, eps=0.05, decimation="cell", seen_free=seen)
     assert len(decimated) == len({tuple(c) for c in np.floor(carved.points / 0.05).astype(int).tolist()})
+
+
+def test_a_line_is_refused_exactly_when_it_passes_a_free_cell_as_shapely_says():
+    import shapely
+
+    from cmaplib.method.primitives import LineSegment
+
+    rng = np.random.default_rng(7)
+    free = rng.random((12, 15)) < 0.08
+    seen = SeenFree(free, (-1.0, 2.0), 0.25)
+    rows, cols = np.nonzero(free)
+    boxes = [shapely.box(-1.0 + c * 0.25, 2.0 + r * 0.25, -1.0 + (c + 1) * 0.25, 2.0 + (r + 1) * 0.25)
+             for r, c in zip(rows, cols)]
+    inner, outer = shapely.union_all(boxes).buffer(-1e-7), shapely.union_all(boxes).buffer(1e-7)
+    decided = 0
+    for _ in range(3000):
+        a, b = rng.uniform([-1.5, 1.5], [3.0, 5.5], (2, 2))
+        segment = shapely.LineString([a, b])
+        if segment.intersects(inner):
+            assert seen.contradicts(LineSegment.from_points([a, b])), (a, b)
+            decided += 1
+        elif not segment.intersects(outer):
+            assert not seen.contradicts(LineSegment.from_points([a, b])), (a, b)
+            decided += 1
+    assert decided > 2900  # (the rest only touch a free cell's edge, to 1e-7)
+
+
+def test_a_refusal_is_recorded_and_needs_an_add():
+    points, directions = _doorway_stream()
+    identifier = ConstraintIdentifier(alpha=0.05, beta=0.1, eps=0.05, primitives="lines", max_gap=0.2,
+                                      record=True).fit(points, directions)
+    refused = [s for s in identifier.history_ if s.refused]
+    assert refused and all(s.operation not in s.refused for s in refused)
+    # what is refused is the merge of the two walls across the doorway, the join of each wall taken instead
+    assert {name for s in refused for name in s.refused} == {"merge_closest_two:line"}
+    assert {s.operation for s in refused} == {"join_closest"}
+    with pytest.raises(InputError, match="needs an add"):
+        ConstraintIdentifier(max_gap=0.2, operations=["join_closest"]).fit([[0.0, 0.0]])
+    with pytest.raises(InputError, match="without a periodic axis"):
+        ConstraintIdentifier(max_gap=0.2, primitives="polygons", operations="table2").fit([[0.0, 0.0, 0.0]])

@@ -3,7 +3,7 @@
 A real building has no hand-measured ground truth; a map identified from a
 log's scans (with ``min_distance`` 0, so that the map is of the obstacles'
 boundary) is judged against the scans themselves, as line maps of real
-buildings are judged against the registered scans (issue 43). With ``eps``
+buildings are judged against the registered scans. With ``eps``
 the identifier's tolerance [m]:
 
 - **inliers** (:func:`inliers_percent`): the percentage of the log's

@@ -316,9 +316,10 @@ def planning_check(model, scans, robot_radius: float, n: int = 50, seed: int = 0
     Returns
     -------
     dict
-        :func:`check_plans`'s keys: ``pairs``, ``found_percent``,
-        ``refused_percent``, ``valid_percent``, ``valid_of_all_percent`` [%]
-        and ``length_ratio_median``.
+        :func:`check_plans`'s keys (``pairs``, ``found_percent``,
+        ``refused_percent``, ``valid_percent``, ``valid_of_all_percent``,
+        ``invalid_near_occupied_percent``, ``valid_where_seen_percent`` [%]
+        and ``length_ratio_median``) and ``margin`` [m].
     """
     scans = list(scans)
     image, origin = occupancy_grid(scans, resolution)

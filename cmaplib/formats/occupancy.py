@@ -36,7 +36,7 @@ from ..compiled import kernel
 from .map_server import FREE, OCCUPIED, UNKNOWN
 
 __all__ = ["scan_beams", "occupancy_logodds", "occupancy_image", "SeenFree", "logit",
-           "P_HIT", "P_MISS", "P_MIN", "P_MAX", "OCCUPIED_THRESH", "FREE_THRESH", "SAMPLE_SPACING"]
+           "P_HIT", "P_MISS", "P_MIN", "P_MAX", "OCCUPIED_THRESH", "FREE_THRESH"]
 
 #: The occupancy probability a return gives its cell, and a beam passing gives each cell (OctoMap's defaults).
 P_HIT, P_MISS = 0.7, 0.4
@@ -44,8 +44,6 @@ P_HIT, P_MISS = 0.7, 0.4
 P_MIN, P_MAX = 0.1192, 0.971
 #: ROS map_server's thresholds: a cell is occupied above the first, free below the second.
 OCCUPIED_THRESH, FREE_THRESH = 0.65, 0.196
-#: The spacing of :class:`SeenFree`'s samples along a primitive [cells]: every cell it runs through holds one.
-SAMPLE_SPACING = 0.5
 
 
 def logit(p: float) -> float:
@@ -150,20 +148,32 @@ def occupancy_image(logodds: np.ndarray) -> np.ndarray:
 
 
 @kernel
-def _runs_through(vertices, free, x0, y0, cell, spacing):
-    """Whether the polyline ``vertices`` (k, 2) has a sample, every ``spacing`` cells, in a ``free`` cell."""
+def _runs_through(vertices, free, x0, y0, cell):
+    """Whether the polyline ``vertices`` (k, 2) runs through a ``free`` cell: every cell each edge passes
+    (Amanatides and Woo's walk, a grid traversal in the order the edge meets the cells; an edge through a
+    corner of four cells takes one of the two it only touches)."""
     rows, cols = free.shape
-    step = spacing * cell
     for k in range(vertices.shape[0] - 1):
-        ax, ay = vertices[k, 0], vertices[k, 1]
-        dx, dy = vertices[k + 1, 0] - ax, vertices[k + 1, 1] - ay
-        n = int(math.ceil(math.sqrt(dx * dx + dy * dy) / step))
-        for s in range(n + 1):
-            t = s / n if n > 0 else 0.0
-            col = int(math.floor((ax + t * dx - x0) / cell))
-            row = int(math.floor((ay + t * dy - y0) / cell))
-            if 0 <= row < rows and 0 <= col < cols and free[row, col]:
+        ax, ay = (vertices[k, 0] - x0) / cell, (vertices[k, 1] - y0) / cell  # (in cells)
+        bx, by = (vertices[k + 1, 0] - x0) / cell, (vertices[k + 1, 1] - y0) / cell
+        cx, cy = int(math.floor(ax)), int(math.floor(ay))
+        ex, ey = int(math.floor(bx)), int(math.floor(by))
+        dx, dy = bx - ax, by - ay
+        sx = 1 if dx > 0 else -1
+        sy = 1 if dy > 0 else -1
+        next_x = ((cx + (1 if dx > 0 else 0)) - ax) / dx if dx != 0 else math.inf  # (t of the next column)
+        next_y = ((cy + (1 if dy > 0 else 0)) - ay) / dy if dy != 0 else math.inf
+        step_x = abs(1.0 / dx) if dx != 0 else math.inf
+        step_y = abs(1.0 / dy) if dy != 0 else math.inf
+        for _ in range(abs(ex - cx) + abs(ey - cy) + 1):
+            if 0 <= cy < rows and 0 <= cx < cols and free[cy, cx]:
                 return True
+            if next_x < next_y:
+                next_x += step_x
+                cx += sx
+            else:
+                next_y += step_y
+                cy += sy
     return False
 
 
@@ -216,9 +226,9 @@ class SeenFree:
         return cls.from_logodds(*occupancy_logodds(scans, resolution), resolution)
 
     def contradicts(self, primitive) -> bool:
-        """Whether ``primitive`` (2-D) runs through a seen-free cell (its geometry sampled every half cell)."""
+        """Whether ``primitive`` (2-D) runs through a seen-free cell: any cell its geometry's polyline passes."""
         vertices = np.ascontiguousarray(np.asarray(primitive.geometry.coords, dtype=float)[:, :2])
-        return bool(_runs_through(vertices, self.free, self.origin[0], self.origin[1], self.cell, SAMPLE_SPACING))
+        return bool(_runs_through(vertices, self.free, self.origin[0], self.origin[1], self.cell))
 
     def holds(self, points) -> np.ndarray:
         """Which of ``points`` (n, 2) [m] lie in a seen-free cell: bool (n,)."""

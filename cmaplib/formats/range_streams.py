@@ -214,6 +214,8 @@ def scan_stream(scans, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], 
         gap = _number("gap", gap, Interval(0.0, low_open=True, off=True))
     if straightness is not None:
         straightness = _number("straightness", straightness, Interval(0.0, off=True))
+    if seen_free is not None and not callable(getattr(seen_free, "holds", None)):
+        raise InputError("parameters", "seen_free", type(seen_free).__name__, "must be None or a SeenFree")
     scans = list(scans)
     if travelled is None:
         positions = np.array([scan.pose[:2] for scan in scans]).reshape(-1, 2)

@@ -76,6 +76,8 @@ class StepRecord:
         Forced splits applied before integrating this point.
     candidates : dict or None
         f_err of every applicable operation (when ``record="candidates"``).
+    refused : tuple of str
+        The operations ``seen_free`` or ``max_gap`` refused before the one chosen (their f_err was lower).
     """
 
     step: int
@@ -85,6 +87,7 @@ class StepRecord:
     m: int
     forced_splits: int = 0
     candidates: dict | None = field(default=None, compare=False)
+    refused: tuple = ()
 
 
 class ConstraintIdentifier:
@@ -300,9 +303,10 @@ class ConstraintIdentifier:
         offset = self._scorer.offset(self._state) if every else 0.0
         operation, change = candidates[best]
         change = self._scorer.built(self._state, operation, change, neighbours, point, direction)
+        refused = ()
         if self.seen_free is not None or self.max_gap is not None:
-            candidates, scores, best, change = self._not_refused(candidates, scores, best, change, neighbours,
-                                                                 point, direction)
+            candidates, scores, best, change, refused = self._not_refused(candidates, scores, best, change,
+                                                                          neighbours, point, direction)
         self._state.apply(change)
         self.n_points_ += 1
         if self._refine_every and self.n_points_ % self._refine_every == 0:
@@ -315,6 +319,7 @@ class ConstraintIdentifier:
                 f_err=self.f_err_,
                 m=len(self.primitives_),
                 forced_splits=forced,
+                refused=refused,
                 candidates=(
                     {op.name: float(s) + offset for (op, _), s in zip(candidates, scores)}
                     if self.record == "candidates" else None
@@ -414,7 +419,8 @@ class ConstraintIdentifier:
                         if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
         self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
         self._refine_every, self._refines = _refine_every(self.refine, self._period)
-        _check_refusals(self.seen_free, self.max_gap, self._dimension, self._refines)
+        _check_refusals(self.seen_free, self.max_gap, self._dimension, self._period, self._refines,
+                        self._operations)
         self._greedy = None  # the greedy run beside a periodic refinement (keep_greedy)
         self.schedule_ = None
         self._refined_at = None  # the model state's changes at the last refinement
@@ -433,19 +439,23 @@ class ConstraintIdentifier:
         may be the next) and they are tried in the order of the choice
         (score, then the operation's place, as :func:`_first_least` breaks
         ties); an add (one point, touching nothing) is never refused, so one
-        is always found. Returns ``(candidates, scores, best, change)``.
+        is always found (``_check_refusals`` asks for one). Returns ``(candidates,
+        scores, best, change, refused)``, ``refused`` the names of the operations
+        passed over.
         """
         if not self._refused(change, point):
-            return candidates, scores, best, change
+            return candidates, scores, best, change, ()
         candidates, scores = self._scorer.candidates(self._state, neighbours, point, direction, True)
-        trial = np.array(scores, dtype=float)
-        while True:
+        trial, refused = np.array(scores, dtype=float), []
+        while np.isfinite(trial).any():
             best = _first_least(trial, self.tie_tolerance)
             operation, change = candidates[best]
             change = self._scorer.built(self._state, operation, change, neighbours, point, direction)
             if not self._refused(change, point):
-                return candidates, scores, best, change
+                return candidates, scores, best, change, tuple(refused)
+            refused.append(operation.name)
             trial[best] = np.inf
+        raise InputError("parameters", "operations", self.operations, "every candidate was refused (no add)")
 
     def _refused(self, change, point) -> bool:
         """Whether ``seen_free`` or ``max_gap`` refuses ``change`` (the constructor's rules)."""
@@ -561,17 +571,22 @@ def _first_least(scores, tolerance: float) -> int:
     return next(i for i, score in enumerate(scores) if score <= bound)
 
 
-def _check_refusals(seen_free, max_gap, dimension: int, refines: bool) -> None:
-    """``seen_free`` and ``max_gap``: 2-D (seen_free), > 0 (max_gap), and neither with a refinement."""
-    if max_gap is not None and not (isinstance(max_gap, (int, float)) and not isinstance(max_gap, bool)
-                                    and math.isfinite(max_gap) and max_gap > 0):
-        raise InputError("parameters", "max_gap", max_gap, "must be None or a finite distance > 0 [m]")
+def _check_refusals(seen_free, max_gap, dimension: int, period, refines: bool, operations) -> None:
+    """``seen_free`` and ``max_gap``: 2-D without a periodic axis, max_gap > 0 [m], an add among the operations
+    (the candidate never refused) and no refinement (which does not consult them)."""
+    if max_gap is not None:
+        check("parameters", "max_gap", max_gap)
     if seen_free is not None and not callable(getattr(seen_free, "contradicts", None)):
         raise InputError("parameters", "seen_free", type(seen_free).__name__, "must be None or a SeenFree")
-    if seen_free is not None and dimension != 2:
-        raise InputError("parameters", "seen_free", "SeenFree", "applies to 2-D primitives only")
-    if refines and (seen_free is not None or max_gap is not None):
-        raise InputError("parameters", "refine", "on", "the refinement does not consult seen_free or max_gap")
+    for name, value in (("seen_free", seen_free), ("max_gap", max_gap)):
+        if value is None:
+            continue
+        if dimension != 2 or period is not None:
+            raise InputError("parameters", name, value, "applies to 2-D primitives without a periodic axis only")
+        if refines:
+            raise InputError("parameters", name, value, "not with refine: the refinement does not consult it")
+        if not any(operation.action == "add" for operation in operations):
+            raise InputError("parameters", name, value, "needs an add among the operations (never refused)")
 
 
 def _check_parameters(alpha, beta, eps) -> None:

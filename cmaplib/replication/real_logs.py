@@ -6,7 +6,7 @@ setting, a :class:`LogSetting`, on a log's scans and measures the map against th
 (:func:`cmaplib.evaluation.log_measures.log_measures`: inliers, support, false walls, and the bytes of the
 log's 5 cm grid as a PNG). :data:`PAPER` is the paper's method as it stands; :data:`LASER` the recipe the
 anatomy (:data:`ANATOMY`: one factor changed at a time) points to; :func:`baseline_rows` the grid and the
-split-and-merge pile on the same scans and measures. ``cmap identify LOG`` runs the same function.
+split-and-merge pile on the same scans and measures. ``cmap identify LOG`` runs :func:`identify_scans` too.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..evaluation.line_extraction import line_pile
 from ..evaluation.log_measures import false_wall_crossings, log_endpoints, log_measures
 from ..formats.compact import compact_bytes
@@ -27,8 +28,8 @@ from ..formats.range_streams import scan_stream
 from ..formats.scans import read_scans
 from ..method.identify import PROGRESS_EVERY, ConstraintIdentifier  # noqa: F401 (PROGRESS_EVERY: the docs)
 
-__all__ = ["LogSetting", "PAPER", "LASER", "ANATOMY", "LOGS", "log_file", "identify_scans", "log_row",
-           "baseline_rows", "grid_crossings_percent", "growth", "read_log", "false_wall_layers", "walls_seen",
+__all__ = ["LogSetting", "PAPER", "LASER", "ANATOMY", "LOGS", "log_file", "identify_scans", "identifier_for",
+           "log_row", "baseline_rows", "grid_crossings_percent", "growth", "read_log", "false_wall_layers", "walls_seen",
            "simulated_log", "goals_table", "GOALS", "PLANNING_GOAL"]
 
 #: The shared logs by the names the study uses (``../shared/logs/NAME-corrected.log.gz``).
@@ -90,21 +91,47 @@ def log_file(log_dir, name: str) -> Path:
     return Path(log_dir) / f"{name}-corrected.log.gz"
 
 
+def identifier_for(setting: LogSetting, *, eps: float, alpha: float, beta: float = 0.1, operations="E",
+                   seen_free=None) -> ConstraintIdentifier:
+    """The identifier ``setting`` asks for, at ``eps`` [m] (its max gap in eps), with the log's ``seen_free``."""
+    return ConstraintIdentifier(alpha=alpha, beta=beta, eps=eps, primitives=setting.primitives, operations=operations,
+                                seen_free=seen_free,
+                                max_gap=None if setting.max_gap_eps is None else setting.max_gap_eps * eps)
+
+
 def identify_scans(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, beta: float = 0.1,
-                   progress=None):
+                   operations="E", min_distance: float = 0.0, every: int = 1, points: int | None = None,
+                   travelled=None, progress=None):
     """Identify the map of ``scans`` with ``setting``: ``(identifier, stream, seconds)``.
 
-    ``seconds`` covers the seen-free grid (when used), the stream and the identification; reading the log
-    is the caller's. ``progress``: :meth:`ConstraintIdentifier.fit`'s, called with the identifier as a third
-    argument (the growth curve reads its model).
+    The stream is :func:`~cmaplib.formats.range_streams.scan_stream`'s (``min_distance``, ``every`` and
+    ``travelled`` passed on; ``points``: its first ones only); with ``setting.seen_free`` the cells of side
+    eps the log saw free (:class:`~cmaplib.formats.occupancy.SeenFree`) refuse and carve, which needs the
+    returns themselves (``min_distance`` 0: a contact kept at d from a wall lies in a free cell). ``seconds``
+    covers the seen-free cells, the stream and the identification; reading the log is the caller's.
+    ``progress``: :meth:`ConstraintIdentifier.fit`'s, called with the identifier as a third argument (the
+    growth curve reads its model). ``cmap identify LOG`` runs this function.
+
+    Raises
+    ------
+    InputError
+        ``seen_free`` with ``min_distance`` > 0, or no point to identify.
     """
     scans = list(scans)
+    if setting.seen_free and min_distance > 0:
+        raise InputError("arguments", "--seen-free", True,
+                         f"needs --min-distance 0 (not {min_distance:g}): the cells are of the returns, and a "
+                         "contact kept a distance from a wall lies in a free one")
     started = time.perf_counter()
     seen_free = SeenFree.from_scans(scans, eps) if setting.seen_free else None
-    stream = scan_stream(scans, eps=eps, decimation=setting.decimation, seen_free=seen_free)
-    identifier = ConstraintIdentifier(alpha=alpha, beta=beta, eps=eps, primitives=setting.primitives,
-                                      seen_free=seen_free,
-                                      max_gap=None if setting.max_gap_eps is None else setting.max_gap_eps * eps)
+    stream = scan_stream(scans, min_distance=min_distance, eps=eps, decimation=setting.decimation, every=every,
+                         seen_free=seen_free, travelled=travelled)
+    if points is not None:
+        stream = stream.head(points)
+    if len(stream) == 0:
+        raise InputError("log", "points", 0, "no constrained point to identify")
+    identifier = identifier_for(setting, eps=eps, alpha=alpha, beta=beta, operations=operations,
+                                seen_free=seen_free)
     report = None if progress is None else (lambda done, total: progress(done, total, identifier))
     identifier.fit(stream.points, directions=stream.directions, paths=stream.paths if setting.beam_paths else None,
                    progress=report)
@@ -112,9 +139,10 @@ def identify_scans(scans, setting: LogSetting = PAPER, *, eps: float, alpha: flo
 
 
 def log_row(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, beta: float = 0.1,
-            progress=None) -> tuple[dict, object, object]:
+            progress=None, travelled=None) -> tuple[dict, object, object]:
     """One setting on one log: the table row (counts, seconds, bytes, the three measures), the model, the stream."""
-    identifier, stream, seconds = identify_scans(scans, setting, eps=eps, alpha=alpha, beta=beta, progress=progress)
+    identifier, stream, seconds = identify_scans(scans, setting, eps=eps, alpha=alpha, beta=beta, progress=progress,
+                                                 travelled=travelled)
     model = identifier.model_
     endpoints = int(stream.info["returns"])
     counts = model.counts_by_kind()
@@ -123,6 +151,7 @@ def log_row(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, bet
            **{f"{kind}s": counts.get(kind, 0) for kind in ("line", "arc", "cubic")},
            "forced_splits": identifier.n_forced_splits_, "seconds": seconds,
            "endpoints_per_second": endpoints / seconds if seconds > 0 else math.inf,
+           "single_points": sum(1 for p in model.primitives if p.n_points == 1),
            "map_bytes_compact": compact_bytes(model, eps),
            **log_measures(model, scans, eps)}
     row["compact_over_grid_png"] = row["map_bytes_compact"] / row["grid_png_bytes"]
@@ -226,15 +255,11 @@ def growth(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, beta
     def record(done, total, identifier):
         sizes.append((done, len(identifier.primitives_)))
 
-    row, model, stream = log_row(scans, setting, eps=eps, alpha=alpha, beta=beta, progress=record)
-    positions = np.array([scan.pose[:2] for scan in scans]).reshape(-1, 2)
-    travelled = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(positions, axis=0).T))])[:len(scans)]
+    # (each point's "travelled" is its scan's index: the curve's axis, the returns up to that scan)
+    row, model, stream = log_row(scans, setting, eps=eps, alpha=alpha, beta=beta, progress=record,
+                                 travelled=np.arange(len(scans), dtype=float))
     returns = np.cumsum([int(scan.valid.sum()) for scan in scans])
-    curve = []
-    for done, m in sizes:
-        scan = int(np.searchsorted(travelled, stream.travelled[done - 1], side="right")) - 1
-        curve.append((done, int(returns[scan]), m))
-    return row, model, curve
+    return row, model, [(done, int(returns[int(stream.travelled[done - 1])]), m) for done, m in sizes]
 
 
 def read_log(path, every: int = 1) -> list:
@@ -257,7 +282,7 @@ def simulated_log(environment: str = "aaai1994", n_scans: int = 240, seed: int =
                             noise_std=noise_std, robot_radius=space.robot_radius)
 
 
-#: The study's goals (issue 43) for the recipe on every log: (goal, column, target, at least?).
+#: The study's goals for the recipe on every log: (goal, column, target, at least?).
 GOALS = (("inliers >= 98%", "inliers_percent", 98.0, True),
          ("support >= 95%", "support_percent", 95.0, True),
          ("false walls <= 1%", "false_walls_percent", 1.0, False),
@@ -271,7 +296,8 @@ def goals_table(table, planning=None):
     """The recipe's row of every log against :data:`GOALS` (and the planning goal, and fewer bytes than the pile at
     equal or better inliers and false walls): ``log, goal, measured, target, met, short_by``.
 
-    ``short_by`` is how far the measure is from its target, in its unit (0 when met).
+    ``short_by`` is how far the measure is from its target, in its unit (0 when met); for the pile's goal, the
+    bytes over the pile's, NaN when the bytes are fewer but the inliers or the false walls are worse.
     """
     import pandas as pd
 
@@ -292,7 +318,8 @@ def goals_table(table, planning=None):
             rows.append({"log": log, "goal": "fewer bytes than the pile at equal or better inliers and false walls",
                          "measured": float(row["map_bytes_compact"]), "target": float(other["map_bytes_compact"]),
                          "met": bool(better and smaller),
-                         "short_by": 0.0 if smaller else float(row["map_bytes_compact"] - other["map_bytes_compact"])})
+                         "short_by": (0.0 if better else float("nan")) if smaller
+                         else float(row["map_bytes_compact"] - other["map_bytes_compact"])})
         if planning is not None and log in set(planning["log"]):
             valid = float(planning.set_index("log").loc[log, "valid_percent"])
             met = valid >= PLANNING_GOAL

@@ -24,6 +24,10 @@ decided from measurements of the same runs (``cmaplib.evaluation.ground_truth``)
   map within eps of the returns draws a second layer that later beams
   cross (the share of the false walls ending within 4 eps of a piece they
   cross, measured);
+- ``unknown space`` (planning on a real log's map, beyond the paper): a map
+  of constraints says nothing of the space no beam saw, which its planner
+  takes for free and the log's grid does not (the share of the paths that
+  only cross unknown cells, measured);
 - ``not explained``: what the measured causes leave of the difference.
 
 For a coverage the difference splits exactly into shares, paper - ours =
@@ -56,7 +60,7 @@ __all__ = ["CAUSES", "OPTIMISER_TOLERANCE", "SHARE_OF_GAP", "PAPER_ALPHA", "ALPH
 
 #: The fixed list of causes, in the order the module docstring defines them.
 CAUSES = ("objective", "optimiser", "density", "reconstruction", "trace spacing", "planning graph", "sensor",
-          "registration", "not explained")
+          "registration", "unknown space", "not explained")
 #: The paper's alpha (Section 4.2) and alpha = eps (the top of Eq. 8, eps = 0.01).
 PAPER_ALPHA, ALPHA_EPS = PAPER["alpha"]["value"], PAPER["eps"]["value"]
 #: The greedy's f_err above the ground-truth model's by more than this share is the optimiser's.

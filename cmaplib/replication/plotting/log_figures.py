@@ -19,7 +19,10 @@ from .drawing import (
     styled,
 )
 
-__all__ = ["log_maps_figure", "log_fragments_figure", "log_growth_figure"]
+__all__ = ["log_maps_figure", "log_fragments_figure", "log_growth_figure", "DRAWN_RETURNS"]
+
+#: The most returns a panel draws (every k-th of the log's, k the least that keeps to it).
+DRAWN_RETURNS = 60000
 
 
 def _title(name, row) -> str:
@@ -29,12 +32,13 @@ def _title(name, row) -> str:
 
 
 def _returns(ax, endpoints, label="the log's returns"):
-    plot_points(endpoints[:: max(1, len(endpoints) // 60000)], ax, label=label, color="0.6", markersize=0.6)
+    plot_points(endpoints[:: max(1, -(-len(endpoints) // DRAWN_RETURNS))], ax, label=label, color="0.6",
+                markersize=0.6)
 
 
 @styled
 def log_maps_figure(maps: dict, endpoints: dict, rows: dict):
-    """Each log's map (the recipe's) over its returns (grey, at most 60,000 of them drawn), a log a panel.
+    """Each log's map (the recipe's) over its returns (grey, at most :data:`DRAWN_RETURNS` drawn), a log a panel.
 
     ``maps``, ``endpoints``, ``rows``: log -> its model, its returns (k, 2) [m], its row of the table.
     """

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..rules import NOT_MEASURED, rule, verdict
-from ..verdicts import claim_row
+from ..verdicts import claim_row, range_text
 from . import Study
 
 __all__ = ["STUDY"]
@@ -39,12 +39,11 @@ def _claims(tables) -> list[dict]:
     memory = rule("considerably less memory").tolerance
     compact = verdict(bool((1.0 / paper["compact_over_grid_png"] >= memory).all()))
     recipe_compact = verdict(bool((1.0 / recipe["compact_over_grid_png"] >= memory).all())) if len(recipe) else None
-    layers = paper["layer_percent"].dropna()
     why = ("on a wall of n_j returns the length term of Eq. (3), beta length / n_j, costs next to nothing, so joins "
            "bridge doorways and gaps that later beams cut again (forced splits "
            f"{paper['forced_splits'].min():,.0f}-{paper['forced_splits'].max():,.0f} a log), arcs and cubics bulge "
            "into free space and the map grows with the returns rather than with the walls seen "
-           f"(support {paper['support_percent'].min():.1f}-{paper['support_percent'].max():.1f}%); the recipe "
+           f"(support {range_text(paper['support_percent'], 1, '%')}); the recipe "
            "refuses what the log saw free and bridges nothing longer than 4 eps")
     rows = [claim_row("compact_real", "considerably less memory", JUDGED, NOTEBOOK, NOT_MEASURED, NOT_MEASURED,
                       _ratios(paper), compact, [("objective", float("nan"))], why,
@@ -59,17 +58,19 @@ def _claims(tables) -> list[dict]:
         text = "; ".join(f"{r.log}: {r.valid_percent:.0f}% of {r.found_percent * r.pairs / 100:.0f} paths found "
                          f"valid, median length {r.length_ratio_median:.2f} of the grid's A*"
                          for r in planning.itertuples())
+        seen = planning["valid_where_seen_percent"] if "valid_where_seen_percent" in planning else None
+        why = ("a path planned on the map keeps the robot's radius from the primitives, and the map holds nothing "
+               "of the space no beam saw, which the planner takes for free and the log's grid holds unknown")
+        if seen is not None:
+            why += (f": {range_text(seen, 0, '%')} of the paths found come within the robot's radius of no occupied "
+                    "cell (the invalid ones only cross unknown cells)")
         rows.append(claim_row(
             "planning_real", "facilitates planning",
             "the laser recipe's map of each shared log, paths between poses the robot occupied, a path valid when "
             f"it stays in the log's free 5 cm cells farther than the robot's radius "
             f"({planning['robot_radius'].iloc[0]:g} m) from every occupied one",
             NOTEBOOK, NOT_MEASURED, NOT_MEASURED, text, valid,
-            [("registration", float("nan"))] if valid != "reproduced" else [],
-            "a path planned on the map keeps the robot's radius from the primitives, not from the grid's occupied "
-            "cells: where the map leaves a wall out (a gap over 4 eps no beam saw, glass, a wall seen edge-on) or "
-            "draws it a few centimetres off the grid's cells, the path passes cells the grid holds unknown or "
-            "within the radius of an occupied one", explains=valid))
+            [("unknown space", float("nan"))] if valid != "reproduced" else [], why, explains=valid))
     return rows
 
 
