@@ -5,14 +5,16 @@ turned into constrained points by the range-sensor construction of Section 2
 (:func:`cmaplib.formats.range_streams.scan_stream`: each return a constrained point, or with
 ``--min-distance D`` the constraint on a robot that keeps D from what the laser saw), each beam being the
 free path of the paper's forced split (4.2.4), and identified by the paper's method (Eq. 7); ``--recipe
-laser`` is the real-log study's settings beyond the paper (:data:`cmaplib.replication.real_logs.LASER`). The JSON has ``scans,
-endpoints, points, seconds, points_per_second, endpoints_per_second, primitives, map_bytes`` (the
-endpoints are the log's returns, the points those identified, which a decimation or ``--seen-free`` may
-thin; and the compact encoding's bytes) and, for a log, the measures that need no ground truth (``inliers_percent``, ``support_percent``,
-``false_walls_percent``: :mod:`cmaplib.evaluation.log_measures`) and the bytes of the log's 5 cm occupancy
-grid as a PNG (``grid_png_bytes``); ``--map-out`` saves the map for ``cmap plan`` and ``cmap export``;
-``--stream-out`` the stream of constrained points, which ``cmap identify STREAM.csv`` replays without a world.
-``seconds`` is the whole of it: reading the log, building the stream and identifying.
+laser`` is the real-log study's settings beyond the paper (:data:`cmaplib.replication.real_logs.LASER`),
+both run by :func:`cmaplib.replication.real_logs.identify_scans`. The JSON has ``scans, endpoints, points,
+seconds, points_per_second, endpoints_per_second, primitives, map_bytes`` (the endpoints are the log's
+returns, the points those identified, which a decimation or ``--seen-free`` may thin; and the compact
+encoding's bytes) and, for a log, the measures that need no ground truth (``inliers_percent``,
+``support_percent``, ``false_walls_percent``: :mod:`cmaplib.evaluation.log_measures`) and the bytes of the
+log's 5 cm occupancy grid as a PNG (``grid_png_bytes``); ``--map-out`` saves the map for ``cmap plan`` and
+``cmap export``; ``--stream-out`` the stream of constrained points, which ``cmap identify STREAM.csv``
+replays without a world. ``seconds`` is the whole of it: reading the log (``seconds_read``), building the
+stream and identifying.
 """
 
 from __future__ import annotations
@@ -111,7 +113,8 @@ def identify_log(args, progress=None) -> dict:
         if setting.seen_free or setting.decimation != "none":
             raise InputError("arguments", "--seen-free" if setting.seen_free else "--decimation",
                              True if setting.seen_free else setting.decimation,
-                             "needs the log's scans, not a replayed stream (which keeps the points it was written with)")
+                             "needs the log's scans, not a replayed stream (which keeps the points it was written "
+                             "with)")
         scans, stream = [], read_stream(args.environment)
         if args.points is not None:
             stream = stream.head(args.points)
@@ -131,8 +134,9 @@ def identify_log(args, progress=None) -> dict:
                 min_distance=args.min_distance, every=args.every, points=args.points,
                 progress=None if progress is None else (lambda done, total, _: progress(done, total)))
         except InputError as error:
-            raise InputError(args.environment, error.field, error.value, error.reason) if error.source == "log" \
-                else error
+            if error.source != "log":
+                raise
+            raise InputError(args.environment, error.field, error.value, error.reason) from None
     if args.stream_out:
         write_stream(args.stream_out, stream)
     seconds += read

@@ -209,7 +209,7 @@ class SeenFree:
         self.cell = float(cell)
 
     @classmethod
-    def from_logodds(cls, logodds: np.ndarray, origin, resolution: float) -> "SeenFree":
+    def from_logodds(cls, logodds: np.ndarray, origin, resolution: float) -> SeenFree:
         """The seen-free cells of a log-odds grid (:func:`occupancy_logodds`): free, no occupied neighbour."""
         occupied = logodds > logit(OCCUPIED_THRESH)
         padded = np.pad(occupied, 1)
@@ -221,7 +221,7 @@ class SeenFree:
         return cls((logodds < logit(FREE_THRESH)) & ~near, origin, resolution)
 
     @classmethod
-    def from_scans(cls, scans, resolution: float = 0.05) -> "SeenFree":
+    def from_scans(cls, scans, resolution: float = 0.05) -> SeenFree:
         """The seen-free cells of ``scans``' occupancy grid at ``resolution`` [m]."""
         return cls.from_logodds(*occupancy_logodds(scans, resolution), resolution)
 

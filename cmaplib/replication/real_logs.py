@@ -29,7 +29,8 @@ from ..formats.scans import read_scans
 from ..method.identify import PROGRESS_EVERY, ConstraintIdentifier  # noqa: F401 (PROGRESS_EVERY: the docs)
 
 __all__ = ["LogSetting", "PAPER", "LASER", "ANATOMY", "LOGS", "log_file", "identify_scans", "identifier_for",
-           "log_row", "baseline_rows", "grid_crossings_percent", "growth", "read_log", "false_wall_layers", "walls_seen",
+           "log_row", "baseline_rows", "grid_crossings_percent", "growth", "read_log", "false_wall_layers",
+           "walls_seen",
            "simulated_log", "goals_table", "GOALS", "PLANNING_GOAL"]
 
 #: The shared logs by the names the study uses (``../shared/logs/NAME-corrected.log.gz``).
@@ -61,7 +62,7 @@ class LogSetting:
     max_gap_eps: float | None = None
     beam_paths: bool = True
 
-    def changed(self, **changes) -> "LogSetting":
+    def changed(self, **changes) -> LogSetting:
         """This setting with some fields changed."""
         return dataclasses.replace(self, **changes)
 
