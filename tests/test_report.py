@@ -56,6 +56,21 @@ def test_the_front_page_opens_with_an_abstract_of_the_claims_and_names_the_commi
     assert "mean ± the standard deviation over the seeds" in page  # (± defined where it first appears)
 
 
+def test_the_abstract_names_the_claims_measured_at_alpha_eps_only_that_differ():
+    from cmaplib.replication.article import abstract
+    from cmaplib.replication.verdicts import CLAIM_COLUMNS
+
+    real = {"claim": "compact_real", "where": "Section 1", "the paper says": "much more compact (on real logs)",
+            "rule": "considerably less memory", "ours at the paper's alpha": "not measured",
+            "verdict at the paper's alpha": "not measured", "ours at alpha = eps": "orebro 31.9 kB",
+            "verdict at alpha = eps": "differs", "cause": "objective; registration", "page": "real_logs"}
+    summary = pd.concat([_claims(), pd.DataFrame([{c: real.get(c, "") for c in CLAIM_COLUMNS}])], ignore_index=True)
+    text = abstract(summary, None, [])
+    assert "1 claim, measured at alpha = eps only, differs: Section 1 (much more compact (on real logs)), cause " \
+        "[objective](glossary.md#objective)." in text
+    assert "1 claim, measured at alpha = eps only" not in abstract(_claims(), None, [])
+
+
 def test_what_does_not_reproduce_lists_each_differing_claim_with_its_cause_and_what_would_settle_it():
     from cmaplib.replication.article import not_reproduced_page
 

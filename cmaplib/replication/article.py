@@ -74,6 +74,8 @@ def abstract(summary: pd.DataFrame, checks: pd.DataFrame | None, studies: list[t
     held_high_only = summary[(summary[high] == REPRODUCED) & (summary[low] != REPRODUCED)]
     differ = summary[(summary[low] == DIFFERS) & (summary[high] != REPRODUCED)]
     causes = differ["cause"].str.split("; ").str[0].value_counts()
+    # (the claims measured at alpha = eps only, on real laser logs: not at the paper's alpha, whose eps is 0.01)
+    differ_high_only = summary[(summary[low] == NOT_MEASURED) & (summary[high] == DIFFERS)]
     text = [f"We re-implemented the method of *Geometric Constraint Identification and Mapping for Mobile Robots* "
             f"and re-ran its experiments on our reconstructions of its worlds. Of its {_claims(len(summary))}, "
             f"judged on the {term(MAIN_CONTACT_MODEL)} contact model (the paper's robot moves in steps of 0.01 m), "
@@ -88,6 +90,12 @@ def abstract(summary: pd.DataFrame, checks: pd.DataFrame | None, studies: list[t
         text.append(f"{_claims(len(differ))} {'differs' if one else 'differ'} at the paper's alpha and "
                     f"{'does' if one else 'do'} not reproduce at alpha = eps; the largest measured cause of each: "
                     + ", ".join(f"{term(c)} ({n})" for c, n in causes.items()) + ".")
+    if len(differ_high_only):
+        one = len(differ_high_only) == 1
+        each = [f"{r['where']} ({r['the paper says']}), cause {term(r['cause'].split('; ')[0])}"
+                for _, r in differ_high_only.iterrows()]
+        text.append(f"{_claims(len(differ_high_only))}, measured at alpha = eps only, "
+                    f"{'differs' if one else 'differ'}: " + "; ".join(each) + ".")
     if checks is not None and len(checks):
         counted = checks["verdict"].value_counts()
         text.append(f"Of the paper's {len(checks)} arithmetic and accounting statements: "
