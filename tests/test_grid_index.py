@@ -63,6 +63,7 @@ def test_closest_breaks_a_distance_tie_by_the_lower_key():
 def test_along_holds_every_segment_the_path_crosses(filed):
     index, lines, removed = filed
     rng = np.random.default_rng(9)
+    boxes_checked = 0
     for _ in range(60):
         path = np.cumsum(rng.normal(0.0, 4.0, (rng.integers(2, 6), 2)), axis=0)
         path[:, 0] += rng.choice([0.0, 1.0])  # some vertical and horizontal legs, on cell borders
@@ -75,6 +76,8 @@ def test_along_holds_every_segment_the_path_crosses(filed):
         lo, hi = path.min(axis=0), path.max(axis=0)
         assert all(g.bounds[0] <= hi[0] and g.bounds[2] >= lo[0] and g.bounds[1] <= hi[1] and g.bounds[3] >= lo[1]
                    for g in (lines[k] for k in found))
+        boxes_checked += len(found)
+    assert boxes_checked > 100  # (the box test above ran on something)
 
 
 def test_along_a_path_on_a_cell_border():
@@ -97,6 +100,7 @@ def test_closest_measures_filed_segments_itself_and_asks_once_for_the_others():
         coords = np.asarray(line.coords)
         # even keys are filed with their segment, odd ones by their box only
         index.insert(key, line.bounds, coords.ravel() if key % 2 == 0 else None)
+    asked_in_all = 0
     for point in np.vstack([rng.uniform(-18, 18, (200, 2)), [[1e3, -1e3]]]):
         p = shapely.Point(point)
         asked = []
@@ -110,6 +114,8 @@ def test_closest_measures_filed_segments_itself_and_asks_once_for_the_others():
         assert [k for _, k in found] == [k for _, k in brute]
         np.testing.assert_allclose([d for d, _ in found], [d for d, _ in brute], rtol=1e-12, atol=1e-12)
         assert all(k % 2 == 1 for k in asked) and len(asked) == len(set(asked))
+        asked_in_all += len(asked)
+    assert asked_in_all > 100  # (the others were asked for: the test above ran on something)
 
 
 def test_the_grid_grows_and_empties():
@@ -127,7 +133,8 @@ def test_the_grid_grows_and_empties():
     for key in range(0, 3000, 2):
         index.remove(key)
     assert len(index) == 1500
-    assert all(k % 2 for _, k in index.closest(np.zeros(2), 3, lambda k: 0.0))
+    closest = index.closest(np.zeros(2), 3, lambda k: 0.0)
+    assert len(closest) == 3 and all(k % 2 for _, k in closest)
     for key in range(1, 3000, 2):
         index.remove(key)
     assert len(index) == 0 and index.closest(np.zeros(2), 3, lambda k: 0.0) == []

@@ -103,7 +103,8 @@ def test_a_planned_path_on_an_identified_map_stays_in_the_true_free_space():
     path = planner.plan((1.0, 1.0), (8.5, 5.5))
     assert path is not None
     assert free.buffer(1e-6).contains(path.geometry)
-    assert json.dumps(path.points.tolist())  # (plain numbers)
+    vertices = json.loads(json.dumps(path.points.tolist()))  # (plain numbers: they go through JSON unchanged)
+    assert len(vertices) >= 2 and np.array_equal(np.array(vertices), path.points)
 
 
 def _box_map(tmp_path):

@@ -170,9 +170,28 @@ class ConstraintIdentifier:
     schedule_ : str or None
         After :meth:`finish`: the schedule whose model was kept, ``"every K"``
         or ``"end"`` (None without refinement).
+
+    Examples
+    --------
+    Points along a wall 2 m long, 5 cm apart, make one line; Eq. (4) of it is
+    its Eq. (3), beta length / n_j (no distance), plus alpha:
+
+    >>> import numpy as np
+    >>> wall = np.column_stack([np.linspace(0.0, 2.0, 41), np.zeros(41)])
+    >>> identifier = ConstraintIdentifier(alpha=0.01, eps=0.01, primitives="lines").fit(wall)
+    >>> [(p.kind, p.n_points) for p in identifier.primitives_]
+    [('line', 41)]
+    >>> bool(np.isclose(identifier.f_err_, 0.1 * 2.0 / 41 + 0.01))
+    True
+
+    The parameters are given by name, as scikit-learn's estimators take them:
+
+    >>> ConstraintIdentifier(0.01)
+    Traceback (most recent call last):
+    TypeError: ConstraintIdentifier.__init__() takes 1 positional argument but 2 were given
     """
 
-    def __init__(self, alpha=DEFAULTS["alpha"], beta=DEFAULTS["beta"], eps=DEFAULTS["eps"],
+    def __init__(self, *, alpha=DEFAULTS["alpha"], beta=DEFAULTS["beta"], eps=DEFAULTS["eps"],
                  primitives="lines+arcs+cubics", operations="E", record=False, tie_tolerance=1e-9,
                  forced_split=True, period=None,
                  scoring="auto", neighbours="auto", refine=False, seen_free=None, max_gap=None):

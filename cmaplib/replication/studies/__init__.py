@@ -11,8 +11,8 @@ page says of it, the docs page it carries and the docs tables it generates.
 the summary, the report, the docs tables and ``make reproduce`` iterate over
 it, so that adding a study is its module and its notebook.
 
->>> [study.name for study in STUDIES][:3]
-['false_joining', 'environments', 'maps']
+>>> [study.name for study in STUDIES][:4]
+['range_sensor', 'false_joining', 'environments', 'maps']
 """
 
 from __future__ import annotations
