@@ -36,6 +36,7 @@ from .pass_through import PathIndex, path_ends
 from .periodic import as_period
 from .primitives import PRIMITIVE_TYPES, primitive_set
 from .refine import refine
+from .refusals import check_refusals, refused
 from .scoring import SCORERS, CompiledScorer
 
 __all__ = ["PROGRESS_EVERY", "ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
@@ -438,8 +439,8 @@ class ConstraintIdentifier:
                         if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
         self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
         self._refine_every, self._refines = _refine_every(self.refine, self._period)
-        _check_refusals(self.seen_free, self.max_gap, self._dimension, self._period, self._refines,
-                        self._operations)
+        check_refusals(self.seen_free, self.max_gap, self._dimension, self._period, self._refines,
+                       self._operations)
         self._greedy = None  # the greedy run beside a periodic refinement (keep_greedy)
         self.schedule_ = None
         self._refined_at = None  # the model state's changes at the last refinement
@@ -458,7 +459,7 @@ class ConstraintIdentifier:
         may be the next) and they are tried in the order of the choice
         (score, then the operation's place, as :func:`_first_least` breaks
         ties); an add (one point, touching nothing) is never refused, so one
-        is always found (``_check_refusals`` asks for one). Returns ``(candidates,
+        is always found (:func:`.refusals.check_refusals` asks for one). Returns ``(candidates,
         scores, best, change, refused)``, ``refused`` the names of the operations
         passed over.
         """
@@ -477,22 +478,8 @@ class ConstraintIdentifier:
         raise InputError("parameters", "operations", self.operations, "every candidate was refused (no add)")
 
     def _refused(self, change, point) -> bool:
-        """Whether ``seen_free`` or ``max_gap`` refuses ``change`` (the constructor's rules)."""
-        if self.seen_free is not None and any(self.seen_free.contradicts(p) for p in change.added if p.n_points >= 2):
-            return True
-        if self.max_gap is None or not change.removed:
-            return False
-        parts = [self._state.primitives[i] for i in change.removed]
-        # the point and the parts, linked where nearer than max_gap (single linkage), grown from the point
-        reached = {k for k, p in enumerate(parts) if float(p.distance(point[None])[0]) <= self.max_gap}
-        frontier = list(reached)
-        while frontier:
-            k = frontier.pop()
-            for j in range(len(parts)):
-                if j not in reached and shapely.distance(parts[k].geometry, parts[j].geometry) <= self.max_gap:
-                    reached.add(j)
-                    frontier.append(j)
-        return len(reached) < len(parts)
+        """Whether ``seen_free`` or ``max_gap`` refuses ``change`` (:func:`.refusals.refused`)."""
+        return refused(change, point, self._state.primitives, self.seen_free, self.max_gap)
 
     def _closest(self, point: np.ndarray) -> list[int]:
         """Indices of the closest primitives (up to the third), by (distance, index)."""
@@ -588,24 +575,6 @@ def _first_least(scores, tolerance: float) -> int:
     """Index of the first score within ``tolerance`` of the least (Eq. 7 with ties)."""
     bound = min(scores) + tolerance
     return next(i for i, score in enumerate(scores) if score <= bound)
-
-
-def _check_refusals(seen_free, max_gap, dimension: int, period, refines: bool, operations) -> None:
-    """``seen_free`` and ``max_gap``: 2-D without a periodic axis, max_gap > 0 [m], an add among the operations
-    (the candidate never refused) and no refinement (which does not consult them)."""
-    if max_gap is not None:
-        check("parameters", "max_gap", max_gap)
-    if seen_free is not None and not callable(getattr(seen_free, "contradicts", None)):
-        raise InputError("parameters", "seen_free", type(seen_free).__name__, "must be None or a SeenFree")
-    for name, value in (("seen_free", seen_free), ("max_gap", max_gap)):
-        if value is None:
-            continue
-        if dimension != 2 or period is not None:
-            raise InputError("parameters", name, value, "applies to 2-D primitives without a periodic axis only")
-        if refines:
-            raise InputError("parameters", name, value, "not with refine: the refinement does not consult it")
-        if not any(operation.action == "add" for operation in operations):
-            raise InputError("parameters", name, value, "needs an add among the operations (never refused)")
 
 
 def _check_parameters(alpha, beta, eps) -> None:
