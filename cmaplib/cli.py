@@ -11,9 +11,11 @@
     cmap plan MAP.geojson --from X Y --to X Y [--clearance C] [--gap D] [--no-discs] [--out PATH.geojson]
               [--plot FILE]
 
-``--refine`` (beyond the paper) refines the model at the end, keeping Eq. (4)
-(:mod:`cmaplib.method.refine`); ``--refine K`` every K points too, keeping the
-lower f_err of the two schedules: never worse than the greedy.
+``--refine K`` (beyond the paper) refines the model every K points and at the
+end, keeping Eq. (4) (:mod:`cmaplib.method.refine`) and the lower f_err of that
+schedule and the greedy refined once: never worse than the greedy. The flag
+alone is the studies' schedule, K = ``REFINE_EVERY`` (500); ``--refine end``
+refines once, at the end only.
 ``--dof 3`` drives the 0.4 m x 0.2 m car-like robot of Section 5 and
 identifies planar polygons in (x, y, theta / 2) (defaults: ``polygons``,
 operation set ``table2``). ``--replay`` identifies the whole recorded stream
@@ -81,7 +83,7 @@ def _positive_int(text):
 
 
 def _schedule(text):
-    """``--refine``'s value: K points, or "end" (the flag alone)."""
+    """``--refine``'s value: K points, or "end" (once, at the end only)."""
     return text if text == "end" else _positive_int(text)
 
 
@@ -128,9 +130,10 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--alpha", type=float, default=DEFAULTS["alpha"])
     ident.add_argument("--beta", type=float, default=DEFAULTS["beta"])
     ident.add_argument("--eps", type=float, default=DEFAULTS["eps"])
-    ident.add_argument("--refine", type=_schedule, nargs="?", const="end", default=0, metavar="K",
-                       help="beyond the paper: refine at the end; with K, every K points too (the studies use "
-                            f"{REFINE_EVERY}), keeping the lower f_err of the two schedules")
+    ident.add_argument("--refine", type=_schedule, nargs="?", const=REFINE_EVERY, default=0, metavar="K|end",
+                       help="beyond the paper: refine every K points and at the end, keeping the lower f_err of "
+                            f"that and of the greedy refined once (the flag alone: the studies' K = {REFINE_EVERY}); "
+                            "'end': once, at the end only, faster and further from the optimum")
     ident.add_argument("--json", action="store_true", help="print one JSON object")
     ident.add_argument("--quiet", action="store_true", help="no progress bar on a terminal")
     ident.add_argument("--map-out", default=None, metavar="MAP.geojson", help="save the identified map")

@@ -7,6 +7,7 @@ import sys
 import pytest
 
 from cmaplib.cli import TIMING_KEYS, main
+from cmaplib.method.identify import REFINE_EVERY
 
 REQUIRED_KEYS = {
     "environment", "points", "seed", "controller", "primitive_set", "operation_set", "alpha", "beta", "eps",
@@ -133,8 +134,12 @@ def test_identify_refine_lowers_f_err_and_says_so(capsys):
     assert refined["truth_f_err"] == greedy["truth_f_err"]  # the same points
     _, identifier, _ = run_identification(RunSettings("fig1_office", points=600, contact_model="exact", refine=200))
     assert refined["f_err"] == identifier.model_.f_err
-    alone = _identify(capsys, "--points", "100", "--refine")  # --refine alone: once, at the end
-    assert (alone["refine"], alone["schedule"]) == (100, "end")
+    end = _identify(capsys, "--points", "100", "--refine", "end")  # once, at the end
+    assert (end["refine"], end["schedule"]) == (100, "end")
+    alone = _identify(capsys, "--contact-model", "exact", "--points", "600", "--refine")  # the studies' schedule
+    every = _identify(capsys, "--contact-model", "exact", "--points", "600", "--refine", str(REFINE_EVERY))
+    assert alone["refine"] == REFINE_EVERY and alone["f_err"] == every["f_err"] and alone["schedule"] == \
+        every["schedule"]
 
 
 def test_the_boundary_loss_reaches_the_explorer_and_its_rows(capsys):
