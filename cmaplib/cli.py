@@ -56,7 +56,7 @@ from .formats.stream import read_stream
 from .method.identify import REFINE_EVERY
 from .method.operations import OPERATION_SETS
 from .method.primitives import PRIMITIVE_SETS
-from .paper import DEFAULTS
+from .paper import DEFAULTS, DIMENSION_DEFAULTS
 from .replication.experiment import RunSettings, measure_map, replayed, run_identification, simulate_to
 from .sim import load_world, robot_space
 from .sim.controllers import CONTACT_MODELS, CONTROLLERS
@@ -183,9 +183,9 @@ def _settings(args) -> RunSettings:
                   boundary_loss=args.boundary_loss)
     if args.points is not None:
         fields["points"] = args.points
-    three = args.dof == 3
-    fields.update(primitives=getattr(args, "primitives", None) or ("polygons" if three else "lines+arcs+cubics"),
-                  operations=getattr(args, "operations", None) or ("table2" if three else "E"))
+    defaults = DIMENSION_DEFAULTS[args.dof]
+    fields.update(primitives=getattr(args, "primitives", None) or defaults["primitives"],
+                  operations=getattr(args, "operations", None) or defaults["operations"])
     if args.command == "identify":
         fields.update(alpha=args.alpha, beta=args.beta, eps=args.eps, replay=args.replay, periodic=args.periodic,
                       refine=args.points if args.refine == "end" else args.refine)  # (K >= points: the end)

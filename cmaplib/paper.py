@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["PAPER", "PAPER_MAPS", "DEFAULTS", "paper_map"]
+__all__ = ["PAPER", "PAPER_MAPS", "DEFAULTS", "DIMENSION_DEFAULTS", "paper_map"]
 
 #: The paper's numbers by key. Values are as printed; "max" means "less than".
 PAPER = {
@@ -66,6 +66,12 @@ PAPER = {
 #: (``ConstraintIdentifier``), of a run (``RunSettings``) and of the command line.
 DEFAULTS = {"alpha": PAPER["alpha"]["value"], "beta": PAPER["beta"]["value"], "eps": PAPER["eps"]["value"],
             "robot_radius": PAPER["robot_diameter"]["value"] / 2.0, "step": PAPER["step"]["value"]}
+
+#: The primitive set and the operation set by degrees of freedom, side by side: the circular robot's (x, y) of
+#: Section 4 (lines, arcs and cubics, Table 1's set E) and the car's (x, y, theta / 2) of Section 5 (planar
+#: polygons, Table 2). The identifier, the runs, the command line and the interactive step read them here.
+DIMENSION_DEFAULTS = {2: {"primitives": "lines+arcs+cubics", "operations": "E"},
+                      3: {"primitives": "polygons", "operations": "table2"}}
 
 #: The worlds of the paper's two maps (Figs. 3 and 4) and the prefix of their keys in ``PAPER``.
 PAPER_MAPS = {"aaai1994": "aaai", "nmah": "nmah"}

@@ -26,7 +26,7 @@ import numpy as np
 import shapely
 
 from ..errors import InputError
-from ..paper import DEFAULTS
+from ..paper import DEFAULTS, DIMENSION_DEFAULTS
 from ..parameters import check
 from . import pass_through
 from .model import ConstraintModel, ModelState
@@ -193,7 +193,8 @@ class ConstraintIdentifier:
     """
 
     def __init__(self, *, alpha=DEFAULTS["alpha"], beta=DEFAULTS["beta"], eps=DEFAULTS["eps"],
-                 primitives="lines+arcs+cubics", operations="E", record=False, tie_tolerance=1e-9,
+                 primitives=DIMENSION_DEFAULTS[2]["primitives"], operations=DIMENSION_DEFAULTS[2]["operations"],
+                 record=False, tie_tolerance=1e-9,
                  forced_split=True, period=None,
                  scoring="auto", neighbours="auto", refine=False, seen_free=None, max_gap=None):
         self.alpha = alpha

@@ -17,7 +17,7 @@ from ..evaluation.quality3d import quality_report_3d
 from ..formats.stream import Stream, StreamWriter, read_stream
 from ..method.identify import PROGRESS_EVERY, ConstraintIdentifier
 from ..method.primitives import PRIMITIVE_TYPES, primitive_set, primitive_sets_of_dimension
-from ..paper import DEFAULTS
+from ..paper import DEFAULTS, DIMENSION_DEFAULTS
 from ..parameters import check
 from ..sim import CarSpace, ConfigurationSpace, controller_class, load_world, make_controller, robot_space
 from ..sim.car import THETA_SCALE
@@ -66,8 +66,8 @@ class RunSettings:
     contact_model: str = "stepping"
     robot_radius: float = DEFAULTS["robot_radius"]
     step: float = DEFAULTS["step"]
-    primitives: str = "lines+arcs+cubics"
-    operations: str = "E"
+    primitives: str = DIMENSION_DEFAULTS[2]["primitives"]
+    operations: str = DIMENSION_DEFAULTS[2]["operations"]
     alpha: float = DEFAULTS["alpha"]
     beta: float = DEFAULTS["beta"]
     eps: float = DEFAULTS["eps"]

@@ -17,6 +17,7 @@ import pandas as pd
 from ..method.identify import ConstraintIdentifier
 from ..method.operations import OPERATION_SETS
 from ..method.primitives import primitive_sets_of_dimension
+from ..paper import DIMENSION_DEFAULTS
 from ..sim import CONTACT_MODELS, CONTROLLERS
 from .experiment import RunSettings, simulate
 from .plotting import step_figure
@@ -86,8 +87,9 @@ def controls(recorded: Recorded, step: int):
 
     def identify(environment, primitives, operations, **kwargs):
         dof = 3 if primitives in primitive_sets_of_dimension(3) else 2  # (the car's: its world and Table 2)
+        operations = DIMENSION_DEFAULTS[3]["operations"] if dof == 3 else operations
         state["recorded"] = identify_recorded(CAR_WORLD if dof == 3 else environment, primitives=primitives,
-                                              operations="table2" if dof == 3 else operations, dof=dof, **kwargs)
+                                              operations=operations, dof=dof, **kwargs)
 
     def show(step):
         shown = state["recorded"]
