@@ -13,8 +13,9 @@ WITH_EXAMPLES = sorted(
     for path in PACKAGE.rglob("*.py") if ">>> " in path.read_text())
 
 
-def test_the_identifier_and_the_seen_free_cells_have_examples():
-    assert {"cmaplib.method.identify", "cmaplib.formats.occupancy"} <= set(WITH_EXAMPLES)
+def test_the_public_names_have_examples():
+    assert {"cmaplib.method.identify", "cmaplib.formats.occupancy", "cmaplib.formats.geojson", "cmaplib.planning",
+            "cmaplib.replication.experiment"} <= set(WITH_EXAMPLES)  # (the identifier, a map file, planning, a run)
 
 
 @pytest.mark.parametrize("name", WITH_EXAMPLES)

@@ -97,6 +97,20 @@ def write_map(model: ConstraintModel, path, *, eps=None, robot_radius=None, worl
 
     ``eps`` also sets the drawing tolerance (``eps / 10``; 1e-4 m when not
     given). ``with_points`` stores each primitive's points and directions.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from cmaplib import ConstraintIdentifier
+    >>> wall = np.column_stack([np.linspace(0.0, 2.0, 41), np.zeros(41)])
+    >>> model = ConstraintIdentifier(alpha=0.01, eps=0.01, primitives="lines").fit(wall).model_
+    >>> path = write_map(model, tempfile.mkdtemp() + "/wall.geojson", eps=0.01)
+    >>> saved = read_map(path)
+    >>> saved.eps, [p.kind for p in saved.model.primitives], saved.model.f_err == model.f_err
+    (0.01, ['line'], True)
+    >>> np.asarray(saved.model.primitives[0].geometry.coords).tolist()
+    [[0.0, 0.0], [2.0, 0.0]]
     """
     document = map_document(model, eps=eps, robot_radius=robot_radius, world=world, period=period,
                             points_seen=points_seen, with_points=with_points, min_obstacle_area=min_obstacle_area)

@@ -40,5 +40,18 @@ def planner_for(map_or_model, clearance: float | None = None, gap: float = 0.0,
 
 def plan(map_or_model, start, goal, clearance: float | None = None, gap: float = 0.0,
          robot_radius: float | None = None, implied: bool = True) -> PlannedPath | None:
-    """The shortest path from ``start`` to ``goal`` that keeps ``clearance`` off every primitive; None if none."""
+    """The shortest path from ``start`` to ``goal`` that keeps ``clearance`` off every primitive; None if none.
+
+    Examples
+    --------
+    Across a wall from (0, 0) to (2, 0), keeping 0.1 m off it: round its end at x = 2.
+
+    >>> import numpy as np
+    >>> from cmaplib import ConstraintIdentifier
+    >>> wall = np.column_stack([np.linspace(0.0, 2.0, 41), np.zeros(41)])
+    >>> model = ConstraintIdentifier(alpha=0.01, eps=0.01, primitives="lines").fit(wall).model_
+    >>> path = plan(model, (1.0, -0.5), (1.0, 0.5), clearance=0.1)
+    >>> bool(path.points[1:-1, 0].min() > 2.1), round(path.length, 2)
+    (True, 2.65)
+    """
     return planner_for(map_or_model, clearance, gap, robot_radius, implied).plan(start, goal)

@@ -234,6 +234,13 @@ def run_identification(settings: RunSettings, stream: Stream | None = None, spac
         (``cmaplib.evaluation.ground_truth.gap_report``; None in 3-D), forced splits, distance travelled and timings.
     identifier : ConstraintIdentifier
     stream : Stream
+
+    Examples
+    --------
+    >>> rows, identifier, stream = run_identification(
+    ...     RunSettings("fig1_office", points=200, seed=0, contact_model="exact", alpha=0.01))
+    >>> len(rows), rows[-1]["points"], rows[-1]["primitives"], round(rows[-1]["coverage_percent"], 1)
+    (1, 200, 27, 52.3)
     """
     if space is None:
         space = settings.space()
