@@ -10,6 +10,7 @@ from cmaplib.errors import InputError
 from cmaplib.method.model import ModelState
 from cmaplib.method.pass_through import PathIndex
 from cmaplib.method.refine import GAIN_TOLERANCE, _ends, _gains, _neighbours, moves
+from cmaplib.method.schedule import RefinementSchedule
 from cmaplib.replication.experiment import RunSettings, run_identification, simulate
 
 
@@ -104,8 +105,7 @@ def test_refinement_does_not_merge_across_a_path_the_robot_took():
     # without the path the refinement would join them again
     again = ConstraintIdentifier(alpha=0.5, primitives="lines", refine=1).fit(points)
     again.partial_fit([1.5, -1.0], direction=[0, -1], path=[[1.5, 1.0], [1.5, -1.0]])
-    again._paths = PathIndex()
-    again._settled.clear()
+    again.run_.schedule = RefinementSchedule(1)  # (a schedule that never saw the path)
     again.refine_model(whole=True)
     assert again.model_.distance([[1.5, 0.0]])[0] < 0.01
 

@@ -32,11 +32,11 @@ from . import pass_through
 from .model import ConstraintModel, ModelState
 from .neighbours import NEIGHBOURS
 from .operations import Change, expand, split_at_parameter
-from .pass_through import PathIndex, path_ends
+from .pass_through import path_ends
 from .periodic import as_period
 from .primitives import PRIMITIVE_TYPES, primitive_set
-from .refine import refine
 from .refusals import check_refusals, refused
+from .schedule import RefinementSchedule, Run
 from .scoring import SCORERS, CompiledScorer
 
 __all__ = ["PROGRESS_EVERY", "ConstraintIdentifier", "reference_identifier", "StepRecord", "REFINE_EVERY"]
@@ -47,10 +47,6 @@ PROGRESS_EVERY = 250
 #: The constructor's parameters, in its order (``ConstraintIdentifier.get_params``).
 _PARAMETERS = ("alpha", "beta", "eps", "primitives", "operations", "record", "tie_tolerance", "forced_split",
                "period", "scoring", "neighbours", "refine", "seen_free", "max_gap")
-#: What an identifier holds of the stream it integrated (set by ``_reset``, changed by each point): what
-#: ``finish`` takes from the greedy run beside a periodic refinement when it keeps that one's model.
-_STREAM_STATE = ("_scorer", "_state", "_paths", "_settled", "_refined_at", "n_points_", "n_forced_splits_",
-                 "n_refined_")
 
 #: Points between two refinements of the studies' periodic schedule (``refine=REFINE_EVERY``,
 #: :mod:`cmaplib.method.refine`).
@@ -192,6 +188,9 @@ class ConstraintIdentifier:
     TypeError: ConstraintIdentifier.__init__() takes 1 positional argument but 2 were given
     """
 
+    #: What the identifier holds of the stream (:class:`~cmaplib.method.schedule.Run`), set by ``_reset`` only.
+    _run = None
+
     def __init__(self, *, alpha=DEFAULTS["alpha"], beta=DEFAULTS["beta"], eps=DEFAULTS["eps"],
                  primitives=DIMENSION_DEFAULTS[2]["primitives"], operations=DIMENSION_DEFAULTS[2]["operations"],
                  record=False, tie_tolerance=1e-9,
@@ -232,7 +231,7 @@ class ConstraintIdentifier:
         """
         self._reset()
         points = np.asarray(points, dtype=float).reshape(-1, self._dimension)
-        if self._refine_every < len(points):  # (a schedule that never fires before the end is the end's)
+        if self._run.schedule.every < len(points):  # (a schedule that never fires before the end is the end's)
             self.keep_greedy()
         for i, point in enumerate(points):
             self.partial_fit(
@@ -251,14 +250,13 @@ class ConstraintIdentifier:
         :meth:`partial_fit` takes from here; call it before the first point.
         Nothing to do without a periodic schedule.
         """
-        if not hasattr(self, "_state"):
-            self._reset()
-        if self._refine_every and self._greedy is None:
-            if self.n_points_:
+        run = self._started()
+        if run.schedule.every and run.greedy is None:
+            if run.n_points:
                 raise InputError("parameters", "refine", self.refine,
                                  "keep_greedy must be called before the first point of a batch")
-            self._greedy = ConstraintIdentifier(**{**self.get_params(), "refine": "end", "record": False})
-            self._greedy._reset()
+            run.greedy = ConstraintIdentifier(**{**self.get_params(), "refine": "end", "record": False})
+            run.greedy._reset()
         return self
 
     def finish(self):
@@ -271,16 +269,14 @@ class ConstraintIdentifier:
         f_err, so the model kept is never worse than the greedy's.
         ``schedule_`` names the one kept. Without refinement nothing changes.
         """
-        if not hasattr(self, "_state"):
-            self._reset()
-        if not self._refines:
+        run = self._started()
+        if not run.schedule.active:
             return self
         self.refine_model(whole=True)
-        greedy, self._greedy = self._greedy, None
-        self.schedule_ = f"every {self._refine_every}" if self._refine_every else "end"
+        greedy, run.greedy = run.greedy, None
+        self.schedule_ = run.schedule.name
         if greedy is not None and greedy.finish().f_err_ < self.f_err_:
-            for name in _STREAM_STATE:  # (its model and what it knows of the stream; this run's settings, record)
-                setattr(self, name, getattr(greedy, name))
+            self._run = greedy.run_  # (its model and what it knows of the stream; this run's settings, record)
             self.schedule_ = greedy.schedule_
         return self
 
@@ -301,8 +297,7 @@ class ConstraintIdentifier:
             Path travelled since the previous constrained point; every
             primitive it passes through is split first (forced split, 4.2.4).
         """
-        if not hasattr(self, "_state"):
-            self._reset()
+        run = self._started()
         d = self._dimension
         point = np.array(point, dtype=float)  # a copy: the model keeps it
         if point.size != d or not all(map(math.isfinite, point.ravel().tolist())):
@@ -313,10 +308,10 @@ class ConstraintIdentifier:
             direction[~np.isfinite(direction)] = 0.0
         use_path = path is not None and self.forced_split and d == 2
         forced = self._forced_splits(path) if use_path else 0
-        if use_path and self._refines:
-            self._paths.add(path)
-        if self._greedy is not None:
-            self._greedy.partial_fit(point, direction, path)
+        if use_path:
+            run.schedule.record(path)
+        if run.greedy is not None:
+            run.greedy.partial_fit(point, direction, path)
         neighbours = self._closest(point)
         every = self.record == "candidates"
         candidates, scores = self._scorer.candidates(self._state, neighbours, point, direction, every)
@@ -329,8 +324,8 @@ class ConstraintIdentifier:
             candidates, scores, best, change, refused = self._not_refused(candidates, scores, best, change,
                                                                           neighbours, point, direction)
         self._state.apply(change)
-        self.n_points_ += 1
-        if self._refine_every and self.n_points_ % self._refine_every == 0:
+        run.n_points += 1
+        if run.schedule.due(run.n_points):
             self.refine_model()
         if self.record:
             self.history_.append(StepRecord(
@@ -349,6 +344,34 @@ class ConstraintIdentifier:
         return self
 
     # -- what the model is ----------------------------------------------------
+
+    @property
+    def run_(self) -> Run:
+        """What the identifier holds of the stream (:class:`~cmaplib.method.schedule.Run`): state, schedule, counts."""
+        return self._started()
+
+    @property
+    def n_points_(self) -> int:
+        """Points integrated so far (or the model's when continued, :meth:`start_from`)."""
+        return self._started().n_points
+
+    @property
+    def n_forced_splits_(self) -> int:
+        """Forced splits applied so far (4.2.4)."""
+        return self._started().n_forced_splits
+
+    @property
+    def n_refined_(self) -> int:
+        """Changes the refinement applied (beyond the paper)."""
+        return self._started().schedule.applied
+
+    @property
+    def _state(self):
+        return self._started().state
+
+    @property
+    def _scorer(self):
+        return self._started().scorer
 
     @property
     def primitives_(self) -> list:
@@ -377,7 +400,7 @@ class ConstraintIdentifier:
         so it is refused.
         """
         self._reset()
-        if self._refines:
+        if self._run.schedule.active:
             raise InputError("parameters", "refine", self.refine,
                              "a model cannot be continued with refinement (the paths before it are not kept)")
         for index, primitive in enumerate(model.primitives):
@@ -389,7 +412,7 @@ class ConstraintIdentifier:
                                  "the map was saved without its points: it can be evaluated, not continued "
                                  "(save it with --with-points)")
             self._state.apply(Change((), (primitive,)))
-        self.n_points_ = model.n if n_points is None else int(n_points)
+        self._run.n_points = model.n if n_points is None else int(n_points)
         return self
 
     def refine_model(self, whole: bool = False) -> int:
@@ -397,15 +420,9 @@ class ConstraintIdentifier:
 
         The whole model the first time, or with ``whole``. Returns the number of changes applied.
         """
-        if not hasattr(self, "_state"):
-            self._reset()
-        state, since = self._state, self._refined_at
-        keys = None if since is None or whole else sorted(k for k, stamp in state.stamp.items() if stamp > since)
-        applied = refine(state, self._kinds, self.alpha, self.beta, keys, self._paths, self.eps, self._settled,
-                         compiled=self.scoring_ == "compiled")
-        self._refined_at = state.changes
-        self.n_refined_ += applied
-        return applied
+        run = self._started()
+        return run.schedule.refine(run.state, self._kinds, self.alpha, self.beta, self.eps,
+                                   self.scoring_ == "compiled", whole)
 
     def primitive_of(self, point) -> int | None:
         """Index in ``primitives_`` of the primitive holding ``point`` (one of its points), or None.
@@ -436,21 +453,21 @@ class ConstraintIdentifier:
         self.scoring_ = _part("scoring", self.scoring, SCORERS, "compiled", True)
         self.neighbours_ = _part("neighbours", self.neighbours, NEIGHBOURS, "grid" if planar else "scan", planar)
         scorer = SCORERS[self.scoring_]
-        self._scorer = (scorer(self._operations, self.alpha, self.beta, self._period, self.tie_tolerance)
-                        if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
-        self._state = ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period))
-        self._refine_every, self._refines = _refine_every(self.refine, self._period)
-        check_refusals(self.seen_free, self.max_gap, self._dimension, self._period, self._refines,
+        scorer = (scorer(self._operations, self.alpha, self.beta, self._period, self.tie_tolerance)
+                  if scorer is CompiledScorer else scorer(self._operations, self.alpha, self.beta, self._period))
+        schedule = RefinementSchedule(self.refine, self._period)
+        check_refusals(self.seen_free, self.max_gap, self._dimension, self._period, schedule.active,
                        self._operations)
-        self._greedy = None  # the greedy run beside a periodic refinement (keep_greedy)
+        self._run = Run(scorer, ModelState(self.beta, NEIGHBOURS[self.neighbours_](self._dimension, self._period)),
+                        schedule)
         self.schedule_ = None
-        self._refined_at = None  # the model state's changes at the last refinement
-        self._paths = PathIndex()  # the robot's paths, which the refinement must not merge across (4.2.4)
-        self._settled = {}  # what the refinement need not try again (cmaplib.method.refine.refine)
-        self.n_points_ = 0
-        self.n_forced_splits_ = 0
-        self.n_refined_ = 0
         self.history_ = []
+
+    def _started(self) -> Run:
+        """The run of the stream, begun (:meth:`_reset`) by the first call that needs one."""
+        if self._run is None:
+            self._reset()
+        return self._run
 
     def _not_refused(self, candidates, scores, best, change, neighbours, point, direction):
         """The least-f_err candidate that neither option refuses (``seen_free``, ``max_gap``).
@@ -529,7 +546,7 @@ class ConstraintIdentifier:
             ]
             self._state.apply(changes[_first_least(self._scorer.scores(self._state, changes), self.tie_tolerance)])
             count += 1
-        self.n_forced_splits_ += count
+        self._run.n_forced_splits += count
         return count
 
 
@@ -544,22 +561,6 @@ def reference_identifier(**parameters) -> ConstraintIdentifier:
     ``parameters`` are the :class:`ConstraintIdentifier`'s others.
     """
     return ConstraintIdentifier(**parameters, scoring="literal", neighbours="brute")
-
-
-def _refine_every(value, period) -> tuple[int, bool]:
-    """Points between refinements (0: none before the end) and whether to refine at all, for ``refine``."""
-    whole = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
-    if value is False or value is None or (whole and value == 0):
-        return 0, False
-    if value is True or (isinstance(value, str) and value == "end"):
-        every = 0
-    elif whole and value > 0:
-        every = int(value)
-    else:
-        raise InputError("parameters", "refine", value, 'must be False, True, "end" or a whole number of points >= 0')
-    if period is not None:
-        raise InputError("parameters", "refine", value, "does not support a periodic axis")
-    return every, True
 
 
 def _part(name: str, value, choices: dict, auto: str, fast: bool) -> str:
