@@ -437,17 +437,14 @@ def _check_plot_path(path: str) -> str:
 
 
 def _save_figure(fig, path: str) -> None:
-    """Write a figure into ``path`` (.png or .svg) atomically, without the date or the software's name."""
-    import io
-
+    """Write a figure into ``path`` (.png or .svg) atomically (:func:`~cmaplib.replication.outputs.figure_bytes`)."""
     import matplotlib.pyplot as plt
 
-    suffix = _check_plot_path(path)
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format=suffix[1:], dpi=110, bbox_inches="tight",
-                metadata={"Software": None} if suffix == ".png" else {"Date": None})
+    from .replication.outputs import figure_bytes
+
+    rendered = figure_bytes(fig, _check_plot_path(path))
     plt.close(fig)
-    atomic_write_text(path, buffer.getvalue())
+    atomic_write_text(path, rendered)
 
 
 def _draw_path(path: str, model, planned, title: str) -> None:

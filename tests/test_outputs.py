@@ -66,3 +66,22 @@ def test_a_size_in_kb_keeps_one_decimal_as_a_percentage_does():
     shown = reader_table(table, ["map_kB", "grid_kB"])
     assert shown["map_kB"].tolist() == ["111.2 ± 0.0", "8.0 ± 2.5"]  # (a spread of 0.0123 would want three)
     assert shown["grid_kB"].tolist() == ["272.0", "19.6"]
+
+
+def test_a_figure_renders_to_the_same_bytes_every_time_with_no_date_or_software():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import pytest
+
+    from cmaplib.replication.outputs import figure_bytes
+
+    figure, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    png, svg = figure_bytes(figure, ".png"), figure_bytes(figure, ".svg")
+    assert png == figure_bytes(figure, ".png") and png[:8] == b"\x89PNG\r\n\x1a\n" and b"Software" not in png
+    assert svg == figure_bytes(figure, ".svg") and b"<dc:date>" not in svg and b"<svg" in svg
+    with pytest.raises(ValueError, match="pdf"):
+        figure_bytes(figure, ".pdf")
+    plt.close(figure)

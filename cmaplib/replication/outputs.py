@@ -8,8 +8,8 @@ from pathlib import Path
 
 from ..atomic import atomic_write_text
 
-__all__ = ["save_table", "show_table", "reader_table", "save_figure", "tables_dir", "figures_dir", "in_notebook",
-           "for_readers", "reader_heading", "fixed", "READER_OPTIONS", "SIGNIFICANT_DIGITS"]
+__all__ = ["save_table", "show_table", "reader_table", "save_figure", "figure_bytes", "tables_dir", "figures_dir",
+           "in_notebook", "for_readers", "reader_heading", "fixed", "READER_OPTIONS", "SIGNIFICANT_DIGITS"]
 
 #: How a notebook shows its tables to a reader (pandas' display options; the CSV keeps every digit and column).
 READER_OPTIONS = {"display.precision": 3, "display.max_columns": 14, "display.max_rows": 40,
@@ -176,6 +176,22 @@ def show_table(table, name: str | None = None, columns=None) -> None:
                      f'{name}.csv</a></p>'))
 
 
+def figure_bytes(figure, suffix: str = ".png", dpi: int = 110) -> bytes:
+    """``figure`` rendered as a PNG or an SVG (``suffix``), the same bytes every time: no date, no software's name.
+
+    The one place a figure is rendered for a file: :func:`save_figure` (the notebooks) and ``cmap ... --plot``.
+    """
+    if suffix not in (".png", ".svg"):
+        raise ValueError(f"a figure is written as .png or .svg, not {suffix!r}")
+    import matplotlib
+
+    buffer = io.BytesIO()
+    with matplotlib.rc_context({"svg.hashsalt": "cmaplib"}):  # (an SVG's ids from a fixed salt, not at random)
+        figure.savefig(buffer, format=suffix[1:], dpi=dpi, bbox_inches="tight",
+                       metadata={"Software": None} if suffix == ".png" else {"Date": None})
+    return buffer.getvalue()
+
+
 def save_figure(figure, out_dir, name: str, dpi: int = 110, show: bool = True) -> None:
     """Write a matplotlib figure to ``out_dir/figures/name.png`` atomically; in a notebook, show that PNG.
 
@@ -187,14 +203,13 @@ def save_figure(figure, out_dir, name: str, dpi: int = 110, show: bool = True) -
     ``figures_dir(out_dir) / f"{name}.png"``), as for :func:`save_table`.
     """
     path = figures_dir(out_dir) / f"{name}.png"
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
-    atomic_write_text(path, buffer.getvalue())
+    rendered = figure_bytes(figure, ".png", dpi)
+    atomic_write_text(path, rendered)
     if show and in_notebook():
         import matplotlib.pyplot as plt
         from IPython.display import Image, display
 
-        display(Image(data=buffer.getvalue(), format="png"))
+        display(Image(data=rendered, format="png"))
         plt.close(figure)
 
 
