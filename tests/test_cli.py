@@ -6,7 +6,8 @@ import sys
 
 import pytest
 
-from cmaplib.cli import TIMING_KEYS, main
+from cmaplib.cli import main
+from cmaplib.commands.identify import TIMING_KEYS
 from cmaplib.method.identify import REFINE_EVERY
 
 REQUIRED_KEYS = {

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cmaplib.cli import main
-from cmaplib.cli_log import is_log
+from cmaplib.commands.log import is_log
 from cmaplib.formats.geojson import read_map
 from cmaplib.formats.stream import read_stream
 

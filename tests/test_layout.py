@@ -47,3 +47,16 @@ def test_every_test_file_has_a_row_in_the_tests_readme_with_its_oracle():
     files = {p.name for p in (ROOT / "tests").glob("test_*.py")}
     assert set(listed) == files, sorted(set(listed) ^ files)
     assert all(oracle.strip() for oracle in listed.values())
+
+
+def test_the_api_page_lists_modules_that_exist_in_the_parts_architecture_gives_them():
+    import importlib
+
+    from cmaplib.replication.report import API_PARTS
+
+    text = (ROOT / "ARCHITECTURE.md").read_text()
+    for part, modules in API_PARTS.items():
+        assert f"| **{part}** |" in text, part
+        for name in modules:
+            importlib.import_module(name)  # (a module renamed or removed fails here)
+            assert name.split(".")[1] == part or part == "foundation", (part, name)

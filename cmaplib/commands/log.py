@@ -22,14 +22,14 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from .errors import InputError
-from .formats.compact import compact_bytes
-from .formats.geojson import write_map
-from .formats.range_streams import DECIMATIONS
-from .formats.scans import log_kind, read_scans
-from .formats.stream import read_stream, write_stream
-from .parameters import check
-from .replication.real_logs import LASER, PAPER, LogSetting, identifier_for, identify_scans
+from ..errors import InputError
+from ..formats.compact import compact_bytes
+from ..formats.geojson import write_map
+from ..formats.range_streams import DECIMATIONS
+from ..formats.scans import log_kind, read_scans
+from ..formats.stream import read_stream, write_stream
+from ..parameters import check
+from ..replication.real_logs import LASER, PAPER, LogSetting, identifier_for, identify_scans
 
 __all__ = ["is_log", "is_recorded_stream", "identify_log", "add_log_options", "RECIPES"]
 
@@ -158,7 +158,7 @@ def identify_log(args, progress=None) -> dict:
               "max_gap": None if setting.max_gap_eps is None else setting.max_gap_eps * args.eps,
               "beam_paths": setting.beam_paths}
     if scans:  # (a log, not a replayed stream: the measures against its own scans, and its grid's bytes)
-        from .evaluation.log_measures import log_measures
+        from ..evaluation.log_measures import log_measures
 
         result.update(log_measures(model, scans, args.eps))
     return result
