@@ -32,6 +32,7 @@ __all__ = [
     "point_segment_distance",
     "segment_distance",
     "hull_vertices",
+    "monotone_chain",
     "extreme_candidates",
     "farthest_pair",
     "line_fit",
@@ -128,12 +129,25 @@ def hull_vertices(points):
         count += 1
     if count <= 2:
         return _corners(unique[:count], n)
-    chain = np.empty(2 * count, dtype=np.int64)
+    return _corners(monotone_chain(points, unique[:count]), n)
+
+
+@kernel
+def monotone_chain(points, order):
+    """The convex hull of ``points[order]`` (Andrew's monotone chain): indices into ``points``, counter-clockwise
+    from the first of ``order``, collinear points left out.
+
+    ``order`` sorts the points by x, then y (ties in any order); the one hull of the 2-D primitives'
+    extremes (:func:`hull_vertices`) and of the polygon's projections
+    (:func:`cmaplib.method.primitives.polygon_kernels.convex_hull_2d`).
+    """
+    count = order.shape[0]
+    chain = np.empty(2 * count + 1, dtype=np.int64)
     size = 0
     for sweep in range(2):  # lower hull left to right, then upper hull right to left
         floor = size
         for position in range(count):
-            index = unique[position] if sweep == 0 else unique[count - 1 - position]
+            index = order[position] if sweep == 0 else order[count - 1 - position]
             while size >= floor + 2:
                 o, a = chain[size - 2], chain[size - 1]
                 cross = ((points[a, 0] - points[o, 0]) * (points[index, 1] - points[o, 1])
@@ -144,7 +158,7 @@ def hull_vertices(points):
             chain[size] = index
             size += 1
         size -= 1  # the last point of each chain starts the other
-    return _corners(chain[:size], n)
+    return chain[:size]
 
 
 @kernel

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...compiled import kernel
-from .kernels import primitive_error
+from .kernels import monotone_chain, primitive_error
 
 __all__ = ["fit_polygon", "polygon_error", "polygon_parameter", "fit_plane",
            "plane_distances", "farthest_pair_3d", "convex_hull_2d", "polygon_distances", "segment_distances",
@@ -82,27 +82,11 @@ def farthest_pair_3d(points):
 
 @kernel
 def convex_hull_2d(flat):
-    """Indices of the convex hull of 2-D points, counter-clockwise from the lowest-leftmost, no collinear vertex."""
-    n = flat.shape[0]
+    """Indices of the convex hull of 2-D points, counter-clockwise from the lowest-leftmost, no collinear vertex
+    (:func:`~cmaplib.method.primitives.kernels.monotone_chain` of the points by x, then y)."""
     by_y = np.argsort(flat[:, 1], kind="mergesort")
     order = by_y[np.argsort(flat[by_y, 0], kind="mergesort")]  # by x, then y (a stable sort of a sort)
-    hull = np.empty(2 * n + 1, dtype=np.int64)
-    k = 0
-    for pass_ in range(2):
-        start = k
-        for m in range(n):
-            i = order[m] if pass_ == 0 else order[n - 1 - m]
-            while k >= start + 2:
-                o, a = hull[k - 2], hull[k - 1]
-                cross = ((flat[a, 0] - flat[o, 0]) * (flat[i, 1] - flat[o, 1])
-                         - (flat[a, 1] - flat[o, 1]) * (flat[i, 0] - flat[o, 0]))
-                if cross > 0.0:
-                    break
-                k -= 1
-            hull[k] = i
-            k += 1
-        k -= 1  # (each chain's last point is the other's first)
-    return hull[:k]
+    return monotone_chain(flat, order)
 
 
 @kernel
