@@ -283,12 +283,13 @@ def simulated_log(environment: str = "aaai1994", n_scans: int = 240, seed: int =
                             noise_std=noise_std, robot_radius=space.robot_radius)
 
 
-#: The study's goals for the recipe on every log: (goal, column, target, at least?).
+#: The study's goals for the recipe on every log: (goal, column, target, at least?). The rate (10,000 returns a
+#: second) is a timing, not a result: the table's endpoints per second and the benchmark give it, not this table,
+#: whose every number the same seed repeats.
 GOALS = (("inliers >= 98%", "inliers_percent", 98.0, True),
          ("support >= 95%", "support_percent", 95.0, True),
          ("false walls <= 1%", "false_walls_percent", 1.0, False),
-         ("bytes <= 1/5 of the grid's PNG", "compact_over_grid_png", 0.2, False),
-         (">= 10,000 endpoints/s", "endpoints_per_second", 10000.0, True))
+         ("bytes <= 1/5 of the grid's PNG", "compact_over_grid_png", 0.2, False))
 #: The planning goal: % of the paths found that the log's grid holds valid.
 PLANNING_GOAL = 99.0
 
