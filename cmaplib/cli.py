@@ -4,7 +4,7 @@
                       [--contact-model M] [--dof 2|3] --out FILE.csv
     cmap identify ENV [--points N] [--seed S] [--controller random|wall|explore] [--replay FILE.csv]
                       [--primitives SET] [--operations A-E|table2] [--alpha A] [--beta B] [--eps E]
-                      [--robot-radius R] [--contact-model M] [--dof 2|3] [--periodic] [--refine [K]] [--json]
+                      [--robot-radius R] [--contact-model M] [--dof 2|3] [--periodic] [--refine [K|end]] [--json]
                       [--map-out MAP.geojson [--with-points]] [--continue MAP.geojson] [--plot FILE.png|svg]
     cmap evaluate ENV MAP.geojson [--json] [--plot FILE.png|svg]
     cmap export MAP.geojson --map-server OUT.yaml --resolution R

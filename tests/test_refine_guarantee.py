@@ -12,6 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from cmaplib import ConstraintIdentifier, f_err
+from cmaplib.errors import InputError
 from cmaplib.replication.experiment import RunSettings, run_identification, simulate
 from cmaplib.sim.floorplan import generated_building
 from cmaplib.sim.halls import CLEARANCE, round_hall
@@ -79,6 +80,14 @@ def test_the_guard_keeps_the_end_schedule_where_the_periodic_one_ends_above_the_
     rows, identifier, _ = run_identification(RunSettings("round_hall", points=1000, seed=0, contact_model="exact",
                                                          refine=250))
     assert rows[-1]["schedule"] == "end" and rows[-1]["f_err"] == guarded.model_.f_err
+    # the greedy's model and stream kept, the identifier's own schedule goes on: every 250 points
+    assert guarded.run_.schedule.every == 250 and guarded.n_points_ == 1000
+    more = _stream(load_world("round_hall"), 1, 500, "exact")
+    for k in range(250):
+        guarded.partial_fit(more.points[k], more.directions[k], more.paths[k])
+    assert guarded.n_points_ == 1250 and guarded.run_.schedule.due(1250)  # (a refinement after this point)
+    with pytest.raises(InputError, match="before the first point"):
+        guarded.keep_greedy()
 
 
 def test_a_schedule_that_never_fires_before_the_end_is_the_end_schedule():

@@ -486,3 +486,13 @@ def test_a_car_wedged_again_soon_after_goes_back_farther_and_leaves_the_pocket()
     stream = car.run(12000)
     assert 0 < car.reversals < 50
     assert len(np.unique(stream.points, axis=0)) > 0.99 * len(stream)
+
+
+def test_a_car_s_map_evaluates_in_words_without_false_joins(tmp_path, capsys):
+    saved = tmp_path / "car.geojson"
+    assert main(["identify", "room3dof", "--dof", "3", "--points", "60", "--alpha", "0.01", "--quiet",
+                 "--map-out", str(saved), "--json"]) == 0
+    capsys.readouterr()
+    assert main(["evaluate", "room3dof", str(saved)]) == 0  # (the words: a 3-D report has no false joins)
+    said = capsys.readouterr().out
+    assert said.startswith(f"{saved} on room3dof: ") and "false joins" not in said and "compact" in said

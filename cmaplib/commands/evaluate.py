@@ -52,8 +52,8 @@ def run(args, done=None) -> int:
     if args.json:
         print(json.dumps(strict_json(result), allow_nan=False))
     else:
+        joins = f"{result['false_joins']} false joins; " if "false_joins" in result else ""  # (2-D only)
         print(f"{args.map} on {space.world.name}: {result['primitives']} primitives, coverage "
               f"{result['coverage_percent']:.1f}%, precision {result['precision_percent']:.1f}%, "
-              f"{result['false_joins']} false joins; {result['map_bytes_ours']} bytes ours, "
-              f"{result['map_bytes_compact']} compact")
+              f"{joins}{result['map_bytes_ours']} bytes ours, {result['map_bytes_compact']} compact")
     return 0

@@ -28,6 +28,7 @@ from ..formats.geojson import write_map
 from ..formats.range_streams import DECIMATIONS
 from ..formats.scans import log_kind, read_scans
 from ..formats.stream import read_stream, write_stream
+from ..paper import DIMENSION_DEFAULTS
 from ..parameters import check
 from ..replication.real_logs import LASER, PAPER, LogSetting, identifier_for, identify_scans
 
@@ -108,6 +109,7 @@ def identify_log(args, progress=None) -> dict:
     if args.max_gap is not None:
         check("arguments", "max_gap", args.max_gap, field="--max-gap")
     setting = _setting(args)
+    operations = args.operations or DIMENSION_DEFAULTS[2]["operations"]
     started = time.perf_counter()
     if is_recorded_stream(args.environment):  # (a log's stream, replayed: no scans to read, no cells to refuse)
         if setting.seen_free or setting.decimation != "none":
@@ -121,7 +123,7 @@ def identify_log(args, progress=None) -> dict:
         if len(stream) == 0:
             raise InputError(args.environment, "points", 0, "no constrained point to identify")
         identifier = identifier_for(setting, eps=args.eps, alpha=args.alpha, beta=args.beta,
-                                    operations=args.operations or "E")
+                                    operations=operations)
         identifier.fit(stream.points, directions=stream.directions,
                        paths=stream.paths if setting.beam_paths else None, progress=progress)
         read, seconds = 0.0, time.perf_counter() - started
@@ -130,7 +132,7 @@ def identify_log(args, progress=None) -> dict:
         read = time.perf_counter() - started
         try:
             identifier, stream, seconds = identify_scans(
-                scans, setting, eps=args.eps, alpha=args.alpha, beta=args.beta, operations=args.operations or "E",
+                scans, setting, eps=args.eps, alpha=args.alpha, beta=args.beta, operations=operations,
                 min_distance=args.min_distance, every=args.every, points=args.points,
                 progress=None if progress is None else (lambda done, total, _: progress(done, total)))
         except InputError as error:

@@ -276,7 +276,9 @@ class ConstraintIdentifier:
         greedy, run.greedy = run.greedy, None
         self.schedule_ = run.schedule.name
         if greedy is not None and greedy.finish().f_err_ < self.f_err_:
-            self._run = greedy.run_  # (its model and what it knows of the stream; this run's settings, record)
+            adopted = greedy.run_  # (its model and what it knows of the stream; this identifier's schedule, record)
+            adopted.schedule.every = run.schedule.every
+            self._run = adopted
             self.schedule_ = greedy.schedule_
         return self
 
