@@ -44,8 +44,8 @@ from scipy.spatial import cKDTree
 
 from ..formats.occupancy import occupancy_image, occupancy_logodds, scan_beams
 
-__all__ = ["inliers_percent", "support_percent", "false_walls_percent", "false_wall_crossings", "occupancy_grid",
-           "grid_png_bytes", "log_measures", "log_endpoints", "map_segments", "SEGMENT_LENGTH"]
+__all__ = ["inliers_percent", "support_percent", "false_walls_percent", "false_wall_crossings", "sampled_beams",
+           "occupancy_grid", "grid_png_bytes", "log_measures", "log_endpoints", "map_segments", "SEGMENT_LENGTH"]
 
 #: The longest piece [m] the map is cut into for the spatial index (any length gives the same measures).
 SEGMENT_LENGTH = 0.25
@@ -167,6 +167,20 @@ def support_percent(model, endpoints, eps: float) -> float:
     return 100.0 * float(weights[distance <= eps].sum() / weights.sum())
 
 
+def sampled_beams(scans, sample: int = 2000, seed: int = 0):
+    """A random sample of the log's beams with a return, in the log's order: ``(origins, directions, ranges)``.
+
+    ``sample`` beams drawn without replacement by ``np.random.default_rng(seed)`` (all of them when there are
+    fewer): the same seed, the same beams, for the false walls of a map and of the grid alike.
+    """
+    origins, directions, ranges = scan_beams(scans)
+    if len(ranges) == 0:
+        return origins, directions, ranges
+    chosen = np.sort(np.random.default_rng(seed).choice(len(ranges), size=min(int(sample), len(ranges)),
+                                                        replace=False))
+    return origins[chosen], directions[chosen], ranges[chosen]
+
+
 def false_wall_crossings(model, scans, eps: float, sample: int = 2000, seed: int = 0,
                          min_angle_deg: float = 10.0) -> dict:
     """The crossings :func:`false_walls_percent` counts: which sampled beams cross which pieces of the map.
@@ -178,15 +192,11 @@ def false_wall_crossings(model, scans, eps: float, sample: int = 2000, seed: int
         beams that cross, one row a crossing (a beam crossing k pieces has k rows), ``beams`` the index of
         each crossing's beam in the sample, and ``pieces`` (n, 4) the piece crossed (``map_segments``' rows).
     """
-    origins, directions, ranges = scan_beams(scans)
-    found = {"sampled": 0, "origins": np.empty((0, 2)), "directions": np.empty((0, 2)), "ranges": np.empty(0),
-             "beams": np.empty(0, dtype=int), "pieces": np.empty((0, 4))}
+    origins, directions, ranges = sampled_beams(scans, sample, seed)
+    found = {"sampled": len(ranges), "origins": np.empty((0, 2)), "directions": np.empty((0, 2)),
+             "ranges": np.empty(0), "beams": np.empty(0, dtype=int), "pieces": np.empty((0, 4))}
     if len(ranges) == 0:
         return found
-    rng = np.random.default_rng(seed)
-    chosen = np.sort(rng.choice(len(ranges), size=min(int(sample), len(ranges)), replace=False))
-    found["sampled"] = len(chosen)
-    origins, directions, ranges = origins[chosen], directions[chosen], ranges[chosen]
     segments = map_segments(model)
     reach = ranges - 2.0 * eps
     long_enough = np.flatnonzero(reach > 0.0)

@@ -21,9 +21,9 @@ import numpy as np
 
 from ..errors import InputError
 from ..evaluation.line_extraction import line_pile
-from ..evaluation.log_measures import false_wall_crossings, log_endpoints, log_measures
+from ..evaluation.log_measures import false_wall_crossings, log_endpoints, log_measures, sampled_beams
 from ..formats.compact import compact_bytes
-from ..formats.occupancy import OCCUPIED_THRESH, SeenFree, logit, occupancy_logodds, scan_beams
+from ..formats.occupancy import OCCUPIED_THRESH, SeenFree, logit, occupancy_logodds
 from ..formats.range_streams import scan_stream
 from ..formats.scans import read_scans
 from ..method.identify import PROGRESS_EVERY, ConstraintIdentifier  # noqa: F401 (PROGRESS_EVERY: the docs)
@@ -168,14 +168,12 @@ def grid_crossings_percent(scans, eps: float, resolution: float = 0.05, sample: 
     """
     logodds, (x0, y0) = occupancy_logodds(scans, resolution)
     occupied = logodds > logit(OCCUPIED_THRESH)
-    origins, directions, ranges = scan_beams(scans)
+    origins, directions, ranges = sampled_beams(scans, sample, seed)
     if len(ranges) == 0:
         return float("nan")
-    rng = np.random.default_rng(seed)
-    chosen = np.sort(rng.choice(len(ranges), size=min(int(sample), len(ranges)), replace=False))
     crossed = 0
     rows, cols = occupied.shape
-    for o, u, r in zip(origins[chosen], directions[chosen], ranges[chosen]):
+    for o, u, r in zip(origins, directions, ranges):
         reach = r - 2.0 * eps
         if reach <= 0:
             continue
@@ -183,7 +181,7 @@ def grid_crossings_percent(scans, eps: float, resolution: float = 0.05, sample: 
         cells = np.floor((o + t[:, None] * u - (x0, y0)) / resolution).astype(np.int64)
         cells = np.clip(cells, 0, [cols - 1, rows - 1])
         crossed += bool(occupied[cells[:, 1], cells[:, 0]].any())
-    return 100.0 * crossed / len(chosen)
+    return 100.0 * crossed / len(ranges)
 
 
 def false_wall_layers(model, scans, eps: float, within_eps: float = 4.0) -> dict:
