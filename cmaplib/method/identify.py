@@ -316,16 +316,16 @@ class ConstraintIdentifier:
             run.greedy.partial_fit(point, direction, path)
         neighbours = self._closest(point)
         every = self.record == "candidates"
-        candidates, scores = self._scorer.candidates(self._state, neighbours, point, direction, every)
+        candidates, scores = run.scorer.candidates(run.state, neighbours, point, direction, every)
         best = _first_least(scores, self.tie_tolerance)
-        offset = self._scorer.offset(self._state) if every else 0.0
+        offset = run.scorer.offset(run.state) if every else 0.0
         operation, change = candidates[best]
-        change = self._scorer.built(self._state, operation, change, neighbours, point, direction)
+        change = run.scorer.built(run.state, operation, change, neighbours, point, direction)
         refused = ()
         if self.seen_free is not None or self.max_gap is not None:
             candidates, scores, best, change, refused = self._not_refused(candidates, scores, best, change,
                                                                           neighbours, point, direction)
-        self._state.apply(change)
+        run.state.apply(change)
         run.n_points += 1
         if run.schedule.due(run.n_points):
             self.refine_model()

@@ -26,7 +26,7 @@ from ..formats.compact import compact_bytes
 from ..formats.occupancy import OCCUPIED_THRESH, SeenFree, logit, occupancy_logodds
 from ..formats.range_streams import scan_stream
 from ..formats.scans import read_scans
-from ..method.identify import PROGRESS_EVERY, ConstraintIdentifier  # noqa: F401 (PROGRESS_EVERY: the docs)
+from ..method.identify import ConstraintIdentifier
 
 __all__ = ["LogSetting", "PAPER", "LASER", "ANATOMY", "LOGS", "log_file", "identify_scans", "identifier_for",
            "log_row", "baseline_rows", "grid_crossings_percent", "growth", "read_log", "false_wall_layers",
@@ -243,7 +243,8 @@ def baseline_rows(scans, *, eps: float) -> list[dict]:
 
 
 def growth(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, beta: float = 0.1):
-    """:func:`log_row` with the model's size after every :data:`PROGRESS_EVERY` points: ``(row, model, curve)``.
+    """:func:`log_row` with the model's size after every :data:`~cmaplib.method.identify.PROGRESS_EVERY` points:
+    ``(row, model, curve)``.
 
     ``curve`` holds ``(points integrated, the log's endpoints up to the scan of the last of them,
     primitives)``: the endpoints are the log's returns whether the setting thins them or not, so that two
