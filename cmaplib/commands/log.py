@@ -30,7 +30,7 @@ from ..formats.scans import log_kind, read_scans
 from ..formats.stream import read_stream, write_stream
 from ..paper import DIMENSION_DEFAULTS
 from ..parameters import check
-from ..replication.real_logs import LASER, PAPER, LogSetting, identifier_for, identify_scans
+from ..replication.real_logs import LASER, PAPER, LogSetting, identify_scans, identify_stream
 
 __all__ = ["is_log", "is_recorded_stream", "identify_log", "add_log_options", "RECIPES"]
 
@@ -117,15 +117,11 @@ def identify_log(args, progress=None) -> dict:
                              True if setting.seen_free else setting.decimation,
                              "needs the log's scans, not a replayed stream (which keeps the points it was written "
                              "with)")
-        scans, stream = [], read_stream(args.environment)
-        if args.points is not None:
-            stream = stream.head(args.points)
-        if len(stream) == 0:
-            raise InputError(args.environment, "points", 0, "no constrained point to identify")
-        identifier = identifier_for(setting, eps=args.eps, alpha=args.alpha, beta=args.beta,
-                                    operations=operations)
-        identifier.fit(stream.points, directions=stream.directions,
-                       paths=stream.paths if setting.beam_paths else None, progress=progress)
+        scans = []
+        identifier, stream = identify_stream(
+            read_stream(args.environment), setting, eps=args.eps, alpha=args.alpha, beta=args.beta,
+            operations=operations, points=args.points, source=args.environment,
+            progress=None if progress is None else (lambda done, total, _: progress(done, total)))
         read, seconds = 0.0, time.perf_counter() - started
     else:
         scans = list(read_scans(args.environment, scan_topic=args.scan_topic, pose_topic=args.pose_topic))

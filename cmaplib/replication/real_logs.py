@@ -28,7 +28,8 @@ from ..formats.range_streams import scan_stream
 from ..formats.scans import read_scans
 from ..method.identify import ConstraintIdentifier
 
-__all__ = ["LogSetting", "PAPER", "LASER", "ANATOMY", "LOGS", "log_file", "identify_scans", "identifier_for",
+__all__ = ["LogSetting", "PAPER", "LASER", "ANATOMY", "LOGS", "log_file", "identify_scans", "identify_stream",
+           "identifier_for",
            "log_row", "baseline_rows", "grid_crossings_percent", "growth", "read_log", "false_wall_layers",
            "walls_seen",
            "simulated_log", "goals_table", "GOALS", "PLANNING_GOAL"]
@@ -127,16 +128,32 @@ def identify_scans(scans, setting: LogSetting = PAPER, *, eps: float, alpha: flo
     seen_free = SeenFree.from_scans(scans, eps) if setting.seen_free else None
     stream = scan_stream(scans, min_distance=min_distance, eps=eps, decimation=setting.decimation, every=every,
                          seen_free=seen_free, travelled=travelled)
+    identifier, stream = identify_stream(stream, setting, eps=eps, alpha=alpha, beta=beta, operations=operations,
+                                         seen_free=seen_free, points=points, progress=progress)
+    return identifier, stream, time.perf_counter() - started
+
+
+def identify_stream(stream, setting: LogSetting = PAPER, *, eps: float, alpha: float, beta: float = 0.1,
+                    operations="E", seen_free=None, points: int | None = None, progress=None, source: str = "log"):
+    """Identify a log's ``stream`` (its first ``points``) with ``setting``: ``(identifier, stream)``.
+
+    The beams are the forced split's paths when ``setting.beam_paths``; ``progress`` as in :func:`identify_scans`.
+
+    Raises
+    ------
+    InputError
+        No point to identify (named after ``source``).
+    """
     if points is not None:
         stream = stream.head(points)
     if len(stream) == 0:
-        raise InputError("log", "points", 0, "no constrained point to identify")
+        raise InputError(source, "points", 0, "no constrained point to identify")
     identifier = identifier_for(setting, eps=eps, alpha=alpha, beta=beta, operations=operations,
                                 seen_free=seen_free)
     report = None if progress is None else (lambda done, total: progress(done, total, identifier))
     identifier.fit(stream.points, directions=stream.directions, paths=stream.paths if setting.beam_paths else None,
                    progress=report)
-    return identifier, stream, time.perf_counter() - started
+    return identifier, stream
 
 
 def log_row(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, beta: float = 0.1,
