@@ -1,4 +1,4 @@
-"""The compiled arithmetic: hulls against shapely, scoring against the built candidates, the numpy fallback."""
+"""The compiled arithmetic: scoring against the built candidates, the numpy fallback."""
 
 import json
 import os
@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import shapely
 
 from cmaplib import ConstraintIdentifier, reference_identifier
+from cmaplib.geometry.segments import segment_distance
 from cmaplib.method import scoring
 from cmaplib.method.primitives import PRIMITIVE_TYPES, cubic_kernels, kernels, split_kernels
 
@@ -20,25 +20,6 @@ ROOT = Path(__file__).resolve().parents[1]
 def proposing_identifier(**parameters):
     """The fast identifier scoring every candidate by building it (``propose``), not by the kernel."""
     return ConstraintIdentifier(**parameters, scoring="building")
-
-
-def _shapely_hull(points):
-    hull = shapely.convex_hull(shapely.multipoints(points))
-    corners = np.asarray(hull.exterior.coords)[:-1] if hull.geom_type == "Polygon" else np.asarray(hull.coords)
-    first = np.all(points[None, :, :] == corners[:, None, :], axis=-1).argmax(axis=1)
-    return np.unique(first)
-
-
-@pytest.mark.parametrize("case", ["normal", "grid", "duplicates", "collinear", "two"])
-def test_hull_vertices_are_shapelys_corners_first_of_coincident_points(rng, case):
-    points = {
-        "normal": rng.normal(size=(200, 2)),
-        "grid": np.array(np.meshgrid(np.arange(9.0), np.arange(7.0))).reshape(2, -1).T,  # collinear edges
-        "duplicates": np.repeat(rng.normal(size=(40, 2)), 3, axis=0)[rng.permutation(120)],
-        "collinear": np.c_[np.linspace(0, 1, 50), 2 * np.linspace(0, 1, 50)][rng.permutation(50)],
-        "two": np.array([[1.0, 2.0], [1.0, 2.0], [3.0, -1.0]]),
-    }[case]
-    np.testing.assert_array_equal(kernels.hull_vertices(points), _shapely_hull(points))
 
 
 def test_compiled_scores_equal_the_built_candidates_bit_for_bit(pillar_stream):
@@ -193,9 +174,9 @@ def test_the_fits_one_pass_distances_are_the_distance_kernels(rng, n):
         rel, delta = points - start, end - start
         t = np.clip(np.sum(rel * delta, axis=1) / np.sum(delta * delta), 0.0, 1.0)
         literal = np.sqrt(np.sum((rel - t[:, None] * delta) ** 2, axis=1))
-        assert np.array_equal(kernels.segment_distance(points, start, end), literal), name
+        assert np.array_equal(segment_distance(points, start, end), literal), name
         frame, _, residual = kernels.line_fit(points, directions)
-        assert residual == in_order(kernels.segment_distance(points, frame[3], frame[4])), name
+        assert residual == in_order(segment_distance(points, frame[3], frame[4])), name
         center, radius, start_angle, sweep, _, straight, ends, _, residual = kernels.arc_fit(points, directions)
         assert residual == in_order(kernels.arc_distance(points, center, radius, start_angle, sweep, straight, ends))
         if not straight:
@@ -229,6 +210,7 @@ def test_split_order_cuts_at_the_farthest_point_of_the_central_half(rng, kind):
 def test_warm_up_compiles_every_signature_the_runs_use():
     # a signature first met in a notebook's worker is compiled there, once per worker (30 s for an arc
     # fit on a primitive's read-only arrays): warm_up must have met them all
+    from cmaplib.geometry import cells, hull, segments
     from cmaplib.method import grid_index, neighbours, refine
     from cmaplib.method.primitives import polygon_kernels
     from cmaplib.replication.experiment import RunSettings, run_identification
@@ -238,7 +220,8 @@ def test_warm_up_compiles_every_signature_the_runs_use():
 
     def signatures():
         return {(module.__name__, name): set(function.signatures)
-                for module in (kernels, cubic_kernels, split_kernels, polygon_kernels, scoring, refine, grid_index,
+                for module in (segments, hull, cells, kernels, cubic_kernels, split_kernels, polygon_kernels, scoring, refine,
+                               grid_index,
                                neighbours, space, car, grid_search, planning_grid, planning_map, traced)
                 for name, function in vars(module).items()
                 if hasattr(function, "signatures")}
@@ -258,20 +241,3 @@ def test_warm_up_compiles_every_signature_the_runs_use():
                                            operations="table2", alpha=0.01, **options))
     new = {key: found - before.get(key, set()) for key, found in signatures().items()}
     assert not {key: found for key, found in new.items() if found}
-
-
-def test_the_one_point_to_segment_distance_is_shapelys(rng):
-    from cmaplib.sim.explore import least_segment_distance
-
-    a, b = rng.normal(size=(60, 2)), rng.normal(size=(60, 2))
-    b[:5] = a[:5]  # zero-length segments are points
-    points = rng.normal(scale=2.0, size=(40, 2))
-    segments = shapely.linestrings(np.stack([a, b], axis=1))
-    expected = shapely.distance(segments[None, :], shapely.points(points)[:, None])
-    for i, p in enumerate(points):
-        found = [kernels.point_segment_distance(tuple(p), tuple(a[j]), tuple(b[j] - a[j])) for j in range(60)]
-        np.testing.assert_allclose(found, expected[i], rtol=0, atol=1e-12)
-        assert least_segment_distance(p[0], p[1], a, b) == min(found)
-    # 3-D, by hand: (1, 1, 1) to the x axis from 0 to 2 is sqrt(2); beyond its end, to the end
-    assert kernels.point_segment_distance((1.0, 1.0, 1.0), (0.0, 0.0, 0.0), (2.0, 0.0, 0.0)) == np.sqrt(2.0)
-    assert kernels.point_segment_distance((3.0, 0.0, 0.0), (0.0, 0.0, 0.0), (2.0, 0.0, 0.0)) == 1.0

@@ -35,6 +35,7 @@ from scipy import ndimage
 
 from ..errors import InputError
 from ..formats.map_server import FREE, OCCUPIED
+from ..geometry.cells import path_samples
 from ..planning import planner_for
 from ..sim.explore.grid_search import grid_path
 from .log_measures import occupancy_grid
@@ -120,13 +121,7 @@ class LogGrid:
         """The points at which :meth:`is_valid` checks a polyline ``(k, 2)`` [m]: each edge at
         ``ceil(L / (resolution / 4))`` evenly spaced points from its first vertex (at least one), then the last
         vertex."""
-        points = np.reshape(np.asarray(path_points, dtype=float), (-1, 2))
-        a, b = points[:-1], points[1:]
-        step = self.resolution / SAMPLES_PER_CELL
-        counts = np.maximum(1, np.ceil(np.hypot(*(b - a).T) / step)).astype(np.int64)
-        which = np.repeat(np.arange(len(a)), counts)
-        along = (np.arange(len(which)) - np.repeat(np.cumsum(counts) - counts, counts)) / counts[which]
-        return np.vstack([a[which] + along[:, None] * (b - a)[which], points[-1:]])
+        return path_samples(path_points, self.resolution / SAMPLES_PER_CELL)
 
     def is_valid(self, path_points) -> bool:
         """Whether a polyline ``(k, 2)`` [m] keeps to passable cells: every one of its :meth:`samples`."""

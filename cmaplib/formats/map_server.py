@@ -36,8 +36,8 @@ from scipy import ndimage
 
 from ..atomic import atomic_write_text
 from ..errors import InputError
+from ..geometry.cells import polyline_samples
 from ..parameters import check
-from .raster import polyline_samples
 
 __all__ = ["OCCUPIED", "FREE", "UNKNOWN", "rasterise", "write_map_server", "grid_image", "write_grid", "read_grid"]
 

@@ -33,6 +33,7 @@ import math
 import numpy as np
 
 from ..compiled import kernel
+from ..geometry.cells import bresenham_start, bresenham_step, traversal_start, traversal_step
 from .map_server import FREE, OCCUPIED, UNKNOWN
 
 __all__ = ["scan_beams", "occupancy_logodds", "occupancy_image", "SeenFree", "logit",
@@ -68,7 +69,8 @@ def scan_beams(scans):
 
 @kernel
 def _cast(cells, hit, miss, low, high, logodds):
-    """Bresenham from each beam's first cell to its last: ``miss`` on the cells before, ``hit`` on the last.
+    """Bresenham from each beam's first cell to its last (:func:`cmaplib.geometry.cells.bresenham_step`): ``miss``
+    on the cells before, ``hit`` on the last.
 
     ``cells`` (n, 4) int64: column and row of the laser's cell, then of the
     return's; ``logodds`` (rows, cols) is updated in place, clamped to
@@ -76,19 +78,10 @@ def _cast(cells, hit, miss, low, high, logodds):
     """
     for k in range(cells.shape[0]):
         x, y, x1, y1 = cells[k, 0], cells[k, 1], cells[k, 2], cells[k, 3]
-        dx, dy = abs(x1 - x), -abs(y1 - y)
-        sx = 1 if x < x1 else -1
-        sy = 1 if y < y1 else -1
-        err = dx + dy
+        walk = bresenham_start(x, y, x1, y1)
         while x != x1 or y != y1:
             logodds[y, x] = min(high, max(low, logodds[y, x] + miss))
-            e2 = 2 * err
-            if e2 >= dy:
-                err += dy
-                x += sx
-            if e2 <= dx:
-                err += dx
-                y += sy
+            x, y, walk = bresenham_step(x, y, walk)
         logodds[y1, x1] = min(high, max(low, logodds[y1, x1] + hit))
 
 
@@ -150,30 +143,17 @@ def occupancy_image(logodds: np.ndarray) -> np.ndarray:
 @kernel
 def _runs_through(vertices, free, x0, y0, cell):
     """Whether the polyline ``vertices`` (k, 2) runs through a ``free`` cell: every cell each edge passes
-    (Amanatides and Woo's walk, a grid traversal in the order the edge meets the cells; an edge through a
-    corner of four cells takes one of the two it only touches)."""
+    (:func:`cmaplib.geometry.cells.traversal_step`, Amanatides and Woo's walk in the order the edge meets the
+    cells; an edge through a corner of four cells takes one of the two it only touches)."""
     rows, cols = free.shape
     for k in range(vertices.shape[0] - 1):
-        ax, ay = (vertices[k, 0] - x0) / cell, (vertices[k, 1] - y0) / cell  # (in cells)
-        bx, by = (vertices[k + 1, 0] - x0) / cell, (vertices[k + 1, 1] - y0) / cell
-        cx, cy = int(math.floor(ax)), int(math.floor(ay))
-        ex, ey = int(math.floor(bx)), int(math.floor(by))
-        dx, dy = bx - ax, by - ay
-        sx = 1 if dx > 0 else -1
-        sy = 1 if dy > 0 else -1
-        next_x = ((cx + (1 if dx > 0 else 0)) - ax) / dx if dx != 0 else math.inf  # (t of the next column)
-        next_y = ((cy + (1 if dy > 0 else 0)) - ay) / dy if dy != 0 else math.inf
-        step_x = abs(1.0 / dx) if dx != 0 else math.inf
-        step_y = abs(1.0 / dy) if dy != 0 else math.inf
-        for _ in range(abs(ex - cx) + abs(ey - cy) + 1):
+        walk = traversal_start((vertices[k, 0] - x0) / cell, (vertices[k, 1] - y0) / cell,  # (in cells)
+                               (vertices[k + 1, 0] - x0) / cell, (vertices[k + 1, 1] - y0) / cell)
+        for _ in range(walk[-1]):
+            cx, cy = walk[0], walk[1]
             if 0 <= cy < rows and 0 <= cx < cols and free[cy, cx]:
                 return True
-            if next_x < next_y:
-                next_x += step_x
-                cx += sx
-            else:
-                next_y += step_y
-                cy += sy
+            walk = traversal_step(walk)
     return False
 
 

@@ -27,9 +27,10 @@ import math
 import numpy as np
 
 from ..compiled import COMPILED, kernel
-from .primitives.kernels import segment_distance
+from ..geometry.cells import column_rows, column_span
+from ..geometry.segments import polyline_crossing, segment_distance, segment_meets_box
 
-__all__ = ["GridIndex", "CELL_SIZE", "segment_crossing", "segments_meet"]
+__all__ = ["GridIndex", "CELL_SIZE"]
 
 #: Side of a grid cell [m]: about the distance to the third-closest primitive in the paper's worlds.
 CELL_SIZE = 1.0
@@ -205,27 +206,6 @@ def _closest(px, py, cell, boxes, segments, kinds, known, known_at, query, cell_
 
 
 @kernel
-def _segment_meets_box(ax, ay, bx, by, box, slack):
-    """Whether the segment a-b meets ``box`` widened by ``slack`` on every side (Liang-Barsky clip)."""
-    dx, dy = bx - ax, by - ay
-    enter, leave = 0.0, 1.0
-    steps = (-dx, dx, -dy, dy)
-    rooms = (ax - box[0] + slack, box[2] + slack - ax, ay - box[1] + slack, box[3] + slack - ay)
-    for side in range(4):
-        step, room = steps[side], rooms[side]
-        if step == 0.0:
-            if room < 0.0:
-                return False
-        elif step < 0.0:
-            enter = max(enter, room / step)
-        else:
-            leave = min(leave, room / step)
-        if enter > leave:
-            return False
-    return True
-
-
-@kernel
 def _keys_along_path(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_next, state, seen, hit, out):
     """Keys whose box a polyline meets, into ``out``; returns how many.
 
@@ -241,18 +221,10 @@ def _keys_along_path(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_
         stamp = state[0].stamp + 1  # keys tested against this segment
         state[0].stamp = stamp
         meet_slack = 1e-9 * (1.0 + abs(ax) + abs(ay) + abs(bx) + abs(by))
-        slack = 1e-9 * (1.0 + abs(ax) + abs(bx))
-        for ix in range(math.floor((min(ax, bx) - slack) / cell), math.floor((max(ax, bx) + slack) / cell) + 1):
-            # the part of the segment inside this column, widened by rounding
-            if ax == bx:
-                y0, y1 = ay, by
-            else:
-                t0 = min(max((ix * cell - ax) / (bx - ax), 0.0), 1.0)
-                t1 = min(max(((ix + 1) * cell - ax) / (bx - ax), 0.0), 1.0)
-                y0, y1 = ay + t0 * (by - ay), ay + t1 * (by - ay)
-            y_slack = 1e-9 * (1.0 + abs(y0) + abs(y1))
-            for iy in range(math.floor((min(y0, y1) - y_slack) / cell),
-                            math.floor((max(y0, y1) + y_slack) / cell) + 1):
+        first, last = column_span(ax, bx, 0.0, cell)
+        for ix in range(first, last + 1):
+            bottom, top = column_rows(ax, ay, bx, by, ix, 0.0, 0.0, cell)
+            for iy in range(bottom, top + 1):
                 slot = _table_slot(cell_x, cell_y, heads, ix, iy)
                 entry = heads[slot] if heads[slot] != _UNUSED else _END
                 while entry != _END:
@@ -261,58 +233,11 @@ def _keys_along_path(path, cell, boxes, cell_x, cell_y, heads, entry_key, entry_
                     if hit[key] == found_stamp or seen[key] == stamp:
                         continue
                     seen[key] = stamp
-                    if _segment_meets_box(ax, ay, bx, by, boxes[key], meet_slack):
+                    if segment_meets_box(ax, ay, bx, by, boxes[key], meet_slack):
                         hit[key] = found_stamp
                         out[n] = key
                         n += 1
     return n
-
-
-#: Relative error bound of an orientation determinant computed in floating point, generous against
-#: Shewchuk's (3 + 16 eps) eps: within it the sign is not taken as known.
-_ORIENTATION_BOUND = 1e-14
-
-
-@kernel
-def _orientation_sign(ax, ay, bx, by, cx, cy):
-    """Sign of the orientation of c against the line a-b (+1 left, -1 right), 0 when not certain."""
-    left, right = (ax - cx) * (by - cy), (ay - cy) * (bx - cx)
-    determinant = left - right
-    if abs(determinant) <= _ORIENTATION_BOUND * (abs(left) + abs(right)):
-        return 0
-    return 1 if determinant > 0.0 else -1
-
-
-@kernel
-def segment_crossing(ax, ay, bx, by, cx, cy, dx, dy):
-    """Whether the segments a-b and c-d meet: 1 certainly (a proper crossing), 0 certainly not, -1 not certain."""
-    a, b = _orientation_sign(cx, cy, dx, dy, ax, ay), _orientation_sign(cx, cy, dx, dy, bx, by)
-    c, d = _orientation_sign(ax, ay, bx, by, cx, cy), _orientation_sign(ax, ay, bx, by, dx, dy)
-    if (a != 0 and a == b) or (c != 0 and c == d):
-        return 0  # both ends strictly on one side of the other segment
-    if a != 0 and b != 0 and c != 0 and d != 0:
-        return 1  # each segment's ends strictly on both sides of the other: a proper crossing
-    return -1
-
-
-@kernel
-def segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
-    """Whether the segments a-b and c-d may meet: :func:`segment_crossing` not certainly 0 (a touch counts)."""
-    return segment_crossing(ax, ay, bx, by, cx, cy, dx, dy) != 0
-
-
-@kernel
-def _path_crosses_segment(path, segment):
-    """Whether the polyline meets the segment: 1 certainly, 0 certainly not, -1 not certain."""
-    certain = True
-    for s in range(path.shape[0] - 1):
-        status = segment_crossing(path[s, 0], path[s, 1], path[s + 1, 0], path[s + 1, 1],
-                                  segment[0], segment[1], segment[2], segment[3])
-        if status == 1:
-            return 1
-        if status == -1:
-            certain = False
-    return 0 if certain else -1
 
 
 @kernel
@@ -336,7 +261,7 @@ def _passed_through(path, eps, cell, boxes, segments, kinds, cell_x, cell_y, hea
             if near[0] <= eps or near[1] <= eps:
                 status[i] = 0
             else:
-                status[i] = _path_crosses_segment(path, segments[key])
+                status[i] = polyline_crossing(path, segments[key])
     return n
 
 

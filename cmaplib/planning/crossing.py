@@ -8,7 +8,7 @@ it would cross its boundary); a start or a goal is refused when it lies
 inside (the parity of the edges a ray from it crosses). Each edge is filed
 under the cells it passes through, so that a segment looks only at the edges
 of the cells along it. Whether two segments meet is the rule of the forced
-split's crossing test (:func:`cmaplib.method.grid_index.segments_meet`):
+split's crossing test (:func:`cmaplib.geometry.segments.segments_meet`):
 a contact the floating point does not decide counts as a meeting, so that a
 segment kept is clear.
 """
@@ -21,7 +21,8 @@ import numpy as np
 import shapely
 
 from ..compiled import kernel
-from ..method.grid_index import segments_meet
+from ..geometry.cells import column_rows, column_span
+from ..geometry.segments import segments_meet
 
 __all__ = ["EdgeGrid", "ring_vertices", "segment_blocked", "scratch_size", "CELLS_PER_EDGE"]
 
@@ -39,25 +40,15 @@ def ring_vertices(region) -> list[np.ndarray]:
 @kernel
 def _columns(ax, bx, x0, cell, nx):
     """The first and the last column the segment a-b passes through, widened by rounding, clipped to the grid."""
-    slack = 1e-9 * (1.0 + abs(ax) + abs(bx))
-    return (max(math.floor((min(ax, bx) - slack - x0) / cell), 0),
-            min(math.floor((max(ax, bx) + slack - x0) / cell), nx - 1))
+    first, last = column_span(ax, bx, x0, cell)
+    return max(first, 0), min(last, nx - 1)
 
 
 @kernel
 def _column_rows(ax, ay, bx, by, ix, x0, y0, cell, ny):
-    """The first and the last row of the segment a-b's part inside column ``ix``, widened by rounding, clipped.
-
-    (The walk of the forced split's index, :func:`cmaplib.method.grid_index._keys_along_path`.)
-    """
-    if ax == bx:
-        low, high = min(ay, by), max(ay, by)
-    else:
-        t0 = min(max((x0 + ix * cell - ax) / (bx - ax), 0.0), 1.0)
-        t1 = min(max((x0 + (ix + 1) * cell - ax) / (bx - ax), 0.0), 1.0)
-        low, high = min(ay + t0 * (by - ay), ay + t1 * (by - ay)), max(ay + t0 * (by - ay), ay + t1 * (by - ay))
-    slack = 1e-9 * (1.0 + abs(low) + abs(high))
-    return max(math.floor((low - slack - y0) / cell), 0), min(math.floor((high + slack - y0) / cell), ny - 1)
+    """The first and the last row of the segment a-b's part inside column ``ix``, widened by rounding, clipped."""
+    bottom, top = column_rows(ax, ay, bx, by, ix, x0, y0, cell)
+    return max(bottom, 0), min(top, ny - 1)
 
 
 @kernel

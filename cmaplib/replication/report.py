@@ -54,6 +54,7 @@ API_PARTS = {
                "cmaplib.method.periodic",
                "cmaplib.method.primitives.line", "cmaplib.method.primitives.arc", "cmaplib.method.primitives.cubic",
                "cmaplib.method.primitives.polygon"],
+    "geometry": ["cmaplib.geometry.segments", "cmaplib.geometry.hull", "cmaplib.geometry.cells"],
     "planning": ["cmaplib.planning", "cmaplib.planning.visibility", "cmaplib.planning.implied",
                  "cmaplib.planning.search", "cmaplib.planning.crossing"],
     "formats": ["cmaplib.formats.geojson", "cmaplib.formats.stream", "cmaplib.formats.compact",

@@ -24,6 +24,7 @@ from ..method.identify import ConstraintIdentifier
 from ..method.primitives import PRIMITIVE_TYPES, cubic_kernels, kernels, split_kernels
 from ..sim.car import THETA_PERIOD
 from ..sim.explore import grid_path, least_segment_distance
+from ..sim.explore.traced import TracedConstraints
 from ..sim.synthetic import points_on_curves
 from .experiment import RunSettings, simulate
 
@@ -68,6 +69,10 @@ def _compile_simulation(seed: int, points: int = 100):
     simulate(RunSettings("aaai1994", points=3, seed=seed, controller="wall"), space)  # (its nearest constraint point)
     grid_path(np.ones((2, 3), dtype=bool), np.ones((2, 3)), (0, 0), (1, 2))  # (the exploring controller's planner)
     least_segment_distance(0.0, 0.0, np.zeros((1, 2)), np.ones((1, 2)))  # (and its test of the traced segments)
+    traced = TracedConstraints()  # (and its closing test, on the arrays a trace builds)
+    traced.add(np.zeros(2), np.ones(2), 0.0)
+    traced.end([np.zeros(2)])
+    traced.closing(np.array([0.5, 0.5]), np.array([1.0, 1.0]), 10.0)
     car = simulate(RunSettings("room3dof", points=5, seed=seed, dof=3, primitives="polygons"))
     PRIMITIVE_TYPES["polygon"].from_points(car.points, car.directions).split_order()
     return stream

@@ -16,7 +16,7 @@ import shapely
 
 from ..compiled import kernel
 from ..errors import InputError
-from ..method.primitives.kernels import point_segment_distance
+from ..geometry.segments import point_segment_distance
 from ..paper import DEFAULTS
 from .controllers import Controller
 from .space import BORDER, _inside, ring_segments

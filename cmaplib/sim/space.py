@@ -10,7 +10,7 @@ import shapely
 
 from ..compiled import kernel
 from ..errors import InputError
-from ..method.primitives.kernels import point_segment_distance
+from ..geometry.segments import point_segment_distance
 from ..paper import DEFAULTS
 from ..parameters import check
 from .world import World

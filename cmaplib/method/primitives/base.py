@@ -12,8 +12,9 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 import shapely
 
+from ...geometry.segments import segment_distance
 from . import split_kernels
-from .kernels import farthest_pair, primitive_error, segment_distance
+from .kernels import farthest_pair, primitive_error
 
 __all__ = [
     "Primitive",

@@ -1,4 +1,4 @@
-"""The arithmetic of the 2-D primitives: distances, hulls, the line's and the arc's fits (4.1.1-4.1.2), Eq. (3).
+"""The arithmetic of the 2-D primitives: the farthest pair, the line's and the arc's fits (4.1.1-4.1.2), Eq. (3).
 
 Each function is a kernel (:mod:`cmaplib.compiled`: numba-compiled when
 numba is installed, numpy otherwise). The primitive classes call these and
@@ -7,8 +7,9 @@ scoring of candidates and the reference share every floating-point
 operation. The compiled and the numpy runs may differ in the last bits
 (numba sums in order, numpy pairwise; docs/decisions.md).
 
-Arrays are float64, points of shape (n, 2) (``segment_distance`` also takes
-(n, 3)). A fit returns a named tuple (``LineFit``, ``ArcFit``), read by
+Arrays are float64, points of shape (n, 2). The distance to a segment and the
+convex hull are the shared geometry's (:mod:`cmaplib.geometry.segments`,
+:mod:`cmaplib.geometry.hull`). A fit returns a named tuple (``LineFit``, ``ArcFit``), read by
 field. The cubic's arithmetic is :mod:`.cubic_kernels`, the split at the
 largest deviation (4.2.4) :mod:`.split_kernels`. The identifier's scoring of candidates, which calls these
 fits, is :mod:`cmaplib.method.scoring`.
@@ -21,6 +22,8 @@ from collections import namedtuple
 import numpy as np
 
 from ...compiled import COMPILED, kernel
+from ...geometry.hull import hull_vertices
+from ...geometry.segments import segment_distance
 
 __all__ = [
     "COMPILED",
@@ -29,10 +32,6 @@ __all__ = [
     "CUBIC",
     "LineFit",
     "ArcFit",
-    "point_segment_distance",
-    "segment_distance",
-    "hull_vertices",
-    "monotone_chain",
     "extreme_candidates",
     "farthest_pair",
     "line_fit",
@@ -58,148 +57,6 @@ LineFit.__doc__ = """A line's fit (4.1.1): ``frame`` (5, 2) rows centroid, direc
 array: each array a kernel returns costs a conversion); length and residual (first term of Eq. 3) [m]."""
 ArcFit = namedtuple("ArcFit", "center radius start_angle sweep inside straight ends length residual")
 ArcFit.__doc__ = """An arc's fit (4.1.2); see :func:`arc_fit` for the fields."""
-
-
-@kernel
-def segment_parameter(p, a, e):
-    """The parameter ``s`` of the point of the segment ``a + s e``, 0 <= s <= 1, nearest to the point ``p``.
-
-    What :func:`point_segment_distance` measures to (and the exploring
-    controller's closing test takes the point itself); 0 for a zero-length
-    segment. The sums run in coordinate order.
-    """
-    length_sq = 0.0
-    along = 0.0
-    for d in range(len(p)):
-        length_sq += e[d] * e[d]
-        along += (p[d] - a[d]) * e[d]
-    return 0.0 if length_sq == 0.0 else min(max(along / length_sq, 0.0), 1.0)
-
-
-@kernel
-def point_segment_distance(p, a, e):
-    """Euclidean distance from the point ``p`` to the segment ``a + s e``, 0 <= s <= 1 [m].
-
-    The one point-to-segment distance: the primitives (``segment_distance``),
-    the grid index, the configuration spaces' membership tests and the
-    exploring controller all call it. ``p``, ``a``, ``e`` are tuples of 2 or 3
-    coordinates; a zero-length segment is a point. The sums run in
-    coordinate order, as ``np.sum`` over a row adds them.
-    """
-    t = segment_parameter(p, a, e)
-    squared = 0.0
-    for d in range(len(p)):
-        foot = (p[d] - a[d]) - t * e[d]
-        squared += foot * foot
-    return np.sqrt(squared)
-
-
-@kernel
-def segment_distance(points, start, end):
-    """Distance from each point to the segment ``start``-``end`` [m] (2 or 3 dimensions): ``point_segment_distance``."""
-    n, dimension = points.shape
-    out = np.empty(n)
-    if dimension == 2:
-        a, e = (start[0], start[1]), (end[0] - start[0], end[1] - start[1])
-        for i in range(n):
-            out[i] = point_segment_distance((points[i, 0], points[i, 1]), a, e)
-    else:
-        a3, e3 = (start[0], start[1], start[2]), (end[0] - start[0], end[1] - start[1], end[2] - start[2])
-        for i in range(n):
-            out[i] = point_segment_distance((points[i, 0], points[i, 1], points[i, 2]), a3, e3)
-    return out
-
-
-@kernel
-def hull_vertices(points):
-    """Sorted indices of the convex hull's corners (Andrew's monotone chain; collinear points left out).
-
-    Of coincident points the first is taken. For collinear points the hull
-    is the two extremes.
-    """
-    n = points.shape[0]
-    order = _lexicographic_order(points)  # by x, then y, then index
-    unique = np.empty(n, dtype=np.int64)
-    count = 0
-    for index in order:
-        if count and points[index, 0] == points[unique[count - 1], 0] and \
-                points[index, 1] == points[unique[count - 1], 1]:
-            continue
-        unique[count] = index
-        count += 1
-    if count <= 2:
-        return _corners(unique[:count], n)
-    return _corners(monotone_chain(points, unique[:count]), n)
-
-
-@kernel
-def monotone_chain(points, order):
-    """The convex hull of ``points[order]`` (Andrew's monotone chain): indices into ``points``, counter-clockwise
-    from the first of ``order``, collinear points left out.
-
-    ``order`` sorts the points by x, then y (ties in any order); the one hull of the 2-D primitives'
-    extremes (:func:`hull_vertices`) and of the polygon's projections
-    (:func:`cmaplib.method.primitives.polygon_kernels.convex_hull_2d`).
-    """
-    count = order.shape[0]
-    chain = np.empty(2 * count + 1, dtype=np.int64)
-    size = 0
-    for sweep in range(2):  # lower hull left to right, then upper hull right to left
-        floor = size
-        for position in range(count):
-            index = order[position] if sweep == 0 else order[count - 1 - position]
-            while size >= floor + 2:
-                o, a = chain[size - 2], chain[size - 1]
-                cross = ((points[a, 0] - points[o, 0]) * (points[index, 1] - points[o, 1])
-                         - (points[a, 1] - points[o, 1]) * (points[index, 0] - points[o, 0]))
-                if cross > 0.0:
-                    break
-                size -= 1
-            chain[size] = index
-            size += 1
-        size -= 1  # the last point of each chain starts the other
-    return chain[:size]
-
-
-@kernel
-def _corners(indices, n):
-    """The distinct ``indices`` (each below ``n``) in ascending order."""
-    seen = np.zeros(n, dtype=np.bool_)
-    for index in indices:
-        seen[index] = True
-    return np.flatnonzero(seen)
-
-
-@kernel
-def _lexicographic_order(points):
-    """Indices of the points ordered by x, then y, then index: a bottom-up merge sort, stable on (x, y).
-
-    (The order of two stable ``np.argsort`` passes, by y then by x, in loops
-    numba compiles in a fraction of the time its sorts take.)
-    """
-    n = points.shape[0]
-    order = np.arange(n)
-    spare = np.empty(n, dtype=np.int64)
-    width = 1
-    while width < n:
-        for lo in range(0, n, 2 * width):
-            mid, hi = min(lo + width, n), min(lo + 2 * width, n)
-            i, j, k = lo, mid, lo
-            while i < mid and j < hi:
-                a, b = order[i], order[j]
-                if points[b, 0] < points[a, 0] or (points[b, 0] == points[a, 0] and points[b, 1] < points[a, 1]):
-                    spare[k] = b  # strictly first; equal keys keep the earlier, a
-                    j += 1
-                else:
-                    spare[k] = a
-                    i += 1
-                k += 1
-            spare[k:k + mid - i] = order[i:mid]
-            k += mid - i
-            spare[k:k + hi - j] = order[j:hi]
-        order, spare = spare, order
-        width *= 2
-    return order
 
 
 @kernel

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
+from ...geometry.segments import segment_distance
 from .base import FittedPrimitive, query_points
 from .polygon_kernels import (
     POLYGON,
@@ -13,7 +14,6 @@ from .polygon_kernels import (
     plane_distances,
     polygon_distances,
     polygon_parameter,
-    segment_distances,
 )
 
 __all__ = ["PlanarPolygon", "BoundedPlanarPolygon"]
@@ -74,13 +74,13 @@ class PlanarPolygon(FittedPrimitive):
     def plane_distance(self, points) -> np.ndarray:
         """Eq. (18)'s distance to the plane (to the segment when not planar), at most the polygon distance."""
         if not self.is_planar:
-            return segment_distances(query_points(points, 3), *self._ends)
+            return segment_distance(query_points(points, 3), *self._ends)
         return plane_distances(query_points(points, 3), self.centroid, self.normal)
 
     def polygon_distance(self, points) -> np.ndarray:
         """Distance from each point to the polygon itself (the plane distance inside it)."""
         if not self.is_planar:
-            return segment_distances(query_points(points, 3), *self._ends)
+            return segment_distance(query_points(points, 3), *self._ends)
         return polygon_distances(query_points(points, 3), self.centroid, self.normal, self.axes, self._corners)
 
     def parameter(self, points) -> np.ndarray:

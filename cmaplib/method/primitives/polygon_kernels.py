@@ -15,10 +15,12 @@ from __future__ import annotations
 import numpy as np
 
 from ...compiled import kernel
-from .kernels import monotone_chain, primitive_error
+from ...geometry.hull import convex_hull_2d
+from ...geometry.segments import segment_distance
+from .kernels import primitive_error
 
 __all__ = ["fit_polygon", "polygon_error", "polygon_parameter", "fit_plane",
-           "plane_distances", "farthest_pair_3d", "convex_hull_2d", "polygon_distances", "segment_distances",
+           "plane_distances", "farthest_pair_3d", "polygon_distances",
            "POLYGON", "POLYGON_BOUNDED", "COLLINEAR_TOLERANCE"]
 
 #: The polygon kinds' codes in the compiled kernels (after the 2-D kinds' ``kernels.LINE``, ``ARC``, ``CUBIC``).
@@ -78,15 +80,6 @@ def farthest_pair_3d(points):
             if d > best or (d == best and (p < bi or (p == bi and q < bj))):
                 best, bi, bj = d, p, q
     return bi, bj, best
-
-
-@kernel
-def convex_hull_2d(flat):
-    """Indices of the convex hull of 2-D points, counter-clockwise from the lowest-leftmost, no collinear vertex
-    (:func:`~cmaplib.method.primitives.kernels.monotone_chain` of the points by x, then y)."""
-    by_y = np.argsort(flat[:, 1], kind="mergesort")
-    order = by_y[np.argsort(flat[by_y, 0], kind="mergesort")]  # by x, then y (a stable sort of a sort)
-    return monotone_chain(flat, order)
 
 
 @kernel
@@ -159,21 +152,6 @@ def plane_distances(points, centroid, normal):
 
 
 @kernel
-def segment_distances(points, a, b):
-    """Distance from each point to the segment a-b (a point when a == b), in 3-D."""
-    n = points.shape[0]
-    result = np.empty(n)
-    ex, ey, ez = b[0] - a[0], b[1] - a[1], b[2] - a[2]
-    length2 = ex * ex + ey * ey + ez * ez
-    for m in range(n):
-        px, py, pz = points[m, 0] - a[0], points[m, 1] - a[1], points[m, 2] - a[2]
-        t = 0.0 if length2 == 0.0 else min(max((px * ex + py * ey + pz * ez) / length2, 0.0), 1.0)
-        dx, dy, dz = px - t * ex, py - t * ey, pz - t * ez
-        result[m] = np.sqrt(dx * dx + dy * dy + dz * dz)
-    return result
-
-
-@kernel
 def fit_polygon(points, directions, bounded):
     """The whole fit of a planar polygon (Section 5.1) and its residual, the first term of Eq. (18).
 
@@ -217,7 +195,7 @@ def fit_polygon(points, directions, bounded):
             mirrored[m, 0], mirrored[m, 1] = corners[k - 1 - m, 0], -corners[k - 1 - m, 1]
         corners = mirrored
     if not planar:
-        distances = segment_distances(points, points[i], points[j])
+        distances = segment_distance(points, points[i], points[j])
     elif bounded:
         distances = polygon_distances(points, centroid, normal, axes, corners)
     else:

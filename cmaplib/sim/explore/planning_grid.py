@@ -13,7 +13,7 @@ import heapq
 import numpy as np
 
 from ...compiled import kernel
-from ...formats.raster import segment_samples
+from ...geometry.cells import segment_samples
 from .grid_search import STEPS
 
 __all__ = ["PlanningGrid", "SegmentMarks", "ClearanceCost", "KnownDistance", "CLEARANCE", "CLEARANCE_COST"]
@@ -102,7 +102,7 @@ class PlanningGrid:
         if sided:
             return _cells_right(np.ascontiguousarray(a), np.ascontiguousarray(b), self.origin.astype(np.float64),
                                 self.offset.astype(np.int64), float(self.size), self.shape[0], self.shape[1])
-        xy = segment_samples(a, b, self.size)  # (the one rasteriser: formats.raster)
+        xy = segment_samples(a, b, self.size)  # (the one rasteriser: geometry.cells)
         cells = np.floor((xy - self.origin) / self.size).astype(np.int64) - self.offset
         return cells[np.all((cells >= 0) & (cells < np.array(self.shape)), axis=1)]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...compiled import kernel
-from ...method.primitives.kernels import point_segment_distance, segment_parameter
+from ...geometry.segments import point_segment_distance, segment_parameter
 
 __all__ = ["TracedConstraints", "least_segment_distance", "KNOWN_DISTANCE", "RECENT_LENGTH"]
 
@@ -85,7 +85,8 @@ def _closing_foot(px, py, tx, ty, a, b, trace, along, current, before):
 
 @kernel
 def least_segment_distance(px, py, a, b):
-    """The least distance from (px, py) to the segments a_i-b_i (``kernels.point_segment_distance``)."""
+    """The least distance from (px, py) to the segments a_i-b_i (the one distance:
+    :func:`~cmaplib.geometry.segments.point_segment_distance`)."""
     least = np.inf
     for i in range(a.shape[0]):
         least = min(least, point_segment_distance((px, py), (a[i, 0], a[i, 1]), (b[i, 0] - a[i, 0], b[i, 1] - a[i, 1])))
