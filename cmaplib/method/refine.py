@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import heapq
 import itertools
+from collections import namedtuple
 
 import numpy as np
 
@@ -42,7 +43,7 @@ from .pass_through import PathIndex
 from .primitives import PRIMITIVE_TYPES
 from .scoring import error_lower_bound, fit_error, fit_error_within
 
-__all__ = ["GAIN_TOLERANCE", "NEIGHBOURS", "refine", "moves", "move_gains"]
+__all__ = ["GAIN_TOLERANCE", "NEIGHBOURS", "refine", "moves", "move_gains", "Mover", "Neighbourhood", "MoveTerms"]
 
 #: A change is applied when it lowers f_err by more than this: the sums of err_j (plain, in the
 #: change's order) are exact to far less, so every applied change lowers the literal f_err too.
@@ -54,6 +55,16 @@ MERGE_MOST = 4
 #: Slack of a fit's budget for rounding [m]: a fit is abandoned (the move scored inf) only when its err_j
 #: is sure to exceed, by this much, what would still let the move lower f_err.
 BUDGET_SLACK = 1e-9
+
+#: What :func:`move_gains` scores the moves of: the primitive's kind code, its points and directions, its err_j
+#: (Eq. 3), the rows of its two ends (the handovers) and its split (``split_order``'s order and cut).
+Mover = namedtuple("Mover", "code points directions error ends order cut")
+#: Its neighbours, nearest first: their points and directions one after another (neighbour r's rows
+#: ``offsets[r]:offsets[r + 1]``), their kind codes and their err_j.
+Neighbourhood = namedtuple("Neighbourhood", "points directions offsets codes errors")
+#: What the moves may build and what they are judged by: the kinds' codes, the most neighbours merged at once,
+#: alpha and beta (Eq. 3-4), and the least gain applied (``GAIN_TOLERANCE``).
+MoveTerms = namedtuple("MoveTerms", "kinds merge_most alpha beta tolerance")
 
 
 def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: float = 0.0,
@@ -230,31 +241,34 @@ def _gains(state, index: int, kinds, alpha: float, beta: float, others, ends, co
         return np.array([gain for gain, _, _ in moves(state, index, kinds, alpha, beta, others)])
     order, cut = primitive.split_order() if primitive.n_points >= 2 else (np.zeros(1, dtype=np.int64), 0)
     empty = np.empty((0, primitive.dimension))
-    return move_gains(np.array(codes[:len(kinds)], dtype=np.int64), primitive.code, np.array(primitive.points),
-                      np.array(primitive.directions), state.errors[index], np.array(ends, dtype=np.int64), order,
-                      int(cut), np.concatenate([p.points for p in used] or [empty]),
-                      np.concatenate([p.directions for p in used] or [empty]),
-                      np.array([0, *itertools.accumulate(p.n_points for p in used)], dtype=np.int64),
-                      np.array(codes[len(kinds) + 1:], dtype=np.int64),
-                      np.array([state.errors[i] for i in others], dtype=float),
-                      MERGE_MOST, alpha, beta, GAIN_TOLERANCE)
+    mover = Mover(primitive.code, np.array(primitive.points), np.array(primitive.directions), state.errors[index],
+                  np.array(ends, dtype=np.int64), order, int(cut))
+    near = Neighbourhood(np.concatenate([p.points for p in used] or [empty]),
+                         np.concatenate([p.directions for p in used] or [empty]),
+                         np.array([0, *itertools.accumulate(p.n_points for p in used)], dtype=np.int64),
+                         np.array(codes[len(kinds) + 1:], dtype=np.int64),
+                         np.array([state.errors[i] for i in others], dtype=float))
+    return move_gains(mover, near, MoveTerms(np.array(codes[:len(kinds)], dtype=np.int64), MERGE_MOST, alpha, beta,
+                                             GAIN_TOLERANCE))
 
 
 @kernel
-def move_gains(kinds, code, points, directions, own_error, ends, order, cut, near_points, near_directions, offsets,
-               near_codes, near_errors, merge_most, alpha, beta, tolerance):
+def move_gains(mover, near, terms):
     """The gains of :func:`moves` (the change of Eq. 4 of each move, inf where not fitted), in its order.
 
     The same floating-point operations as ``moves``, compiled: merges of the
-    primitive (``code``, its points and directions, its err_j ``own_error``) with
-    its nearest one, two, ... ``merge_most`` neighbours into each of
-    ``kinds``; handovers of each of its two ``ends`` to each neighbour; its
-    split (``order``, ``cut``: ``split_order``'s) into two of each kind.
-    The neighbours' points are ``near_points[offsets[r]:offsets[r + 1]]``,
-    nearest first, with their kind codes and err_j. A fit is abandoned (the
-    move inf) once it is sure not to lower f_err (``fit_error_within``, with
-    ``BUDGET_SLACK``).
+    primitive (a :data:`Mover`: its code, points and directions, its err_j)
+    with its nearest one, two, ... ``terms.merge_most`` neighbours (a
+    :data:`Neighbourhood`, nearest first) into each of ``terms.kinds``;
+    handovers of each of its two ends to each neighbour; its split (the
+    mover's ``order`` and ``cut``, ``split_order``'s) into two of each kind.
+    A fit is abandoned (the move inf) once it is sure not to lower f_err
+    (``fit_error_within``, with ``BUDGET_SLACK``). The records are named
+    tuples, which the compiled kernel reads as it reads arrays.
     """
+    code, points, directions, own_error, ends, order, cut = mover
+    near_points, near_directions, offsets, near_codes, near_errors = near
+    kinds, merge_most, alpha, beta, tolerance = terms
     n_kinds, n_near, n = kinds.shape[0], near_codes.shape[0], points.shape[0]
     n_merge = min(merge_most, n_near)
     gains = np.full(n_merge * n_kinds + ((2 * n_near + n_kinds) if n >= 2 else 0), np.inf)

@@ -58,8 +58,9 @@ def _compile_shared(stage=lambda name: None) -> None:
 def _compile_refinement(points) -> None:
     """Compile the refinement's scoring of one primitive's moves (:func:`cmaplib.method.refine.move_gains`)."""
     kinds = np.array([kernels.LINE, kernels.ARC, kernels.CUBIC])
-    refine.move_gains(kinds, kernels.LINE, points[:9], points[:9], 0.0, np.array([0, 8]), np.arange(9), 4,
-                      points[9:30], points[9:30], np.array([0, 10, 21]), kinds[:2], np.zeros(2), 4, 0.002, 0.1, 1e-12)
+    mover = refine.Mover(kernels.LINE, points[:9], points[:9], 0.0, np.array([0, 8]), np.arange(9), 4)
+    near = refine.Neighbourhood(points[9:30], points[9:30], np.array([0, 10, 21]), kinds[:2], np.zeros(2))
+    refine.move_gains(mover, near, refine.MoveTerms(kinds, 4, 0.002, 0.1, 1e-12))
 
 
 def _compile_simulation(seed: int, points: int = 100):
