@@ -38,7 +38,7 @@ def test_specks_below_the_area_are_made_free_and_counted_and_the_outside_is_kept
 
 
 def test_the_loader_removes_specks_on_request_and_says_how_many(tmp_path):
-    free = generated_building(1, rooms=(2, 1), specks=12, islands=1)
+    free = generated_building(seed=1, rooms=(2, 1), specks=12, islands=1)
     path = _write(tmp_path, free)
     plain, cleaned = load_world(path), load_world(path, min_obstacle_area=0.01)
     # 12 single cells of 0.0025 m^2 (some may touch a room's wall, so fewer stand alone)
@@ -50,7 +50,7 @@ def test_the_loader_removes_specks_on_request_and_says_how_many(tmp_path):
 
 
 def test_the_command_line_takes_min_obstacle_area(tmp_path, capsys):
-    path = _write(tmp_path, generated_building(2, rooms=(2, 1), specks=8))
+    path = _write(tmp_path, generated_building(seed=2, rooms=(2, 1), specks=8))
     assert main(["identify", path, "--robot-radius", "0.1", "--points", "50", "--json", "--quiet",
                  "--min-obstacle-area", "0.01", "--alpha", "0.01"]) == 0
     report = json.loads(capsys.readouterr().out)
@@ -103,18 +103,18 @@ def test_a_generated_building_has_rooms_joined_by_doors_and_is_one_free_region()
     from scipy import ndimage
 
     for seed in range(6):
-        free = generated_building(seed, rooms=(3, 2), specks=0, islands=2)
+        free = generated_building(seed=seed, rooms=(3, 2), specks=0, islands=2)
         labels, count = ndimage.label(free)
         assert count == 1  # every room reachable through the doors
-        assert generated_building(seed).tobytes() == generated_building(seed).tobytes()
-    assert generated_building(0, open_border=True)[:, 0].any() and not generated_building(0)[:, 0].any()
+        assert generated_building(seed=seed).tobytes() == generated_building(seed=seed).tobytes()
+    assert generated_building(seed=0, open_border=True)[:, 0].any() and not generated_building(seed=0)[:, 0].any()
 
 
 @pytest.mark.parametrize("seed", range(6))
 def test_the_explorer_never_raises_on_generated_buildings(tmp_path, seed):
     # doors down to three robot radii, islands, clutter, and (odd seeds) free space out to the image border
     rng = np.random.default_rng(seed)
-    free = generated_building(seed, rooms=(int(rng.integers(1, 4)), int(rng.integers(1, 3))), door_cells=(6, 14),
+    free = generated_building(seed=seed, rooms=(int(rng.integers(1, 4)), int(rng.integers(1, 3))), door_cells=(6, 14),
                               specks=int(rng.integers(0, 30)), open_border=bool(seed % 2))
     settings = RunSettings(_write(tmp_path, free), points=600, seed=seed, controller="explore", robot_radius=0.1,
                            alpha=0.01)

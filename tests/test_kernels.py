@@ -220,9 +220,9 @@ def test_warm_up_compiles_every_signature_the_runs_use():
 
     def signatures():
         return {(module.__name__, name): set(function.signatures)
-                for module in (segments, hull, cells, kernels, cubic_kernels, split_kernels, polygon_kernels, scoring, refine,
-                               grid_index,
-                               neighbours, space, car, grid_search, planning_grid, planning_map, traced)
+                for module in (segments, hull, cells, kernels, cubic_kernels, split_kernels, polygon_kernels, scoring,
+                               refine, grid_index, neighbours, space, car, grid_search, planning_grid, planning_map,
+                               traced)
                 for name, function in vars(module).items()
                 if hasattr(function, "signatures")}
 

@@ -25,9 +25,9 @@ def _keeps_off(path, primitives, clearance):
 
 def test_a_gap_in_a_wall_is_taken_unless_it_is_closed():
     walls = [_wall((-5.0, 0.0), (-0.5, 0.0)), _wall((0.5, 0.0), (5.0, 0.0))]
-    through = VisibilityPlanner(walls, 0.01).plan((0.0, -2.0), (0.0, 2.0))
+    through = VisibilityPlanner(walls, clearance=0.01).plan((0.0, -2.0), (0.0, 2.0))
     assert through.length == pytest.approx(4.0) and len(through.points) == 2  # straight through the gap
-    around = VisibilityPlanner(walls, 0.01, gap=1.5).plan((0.0, -2.0), (0.0, 2.0))
+    around = VisibilityPlanner(walls, clearance=0.01, gap=1.5).plan((0.0, -2.0), (0.0, 2.0))
     by_hand = 2 * np.hypot(5.0, 2.0)  # around one end of the wall, (5, 0) or (-5, 0)
     assert around.length == pytest.approx(by_hand, rel=0.01) and around.length > by_hand
     assert _keeps_off(around, walls, 0.01)
@@ -69,10 +69,10 @@ def test_the_disc_behind_each_constraint_closes_a_thin_walls_unseen_end():
     assert band.area == pytest.approx(6.0 * 0.98 + np.pi * 0.49 ** 2, rel=0.02)  # (a stadium of radius 0.49)
     assert band.contains(shapely.Point(6.3, 0.0)) and not band.intersects(shapely.Point(3.0, 0.6))
     start, goal = (7.0, 0.0), (3.0, 0.0)  # (the goal inside the wall: reachable only through the gap)
-    assert planner_for(model, 0.01, implied=False).plan(start, goal).length == pytest.approx(4.0)
+    assert planner_for(model, clearance=0.01, implied=False).plan(start, goal).length == pytest.approx(4.0)
     with pytest.raises(InputError, match="within the clearance"):
-        planner_for(model, 0.01, robot_radius=0.5).plan(start, goal)  # (the bands fill the wall)
-    around = planner_for(model, 0.01, robot_radius=0.5).plan((5.0, 1.5), (5.0, -1.5))
+        planner_for(model, clearance=0.01, robot_radius=0.5).plan(start, goal)  # (the bands fill the wall)
+    around = planner_for(model, clearance=0.01, robot_radius=0.5).plan((5.0, 1.5), (5.0, -1.5))
     assert around.length > 2 * np.hypot(1.49, 1.5)  # (around the wall's unseen end, the bands' caps: x > 6.49)
     assert np.max(around.points[:, 0]) > 6.49
 
@@ -80,7 +80,7 @@ def test_the_disc_behind_each_constraint_closes_a_thin_walls_unseen_end():
 def test_no_path_is_none_and_bad_points_are_refused():
     box = [_wall((0.0, 0.0), (4.0, 0.0)), _wall((4.0, 0.0), (4.0, 4.0)), _wall((4.0, 4.0), (0.0, 4.0)),
            _wall((0.0, 4.0), (0.0, 0.0))]
-    planner = VisibilityPlanner(box, 0.01, gap=0.05)
+    planner = VisibilityPlanner(box, clearance=0.01, gap=0.05)
     assert planner.plan((2.0, 2.0), (6.0, 2.0)) is None  # (the goal is outside a closed room)
     assert planner.plan((1.0, 1.0), (3.0, 3.0)).length == pytest.approx(np.hypot(2.0, 2.0))
     with pytest.raises(InputError, match="within the clearance"):
@@ -88,7 +88,7 @@ def test_no_path_is_none_and_bad_points_are_refused():
     with pytest.raises(InputError, match="finite"):
         planner.plan((np.nan, 1.0), (3.0, 3.0))
     with pytest.raises(InputError, match="clearance"):
-        VisibilityPlanner(box, 0.0)
+        VisibilityPlanner(box, clearance=0.0)
 
 
 def test_a_planned_path_on_an_identified_map_stays_in_the_true_free_space():
@@ -99,7 +99,7 @@ def test_a_planned_path_on_an_identified_map_stays_in_the_true_free_space():
     stream = simulate(settings, space)
     model = ConstraintIdentifier(alpha=0.01).fit(stream.points, stream.directions, stream.paths).model_
     free = space.free  # (the world grown by the robot radius, its complement: where the centre may be)
-    planner = VisibilityPlanner(model.primitives, 0.01, gap=0.3)
+    planner = VisibilityPlanner(model.primitives, clearance=0.01, gap=0.3)
     path = planner.plan((1.0, 1.0), (8.5, 5.5))
     assert path is not None
     assert free.buffer(1e-6).contains(path.geometry)
@@ -234,7 +234,7 @@ def test_the_compiled_search_finds_scipys_shortest_path(seed):
 
     from cmaplib.planning.search import tangent
 
-    planner = VisibilityPlanner(_random_walls(seed, 90), 0.01)
+    planner = VisibilityPlanner(_random_walls(seed, 90), clearance=0.01)
     nodes, edges, k = planner.nodes, planner.edges, len(planner.nodes)
     rng = np.random.default_rng(seed)
     compared = 0

@@ -26,7 +26,7 @@ PROPERTY = settings(max_examples=10, deadline=None, derandomize=True, suppress_h
 def _world(kind, seed):
     if kind == "hall":
         return round_hall(seed)
-    return world_from_grid(generated_building(seed, rooms=(2, 1), room_cells=30, specks=4), 0.1, name="building")
+    return world_from_grid(generated_building(seed=seed, rooms=(2, 1), room_cells=30, specks=4), 0.1, name="building")
 
 
 def _stream(world, seed, points, contact_model):

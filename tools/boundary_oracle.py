@@ -35,7 +35,8 @@ def identify(settings, space, points, directions, info):
     """The run's last row after identifying these points afresh (each reached by a short straight path)."""
     paths = tuple(np.array([p - 0.05 * d, p]) for p, d in zip(points, directions))
     stream = Stream(points, directions, paths, np.zeros(len(points)), info)
-    rows, identifier, _ = run_identification(dataclasses.replace(settings, points=len(points)), stream, space)
+    settings = dataclasses.replace(settings, points=len(points))
+    rows, identifier, _ = run_identification(settings, stream=stream, space=space)
     return rows[-1], identifier
 
 

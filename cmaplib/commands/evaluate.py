@@ -41,7 +41,7 @@ def run(args, done=None) -> int:
         raise InputError(args.map, "robot_radius", None, "the map does not say its robot radius: give --robot-radius")
     area = args.min_obstacle_area if args.min_obstacle_area is not None else (saved.min_obstacle_area or 0.0)
     world = load_world(args.environment, min_obstacle_area=area)
-    space = robot_space(world, dimension, radius if dimension == 2 else None)
+    space = robot_space(world, dof=dimension, robot_radius=radius if dimension == 2 else None)
     result = {"environment": space.world.name, "map": args.map, "alpha": saved.model.alpha,
               "beta": saved.model.beta, "eps": eps, "robot_radius": radius, "min_obstacle_area": area,
               "f_err": saved.f_err,

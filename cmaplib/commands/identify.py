@@ -94,7 +94,7 @@ def run(args, done) -> int:
     space = settings.space()
     stream = None if recorded is None else replayed(settings, space, recorded)
     with ProgressBar(settings.points, args.quiet, done) as progress:
-        rows, identifier, _ = run_identification(settings, stream, space, resume=resume, progress=progress)
+        rows, identifier, _ = run_identification(settings, stream=stream, space=space, resume=resume, progress=progress)
     result = rows[-1]
     if args.map_out:
         write_map(identifier.model_, args.map_out, eps=settings.eps, robot_radius=space.robot_radius,

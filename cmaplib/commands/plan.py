@@ -38,7 +38,7 @@ def run(args, done=None) -> int:
     if args.plot:
         check_plot_path(args.plot)
     started = time.perf_counter()
-    planner = planner_for(saved, args.clearance, args.gap, implied=not args.no_discs)
+    planner = planner_for(saved, clearance=args.clearance, gap=args.gap, implied=not args.no_discs)
     built = time.perf_counter() - started
     path = planner.plan(args.start, args.goal)
     seconds = time.perf_counter() - started - built

@@ -158,7 +158,7 @@ class LogGrid:
         return float(np.sum(np.hypot(*np.diff(points, axis=0).T)))
 
 
-def pose_pairs(scans, grid: LogGrid, n: int, seed: int = 0,
+def pose_pairs(scans, grid: LogGrid, n: int, *, seed: int = 0,
                least_separation: float = LEAST_SEPARATION) -> np.ndarray:
     """``n`` pairs of the scans' positions, both passable, ``least_separation`` apart and connected on ``grid``.
 
@@ -206,7 +206,7 @@ def _percent(part: int, whole: int) -> float:
     return 100.0 * part / whole if whole else float("nan")
 
 
-def check_plans(model, grid: LogGrid, pairs, gap: float = 0.0, margin: float = 0.0) -> dict:
+def check_plans(model, grid: LogGrid, pairs, *, gap: float = 0.0, margin: float = 0.0) -> dict:
     """Each pair planned on the map and checked on ``grid``: how many found, how many valid, how long.
 
     The map's planner (:func:`planner_for` with ``clearance`` the grid's
@@ -275,7 +275,7 @@ def check_plans(model, grid: LogGrid, pairs, gap: float = 0.0, margin: float = 0
             "length_ratio_median": float(np.median(ratios)) if ratios else float("nan")}
 
 
-def planning_check(model, scans, robot_radius: float, n: int = 50, seed: int = 0, resolution: float = 0.05,
+def planning_check(model, scans, robot_radius: float, *, n: int = 50, seed: int = 0, resolution: float = 0.05,
                    gap: float = 0.0, margin: float | None = None) -> dict:
     """Planning on a map identified from ``scans`` between poses the robot occupied, checked on the log's grid.
 
@@ -320,4 +320,4 @@ def planning_check(model, scans, robot_radius: float, n: int = 50, seed: int = 0
     image, origin = occupancy_grid(scans, resolution)
     grid = LogGrid(image, origin, resolution, robot_radius)
     margin = DISCRETISATION * resolution if margin is None else margin
-    return {**check_plans(model, grid, pose_pairs(scans, grid, n, seed), gap, margin), "margin": margin}
+    return {**check_plans(model, grid, pose_pairs(scans, grid, n, seed=seed), gap=gap, margin=margin), "margin": margin}

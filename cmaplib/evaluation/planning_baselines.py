@@ -77,7 +77,7 @@ class GridPlanner:
 
 def optimum_planner(space, clearance: float = OPTIMUM_CLEARANCE) -> VisibilityPlanner:
     """The visibility graph of the true free region's boundary rings (the exact optimum, ``clearance`` off)."""
-    return VisibilityPlanner(ring_vertices(space.free), clearance)
+    return VisibilityPlanner(ring_vertices(space.free), clearance=clearance)
 
 
 class FreeSpace:

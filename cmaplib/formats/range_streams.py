@@ -120,7 +120,7 @@ NOISE_FACTOR = 2.44
 _NON_NEGATIVE = Interval(0.0)
 
 
-def scan_stream(scans, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], decimation: str = "none",
+def scan_stream(scans, *, min_distance: float = 0.0, eps: float = DEFAULTS["eps"], decimation: str = "none",
                 every: int = 1, order: str = "scan", seed: int = 0, max_range_policy: str = "drop",
                 gap: float | None = None, straightness: float | None = None, travelled=None,
                 seen_free=None) -> Stream:

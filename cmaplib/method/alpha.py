@@ -39,7 +39,7 @@ def neighbour_spacing(points) -> np.ndarray:
     return distance[:, 1]
 
 
-def estimate_alpha(points, eps: float, beta: float = 0.1, neighbours: int = 6, factor: float = 2.0) -> float:
+def estimate_alpha(points, eps: float, *, beta: float = 0.1, neighbours: int = 6, factor: float = 2.0) -> float:
     """alpha = clip(max(factor * median residual, beta * median spacing / 2), 0.1 eps, eps).
 
     Two costs of Eq. (3)-(4) that alpha must exceed for points on one

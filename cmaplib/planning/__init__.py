@@ -14,7 +14,7 @@ from .visibility import CURVE_TOLERANCE, PlannedPath, VisibilityPlanner
 __all__ = ["plan", "planner_for", "PlannedPath", "VisibilityPlanner"]
 
 
-def planner_for(map_or_model, clearance: float | None = None, gap: float = 0.0,
+def planner_for(map_or_model, *, clearance: float | None = None, gap: float = 0.0,
                 robot_radius: float | None = None, implied: bool = True) -> VisibilityPlanner:
     """The planner of a model or a saved map (:class:`cmaplib.formats.geojson.SavedMap`).
 
@@ -35,10 +35,10 @@ def planner_for(map_or_model, clearance: float | None = None, gap: float = 0.0,
     blocked = None
     if implied and robot_radius is not None:
         blocked = implied_obstacles(primitives, robot_radius, clearance, CURVE_TOLERANCE * clearance)
-    return VisibilityPlanner(primitives, clearance, gap, blocked)
+    return VisibilityPlanner(primitives, clearance=clearance, gap=gap, blocked=blocked)
 
 
-def plan(map_or_model, start, goal, clearance: float | None = None, gap: float = 0.0,
+def plan(map_or_model, start, goal, *, clearance: float | None = None, gap: float = 0.0,
          robot_radius: float | None = None, implied: bool = True) -> PlannedPath | None:
     """The shortest path from ``start`` to ``goal`` that keeps ``clearance`` off every primitive; None if none.
 
@@ -54,4 +54,5 @@ def plan(map_or_model, start, goal, clearance: float | None = None, gap: float =
     >>> bool(path.points[1:-1, 0].min() > 2.1), round(path.length, 2)
     (True, 2.65)
     """
-    return planner_for(map_or_model, clearance, gap, robot_radius, implied).plan(start, goal)
+    planner = planner_for(map_or_model, clearance=clearance, gap=gap, robot_radius=robot_radius, implied=implied)
+    return planner.plan(start, goal)

@@ -168,7 +168,7 @@ class VisibilityPlanner:
         the crossing test's grid of the zone's edges (:class:`cmaplib.planning.crossing.EdgeGrid`).
     """
 
-    def __init__(self, primitives, clearance: float, gap: float = 0.0, blocked=None):
+    def __init__(self, primitives, *, clearance: float, gap: float = 0.0, blocked=None):
         if not (np.isfinite(clearance) and clearance > 0):
             raise InputError("parameters", "clearance", clearance, "must be a finite number > 0 [m]")
         if not (np.isfinite(gap) and gap >= 0):

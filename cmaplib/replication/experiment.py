@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import KW_ONLY, dataclass
 
 import numpy as np
 import shapely
@@ -60,6 +60,7 @@ class RunSettings:
     """
 
     environment: str
+    _: KW_ONLY
     points: int = 1000
     seed: int = 0
     controller: str = "random"
@@ -109,7 +110,7 @@ class RunSettings:
 
     def space(self):
         """The settings' configuration space (:func:`cmaplib.sim.robot_space`: the car's for ``dof=3``)."""
-        return robot_space(self.world(), self.dof, self.robot_radius)
+        return robot_space(self.world(), dof=self.dof, robot_radius=self.robot_radius)
 
     def identifier_options(self) -> dict:
         """Keyword arguments of the run's :class:`ConstraintIdentifier`."""
@@ -143,7 +144,7 @@ def simulate(settings: RunSettings, space=None) -> Stream:
     return controller_of(settings, space).run(settings.points)
 
 
-def simulate_to(settings: RunSettings, path, space=None, progress=None) -> int:
+def simulate_to(settings: RunSettings, path, *, space=None, progress=None) -> int:
     """Simulate the settings' stream into the CSV ``path``, each contact written as it comes; return the count.
 
     The same stream as :func:`simulate` (the same rows :func:`write_stream`
@@ -204,7 +205,7 @@ def _check_inside(stream: Stream, space, source: str, eps: float) -> None:
                          f"outside the boundary of {space.world.name} ({int((~inside).sum())} such points)")
 
 
-def run_identification(settings: RunSettings, stream: Stream | None = None, space=None, resume=None,
+def run_identification(settings: RunSettings, *, stream: Stream | None = None, space=None, resume=None,
                        progress=None):
     """Simulate (or replay), identify and measure.
 

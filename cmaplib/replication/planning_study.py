@@ -67,7 +67,8 @@ def build_planners(model, space, clearance: float, gaps=(0.0,), resolutions=(0.1
 
     planners, rows = {}, []
     builders = {f"map{' + discs' if discs else ''} (gap {gap:g} m)":
-                (lambda g=gap, d=discs: planner_for(model, clearance, g, space.robot_radius, d))
+                (lambda g=gap, d=discs: planner_for(model, clearance=clearance, gap=g,
+                                                    robot_radius=space.robot_radius, implied=d))
                 for discs in implied for gap in gaps}
     builders.update({f"grid {r:g} m": (lambda r=r: GridPlanner(space, r)) for r in resolutions})
     builders["optimum"] = lambda: optimum_planner(space)

@@ -67,7 +67,7 @@ def sensor_comparison(settings: RunSettings, *, scan_every: float = 10.0, beams:
     rows, maps = [], {}
 
     def keep(sensor, budget, run_settings, stream, scans):
-        found, identifier, stream = run_identification(run_settings, stream, space)
+        found, identifier, stream = run_identification(run_settings, stream=stream, space=space)
         row = found[-1]
         maps[(sensor, budget)] = (identifier.model_, stream)
         rows.append({"environment": settings.environment, "seed": settings.seed, "alpha": settings.alpha,

@@ -38,7 +38,7 @@ __all__ = ["LogSetting", "PAPER", "LASER", "ANATOMY", "LOGS", "log_file", "ident
 LOGS = ("orebro", "seattle", "freiburg-101", "csail", "freiburg-079")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class LogSetting:
     """How a log's scans are identified: the paper's method and the options beyond it.
 
@@ -284,7 +284,7 @@ def read_log(path, every: int = 1) -> list:
     return list(read_scans(path))[::every]
 
 
-def simulated_log(environment: str = "aaai1994", n_scans: int = 240, seed: int = 0, noise_std: float = 0.01,
+def simulated_log(*, environment: str = "aaai1994", n_scans: int = 240, seed: int = 0, noise_std: float = 0.01,
                   beams: int = 361, max_range: float = 8.0) -> list:
     """A simulated log, when the shared logs are absent: the wandering robot's laser in ``environment``.
 

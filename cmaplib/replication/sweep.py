@@ -268,7 +268,7 @@ def _tagged(index, function, task):
     return index, function(*task)
 
 
-def run_sweep(runs, cache_dir, n_jobs: int | None = None, backend: str = "loky", scheduler: str | None = None,
+def run_sweep(runs, cache_dir, *, n_jobs: int | None = None, backend: str = "loky", scheduler: str | None = None,
               progress: str | None = None) -> pd.DataFrame:
     """Run every settings object of ``runs``; return one row per run and checkpoint.
 

@@ -25,7 +25,7 @@ from .space import ConfigurationSpace, configuration_space
 from .world import World, load_world, world_from_grid
 
 
-def robot_space(world: World, dof: int = 2, robot_radius: float = DEFAULTS["robot_radius"]):
+def robot_space(world: World, *, dof: int = 2, robot_radius: float = DEFAULTS["robot_radius"]):
     """The configuration space of the paper's robots in ``world``, from the start the world holds.
 
     ``dof=2``: the disc of ``robot_radius`` (Sections 2-4,

@@ -153,7 +153,7 @@ class CarSpace:
     #: A rectangle, not a disc: no radius.
     robot_radius = None
 
-    def __init__(self, world: World, start=None, length=ROBOT_LENGTH, width=ROBOT_WIDTH):
+    def __init__(self, world: World, *, start=None, length=ROBOT_LENGTH, width=ROBOT_WIDTH):
         self.world = world
         self.length, self.width = length, width
         region = world.boundary if world.obstacles.is_empty else shapely.difference(world.boundary, world.obstacles)
@@ -232,9 +232,9 @@ class RandomCarController(Controller):
     #: Poses of its track the car keeps to reverse along [steps].
     TRACK = 512
 
-    def __init__(self, space: CarSpace, seed: int = 0, step: float = DEFAULTS["step"], contact_model: str = "stepping",
-                 start=None, mean_run: float = 1.0):
-        super().__init__(space, seed, step, contact_model, start)
+    def __init__(self, space: CarSpace, *, seed: int = 0, step: float = DEFAULTS["step"],
+                 contact_model: str = "stepping", start=None, mean_run: float = 1.0):
+        super().__init__(space, seed=seed, step=step, contact_model=contact_model, start=start)
         self.position[2] = np.mod(self.position[2], 2 * np.pi)
         self.mean_run = float(mean_run)
         self.track = deque([self.position.copy()], maxlen=self.TRACK)  # the poses it held, the newest last

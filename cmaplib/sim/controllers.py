@@ -74,7 +74,7 @@ class Controller:
                              f"{registered[cls.dimension].__name__} in {cls.dimension} dimensions")
         registered[cls.dimension] = cls
 
-    def __init__(self, space: ConfigurationSpace, seed: int = 0, step: float = DEFAULTS["step"],
+    def __init__(self, space: ConfigurationSpace, *, seed: int = 0, step: float = DEFAULTS["step"],
                  contact_model: str = "stepping", start=None, stepping: str = "raycast"):
         if contact_model not in self.contact_models:
             raise InputError("parameters", "contact_model", contact_model,
@@ -233,9 +233,9 @@ class WallFollowingController(Controller):
 
     name = "wall"
 
-    def __init__(self, space, seed=0, step=DEFAULTS["step"], contact_model="stepping", start=None,
+    def __init__(self, space, *, seed=0, step=DEFAULTS["step"], contact_model="stepping", start=None,
                  stepping="raycast", spacing=0.25, heading=None):
-        super().__init__(space, seed, step, contact_model, start, stepping)
+        super().__init__(space, seed=seed, step=step, contact_model=contact_model, start=start, stepping=stepping)
         self.spacing = float(spacing)
         self.heading = heading
         self._touching = False

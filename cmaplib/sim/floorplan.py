@@ -26,7 +26,7 @@ __all__ = ["generated_building", "remove_specks", "crop", "building_file", "grid
            "OCCUPIED", "UNKNOWN", "FALLBACK"]
 
 
-def generated_building(seed: int = 0, rooms=(3, 2), room_cells: int = 40, wall_cells: int = 2,
+def generated_building(*, seed: int = 0, rooms=(3, 2), room_cells: int = 40, wall_cells: int = 2,
                        door_cells=(6, 14), islands: int = 2, specks: int = 20, open_border: bool = False,
                        unknown_margin: int = 4) -> np.ndarray:
     """A building's free mask (row 0 at the top, as an image): rooms, doors, islands, clutter.
@@ -174,7 +174,7 @@ def building_file(path, directory, box=None, rooms=(3, 2), seed: int = 0) -> tup
                                 f"cmaplib: the window {tuple(box)} [m] of {Path(path).name}")
         return str(written), f"{Path(path).stem}, the window x {box[0]:g}-{box[2]:g} m, y {box[1]:g}-{box[3]:g} m"
     options = {k: v for k, v in FALLBACK.items() if k != "resolution"}
-    free = generated_building(seed, rooms=tuple(rooms), **options)
+    free = generated_building(seed=seed, rooms=tuple(rooms), **options)
     written, _ = write_grid(grid_image(free), directory / "generated_building.yaml", FALLBACK["resolution"],
                             comment=f"cmaplib: generated_building(seed={seed}, rooms={tuple(rooms)})")
     return str(written), f"a generated building ({rooms[0]} x {rooms[1]} rooms; {path or 'no map'} is absent)"

@@ -117,7 +117,7 @@ def cast_rays(walls: Walls, origin, bearings) -> np.ndarray:
     return np.where(hit, t, np.inf).min(axis=1, initial=np.inf)
 
 
-def scan(world_or_space, pose, beams: int = DEFAULT_BEAMS, fov: float = DEFAULT_FOV,
+def scan(world_or_space, pose, *, beams: int = DEFAULT_BEAMS, fov: float = DEFAULT_FOV,
          max_range: float = DEFAULT_MAX_RANGE, noise_std: float = 0.0, rng: np.random.Generator | None = None,
          time: float = 0.0) -> Scan:
     """One scan of the simulated laser at ``pose``.
@@ -230,8 +230,8 @@ def scans_along_path(world_or_space, *, n_scans: int | None = None, distance: fl
     travelled, steps_taken, next_scan = 0.0, 0, 0  # next_scan: the scan's index (metres: at next_scan * every)
 
     def take(position, heading, at):
-        scans.append(scan(walls, (position[0], position[1], heading), beams, fov, max_range, noise_std, noise,
-                          time=at / speed))
+        scans.append(scan(walls, (position[0], position[1], heading), beams=beams, fov=fov, max_range=max_range,
+                          noise_std=noise_std, rng=noise, time=at / speed))
 
     while len(scans) < wanted and travelled <= limit:
         contact = driver.next_contact()

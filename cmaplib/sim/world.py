@@ -104,7 +104,7 @@ def environment_path(name_or_path) -> Path:
                      f"not an environment name ({names}) nor a .geojson/.yaml path")
 
 
-def load_world(name_or_path, start=None, min_obstacle_area: float = 0.0) -> World:
+def load_world(name_or_path, *, start=None, min_obstacle_area: float = 0.0) -> World:
     """Load a world from an environment name, a GeoJSON file or a map_server YAML.
 
     Parameters

@@ -35,11 +35,11 @@ class ExploringController(Controller):
 
     name = "explore"
 
-    def __init__(self, space, seed=0, step=DEFAULTS["step"], contact_model="stepping", start=None,
+    def __init__(self, space, *, seed=0, step=DEFAULTS["step"], contact_model="stepping", start=None,
                  stepping="raycast", identifier=None, max_spacing=None, boundary_loss=BOUNDARY_LOSS):
-        super().__init__(space, seed, step, contact_model, start, stepping)
-        self.explorer = Explorer(self.position.copy(), space.robot_radius,
-                                 ConstraintIdentifier(**(identifier or {})), seed, max_spacing, boundary_loss)
+        super().__init__(space, seed=seed, step=step, contact_model=contact_model, start=start, stepping=stepping)
+        self.explorer = Explorer(self.position.copy(), space.robot_radius, ConstraintIdentifier(**(identifier or {})),
+                                 seed=seed, max_spacing=max_spacing, boundary_loss=boundary_loss)
 
     def next_contact(self):
         path = [self.position.copy()]

@@ -69,7 +69,7 @@ class Explorer:
         The contacts of each trace, in order.
     """
 
-    def __init__(self, start, robot_radius: float, identifier: ConstraintIdentifier, seed: int = 0,
+    def __init__(self, start, robot_radius: float, identifier: ConstraintIdentifier, *, seed: int = 0,
                  max_spacing: float | None = None, boundary_loss: float = BOUNDARY_LOSS):
         self.position = np.asarray(start, dtype=float).reshape(2).copy()
         self.robot_radius = float(robot_radius)
