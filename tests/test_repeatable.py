@@ -42,10 +42,11 @@ def test_simulate_csv_is_byte_identical_across_processes(tmp_path):
 SWEEP = """
 import sys
 from cmaplib.replication.experiment import RunSettings
-from cmaplib.replication.sweep import TIMING_COLUMNS, grid, run_sweep
+from cmaplib.replication.compare import timing_columns
+from cmaplib.replication.sweep import grid, run_sweep
 runs = grid(RunSettings("fig2_false_join", points=150), seed=[0, 1], alpha=[0.002, 0.02])
 table = run_sweep(runs, sys.argv[1], n_jobs=int(sys.argv[3]), progress="none")
-table.drop(columns=list(TIMING_COLUMNS)).to_csv(sys.argv[2], index=False)
+table.drop(columns=timing_columns(table.columns)).to_csv(sys.argv[2], index=False)
 """
 
 

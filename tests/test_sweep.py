@@ -13,14 +13,15 @@ import pandas as pd
 import pytest
 
 from cmaplib.errors import InputError
+from cmaplib.replication.compare import timing_columns
 from cmaplib.replication.experiment import RunSettings
-from cmaplib.replication.sweep import TIMING_COLUMNS, grid, run_sweep, settings_key
+from cmaplib.replication.sweep import grid, run_sweep, settings_key
 
 BASE = RunSettings("fig1_office", points=120, checkpoints=(60,))
 
 
 def _without_timing(table):
-    return table.drop(columns=list(TIMING_COLUMNS))
+    return table.drop(columns=timing_columns(table.columns))
 
 
 def test_grid_is_the_product_in_a_fixed_order():
@@ -136,7 +137,8 @@ def test_run_result_gives_a_sweeps_rows_and_final_model_without_identifying_agai
     table = run_sweep(runs, tmp_path, n_jobs=1, progress="none")
     rows, model, stream = run_result(runs[1], tmp_path)
     expected_rows, identifier, expected_stream = run_identification(runs[1])
-    timing = set(TIMING_COLUMNS)
+    timing = set(timing_columns(rows[-1]))
+    assert timing == {"seconds_simulate", "seconds_identify", "points_per_second"}  # (a run's timings, all)
     assert [{k: v for k, v in r.items() if k not in timing} for r in rows] == \
         [{k: v for k, v in r.items() if k not in timing} for r in expected_rows]
     assert rows[-1]["primitives"] == table[table["seed"] == 1]["primitives"].iloc[-1]

@@ -260,3 +260,14 @@ def test_the_coverage_samples_rest_on_a_spacing_the_paper_does_not_give(tmp_path
     assert row["verdict"] == "not comparable"
     assert "ours is 0.50 m" in row["why"] and "one every 0.58 m" in row["why"]
     assert "one every 0.68 m" in rows.loc["509 coverage samples", "why"]  # (348.4 / 509)
+
+
+def test_a_study_judges_the_main_contact_models_rows_and_nothing_without_them():
+    from cmaplib.replication.verdicts import judged_models
+
+    table = pd.DataFrame({"contact_model": ["exact", "stepping", "exact"], "coverage": [1.0, 2.0, 3.0]})
+    models = judged_models(table)
+    assert list(models) == ["stepping", "exact"]  # (the main one first)
+    assert models["exact"]["coverage"].tolist() == [1.0, 3.0]
+    assert judged_models(table[table["contact_model"] == "exact"]) == {}  # (no main rows: no claim)
+    assert judged_models(None) == {} and judged_models(table.drop(columns="contact_model")) == {}

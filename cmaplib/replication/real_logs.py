@@ -156,6 +156,18 @@ def identify_stream(stream, setting: LogSetting = PAPER, *, eps: float, alpha: f
     return identifier, stream
 
 
+def _per_second(count: int, seconds: float) -> float:
+    return count / seconds if seconds > 0 else math.inf
+
+
+def _judged(model, scans, eps: float) -> dict:
+    """A map's columns judged by its log: its compact bytes, the three measures (with the grid PNG's bytes), and
+    its bytes over the grid's."""
+    row = {"map_bytes_compact": compact_bytes(model, eps), **log_measures(model, scans, eps)}
+    row["compact_over_grid_png"] = row["map_bytes_compact"] / row["grid_png_bytes"]
+    return row
+
+
 def log_row(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, beta: float = 0.1,
             progress=None, travelled=None) -> tuple[dict, object, object]:
     """One setting on one log: the table row (counts, seconds, bytes, the three measures), the model, the stream."""
@@ -168,11 +180,8 @@ def log_row(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, bet
            "primitives": len(model.primitives),
            **{f"{kind}s": counts.get(kind, 0) for kind in ("line", "arc", "cubic")},
            "forced_splits": identifier.n_forced_splits_, "seconds": seconds,
-           "endpoints_per_second": endpoints / seconds if seconds > 0 else math.inf,
-           "single_points": sum(1 for p in model.primitives if p.n_points == 1),
-           "map_bytes_compact": compact_bytes(model, eps),
-           **log_measures(model, scans, eps)}
-    row["compact_over_grid_png"] = row["map_bytes_compact"] / row["grid_png_bytes"]
+           "endpoints_per_second": _per_second(endpoints, seconds),
+           "single_points": sum(1 for p in model.primitives if p.n_points == 1), **_judged(model, scans, eps)}
     return row, model, stream
 
 
@@ -247,14 +256,11 @@ def baseline_rows(scans, *, eps: float) -> list[dict]:
     pile = line_pile(scans, eps=eps)
     seconds = time.perf_counter() - started
     endpoints = len(log_endpoints(scans))
-    measures = log_measures(pile, scans, eps)
     pile_row = {"scans": len(scans), "endpoints": endpoints, "points": endpoints, "primitives": len(pile.primitives),
                 "lines": len(pile.primitives), "arcs": 0, "cubics": 0, "seconds": seconds,
-                "endpoints_per_second": endpoints / seconds if seconds > 0 else math.inf,
-                "map_bytes_compact": compact_bytes(pile, eps), **measures}
-    pile_row["compact_over_grid_png"] = pile_row["map_bytes_compact"] / pile_row["grid_png_bytes"]
-    grid_row = {"scans": len(scans), "endpoints": endpoints, "map_bytes_compact": measures["grid_png_bytes"],
-                "grid_png_bytes": measures["grid_png_bytes"], "compact_over_grid_png": 1.0,
+                "endpoints_per_second": _per_second(endpoints, seconds), **_judged(pile, scans, eps)}
+    grid_row = {"scans": len(scans), "endpoints": endpoints, "map_bytes_compact": pile_row["grid_png_bytes"],
+                "grid_png_bytes": pile_row["grid_png_bytes"], "compact_over_grid_png": 1.0,
                 "false_walls_percent": grid_crossings_percent(scans, eps)}
     return [{"method": "split-and-merge pile", **pile_row}, {"method": "occupancy grid (5 cm, PNG)", **grid_row}]
 

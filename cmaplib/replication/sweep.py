@@ -35,15 +35,12 @@ from ..formats.stream import read_stream, write_stream
 from .experiment import RunSettings, run_identification, simulate
 from .outputs import in_notebook
 
-__all__ = ["run_sweep", "run_result", "grid", "TIMING_COLUMNS", "settings_key", "default_workers", "WORKERS_VARIABLE"]
+__all__ = ["run_sweep", "run_result", "grid", "settings_key", "default_workers", "WORKERS_VARIABLE"]
 
 #: Version of a run's rows: part of a finished run's file name, so that rows of an older layout are recomputed
 #: (3: the car's rows have the ground-truth keys; 4: a refined run keeps the lower of its two schedules and its
 #: rows say which, ``schedule``).
 ROWS_VERSION = 4
-
-#: Columns that measure time and may differ between identical runs.
-TIMING_COLUMNS = ("seconds_simulate", "seconds_identify", "points_per_second")
 
 #: The environment variable that sets a sweep's worker processes when the caller does not.
 WORKERS_VARIABLE = "CMAPLIB_WORKERS"

@@ -54,7 +54,7 @@ from .rules import CONTACT_MODELS, DIFFERS, MAIN_CONTACT_MODEL, NOT_MEASURED, ve
 
 __all__ = ["CAUSES", "OPTIMISER_TOLERANCE", "SHARE_OF_GAP", "PAPER_ALPHA", "ALPHA_EPS", "UNEXPLAINED", "ON_MEANS",
            "coverage_causes", "count_causes", "trend_cause", "describe_causes", "mean_of", "mean_std_text",
-           "rows_at", "row_at", "range_text", "greedy_rows", "contact_models_of",
+           "rows_at", "row_at", "range_text", "greedy_rows", "contact_models_of", "judged_models",
            "main_judged_on", "ground_truth_text", "claim_row", "check_row", "CLAIM_COLUMNS",
            "CHECK_COLUMNS", "real_building_verdict", "REAL_BUILDING_COVERAGE"]
 
@@ -234,6 +234,14 @@ def contact_models_of(table: pd.DataFrame) -> dict:
         return {}
     present = set(table["contact_model"])
     return {m: table[table["contact_model"] == m] for m in CONTACT_MODELS if m in present}
+
+
+def judged_models(table: pd.DataFrame | None) -> dict:
+    """:func:`contact_models_of` ``table`` when the main contact model is among them, else ``{}``: a study
+    judges its claims on the main model's rows, and a table that lacks them (absent, or run on another model
+    only) gives no claim rows."""
+    models = contact_models_of(table)
+    return models if MAIN_CONTACT_MODEL in models else {}
 
 
 def ground_truth_text(row) -> str:

@@ -9,7 +9,7 @@ from ..verdicts import (
     ON_MEANS,
     PAPER_ALPHA,
     claim_row,
-    contact_models_of,
+    judged_models,
     main_judged_on,
     rows_at,
     trend_cause,
@@ -22,11 +22,8 @@ NOTEBOOK = "fig09_beta"
 
 
 def _claims(tables) -> list[dict]:
-    table = tables(NOTEBOOK)
-    if table is None:
-        return []
-    models = contact_models_of(table)
-    if MAIN_CONTACT_MODEL not in models:
+    models = judged_models(tables(NOTEBOOK))
+    if not models:
         return []
     low_beta, high_beta = PAPER["fig9"]["value"]
 

@@ -8,10 +8,10 @@ from ..verdicts import (
     ALPHA_EPS,
     PAPER_ALPHA,
     claim_row,
-    contact_models_of,
     coverage_causes,
     greedy_rows,
     ground_truth_text,
+    judged_models,
     main_judged_on,
     mean_of,
     mean_std_text,
@@ -27,10 +27,8 @@ JUDGED_ON = main_judged_on("mean of the seeds")
 
 def _claims(tables) -> list[dict]:
     table = tables(NOTEBOOK)
-    if table is None:
-        return []
-    models = contact_models_of(greedy_rows(table))
-    if MAIN_CONTACT_MODEL not in models:
+    models = judged_models(None if table is None else greedy_rows(table))
+    if not models:
         return []
     table = models[MAIN_CONTACT_MODEL]
     paper = PAPER["fig7_coverage_DE"]["value"]

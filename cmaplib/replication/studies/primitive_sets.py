@@ -10,8 +10,8 @@ from ..verdicts import (
     ON_MEANS,
     PAPER_ALPHA,
     claim_row,
-    contact_models_of,
     greedy_rows,
+    judged_models,
     main_judged_on,
     rows_at,
     trend_cause,
@@ -36,8 +36,8 @@ def _claims(tables) -> list[dict]:
         return []
     table = greedy_rows(table)
     final = table[table["points"] == table.groupby("environment")["points"].transform("max")]
-    models = contact_models_of(final)
-    if MAIN_CONTACT_MODEL not in models:
+    models = judged_models(final)
+    if not models:
         return []
 
     def counts(environment, alpha, column="primitives_mean", model=MAIN_CONTACT_MODEL):

@@ -12,6 +12,7 @@ from ..verdicts import (
     count_causes,
     coverage_causes,
     ground_truth_text,
+    judged_models,
     main_judged_on,
     mean_of,
     mean_std_text,
@@ -25,14 +26,12 @@ NOTEBOOK = "fig10_wall_following"
 
 
 def _claims(tables) -> list[dict]:
-    table = tables(NOTEBOOK)
-    if table is None:
-        return []
-    models = contact_models_of(table)
-    if MAIN_CONTACT_MODEL not in models:
+    everything = tables(NOTEBOOK)
+    models = judged_models(everything)
+    if not models:
         return []
     points = PAPER["fig10_points"]["value"]
-    everything, table = table, models[MAIN_CONTACT_MODEL]
+    table = models[MAIN_CONTACT_MODEL]
     at = table[table["points"] == table.loc[(table["points"] - points).abs().idxmin(), "points"]]
     spacing = at["wall_spacing"].max()
     low, high = row_at(at, PAPER_ALPHA, wall_spacing=spacing), row_at(at, ALPHA_EPS, wall_spacing=spacing)
