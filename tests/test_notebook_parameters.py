@@ -97,3 +97,19 @@ def test_every_papermill_command_of_the_docs_runs_at_quick_sizes(command, tmp_pa
     assert tables
     if notebook == "map_study" and environment:
         assert f"map_study_{environment}.csv" in tables and not any(t.startswith("fig03") for t in tables)
+
+
+def test_the_notebooks_and_the_cli_page_default_to_the_one_settings_record_of_each_dimension():
+    from cmaplib.paper import DIMENSION_DEFAULTS
+
+    checked = 0
+    for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        defaults = notebook_defaults(path.stem)
+        if "operations" in defaults:  # (fig07 sweeps the operation sets on the paper's lines alone)
+            record = DIMENSION_DEFAULTS[defaults.get("dof", 2)]
+            assert (defaults["primitives"], defaults["operations"]) == (record["primitives"], record["operations"])
+            checked += 1
+    assert checked >= 5
+    cli = (ROOT / "docs" / "cli.md").read_text().replace("\n", " ")
+    three = DIMENSION_DEFAULTS[3]
+    assert f"(defaults `--primitives {three['primitives']} --operations {three['operations']}`)" in cli
