@@ -13,6 +13,7 @@ from cmaplib.geometry.cells import (
     path_samples,
     polyline_samples,
     segment_samples,
+    traversal_count,
     traversal_start,
     traversal_step,
 )
@@ -104,7 +105,10 @@ def test_the_polygons_hull_is_the_monotone_chain_of_two_stable_sorts_and_shapely
         hull = convex_hull_2d(points)
         assert np.array_equal(hull, monotone_chain(points, order))
         expected = shapely.convex_hull(shapely.multipoints(points))
-        if expected.geom_type == "Polygon":
+        if expected.geom_type == "LineString":  # (collinear: the two extremes, lowest-leftmost first)
+            extremes = np.asarray(expected.coords)
+            assert np.array_equal(points[hull], extremes[np.lexsort((extremes[:, 1], extremes[:, 0]))])
+        else:
             ring = shapely.Polygon(points[hull])
             assert ring.is_valid and shapely.is_ccw(ring.exterior)
             assert abs(ring.area - expected.area) <= 1e-12 * max(expected.area, 1.0)
@@ -196,20 +200,17 @@ def test_bresenham_walks_8_connected_cells_within_half_a_cell_of_the_line(rng):
 
 
 def _bresenham(x, y, x1, y1):
-    state, cells = bresenham_start(x, y, x1, y1), [(int(x), int(y))]
-    while (x, y) != (x1, y1):
-        x, y, state = bresenham_step(x, y, state)
-        cells.append((int(x), int(y)))
+    walk = bresenham_start(x, y, x1, y1)
+    cells = [(int(walk[0]), int(walk[1]))]
+    while (walk[0], walk[1]) != (x1, y1):
+        walk = bresenham_step(walk)
+        cells.append((int(walk[0]), int(walk[1])))
     return cells
 
 
 def test_the_traversal_visits_in_order_every_cell_whose_inside_the_segment_enters(rng):
     for ax, ay, bx, by in rng.uniform(-4, 4, size=(300, 4)):
-        walk = traversal_start(ax, ay, bx, by)
-        cells = [walk[:2]]
-        for _ in range(walk[-1] - 1):
-            walk = traversal_step(walk)
-            cells.append(walk[:2])
+        cells = _traversal(ax, ay, bx, by)
         segment = shapely.LineString([(ax, ay), (bx, by)])
         expected = {(ix, iy) for ix in range(int(np.floor(min(ax, bx))), int(np.floor(max(ax, bx))) + 1)
                     for iy in range(int(np.floor(min(ay, by))), int(np.floor(max(ay, by))) + 1)
@@ -217,6 +218,21 @@ def test_the_traversal_visits_in_order_every_cell_whose_inside_the_segment_enter
         assert set(cells) == expected and len(cells) == len(expected)
         assert cells[0] == (np.floor(ax), np.floor(ay)) and cells[-1] == (np.floor(bx), np.floor(by))
         assert all(abs(p[0] - q[0]) + abs(p[1] - q[1]) == 1 for p, q in zip(cells, cells[1:]))
+
+
+def _traversal(ax, ay, bx, by):
+    walk, cells = traversal_start(ax, ay, bx, by), []
+    for _ in range(traversal_count(ax, ay, bx, by)):
+        cells.append(walk[:2])
+        walk = traversal_step(walk)
+    return cells
+
+
+def test_through_a_corner_the_traversal_steps_in_y_first_and_along_a_border_it_keeps_its_cells():
+    assert _traversal(0.5, 0.5, 2.5, 2.5) == [(0, 0), (0, 1), (1, 1), (1, 2), (2, 2)]  # (corners (1, 1), (2, 2))
+    assert _traversal(2.5, 2.5, 0.5, 0.5) == [(2, 2), (2, 1), (1, 1), (1, 0), (0, 0)]
+    assert _traversal(0.2, 1.0, 2.7, 1.0) == [(0, 1), (1, 1), (2, 1)]  # (on a row's border: the row above it)
+    assert _traversal(1.5, 0.5, 1.5, 0.7) == [(1, 0)]  # (within one cell)
 
 
 def test_path_samples_are_at_most_a_step_apart_from_the_first_vertex_to_the_last():

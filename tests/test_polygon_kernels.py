@@ -8,9 +8,10 @@ import shapely
 from scipy.spatial.distance import pdist
 
 from cmaplib.formats.geojson import read_map, write_map
+from cmaplib.geometry.hull import convex_hull_2d
 from cmaplib.method.model import ConstraintModel
 from cmaplib.method.primitives import BoundedPlanarPolygon, PlanarPolygon
-from cmaplib.method.primitives.polygon_kernels import convex_hull_2d, farthest_pair_3d, fit_plane, polygon_distances
+from cmaplib.method.primitives.polygon_kernels import farthest_pair_3d, fit_plane, polygon_distances
 
 
 def _slab(rng, n, thickness=0.01):

@@ -33,7 +33,7 @@ import math
 import numpy as np
 
 from ..compiled import kernel
-from ..geometry.cells import bresenham_start, bresenham_step, traversal_start, traversal_step
+from ..geometry.cells import bresenham_start, bresenham_step, traversal_count, traversal_start, traversal_step
 from .map_server import FREE, OCCUPIED, UNKNOWN
 
 __all__ = ["scan_beams", "occupancy_logodds", "occupancy_image", "SeenFree", "logit",
@@ -79,9 +79,10 @@ def _cast(cells, hit, miss, low, high, logodds):
     for k in range(cells.shape[0]):
         x, y, x1, y1 = cells[k, 0], cells[k, 1], cells[k, 2], cells[k, 3]
         walk = bresenham_start(x, y, x1, y1)
-        while x != x1 or y != y1:
+        while walk[0] != x1 or walk[1] != y1:
+            x, y = walk[0], walk[1]
             logodds[y, x] = min(high, max(low, logodds[y, x] + miss))
-            x, y, walk = bresenham_step(x, y, walk)
+            walk = bresenham_step(walk)
         logodds[y1, x1] = min(high, max(low, logodds[y1, x1] + hit))
 
 
@@ -147,9 +148,10 @@ def _runs_through(vertices, free, x0, y0, cell):
     cells; an edge through a corner of four cells takes one of the two it only touches)."""
     rows, cols = free.shape
     for k in range(vertices.shape[0] - 1):
-        walk = traversal_start((vertices[k, 0] - x0) / cell, (vertices[k, 1] - y0) / cell,  # (in cells)
-                               (vertices[k + 1, 0] - x0) / cell, (vertices[k + 1, 1] - y0) / cell)
-        for _ in range(walk[-1]):
+        ax, ay = (vertices[k, 0] - x0) / cell, (vertices[k, 1] - y0) / cell  # (in cells)
+        bx, by = (vertices[k + 1, 0] - x0) / cell, (vertices[k + 1, 1] - y0) / cell
+        walk = traversal_start(ax, ay, bx, by)
+        for _ in range(traversal_count(ax, ay, bx, by)):
             cx, cy = walk[0], walk[1]
             if 0 <= cy < rows and 0 <= cx < cols and free[cy, cx]:
                 return True

@@ -18,37 +18,45 @@ and the same in y. Four walks, for four questions:
   the mapping tools that make the grids it is compared with do.
 - **Amanatides and Woo's traversal** (:func:`traversal_start`,
   :func:`traversal_step`): every cell the segment passes, in the order it
-  meets them, none widened (through a corner of four cells it takes one of
-  the two it only touches). The seen-free test (:class:`cmaplib.formats.occupancy.SeenFree`).
-- **samples along it** (:func:`segment_samples`, :func:`polyline_samples`,
-  :func:`path_samples`): points at most a given spacing apart, each read
-  as the cell that holds it. The one rasteriser of a map onto a grid (half a
-  cell apart: map_server grids, the explorer's planning grid) and the denser
-  samples a path's check on a log's grid reads (:mod:`cmaplib.evaluation.log_planning`).
+  meets them, none widened; through a corner of four cells it steps in y
+  first, so it takes the one of the two cells it only touches that lies
+  beside the corner in y. The seen-free test (:class:`cmaplib.formats.occupancy.SeenFree`).
+- **samples along it**: points along each segment, each read as the cell
+  that holds it. The one rasteriser of a map onto a grid
+  (:func:`segment_samples`, :func:`polyline_samples`: at most half a cell
+  apart, both ends included; map_server grids, the explorer's planning
+  grid) and the denser samples a path's check on a log's grid reads
+  (:func:`path_samples`: at most ``step`` apart; :mod:`cmaplib.evaluation.log_planning`).
 
-The walks with a step are a start, returning the walk's state, and a step
-that takes the state to the next cell, so that a compiled caller does what
-it needs at each cell and stops when it wants to (a kernel cannot take a
-function).
+The walks with a step are a start, returning the walk's state (a tuple whose
+first two entries are the current cell), and a step that returns the state
+at the next cell, so that a compiled caller does what it needs at each cell
+and stops when it wants to (a kernel cannot take a function).
 
 Examples
 --------
 >>> column_span(0.2, 2.5, 0.0, 1.0), column_rows(0.2, 0.2, 2.5, 1.4, 1, 0.0, 0.0, 1.0)
 ((0, 2), (0, 1))
->>> state, cells = bresenham_start(0, 0, 3, 1), [(0, 0)]
->>> x, y = 0, 0
->>> while (x, y) != (3, 1):
-...     x, y, state = bresenham_step(x, y, state)
-...     cells.append((x, y))
+>>> walk = bresenham_start(0, 0, 3, 1)
+>>> cells = [walk[:2]]
+>>> while walk[:2] != (3, 1):
+...     walk = bresenham_step(walk)
+...     cells.append(walk[:2])
 >>> cells
 [(0, 0), (1, 0), (2, 1), (3, 1)]
 >>> walk = traversal_start(0.5, 0.5, 2.5, 1.5)          # in cells: (0.5, 0.5) to (2.5, 1.5)
 >>> found = [walk[:2]]
->>> for _ in range(walk[-1] - 1):
+>>> for _ in range(traversal_count(0.5, 0.5, 2.5, 1.5) - 1):
 ...     walk = traversal_step(walk)
 ...     found.append(walk[:2])
->>> found                                               # (through the corner (1.5, 1): cell (1, 0) of the two)
+>>> found
 [(0, 0), (1, 0), (1, 1), (2, 1)]
+>>> walk, found = traversal_start(0.5, 0.5, 2.5, 2.5), []  # through the corners (1, 1) and (2, 2): y first
+>>> for _ in range(traversal_count(0.5, 0.5, 2.5, 2.5)):
+...     found.append(walk[:2])
+...     walk = traversal_step(walk)
+>>> found
+[(0, 0), (0, 1), (1, 1), (1, 2), (2, 2)]
 """
 
 from __future__ import annotations
@@ -60,7 +68,7 @@ import numpy as np
 from ..compiled import kernel
 
 __all__ = ["column_span", "column_rows", "bresenham_start", "bresenham_step", "traversal_start", "traversal_step",
-           "segment_samples", "polyline_samples", "path_samples"]
+           "traversal_count", "segment_samples", "polyline_samples", "path_samples"]
 
 
 @kernel
@@ -85,15 +93,19 @@ def column_rows(ax, ay, bx, by, ix, x0, y0, cell):
 
 @kernel
 def bresenham_start(x, y, x1, y1):
-    """The state of Bresenham's walk from the cell (x, y) to (x1, y1): ``(dx, dy, sx, sy, err)``."""
+    """The state of Bresenham's walk from the cell (x, y) to the cell (x1, y1), integers.
+
+    ``(x, y, dx, dy, sx, sy, err)``: the current cell, the run and the
+    negated rise, the steps' signs and the error term.
+    """
     dx, dy = abs(x1 - x), -abs(y1 - y)
-    return dx, dy, 1 if x < x1 else -1, 1 if y < y1 else -1, dx + dy
+    return x, y, dx, dy, 1 if x < x1 else -1, 1 if y < y1 else -1, dx + dy
 
 
 @kernel
-def bresenham_step(x, y, state):
-    """The next cell of Bresenham's walk from (x, y): ``(x, y, state)`` (the caller stops at the last cell)."""
-    dx, dy, sx, sy, err = state
+def bresenham_step(state):
+    """The state at the walk's next cell (the caller stops when the current cell is the last)."""
+    x, y, dx, dy, sx, sy, err = state
     e2 = 2 * err
     if e2 >= dy:
         err += dy
@@ -101,20 +113,27 @@ def bresenham_step(x, y, state):
     if e2 <= dx:
         err += dx
         y += sy
-    return x, y, (dx, dy, sx, sy, err)
+    return x, y, dx, dy, sx, sy, err
+
+
+@kernel
+def traversal_count(ax, ay, bx, by):
+    """How many cells Amanatides and Woo's walk along a-b visits (in cells): one more than the columns and rows
+    between the first cell and the last."""
+    return abs(int(math.floor(bx)) - int(math.floor(ax))) + abs(int(math.floor(by)) - int(math.floor(ay))) + 1
 
 
 @kernel
 def traversal_start(ax, ay, bx, by):
-    """The state of Amanatides and Woo's walk along a-b, given in cells (the grid's corner at 0, a cell's side 1).
+    """The state of Amanatides and Woo's walk along a-b, its ends in cells (the grid's corner at 0, a side of 1).
 
-    ``(cx, cy, sx, sy, next_x, next_y, step_x, step_y, count)``: the first
-    cell, the steps' signs, the segment's parameter at the next column's and
-    the next row's border and per column and row, and how many cells the
-    walk visits (``|ex - cx| + |ey - cy| + 1``, the last cell (ex, ey)).
+    ``(cx, cy, sx, sy, next_x, next_y, step_x, step_y)``: the current
+    cell; the signs of a step in x and in y; where along a-b (its parameter,
+    0 at a, 1 at b) it next crosses a column's border and a row's; and how
+    far along a-b one column and one row are. The walk visits
+    :func:`traversal_count` cells.
     """
     cx, cy = int(math.floor(ax)), int(math.floor(ay))
-    ex, ey = int(math.floor(bx)), int(math.floor(by))
     dx, dy = bx - ax, by - ay
     sx = 1 if dx > 0 else -1
     sy = 1 if dy > 0 else -1
@@ -122,20 +141,21 @@ def traversal_start(ax, ay, bx, by):
     next_y = ((cy + (1 if dy > 0 else 0)) - ay) / dy if dy != 0 else math.inf
     step_x = abs(1.0 / dx) if dx != 0 else math.inf
     step_y = abs(1.0 / dy) if dy != 0 else math.inf
-    return cx, cy, sx, sy, next_x, next_y, step_x, step_y, abs(ex - cx) + abs(ey - cy) + 1
+    return cx, cy, sx, sy, next_x, next_y, step_x, step_y
 
 
 @kernel
 def traversal_step(state):
-    """The walk's next cell: the state with (cx, cy) one column or one row on (where the segment meets first)."""
-    cx, cy, sx, sy, next_x, next_y, step_x, step_y, count = state
+    """The state at the walk's next cell: one column on where a-b crosses a column's border first, else one row
+    (a corner: the row)."""
+    cx, cy, sx, sy, next_x, next_y, step_x, step_y = state
     if next_x < next_y:
         next_x += step_x
         cx += sx
     else:
         next_y += step_y
         cy += sy
-    return cx, cy, sx, sy, next_x, next_y, step_x, step_y, count
+    return cx, cy, sx, sy, next_x, next_y, step_x, step_y
 
 
 def segment_samples(a: np.ndarray, b: np.ndarray, cell: float) -> np.ndarray:

@@ -30,7 +30,9 @@ def lexicographic_order(points):
     """Indices of the points ordered by x, then y, then index: a bottom-up merge sort, stable on (x, y).
 
     (The order of two stable ``np.argsort`` passes, by y then by x, in loops
-    numba compiles in a fraction of the time its sorts take.)
+    numba compiles in a fraction of the time its sorts take; for finite
+    points: a NaN compares false, so it is not sent to the end as argsort
+    sends it. The points a hull is asked of are finite.)
     """
     n = points.shape[0]
     order = np.arange(n)

@@ -6,7 +6,14 @@ configuration spaces' membership tests, the explorer, the forced split's
 index): one sequence of floating-point operations, so that they agree to the
 bit. The crossing test is the forced split's (4.2.4) and the planner's: a
 contact the floating point does not decide counts as not certain (-1), and
-:func:`segments_meet` takes it as a meeting, so that a segment kept as clear is.
+:func:`segments_meet` takes it as a meeting, so that a segment the planner
+keeps as clear of every edge is clear.
+
+A segment is given three ways, each where its callers hold it so:
+``point_segment_distance(p, a, e)`` and ``segment_parameter`` take its start
+and its *direction* ``e = b - a`` (tuples: the configuration spaces hold their
+edges so); ``segment_distance(points, start, end)`` its two ends (arrays);
+the crossing tests and the box clip its ends as scalars.
 """
 
 from __future__ import annotations

@@ -339,7 +339,7 @@ class GridIndex:
 
         ``segment`` (start x, start y, end x, end y), when given, is the
         primitive itself, a line segment: the closest query then computes its
-        distance (the kernel :func:`~cmaplib.method.primitives.kernels.segment_distance`)
+        distance (the kernel :func:`~cmaplib.geometry.segments.segment_distance`)
         and :meth:`crossings` decides whether a path passes through it.
         """
         key = int(key)

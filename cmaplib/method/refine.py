@@ -56,15 +56,17 @@ MERGE_MOST = 4
 #: is sure to exceed, by this much, what would still let the move lower f_err.
 BUDGET_SLACK = 1e-9
 
-#: What :func:`move_gains` scores the moves of: the primitive's kind code, its points and directions, its err_j
-#: (Eq. 3), the rows of its two ends (the handovers) and its split (``split_order``'s order and cut).
 Mover = namedtuple("Mover", "code points directions error ends order cut")
-#: Its neighbours, nearest first: their points and directions one after another (neighbour r's rows
-#: ``offsets[r]:offsets[r + 1]``), their kind codes and their err_j.
+Mover.__doc__ = """What :func:`move_gains` scores the moves of: the primitive's kind ``code``, its ``points`` and
+``directions``, its err_j ``error`` (Eq. 3), the rows of its two ``ends`` (the handovers) and its split
+(``split_order``'s ``order`` and ``cut``)."""
 Neighbourhood = namedtuple("Neighbourhood", "points directions offsets codes errors")
-#: What the moves may build and what they are judged by: the kinds' codes, the most neighbours merged at once,
-#: alpha and beta (Eq. 3-4), and the least gain applied (``GAIN_TOLERANCE``).
+Neighbourhood.__doc__ = """The mover's neighbours, nearest first: their ``points`` and ``directions`` one after
+another (neighbour r's rows ``offsets[r]:offsets[r + 1]``), their kind ``codes`` and their err_j ``errors``."""
 MoveTerms = namedtuple("MoveTerms", "kinds merge_most alpha beta tolerance")
+MoveTerms.__doc__ = """What the moves may build and what they are judged by: the ``kinds``' codes, the most
+neighbours merged at once (``merge_most``), ``alpha`` and ``beta`` (Eq. 3-4), and the least gain applied
+(``tolerance``, ``GAIN_TOLERANCE``)."""
 
 
 def refine(state, kinds, alpha: float, beta: float, keys=None, paths=None, eps: float = 0.0,
@@ -257,9 +259,9 @@ def move_gains(mover, near, terms):
     """The gains of :func:`moves` (the change of Eq. 4 of each move, inf where not fitted), in its order.
 
     The same floating-point operations as ``moves``, compiled: merges of the
-    primitive (a :data:`Mover`: its code, points and directions, its err_j)
+    primitive (a :class:`Mover`: its code, points and directions, its err_j)
     with its nearest one, two, ... ``terms.merge_most`` neighbours (a
-    :data:`Neighbourhood`, nearest first) into each of ``terms.kinds``;
+    :class:`Neighbourhood`, nearest first) into each of ``terms.kinds``;
     handovers of each of its two ends to each neighbour; its split (the
     mover's ``order`` and ``cut``, ``split_order``'s) into two of each kind.
     A fit is abandoned (the move inf) once it is sure not to lower f_err
