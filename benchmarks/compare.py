@@ -6,7 +6,8 @@ Separate runs of ``benchmarks/run.py`` on a shared 2-core machine vary by
 20% from one minute to the next, more than the changes they are meant to
 show. This script imports the package of commit ``REV`` (``git archive``
 into a temporary directory, as ``cmaplib_<rev>``) beside this checkout's
-and runs each workload on both, alternating, ``N`` times; it reports each
+and runs each workload on both, alternating, ``N`` times (each side first in
+every other round, after a garbage collection); it reports each
 side's least and median seconds and the ratio of the least (this checkout
 over ``REV``; above 1 is slower). Both sides identify the same stream, and
 the script checks they build the same model. Nothing here is asserted by a
@@ -25,6 +26,7 @@ identification (``refine=REFINE_EVERY``) of 3500 stepping points of nmah and
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import subprocess
 import sys
@@ -131,8 +133,11 @@ def main(argv=None) -> pd.DataFrame:
                 continue
             seconds = {args.rev: [], "this": []}
             answers = {}
-            for _ in range(args.repeat):
-                for side, package in ((args.rev, other), ("this", cmaplib)):
+            for repeat in range(args.repeat):
+                sides = ((args.rev, other), ("this", cmaplib))
+                for side, package in sides if repeat % 2 == 0 else sides[::-1]:  # (each side first half the time)
+                    answers.pop(side, None)
+                    gc.collect()  # (neither side pays for the other's garbage)
                     elapsed, answers[side] = workload(package)
                     seconds[side].append(elapsed)
             rows.append({"workload": name, "rev": args.rev, "this": head,
