@@ -7,8 +7,8 @@ import sys
 import pytest
 
 from cmaplib.cli import main
-from cmaplib.commands.identify import TIMING_KEYS
 from cmaplib.method.identify import REFINE_EVERY
+from cmaplib.replication.compare import timing_columns
 
 REQUIRED_KEYS = {
     "environment", "points", "seed", "controller", "primitive_set", "operation_set", "alpha", "beta", "eps",
@@ -60,7 +60,9 @@ def test_identify_hints_when_most_points_stay_single(capsys):
 
 def test_same_seed_same_json_but_timings(capsys):
     a, b = _identify(capsys, "--seed", "3"), _identify(capsys, "--seed", "3")
-    for key in TIMING_KEYS:
+    timing = timing_columns(a)
+    assert set(timing) == {"seconds_simulate", "seconds_identify", "points_per_second"}  # (the run's timings, all)
+    for key in timing:
         a.pop(key), b.pop(key)
     assert a == b
 

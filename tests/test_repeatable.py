@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from cmaplib.cli import main
-from cmaplib.commands.identify import TIMING_KEYS
+from cmaplib.replication.compare import timing_columns
 
 
 def _cmap(*args):
@@ -16,8 +16,8 @@ def _cmap(*args):
 
 def _strip_timing(text):
     result = json.loads(text)
-    for key in TIMING_KEYS + ("seconds_simulate",):
-        result.pop(key, None)
+    for key in timing_columns(result):
+        result.pop(key)
     return json.dumps(result, sort_keys=True)
 
 

@@ -29,10 +29,7 @@ from .shared import (
     world_options,
 )
 
-__all__ = ["add_parser", "run", "summary", "plot", "TIMING_KEYS"]
-
-#: Keys of ``cmap identify --json`` whose values are timings, not results.
-TIMING_KEYS = ("seconds_simulate", "seconds_identify", "points_per_second")
+__all__ = ["add_parser", "run", "summary", "plot"]
 
 
 def add_parser(commands) -> None:
@@ -138,7 +135,6 @@ def summary(result: dict) -> str:
         f"  time       simulate {result['seconds_simulate']:.2f} s, identify {result['seconds_identify']:.2f} s "
         f"({result['points_per_second']:.0f} points/s)",
     ])
-
 
 
 def plot(path: str, space, model, title: str, period=None) -> None:
