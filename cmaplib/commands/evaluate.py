@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import json
-
 from ..errors import InputError
 from ..formats.geojson import read_map
 from ..replication.experiment import measure_map
 from ..sim import load_world, robot_space
 from .identify import plot
-from .shared import strict_json
+from .shared import json_line
 
 __all__ = ["add_parser", "run"]
 
@@ -50,7 +48,7 @@ def run(args, done=None) -> int:
         plot(args.plot, space, saved.model, f"{space.world.name}: {result['primitives']} primitives, "
               f"coverage {result['coverage_percent']:.1f}%", saved.period)
     if args.json:
-        print(json.dumps(strict_json(result), allow_nan=False))
+        print(json_line(result))
     else:
         joins = f"{result['false_joins']} false joins; " if "false_joins" in result else ""  # (2-D only)
         print(f"{args.map} on {space.world.name}: {result['primitives']} primitives, coverage "

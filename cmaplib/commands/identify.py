@@ -5,7 +5,6 @@ A laser log (a CARMEN log or a ROS bag) or a stream a log wrote goes to :mod:`.l
 
 from __future__ import annotations
 
-import json
 import sys
 
 from ..errors import InputError
@@ -22,10 +21,10 @@ from .shared import (
     check_memory,
     check_plot_path,
     fragmentation_hint,
+    json_line,
     refine_schedule,
     run_settings,
     save_plot,
-    strict_json,
     world_options,
 )
 
@@ -65,7 +64,7 @@ def run(args, done) -> int:
     if is_log(args.environment) or is_recorded_stream(args.environment):
         with ProgressBar(None, args.quiet, done) as progress:
             result = identify_log(args, progress)
-        print(json.dumps(strict_json(result), allow_nan=False) if args.json else
+        print(json_line(result) if args.json else
               f"{result['log']}: {result['scans']} scans, {result['points']} constrained points, "
               f"{result['primitives']} primitives, {result['map_bytes_compact']} bytes (compact), "
               f"{result['points_per_second']:.0f} points/s")
@@ -100,7 +99,7 @@ def run(args, done) -> int:
     if args.plot:
         plot(args.plot, space, identifier.model_, f"{space.world.name}: {result['primitives']} primitives, "
              f"coverage {result['coverage_percent']:.1f}%", settings.period)
-    print(json.dumps(strict_json(result), allow_nan=False) if args.json else summary(result))
+    print(json_line(result) if args.json else summary(result))
     hint = fragmentation_hint(result)
     if hint:
         print(hint, file=sys.stderr)

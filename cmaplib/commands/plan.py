@@ -8,7 +8,7 @@ import time
 
 from ..atomic import atomic_write_text
 from ..formats.geojson import read_map
-from .shared import check_plot_path, save_plot, strict_json
+from .shared import check_plot_path, json_line, save_plot
 
 __all__ = ["add_parser", "run", "draw_path"]
 
@@ -58,7 +58,7 @@ def run(args, done=None) -> int:
               "nodes": len(planner.nodes), "edges": len(planner.edges), "planner_bytes": planner.nbytes,
               "seconds_build": built, "seconds_query": seconds}
     if args.json:
-        print(json.dumps(strict_json(result), allow_nan=False))
+        print(json_line(result))
     else:
         print(f"{args.map}: a path of {path.length:.2f} m through {len(path.points) - 2} corners "
               f"(clearance {planner.clearance:g} m; {len(planner.nodes)} nodes, {len(planner.edges)} edges, "

@@ -4,6 +4,7 @@ progress bar, the memory check, strict JSON, the note on a fragmented map and th
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 
@@ -14,7 +15,8 @@ from ..replication.experiment import RunSettings
 from ..sim.controllers import CONTACT_MODELS, CONTROLLERS
 
 __all__ = ["Parser", "positive_int", "refine_schedule", "world_options", "run_settings", "check_memory",
-           "ProgressBar", "strict_json", "fragmentation_hint", "check_plot_path", "save_plot", "BYTES_PER_POINT"]
+           "ProgressBar", "strict_json", "json_line", "fragmentation_hint", "check_plot_path", "save_plot",
+           "BYTES_PER_POINT"]
 
 
 class Parser(argparse.ArgumentParser):
@@ -145,6 +147,11 @@ def strict_json(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
+
+
+def json_line(value) -> str:
+    """What ``--json`` prints: ``value`` as one line of strict JSON (:func:`strict_json`)."""
+    return json.dumps(strict_json(value), allow_nan=False)
 
 
 def fragmentation_hint(result: dict) -> str:
