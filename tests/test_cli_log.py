@@ -130,3 +130,10 @@ def test_every_shared_log_reads_and_identifies_its_first_scans(tmp_path, capsys)
                      "--quiet", "--map-out", str(out)]) == 0, log
         result = json.loads(capsys.readouterr().out)
         assert result["points"] == 400 and len(read_map(out).model.primitives) == result["primitives"] >= 1, log
+
+
+def test_a_log_without_a_return_is_refused_naming_the_log(tmp_path, capsys):
+    log = tmp_path / "no_returns.log"
+    log.write_text("FLASER 3 0.0 0.0 0.0 0 0 0 0 0 0 0 nohost 0\n")  # (three beams, none returned)
+    assert main(["identify", str(log), "--json"]) == 2
+    assert capsys.readouterr().err.strip() == f"cmap: error: {log}: points = 0: no constrained point to identify"

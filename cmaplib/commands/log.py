@@ -110,6 +110,7 @@ def identify_log(args, progress=None) -> dict:
         check("arguments", "max_gap", args.max_gap, field="--max-gap")
     setting = _setting(args)
     operations = args.operations or DIMENSION_DEFAULTS[2]["operations"]
+    report = None if progress is None else (lambda done, total, _: progress(done, total))  # (no identifier asked)
     started = time.perf_counter()
     if is_recorded_stream(args.environment):  # (a log's stream, replayed: no scans to read, no cells to refuse)
         if setting.seen_free or setting.decimation != "none":
@@ -120,21 +121,15 @@ def identify_log(args, progress=None) -> dict:
         scans = []
         identifier, stream = identify_stream(
             read_stream(args.environment), setting, eps=args.eps, alpha=args.alpha, beta=args.beta,
-            operations=operations, points=args.points, source=args.environment,
-            progress=None if progress is None else (lambda done, total, _: progress(done, total)))
+            operations=operations, points=args.points, source=args.environment, progress=report)
         read, seconds = 0.0, time.perf_counter() - started
     else:
         scans = list(read_scans(args.environment, scan_topic=args.scan_topic, pose_topic=args.pose_topic))
         read = time.perf_counter() - started
-        try:
-            identifier, stream, seconds = identify_scans(
-                scans, setting, eps=args.eps, alpha=args.alpha, beta=args.beta, operations=operations,
-                min_distance=args.min_distance, every=args.every, points=args.points,
-                progress=None if progress is None else (lambda done, total, _: progress(done, total)))
-        except InputError as error:
-            if error.source != "log":
-                raise
-            raise InputError(args.environment, error.field, error.value, error.reason) from None
+        identifier, stream, seconds = identify_scans(
+            scans, setting, eps=args.eps, alpha=args.alpha, beta=args.beta, operations=operations,
+            min_distance=args.min_distance, every=args.every, points=args.points, source=args.environment,
+            progress=report)
     if args.stream_out:
         write_stream(args.stream_out, stream)
     seconds += read

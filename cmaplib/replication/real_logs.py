@@ -29,10 +29,8 @@ from ..formats.scans import read_scans
 from ..method.identify import ConstraintIdentifier
 
 __all__ = ["LogSetting", "PAPER", "LASER", "ANATOMY", "LOGS", "log_file", "identify_scans", "identify_stream",
-           "identifier_for",
-           "log_row", "baseline_rows", "grid_crossings_percent", "growth", "read_log", "false_wall_layers",
-           "walls_seen",
-           "simulated_log", "goals_table", "GOALS", "PLANNING_GOAL"]
+           "identifier_for", "log_row", "baseline_rows", "grid_crossings_percent", "growth", "read_log",
+           "false_wall_layers", "walls_seen", "simulated_log", "goals_table", "GOALS", "PLANNING_GOAL"]
 
 #: The shared logs by the names the study uses (``../shared/logs/NAME-corrected.log.gz``).
 LOGS = ("orebro", "seattle", "freiburg-101", "csail", "freiburg-079")
@@ -103,7 +101,7 @@ def identifier_for(setting: LogSetting, *, eps: float, alpha: float, beta: float
 
 def identify_scans(scans, setting: LogSetting = PAPER, *, eps: float, alpha: float, beta: float = 0.1,
                    operations="E", min_distance: float = 0.0, every: int = 1, points: int | None = None,
-                   travelled=None, progress=None):
+                   travelled=None, progress=None, source: str = "log"):
     """Identify the map of ``scans`` with ``setting``: ``(identifier, stream, seconds)``.
 
     The stream is :func:`~cmaplib.formats.range_streams.scan_stream`'s (``min_distance``, ``every`` and
@@ -117,7 +115,7 @@ def identify_scans(scans, setting: LogSetting = PAPER, *, eps: float, alpha: flo
     Raises
     ------
     InputError
-        ``seen_free`` with ``min_distance`` > 0, or no point to identify.
+        ``seen_free`` with ``min_distance`` > 0, or no point to identify (named after ``source``).
     """
     scans = list(scans)
     if setting.seen_free and min_distance > 0:
@@ -129,7 +127,7 @@ def identify_scans(scans, setting: LogSetting = PAPER, *, eps: float, alpha: flo
     stream = scan_stream(scans, min_distance=min_distance, eps=eps, decimation=setting.decimation, every=every,
                          seen_free=seen_free, travelled=travelled)
     identifier, stream = identify_stream(stream, setting, eps=eps, alpha=alpha, beta=beta, operations=operations,
-                                         seen_free=seen_free, points=points, progress=progress)
+                                         seen_free=seen_free, points=points, progress=progress, source=source)
     return identifier, stream, time.perf_counter() - started
 
 
